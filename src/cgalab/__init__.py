@@ -1,0 +1,31 @@
+"""cgalab: Conformal Geometric Algebra for computer graphics and robotics.
+
+The layers, lowest first: :mod:`cgalab.algebra` (the metric-generic engine). Importing cgalab builds no
+kernels and reads no files; kernels are generated on first use and cached.
+"""
+
+from cgalab.algebra import CGA, G3, P3, Algebra, MultiVector
+from cgalab.errors import (
+    AlgebraMismatchError,
+    BatchShapeError,
+    CGAError,
+    GradeError,
+    NotInvertibleError,
+    UnknownBladeError,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "CGA",
+    "G3",
+    "P3",
+    "Algebra",
+    "AlgebraMismatchError",
+    "BatchShapeError",
+    "CGAError",
+    "GradeError",
+    "MultiVector",
+    "NotInvertibleError",
+    "UnknownBladeError",
+]

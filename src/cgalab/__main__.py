@@ -1,0 +1,5 @@
+"""``python -m cgalab`` is the ``cgalab`` command."""
+
+from cgalab.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,480 @@
+"""Sparse, typed multivectors (thesis sec. 2.3-2.4; the Gaigen 2 idea of sec. 2.13.2).
+
+A :class:`MultiVector` is an algebra, a :class:`~cgalab.algebra.bladeset.BladeSet` (which blades it can
+hold) and a coefficient array of shape ``batch_shape + (len(blades),)``. Coefficients may be floats,
+complex numbers, or any objects with ``+ - *`` (object arrays): the kernels are the same for all of them.
+
+Operators: ``*`` geometric product, ``^`` outer product, ``|`` left contraction (the thesis's inner product,
+Table 2.6 ``LC``), ``&`` regressive product, ``~`` reverse, ``+ - /`` and mixing with scalars (``2*A + 1``),
+``abs(A)`` the norm sqrt(|<A ~A>_0|).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra.algebra import Algebra
+from cgalab.algebra.bladeset import BladeSet
+from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotInvertibleError
+
+Coefficients = Any  # float, complex, NumPy array, or symbolic object
+
+
+def as_coefficients(values: Any) -> np.ndarray:
+    """Coefficients as an array: integers and booleans become float64, objects stay objects."""
+    array = np.asarray(values)
+    if array.dtype.kind in "biu":
+        return array.astype(np.float64)
+    if array.dtype.kind == "f" and array.dtype != np.float64:
+        return array.astype(np.float64)
+    if array.dtype.kind not in "fcO":
+        raise CGAError(f"coefficients must be numbers or objects with + - *, got dtype {array.dtype}")
+    return array
+
+
+class MultiVector:
+    """An element of a geometric algebra, holding only the blades of its type.
+
+    Build multivectors from an algebra (``CGA.e1``, ``CGA.multivector(e1=1, einf=2)``,
+    ``CGA.from_dense(array)``) rather than with this constructor, which does no checking.
+
+    Examples
+    --------
+    >>> from cgalab.algebra import CGA
+    >>> e1, e2 = CGA.e1, CGA.e2
+    >>> (e1 + e2) ^ (e1 - e2)          # thesis sec. 2.4.1
+    -2e1^e2
+    """
+
+    __slots__ = ("algebra", "type", "values")
+    __array_ufunc__ = None  # NumPy arrays defer to our reflected operators: array * mv works
+    __hash__ = None  # type: ignore[assignment] # equality is within a tolerance
+
+    def __init__(self, algebra: Algebra, type: BladeSet, values: np.ndarray):
+        self.algebra = algebra
+        self.type = type
+        self.values = values
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_blades(cls, algebra: Algebra, values: Any, blades: Iterable[str | int] | BladeSet) -> MultiVector:
+        """Coefficients (last axis) on the given blades (names with signs, or dense indices)."""
+        array = as_coefficients(values)
+        if isinstance(blades, BladeSet):
+            indices, signs = list(blades.indices), None
+        else:
+            parsed = [algebra.parse_blade(b) if isinstance(b, str) else (int(b), 1.0) for b in blades]
+            indices = [i for i, _ in parsed]
+            signs = [s for _, s in parsed]
+            if any(not 0 <= i < algebra.size for i in indices):
+                raise CGAError(f"blade indices must lie in 0..{algebra.size - 1}, got {indices}")
+        if array.ndim == 0 or array.shape[-1] != len(indices):
+            raise BatchShapeError(
+                f"coefficients of shape {array.shape} do not match {len(indices)} blades "
+                f"({', '.join(algebra.blade_names[i] for i in indices)}): the last axis must run over the blades"
+            )
+        if signs is not None and any(s != 1.0 for s in signs):
+            array = array * np.array(signs)
+        if len(set(indices)) != len(indices):  # repeated blades add up
+            target = algebra.blade_set(indices)
+            out = np.zeros(array.shape[:-1] + (len(target),), dtype=array.dtype)
+            for col, index in enumerate(indices):
+                out[..., target.position(index)] += array[..., col]
+            return cls(algebra, target, out)
+        target = algebra.blade_set(indices)
+        order = [indices.index(i) for i in target.indices]
+        return cls(algebra, target, array[..., order] if order != list(range(len(order))) else array)
+
+    @classmethod
+    def from_mapping(cls, algebra: Algebra, mapping: Mapping[str, Any]) -> MultiVector:
+        """``{'e1': 2, 'e1^einf': array}``: coefficients by blade name, broadcast to a common batch shape."""
+        if not mapping:
+            return cls(algebra, algebra.blade_set(()), np.zeros((0,)))
+        names = list(mapping)
+        arrays = [as_coefficients(mapping[name]) for name in names]
+        try:
+            arrays = np.broadcast_arrays(*arrays)
+        except ValueError:
+            shapes = {name: a.shape for name, a in zip(names, arrays)}
+            raise BatchShapeError(f"coefficient batch shapes do not broadcast: {shapes}") from None
+        return cls.from_blades(algebra, np.stack(arrays, axis=-1), names)
+
+    @classmethod
+    def from_dense(cls, algebra: Algebra, array: Any) -> MultiVector:
+        """All 2**n coefficients in the dense (CONVENTIONS) order on the last axis."""
+        values = as_coefficients(array)
+        if values.ndim == 0 or values.shape[-1] != algebra.size:
+            raise BatchShapeError(
+                f"from_dense needs an array of shape (..., {algebra.size}) for {algebra.name}, got {values.shape}")
+        return cls(algebra, algebra.blade_set(range(algebra.size)), values)
+
+    def _new(self, type: BladeSet, values: np.ndarray) -> MultiVector:
+        return MultiVector(self.algebra, type, values)
+
+    # ------------------------------------------------------------------ inspection
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Leading batch dimensions: () for a single multivector, (N,) for N of them."""
+        return self.values.shape[:-1]
+
+    @property
+    def blades(self) -> tuple[str, ...]:
+        """Names of the blades this multivector can hold."""
+        return self.type.names
+
+    @property
+    def grades(self) -> frozenset[int]:
+        """Grades this multivector can hold."""
+        return self.type.grades
+
+    def __getitem__(self, blade: str) -> Coefficients:
+        """Coefficient of a blade by name, e.g. ``A['e1^einf']``; 0 for a blade outside the type."""
+        if not isinstance(blade, str):
+            raise CGAError(
+                f"index multivectors by blade name (e.g. A['e1^einf']), not {blade!r}; use A.values for the array")
+        index, sign = self.algebra.parse_blade(blade)
+        position = self.type.position(index)
+        if position is None:
+            zero = np.zeros(self.batch_shape)
+            return zero if self.batch_shape else 0.0
+        value = self.values[..., position]
+        return unwrap(value * sign if sign != 1.0 else value)
+
+    def coefficients(self) -> dict[str, Coefficients]:
+        """``{blade name: coefficient}`` for every blade of the type."""
+        return {name: self[name] for name in self.type.names}
+
+    def to_dense(self) -> np.ndarray:
+        """Coefficients on all 2**n blades in the dense order, shape ``batch_shape + (2**n,)``."""
+        dense = np.zeros(self.batch_shape + (self.algebra.size,), dtype=self.values.dtype)
+        dense[..., list(self.type.indices)] = self.values
+        return dense
+
+    def embed(self, type: BladeSet) -> MultiVector:
+        """The same element on a larger blade set (zeros on the new blades)."""
+        if type is self.type:
+            return self
+        missing = [i for i in self.type.indices if i not in type]
+        if missing:
+            names = ", ".join(self.algebra.blade_names[i] for i in missing)
+            raise CGAError(f"cannot embed into {type}: it lacks the blades {names}")
+        values = np.zeros(self.batch_shape + (len(type),), dtype=self.values.dtype)
+        values[..., [type.position(i) for i in self.type.indices]] = self.values
+        return self._new(type, values)
+
+    def prune(self, tol: float = 1e-12) -> MultiVector:
+        """Drop the blades whose coefficients are within ``tol`` of zero in every batch entry."""
+        keep = [p for p in range(len(self.type)) if np.any(np.abs(self.values[..., p]) > tol)]
+        return self._new(self.algebra.blade_set(self.type.indices[p] for p in keep), self.values[..., keep])
+
+    # ------------------------------------------------------------------ operands
+    def _operand(self, other: Any, what: str) -> MultiVector | None:
+        if isinstance(other, MultiVector):
+            if other.algebra is not self.algebra:
+                raise AlgebraMismatchError(
+                    f"cannot {what} an element of {self.algebra.name} and one of {other.algebra.name}: "
+                    "operands must belong to the same algebra")
+            return other
+        if isinstance(other, (int, float, complex, np.number, np.ndarray)):
+            return None
+        if hasattr(other, "__add__") and hasattr(other, "__mul__") and not isinstance(other, (str, bytes, list, tuple)):
+            return None  # a symbolic scalar
+        raise CGAError(f"cannot {what} a multivector and a {type(other).__name__}")
+
+    def _as_multivector(self, scalar: Any) -> MultiVector:
+        values = as_coefficients(scalar)
+        return self._new(self.algebra.blade_set((0,)), values[..., None])
+
+    def _scaled(self, factor: Any) -> MultiVector:
+        factor = as_coefficients(factor)
+        if factor.ndim:
+            return self._new(self.type, self.values * factor[..., None])
+        return self._new(self.type, self.values * factor)
+
+    def _product(self, product: str, other: Any, reflected: bool = False) -> MultiVector:
+        operand = self._operand(other, f"take the {product} product of")
+        if operand is None:
+            operand = self._as_multivector(other)
+        left, right = (operand, self) if reflected else (self, operand)
+        kernel = self.algebra.bilinear_kernel(product, left.type, right.type)
+        return self._new(kernel.out, kernel(left.values, right.values))
+
+    # ------------------------------------------------------------------ products
+    def geometric(self, other: Any) -> MultiVector:
+        """Geometric product AB (sec. 2.4.3)."""
+        if self._operand(other, "multiply") is None:
+            return self._scaled(other)
+        return self._product("geometric", other)
+
+    def outer(self, other: Any) -> MultiVector:
+        """Outer product A ^ B (sec. 2.4.1)."""
+        if self._operand(other, "take the outer product of") is None:
+            return self._scaled(other)
+        return self._product("outer", other)
+
+    def left_contraction(self, other: Any) -> MultiVector:
+        """Left contraction A _| B, the thesis's inner product (Table 2.6 ``LC``): grade s - r part of AB."""
+        return self._product("left_contraction", other)
+
+    def right_contraction(self, other: Any) -> MultiVector:
+        """Right contraction A |_ B: the grade r - s part of AB."""
+        return self._product("right_contraction", other)
+
+    def scalar_product(self, other: Any) -> MultiVector:
+        """Scalar product <AB>_0, as a multivector."""
+        return self._product("scalar_product", other)
+
+    def hestenes_inner(self, other: Any) -> MultiVector:
+        """Hestenes inner product: the grade |r - s| part of AB, zero when either side is a scalar (CLUCalc ``.``)."""
+        return self._product("hestenes_inner", other)
+
+    def commutator(self, other: Any) -> MultiVector:
+        """Commutator product A x B = (AB - BA) / 2."""
+        return self._product("commutator", other)
+
+    def regressive(self, other: Any) -> MultiVector:
+        """Regressive product A v B = comp^-1(comp(A) ^ comp(B)), with comp the right complement.
+
+        Metric-free, so it works in degenerate algebras too; it spans the same blade as
+        undual(dual(A) ^ dual(B)) and has the sign convention of clifford's ``vee`` and kingdon's ``&``.
+        """
+        return self._product("regressive", other)
+
+    gp, op, lc, rc, sp, vee = geometric, outer, left_contraction, right_contraction, scalar_product, regressive
+
+    __mul__ = geometric
+    __xor__ = outer
+    __or__ = left_contraction
+    __and__ = regressive
+
+    def __rmul__(self, other: Any) -> MultiVector:
+        if self._operand(other, "multiply") is None:
+            return self._scaled(other)
+        return self._product("geometric", other, reflected=True)
+
+    def __rxor__(self, other: Any) -> MultiVector:
+        if self._operand(other, "take the outer product of") is None:
+            return self._scaled(other)
+        return self._product("outer", other, reflected=True)
+
+    def __ror__(self, other: Any) -> MultiVector:
+        return self._product("left_contraction", other, reflected=True)
+
+    def __rand__(self, other: Any) -> MultiVector:
+        return self._product("regressive", other, reflected=True)
+
+    def sandwich(self, operand: MultiVector) -> MultiVector:
+        """V X ~V with this multivector as V, in one fused kernel (thesis eq. 2.35, 2.39)."""
+        other = self._operand(operand, "apply a versor to")
+        if other is None:
+            other = self._as_multivector(operand)
+        kernel = self.algebra.sandwich_kernel(self.type, other.type)
+        return self._new(kernel.out, kernel(self.values, other.values))
+
+    # ------------------------------------------------------------------ linear operations
+    def __add__(self, other: Any) -> MultiVector:
+        operand = self._operand(other, "add")
+        if operand is None:
+            operand = self._as_multivector(other)
+        if operand.type is self.type:
+            return self._new(self.type, self._sum(self.values, operand.values))
+        union = self.algebra.blade_set(self.type.indices + operand.type.indices)
+        return self._new(union, self._sum(self.embed(union).values, operand.embed(union).values))
+
+    __radd__ = __add__
+
+    def _sum(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        try:
+            return a + b
+        except ValueError:
+            raise BatchShapeError(
+                f"cannot add multivectors of batch shapes {a.shape[:-1]} and {b.shape[:-1]}") from None
+
+    def __sub__(self, other: Any) -> MultiVector:
+        return self + (-other)
+
+    def __rsub__(self, other: Any) -> MultiVector:
+        return (-self) + other
+
+    def __neg__(self) -> MultiVector:
+        return self._new(self.type, -self.values)
+
+    def __pos__(self) -> MultiVector:
+        return self
+
+    def __truediv__(self, other: Any) -> MultiVector:
+        operand = self._operand(other, "divide")
+        if operand is None:
+            divisor = as_coefficients(other)
+            if divisor.dtype != object and np.any(divisor == 0):
+                raise NotInvertibleError("division of a multivector by zero")
+            return self._scaled(1.0 / divisor if divisor.dtype != object else 1 / divisor)
+        return self * operand.inverse()
+
+    def __rtruediv__(self, other: Any) -> MultiVector:
+        return self.inverse() * other
+
+    # ------------------------------------------------------------------ unary operations
+    def _signed(self, kind: str) -> MultiVector:
+        return self._new(self.type, self.values * self.algebra.sign_vector(kind, self.type))
+
+    def reverse(self) -> MultiVector:
+        """Reverse ~A: the order of the vectors of each blade reversed, (-1)^(k(k-1)/2) on grade k."""
+        return self._signed("reverse")
+
+    def involution(self) -> MultiVector:
+        """Grade involution: (-1)^k on grade k."""
+        return self._signed("involution")
+
+    def conjugate(self) -> MultiVector:
+        """Clifford conjugate: reverse and grade involution together."""
+        return self._signed("conjugate")
+
+    __invert__ = reverse
+    grade_involution = involution
+    clifford_conjugate = conjugate
+
+    def grade(self, *grades: int) -> MultiVector:
+        """Grade projection <A>_k (several grades: their sum). ``A.grade(1)`` is the vector part."""
+        keep = [p for p, i in enumerate(self.type.indices) if self.algebra.grade_of_index[i] in grades]
+        return self._new(self.algebra.blade_set(self.type.indices[p] for p in keep), self.values[..., keep])
+
+    def scalar(self) -> Coefficients:
+        """The scalar part <A>_0, as a number (or an array for a batch)."""
+        return self["1"]
+
+    def dual(self) -> MultiVector:
+        """Dual A* = A I^-1 = -A I in CGA (CONVENTIONS.md; the thesis's Maple ``dual``)."""
+        return self * self.algebra.pseudoscalar_inverse
+
+    def undual(self) -> MultiVector:
+        """Undual A I, the inverse of :meth:`dual`."""
+        return self * self.algebra.pseudoscalar
+
+    def norm2(self) -> Coefficients:
+        """<A ~A>_0, the squared norm with its sign (0 for null elements such as points)."""
+        kernel = self.algebra.bilinear_kernel("scalar_product", self.type, self.type)
+        value = kernel(self.values, self.values * self.algebra.sign_vector("reverse", self.type))
+        if value.shape[-1] == 0:
+            return np.zeros(self.batch_shape) if self.batch_shape else 0.0
+        return unwrap(value[..., 0])
+
+    def norm(self) -> Coefficients:
+        """sqrt(|<A ~A>_0|), also ``abs(A)``."""
+        return np.sqrt(np.abs(self.norm2()))
+
+    __abs__ = norm
+
+    def normalized(self) -> MultiVector:
+        """A copy scaled to norm 1; a :class:`NotInvertibleError` for null elements (norm 0)."""
+        norm = self.norm()
+        if np.asarray(norm).dtype != object and np.any(norm == 0):
+            raise NotInvertibleError(f"cannot normalise {self._describe()}: its norm <A ~A>_0 is zero (a null element)")
+        return self / norm
+
+    def inverse(self) -> MultiVector:
+        """The inverse A^-1 with A A^-1 = 1, for every invertible element (see :mod:`cgalab.algebra.inverse`)."""
+        from cgalab.algebra.inverse import inverse
+
+        return inverse(self)
+
+    def versor_inverse(self) -> MultiVector:
+        """~A / <A ~A>_0: the inverse of a versor (a product of invertible vectors), keeping the type."""
+        from cgalab.algebra.inverse import versor_inverse
+
+        return versor_inverse(self)
+
+    def exp(self) -> MultiVector:
+        """exp of a bivector (plus scalar), in closed form (see :mod:`cgalab.algebra.exponential`)."""
+        from cgalab.algebra.exponential import exp
+
+        return exp(self)
+
+    def log(self) -> MultiVector:
+        """Bivector B with exp(B) = A, for a rotor or motor A (see :mod:`cgalab.algebra.exponential`)."""
+        from cgalab.algebra.exponential import log
+
+        return log(self)
+
+    # ------------------------------------------------------------------ comparison and printing
+    def isclose(self, other: Any, rtol: float = 1e-9, atol: float = 1e-12) -> Any:
+        """Per batch entry: are all coefficients within ``atol + rtol * |other|``? (bool or bool array)"""
+        operand = self._operand(other, "compare")
+        if operand is None:
+            operand = self._as_multivector(other)
+        union = self.algebra.blade_set(self.type.indices + operand.type.indices)
+        a, b = self.embed(union).values, operand.embed(union).values
+        try:
+            close = np.isclose(a, b, rtol=rtol, atol=atol)
+        except ValueError:
+            raise BatchShapeError(f"cannot compare batch shapes {a.shape[:-1]} and {b.shape[:-1]}") from None
+        result = np.all(close, axis=-1)
+        return bool(result) if result.ndim == 0 else result
+
+    def __eq__(self, other: Any) -> bool:  # type: ignore[override]
+        """True when every coefficient of every batch entry agrees within the default tolerance."""
+        try:
+            return bool(np.all(self.isclose(other)))
+        except CGAError:
+            return False
+
+    def __ne__(self, other: Any) -> bool:  # type: ignore[override]
+        return not self == other
+
+    def __float__(self) -> float:
+        if self.batch_shape or any(i != 0 for i in self.type.indices):
+            raise CGAError(f"only an unbatched scalar converts to float, not {self._describe()}")
+        return float(self.scalar())
+
+    def __bool__(self) -> bool:
+        raise CGAError("the truth value of a multivector is ambiguous; compare with == or use isclose()")
+
+    def _describe(self) -> str:
+        batch = f" of batch shape {self.batch_shape}" if self.batch_shape else ""
+        return f"a multivector on ({', '.join(self.type.names) or '0'}){batch}"
+
+    def __repr__(self) -> str:
+        if self.batch_shape:
+            return (f"MultiVector({self.algebra.name}, batch_shape={self.batch_shape}, "
+                    f"blades=({', '.join(self.type.names)}))")
+        return format_terms(self.type.names, self.values)
+
+    def __format__(self, spec: str) -> str:
+        if self.batch_shape or not spec:
+            return repr(self)
+        return format_terms(self.type.names, self.values, spec)
+
+
+def unwrap(value: Any) -> Any:
+    """A 0-d array or NumPy scalar as a plain Python number (or object); arrays of a batch unchanged."""
+    if isinstance(value, (np.ndarray, np.generic)) and np.ndim(value) == 0:
+        return value.item()
+    return value
+
+
+def format_terms(names: tuple[str, ...], values: np.ndarray, spec: str = ".6g") -> str:
+    """``4e1 + 7einf + e0`` (thesis notation): unit coefficients are left out, zeros skipped."""
+    parts: list[str] = []
+    for name, value in zip(names, values):
+        if values.dtype == object:
+            parts.append(f"({value})" + ("" if name == "1" else f"*{name}"))
+            continue
+        if value == 0:
+            continue
+        if np.iscomplexobj(value):
+            text = f"({value:{spec}})"
+            parts.append(text if name == "1" else text + name)
+            continue
+        magnitude = format(abs(float(value)), spec)
+        sign = "-" if value < 0 else "+"
+        body = magnitude if name == "1" else (name if magnitude == "1" else magnitude + name)
+        parts.append(f"{sign} {body}")
+    if not parts:
+        return "0"
+    text = " ".join(parts)
+    if values.dtype == object:
+        return " + ".join(parts)
+    return text[2:] if text.startswith("+ ") else "-" + text[2:]
