@@ -49,20 +49,20 @@ def _C(lam):
 
 def _S(lam):
     root = np.sqrt(lam)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         value = np.sinh(root) / root
     return np.where(np.abs(lam) < 1e-12, 1.0 + lam / 6.0, value)
 
 
 def _dS(lam):
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         value = (_C(lam) - _S(lam)) / (2.0 * lam)
     series = 1.0 / 6.0 + lam / 60.0 + lam**2 / 2520.0 + lam**3 / 181440.0
     return np.where(np.abs(lam) < 1e-3, series, value)
 
 
 def _divided(f1, f2, derivative_mid, lam1, lam2, close):
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         direct = (f1 - f2) / (lam1 - lam2)
     return np.where(close, derivative_mid, direct)
 
@@ -180,10 +180,18 @@ def _where(condition, a: MultiVector, b: MultiVector) -> MultiVector:
 
 def _split_bivector(b: MultiVector) -> tuple[MultiVector, MultiVector]:
     """The two commuting blades of a bivector (the second zero for a simple bivector)."""
+    if not len((b ^ b).type):
+        return b, b * 0.0
+    # The split is homogeneous: do it on b scaled to unit size, so tiny and huge inputs neither under- nor
+    # overflow, and scale back.
+    magnitude = np.max(np.abs(b.values), axis=-1)
+    magnitude = np.where(magnitude > 0, magnitude, 1.0)
+    first, second = _split_unit_bivector(b / magnitude)
+    return first * magnitude, second * magnitude
+
+
+def _split_unit_bivector(b: MultiVector) -> tuple[MultiVector, MultiVector]:
     w = b ^ b
-    zero = b * 0.0
-    if not len(w.type):
-        return b, zero
     s = _scalar(b * b)
     w2 = _scalar(w * w)
     disc = s * s - w2  # (lambda1 - lambda2)^2
@@ -191,14 +199,17 @@ def _split_bivector(b: MultiVector) -> tuple[MultiVector, MultiVector]:
     # W = 2 B1 B2 can be a null 4-vector (a screw: rotation plus translation along the axis), so simplicity is
     # judged on W's coefficients, not on W^2.
     simple = np.max(np.abs(w.values), axis=-1) <= 1e-12 * np.maximum(size, 1e-300)
-    if np.any(~simple & (disc < -1e-12 * size**2)):
+    # lambda1 - lambda2 = sqrt(disc) is compared with the lambdas themselves (|s|, sqrt|W^2|), not with |B|^2:
+    # a translation with a tiny rotation has tiny lambdas that are still well apart.
+    spread = 1e-12 * np.maximum(s * s, np.abs(w2))
+    if np.any(~simple & (disc < -spread)):
         raise CGAError("this bivector has no real decomposition into commuting blades; log is not defined here")
-    if np.any(~simple & (np.abs(disc) <= 1e-12 * size**2)):
+    if np.any(~simple & (np.abs(disc) <= spread)):
         raise CGAError("the bivector part has two commuting blades of equal square (e.g. an isoclinic double "
                        "rotation); its logarithm is not unique")
     root = np.sqrt(np.maximum(disc, 0.0))
     lam1, lam2 = (s + root) / 2, (s - root) / 2
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         first = (((w * -0.5) + lam1) * b).grade(2) / np.where(simple, 1.0, lam1 - lam2)
     first = _where(simple, b, first)
     second = (b - first).grade(2)
@@ -210,7 +221,7 @@ def _log_simple(c, a: MultiVector) -> MultiVector:
     a2 = _scalar(a * a)
     r = np.sqrt(np.abs(a2))
     tol = 1e-12 * np.maximum(1.0, np.abs(c))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         elliptic = np.arctan2(r, c) / r
         hyperbolic = np.arcsinh(r) / r
         null = 1.0 / c
