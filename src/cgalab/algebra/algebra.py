@@ -21,10 +21,10 @@ import numpy as np
 
 from cgalab.algebra import tables
 from cgalab.algebra.bladeset import BladeSet
+from cgalab.algebra.kernels import BilinearKernel, SandwichKernel, build_bilinear, build_sandwich
 from cgalab.errors import CGAError, NotInvertibleError, UnknownBladeError
 
 if TYPE_CHECKING:
-    from cgalab.algebra.kernels import BilinearKernel, SandwichKernel
     from cgalab.algebra.multivector import MultiVector
 
 PRODUCTS = (
@@ -168,6 +168,8 @@ class Algebra:
             raise CGAError(f"unknown product {product!r}; known: {', '.join(PRODUCTS)}")
         if product == "geometric":
             found = tables.geometric_product(self.squares, self.basis, self.masks)
+        elif product == "outer":
+            found = tables.outer_product(self.masks)
         elif product == "regressive":
             found = tables.regressive_table(self.table("outer"), self.complement_matrix)
         else:
@@ -214,8 +216,6 @@ class Algebra:
         key = (product, left.bits, right.bits)
         kernel = self.bilinear_kernels.get(key)
         if kernel is None:
-            from cgalab.algebra.kernels import build_bilinear
-
             kernel = self.bilinear_kernels[key] = build_bilinear(self, product, left, right)
         return kernel
 
@@ -224,8 +224,6 @@ class Algebra:
         key = (versor.bits, operand.bits)
         kernel = self.sandwich_kernels.get(key)
         if kernel is None:
-            from cgalab.algebra.kernels import build_sandwich
-
             kernel = self.sandwich_kernels[key] = build_sandwich(self, versor, operand)
         return kernel
 

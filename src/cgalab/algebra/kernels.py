@@ -2,14 +2,16 @@
 
 A kernel is a sparse bilinear map ``out[k] = sum c[i, j, k] a[i] b[j]`` restricted to the blades its
 operands can hold; result blades whose terms are all structurally zero are dropped, so ``point ^ point`` never
-touches the 22 other blades. The same data is run in two ways:
+touches the 22 other blades. The one term table is run in two ways:
 
 * ``generic``: straight-line Python generated from the terms (``a0*b1 - 0.5*a3*b4``), registered with
   ``linecache`` so tracebacks show it. It uses only ``+``, ``-``, unary ``-`` and ``*``, so it runs on
-  floats, NumPy arrays and symbolic expression nodes alike (the compiler traces algorithms through it).
-* the numeric path: the same coefficients as a small dense tensor, contracted with NumPy's matmul, which is
-  what makes float and batched evaluation fast (an unbatched operand is folded into a matrix first, so a
-  rotor applied to 10**6 points is one (N, 5) @ (5, 5) product).
+  floats, NumPy arrays and symbolic expression nodes alike (the compiler traces algorithms through it). It
+  is generated on first use, and it is also the fastest route for two single multivectors of a small kernel.
+* the array route: an unbatched operand is folded into a matrix (``M[j, k] = sum_i a_i c[i, j, k]``,
+  gathered along the few non-zero terms of each entry), and the other operand, batched or not, is multiplied
+  by it. A rotor applied to 10**6 points is one (N, 5) @ (5, 5) product. Two batched operands go through
+  their outer product, in chunks that bound the memory.
 
 A sandwich V X ~V gets its own fused kernel, quadratic in V: the pairwise products v_i v_l are computed once
 and the result is bilinear in (pairs, X), run by the same evaluator.
@@ -23,15 +25,27 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from cgalab.algebra.tables import snap
 from cgalab.errors import BatchShapeError
 
 if TYPE_CHECKING:
     from cgalab.algebra.algebra import Algebra
     from cgalab.algebra.bladeset import BladeSet
 
-# Above this many elements, the outer-product route for two batched operands would allocate too much and
-# the straight-line code (one array operation per term) is used instead.
+# Above this many elements, the outer product of two batched operands is formed chunk by chunk.
 _OUTER_PRODUCT_LIMIT = 1 << 22
+# Kernels with at most this many terms run their straight-line code on two single float multivectors.
+_SMALL_KERNEL_TERMS = 48
+
+
+def broadcast_batch(left: tuple[int, ...], right: tuple[int, ...]) -> tuple[int, ...]:
+    """The common batch shape of two operands, or a :class:`BatchShapeError` naming both."""
+    try:
+        return np.broadcast_shapes(left, right)
+    except ValueError:
+        raise BatchShapeError(
+            f"batch shapes {left} and {right} do not broadcast (left operand {left}, right operand {right})"
+        ) from None
 
 
 def _format_terms(terms: list[tuple[float, str]]) -> str:
@@ -47,48 +61,111 @@ def _format_terms(terms: list[tuple[float, str]]) -> str:
     return "".join(parts)
 
 
-def _compile(name: str, source: str):
-    filename = f"<cgalab kernel {name}>"
-    namespace: dict[str, Any] = {}
-    exec(compile(source, filename, "exec"), namespace)  # noqa: S102 - generated from tables, not user text
-    linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
-    return namespace[name]
-
-
 def _unpack(symbols: list[str], operand: str) -> str:
-    if not symbols:
-        return ""
-    return f"    {', '.join(symbols)}, = {operand}\n"
+    return f"    {', '.join(symbols)}, = {operand}\n" if symbols else ""
 
 
-class _Evaluator:
-    """A bilinear map given as a tensor of shape (nA, nB, nO), with its generated straight-line twin."""
+class Source:
+    """What is needed to generate a kernel's straight-line code; generated and compiled on first use."""
 
-    __slots__ = ("tensor", "n_left", "n_right", "n_out", "_fold_left", "_fold_right", "_flat", "generic")
+    __slots__ = ("name", "doc", "args", "prelude", "left_syms", "right_syms", "out_names", "_text", "_function")
 
-    def __init__(self, tensor: np.ndarray, generic):
+    def __init__(self, name: str, doc: str, args: tuple[str, str], prelude: str, left_syms: list[str],
+                 right_syms: list[str], out_names: tuple[str, ...]):
+        self.name, self.doc, self.args, self.prelude = name, doc, args, prelude
+        self.left_syms, self.right_syms, self.out_names = left_syms, right_syms, out_names
+        self._text: str | None = None
+        self._function = None
+
+    def text(self, tensor: np.ndarray) -> str:
+        if self._text is None:
+            lines = [f"def {self.name}({self.args[0]}, {self.args[1]}):\n", f'    """{self.doc}"""\n', self.prelude,
+                     "    return [\n"]
+            terms: list[list[tuple[float, str]]] = [[] for _ in self.out_names]
+            for i, j, k in zip(*np.nonzero(tensor)):
+                terms[k].append((float(tensor[i, j, k]), f"{self.left_syms[i]}*{self.right_syms[j]}"))
+            for blade_terms, blade in zip(terms, self.out_names):
+                lines.append(f"        {_format_terms(blade_terms)},  # {blade}\n")
+            lines.append("    ]\n")
+            self._text = "".join(lines)
+        return self._text
+
+    def function(self, tensor: np.ndarray):
+        if self._function is None:
+            text = self.text(tensor)
+            filename = f"<cgalab kernel {self.name}>"
+            namespace: dict[str, Any] = {}
+            exec(compile(text, filename, "exec"), namespace)  # noqa: S102 - generated from tables, not user text
+            linecache.cache[filename] = (len(text), None, text.splitlines(True), filename)
+            self._function = namespace[self.name]
+        return self._function
+
+
+def _fold_indices(tensor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Gather form of ``M[j, k] = sum_i x_i tensor[i, j, k]``: per layer l, an index and a coefficient array."""
+    counts = np.count_nonzero(tensor, axis=0)
+    layers = int(counts.max()) if counts.size else 0
+    index = np.zeros((layers,) + tensor.shape[1:], dtype=np.intp)
+    coef = np.zeros((layers,) + tensor.shape[1:])
+    filled = np.zeros(tensor.shape[1:], dtype=np.intp)
+    for i, j, k in zip(*np.nonzero(tensor)):
+        layer = filled[j, k]
+        index[layer, j, k] = i
+        coef[layer, j, k] = tensor[i, j, k]
+        filled[j, k] += 1
+    return index, coef
+
+
+def _fold(x: np.ndarray, index: np.ndarray, coef: np.ndarray) -> np.ndarray:
+    layers = x.take(index)  # one gather for all layers: numpy's per-call cost dominates at these sizes
+    np.multiply(layers, coef, out=layers)
+    matrix = layers[0]
+    for layer in range(1, len(layers)):
+        matrix += layers[layer]
+    return matrix
+
+
+class Evaluator:
+    """A bilinear map given as a tensor of shape (nA, nB, nO), evaluated on coefficient arrays (..., nA/nB)."""
+
+    __slots__ = ("tensor", "source", "n_left", "n_right", "n_out", "small", "_by_left", "_by_right", "_flat")
+
+    def __init__(self, tensor: np.ndarray, source: Source):
         self.tensor = tensor
+        self.source = source
         self.n_left, self.n_right, self.n_out = tensor.shape
-        self._fold_left = tensor.reshape(self.n_left, self.n_right * self.n_out)
-        self._fold_right = np.ascontiguousarray(tensor.transpose(1, 0, 2)).reshape(
-            self.n_right, self.n_left * self.n_out)
+        self.small = np.count_nonzero(tensor) <= _SMALL_KERNEL_TERMS
+        self._by_left = _fold_indices(tensor) if self.n_out else None
+        self._by_right = _fold_indices(tensor.transpose(1, 0, 2)) if self.n_out else None
         self._flat = tensor.reshape(self.n_left * self.n_right, self.n_out)
-        self.generic = generic
+
+    @property
+    def generic(self):
+        """The straight-line function ``f(a, b) -> list`` over coefficient sequences."""
+        return self.source.function(self.tensor)
 
     def __call__(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         if a.dtype == object or b.dtype == object:
             return self.run_generic(a, b)
+        if self.n_out == 0:
+            return np.zeros(broadcast_batch(a.shape[:-1], b.shape[:-1]) + (0,), dtype=np.result_type(a, b))
         if a.ndim == 1:
-            return b @ (a @ self._fold_left).reshape(self.n_right, self.n_out)
+            if b.ndim == 1:
+                if self.small:
+                    return np.array(self.generic(a.tolist(), b.tolist()))
+                return np.dot(b, _fold(a, *self._by_left))
+            return b @ _fold(a, *self._by_left)
         if b.ndim == 1:
-            return a @ (b @ self._fold_right).reshape(self.n_left, self.n_out)
+            return a @ _fold(b, *self._by_right)
+        return self._both_batched(a, b)
+
+    def _both_batched(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         shape = broadcast_batch(a.shape[:-1], b.shape[:-1])
         width = self.n_left * self.n_right
         count = math.prod(shape)
         if count * width <= _OUTER_PRODUCT_LIMIT:
             pairs = a[..., :, None] * b[..., None, :]
             return pairs.reshape(shape + (width,)) @ self._flat
-        # Two large batches: the same contraction in chunks, so memory stays bounded.
         a = np.broadcast_to(a, shape + (self.n_left,)).reshape(count, self.n_left)
         b = np.broadcast_to(b, shape + (self.n_right,)).reshape(count, self.n_right)
         out = np.empty((count, self.n_out), dtype=np.result_type(a, b, self._flat))
@@ -100,48 +177,29 @@ class _Evaluator:
         return out.reshape(shape + (self.n_out,))
 
     def run_generic(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Evaluate with the generated straight-line code: the path for object (symbolic) arrays."""
-        return _run_generic(self.generic, self.n_out, a, b)
-
-
-def broadcast_batch(left: tuple[int, ...], right: tuple[int, ...]) -> tuple[int, ...]:
-    """The common batch shape of two operands, or a :class:`BatchShapeError` naming both."""
-    try:
-        return np.broadcast_shapes(left, right)
-    except ValueError:
-        raise BatchShapeError(
-            f"batch shapes {left} and {right} do not broadcast (left operand {left}, right operand {right})"
-        ) from None
-
-
-def _terms_by_output(tensor: np.ndarray, left_syms: list[str], right_syms: list[str]) -> list[list[tuple[float, str]]]:
-    n_left, n_right, n_out = tensor.shape
-    result: list[list[tuple[float, str]]] = [[] for _ in range(n_out)]
-    for i, j, k in zip(*np.nonzero(tensor)):
-        result[k].append((float(tensor[i, j, k]), f"{left_syms[i]}*{right_syms[j]}"))
-    return result
-
-
-def _emit(name: str, doc: str, args: tuple[str, str], prelude: str, tensor: np.ndarray,
-          left_syms: list[str], right_syms: list[str], out_names: tuple[str, ...]) -> tuple[str, Any]:
-    lines = [f"def {name}({args[0]}, {args[1]}):\n", f'    """{doc}"""\n', prelude, "    return [\n"]
-    for terms, blade in zip(_terms_by_output(tensor, left_syms, right_syms), out_names):
-        lines.append(f"        {_format_terms(terms)},  # {blade}\n")
-    lines.append("    ]\n")
-    source = "".join(lines)
-    return source, _compile(name, source)
+        """Evaluate with the straight-line code: the route for object (symbolic) arrays."""
+        shape = broadcast_batch(a.shape[:-1], b.shape[:-1])
+        result = np.empty(shape + (self.n_out,), dtype=object)
+        if self.n_out:
+            for k, value in enumerate(self.generic(np.moveaxis(a, -1, 0), np.moveaxis(b, -1, 0))):
+                result[..., k] = value
+        return result
 
 
 class BilinearKernel:
     """Product ``product`` of a ``left``-typed and a ``right``-typed multivector, giving ``out``-typed ones."""
 
-    __slots__ = ("name", "product", "left", "right", "out", "source", "evaluate")
+    __slots__ = ("name", "product", "left", "right", "out", "evaluate")
 
     def __init__(self, name: str, product: str, left: BladeSet, right: BladeSet, out: BladeSet,
-                 source: str, evaluate: _Evaluator):
+                 evaluate: Evaluator):
         self.name, self.product, self.left, self.right, self.out = name, product, left, right, out
-        self.source = source
         self.evaluate = evaluate
+
+    @property
+    def source(self) -> str:
+        """The generated straight-line code, with the operand and result blades in comments."""
+        return self.evaluate.source.text(self.evaluate.tensor)
 
     @property
     def generic(self):
@@ -155,89 +213,87 @@ class BilinearKernel:
         return f"<BilinearKernel {self.name}: {self.left} x {self.right} -> {self.out}>"
 
 
-def build_bilinear(algebra: Algebra, product: str, left: BladeSet, right: BladeSet) -> BilinearKernel:
-    table = algebra.table(product)
-    block = table[:, list(left.indices)][:, :, list(right.indices)]  # (all k, nA, nB)
+def _restrict(block: np.ndarray, algebra: Algebra) -> tuple[BladeSet, np.ndarray]:
+    """Keep the result blades (first axis of ``block``) with any non-zero term; tensor as (nA, nB, nO)."""
     out_indices = [k for k in range(algebra.size) if np.any(block[k])]
-    out = algebra.blade_set(out_indices)
-    tensor = np.ascontiguousarray(block[out_indices].transpose(1, 2, 0)) if out_indices else np.zeros(
-        (len(left), len(right), 0))
+    tensor = np.ascontiguousarray(np.moveaxis(block[out_indices], 0, -1))
+    return algebra.blade_set(out_indices), tensor
+
+
+def build_bilinear(algebra: Algebra, product: str, left: BladeSet, right: BladeSet) -> BilinearKernel:
+    block = algebra.table(product)[:, list(left.indices)][:, :, list(right.indices)]
+    out, tensor = _restrict(block, algebra)
     name = f"{product}__{left.key}__{right.key}"
     left_syms = [f"a{i}" for i in range(len(left))]
     right_syms = [f"b{j}" for j in range(len(right))]
     doc = f"{algebra.name} {product} product: ({', '.join(left.names)}) x ({', '.join(right.names)})"
-    prelude = _unpack(left_syms, "a") + _unpack(right_syms, "b")
-    source, fn = _emit(name, doc, ("a", "b"), prelude, tensor, left_syms, right_syms, out.names)
-    return BilinearKernel(name, product, left, right, out, source, _Evaluator(tensor, fn))
+    source = Source(name, doc, ("a", "b"), _unpack(left_syms, "a") + _unpack(right_syms, "b"), left_syms,
+                    right_syms, out.names)
+    return BilinearKernel(name, product, left, right, out, Evaluator(tensor, source))
 
 
 class SandwichKernel:
     """V X ~V for a ``versor``-typed V and an ``operand``-typed X, fused into one kernel quadratic in V."""
 
-    __slots__ = ("name", "versor", "operand", "out", "source", "_first", "_second", "evaluate", "_generic")
+    __slots__ = ("name", "versor", "operand", "out", "evaluate", "_first", "_second", "_source")
 
-    def __init__(self, name, versor, operand, out, source, first, second, evaluate, generic):
-        self.name, self.versor, self.operand, self.out, self.source = name, versor, operand, out, source
-        self._first, self._second = first, second
+    def __init__(self, name: str, versor: BladeSet, operand: BladeSet, out: BladeSet, evaluate: Evaluator,
+                 first: np.ndarray, second: np.ndarray, source: Source):
+        self.name, self.versor, self.operand, self.out = name, versor, operand, out
         self.evaluate = evaluate
-        self._generic = generic
+        self._first, self._second = first, second
+        self._source = source
+
+    @property
+    def source(self) -> str:
+        """The generated straight-line code: pair products of V, then sums of pairs times X."""
+        return self._source.text(self.evaluate.tensor)
 
     @property
     def generic(self):
         """The generated straight-line function ``f(v, x) -> list``."""
-        return self._generic
+        return self._source.function(self.evaluate.tensor)
 
     def __call__(self, v: np.ndarray, x: np.ndarray) -> np.ndarray:
         if v.dtype == object or x.dtype == object:
-            return _run_generic(self._generic, len(self.out), v, x)
-        pairs = v[..., self._first] * v[..., self._second]
-        return self.evaluate(pairs, x)
+            shape = broadcast_batch(v.shape[:-1], x.shape[:-1])
+            result = np.empty(shape + (len(self.out),), dtype=object)
+            for k, value in enumerate(self.generic(np.moveaxis(v, -1, 0), np.moveaxis(x, -1, 0))):
+                result[..., k] = value
+            return result
+        if v.ndim == 1 and x.ndim == 1 and self.evaluate.small and len(self.out):
+            return np.array(self.generic(v.tolist(), x.tolist()))
+        return self.evaluate(v[..., self._first] * v[..., self._second], x)
 
     def __repr__(self) -> str:
         return f"<SandwichKernel {self.name}: {self.versor} on {self.operand} -> {self.out}>"
 
 
-def _run_generic(generic, n_out: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    shape = broadcast_batch(a.shape[:-1], b.shape[:-1])
-    result = np.empty(shape + (n_out,), dtype=object)
-    if n_out:
-        for k, value in enumerate(generic(np.moveaxis(a, -1, 0), np.moveaxis(b, -1, 0))):
-            result[..., k] = value
-    return result
-
-
 def build_sandwich(algebra: Algebra, versor: BladeSet, operand: BladeSet) -> SandwichKernel:
+    """out_k = sum c[k, i, j, l] v_i x_j v_l with c from two geometric products and the reverse of V."""
     gp = algebra.table("geometric")
-    reverse = algebra.reverse_signs
     vi = list(versor.indices)
     first = gp[:, vi][:, :, list(operand.indices)]  # (m, i, j): V_i X_j
-    second = gp[:, :, vi] * reverse[vi]  # (k, m, l): (.)_m ~V_l
-    full = np.einsum("mij,kml->kijl", first, second, optimize=True)  # (k, i, j, l)
-    n_v = len(vi)
-    pairs = [(i, l) for i in range(n_v) for l in range(i, n_v)]
-    stacked = np.stack([full[:, i, :, l] + (full[:, l, :, i] if i != l else 0.0) for i, l in pairs], axis=1) \
-        if pairs else np.zeros((algebra.size, 0, len(operand)))
-    from cgalab.algebra.tables import snap
-
+    second = gp[:, :, vi] * algebra.reverse_signs[vi]  # (k, m, l): (.)_m ~V_l
+    full = np.einsum("mij,kml->kijl", first, second)
+    pairs = [(i, l) for i in range(len(vi)) for l in range(i, len(vi))]
+    stacked = np.zeros((algebra.size, len(pairs), len(operand)))
+    for p, (i, l) in enumerate(pairs):
+        stacked[:, p] = full[:, i, :, l] + (full[:, l, :, i] if i != l else 0.0)
     stacked = snap(stacked)
-    stacked[np.abs(stacked) < 1e-12] = 0.0
-    out_indices = [k for k in range(algebra.size) if np.any(stacked[k])]
-    out = algebra.blade_set(out_indices)
-    tensor = np.ascontiguousarray(stacked[out_indices].transpose(1, 2, 0)) if out_indices else np.zeros(
-        (len(pairs), len(operand), 0))
-    # drop pairs that never contribute
-    used = [p for p in range(len(pairs)) if np.any(tensor[p])]
-    tensor = np.ascontiguousarray(tensor[used])
+    stacked[np.abs(stacked) < 1e-12] = 0.0  # v_i v_l + v_l v_i terms that cancel exactly
+    used = [p for p in range(len(pairs)) if np.any(stacked[:, p])]
     pairs = [pairs[p] for p in used]
+    out, tensor = _restrict(stacked[:, used], algebra)
     name = f"sandwich__{versor.key}__{operand.key}"
-    v_syms = [f"v{i}" for i in range(n_v)]
+    v_syms = [f"v{i}" for i in range(len(vi))]
     x_syms = [f"x{j}" for j in range(len(operand))]
     pair_syms = [f"p{n}" for n in range(len(pairs))]
     prelude = _unpack(v_syms, "v") + _unpack(x_syms, "x") + "".join(
         f"    p{n} = v{i}*v{l}\n" for n, (i, l) in enumerate(pairs))
     doc = f"{algebra.name} sandwich V X ~V: V ({', '.join(versor.names)}), X ({', '.join(operand.names)})"
-    source, fn = _emit(name, doc, ("v", "x"), prelude, tensor, pair_syms, x_syms, out.names)
+    source = Source(name, doc, ("v", "x"), prelude, pair_syms, x_syms, out.names)
     first_idx = np.array([i for i, _ in pairs], dtype=np.intp)
     second_idx = np.array([l for _, l in pairs], dtype=np.intp)
-    return SandwichKernel(name, versor, operand, out, source, first_idx, second_idx,
-                          _Evaluator(tensor, None), fn)
+    # the evaluator's own straight-line code would take pairs, not v: it is never used on its own
+    return SandwichKernel(name, versor, operand, out, Evaluator(tensor, source), first_idx, second_idx, source)

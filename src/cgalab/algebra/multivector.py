@@ -195,23 +195,29 @@ class MultiVector:
         return self._new(self.type, self.values * factor)
 
     def _product(self, product: str, other: Any, reflected: bool = False) -> MultiVector:
-        operand = self._operand(other, f"take the {product} product of")
-        if operand is None:
-            operand = self._as_multivector(other)
-        left, right = (operand, self) if reflected else (self, operand)
-        kernel = self.algebra.bilinear_kernel(product, left.type, right.type)
-        return self._new(kernel.out, kernel(left.values, right.values))
+        algebra = self.algebra
+        if other.__class__ is MultiVector and other.algebra is algebra:  # the hot path: no coercion
+            left, right = (other, self) if reflected else (self, other)
+        else:
+            operand = self._operand(other, f"take the {product} product of")
+            if operand is None:
+                operand = self._as_multivector(other)
+            left, right = (operand, self) if reflected else (self, operand)
+        kernel = algebra.bilinear_kernels.get((product, left.type.bits, right.type.bits))
+        if kernel is None:
+            kernel = algebra.bilinear_kernel(product, left.type, right.type)
+        return MultiVector(algebra, kernel.out, kernel.evaluate(left.values, right.values))
 
     # ------------------------------------------------------------------ products
     def geometric(self, other: Any) -> MultiVector:
         """Geometric product AB (sec. 2.4.3)."""
-        if self._operand(other, "multiply") is None:
+        if other.__class__ is not MultiVector and self._operand(other, "multiply") is None:
             return self._scaled(other)
         return self._product("geometric", other)
 
     def outer(self, other: Any) -> MultiVector:
         """Outer product A ^ B (sec. 2.4.1)."""
-        if self._operand(other, "take the outer product of") is None:
+        if other.__class__ is not MultiVector and self._operand(other, "take the outer product of") is None:
             return self._scaled(other)
         return self._product("outer", other)
 

@@ -7,7 +7,8 @@ so every table below is exact in any basis: ``table[k, i, j]`` is the coefficien
 of blades i and j, with blades numbered in the algebra's dense order.
 
 Each product is one rule on the geometric-product table: a filter on the grades of the two factors and the
-result (thesis Table 2.6 and sec. 2.4), or a combination of two geometric products (the commutator).
+result (thesis Table 2.6 and sec. 2.4), or a combination of two geometric products (the commutator). The
+outer and regressive products are metric-free and built from the blade masks directly.
 """
 
 from __future__ import annotations
@@ -43,19 +44,52 @@ def snap(table: np.ndarray) -> np.ndarray:
     return np.where(close, rounded / 2.0**20, table)
 
 
+def _popcounts(values: np.ndarray) -> np.ndarray:
+    counts = np.zeros_like(values)
+    rest = values.copy()
+    while np.any(rest):
+        counts += rest & 1
+        rest >>= 1
+    return counts
+
+
+def reorder_signs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """:func:`reorder_sign` for arrays of masks."""
+    swaps = np.zeros(np.broadcast_shapes(a.shape, b.shape), dtype=np.int64)
+    shifted = a >> 1
+    while np.any(shifted):
+        swaps += _popcounts(shifted & b)
+        shifted = shifted >> 1
+    return np.where(swaps % 2 == 0, 1.0, -1.0)
+
+
 def orthogonal_geometric_product(squares: Sequence[float]) -> np.ndarray:
     """Geometric-product table over blade masks of an orthogonal basis with the given vector squares."""
     n = len(squares)
     size = 1 << n
+    a, b = np.meshgrid(np.arange(size), np.arange(size), indexing="ij")
+    common = a & b
+    metric = np.ones((size, size))
+    for m in range(n):
+        metric = np.where(common >> m & 1, metric * squares[m], metric)
     table = np.zeros((size, size, size))
-    for a in range(size):
-        for b in range(size):
-            metric = 1.0
-            common = a & b
-            for m in range(n):
-                if common >> m & 1:
-                    metric *= squares[m]
-            table[a ^ b, a, b] = reorder_sign(a, b) * metric
+    table[a ^ b, a, b] = reorder_signs(a, b) * metric
+    return table
+
+
+def outer_product(masks: Sequence[int]) -> np.ndarray:
+    """Outer-product table in any basis: e_A ^ e_B = (reordering sign) e_(A|B) for disjoint A, B, else 0.
+
+    It needs no metric, so it is built directly rather than filtered out of the geometric product.
+    """
+    mask = np.array(masks)
+    index = np.zeros(1 << int(np.log2(len(masks))), dtype=np.intp)
+    index[mask] = np.arange(len(masks))
+    a, b = np.meshgrid(mask, mask, indexing="ij")
+    i, j = np.meshgrid(np.arange(len(masks)), np.arange(len(masks)), indexing="ij")
+    disjoint = (a & b) == 0
+    table = np.zeros((len(masks),) * 3)
+    table[index[(a | b)[disjoint]], i[disjoint], j[disjoint]] = reorder_signs(a, b)[disjoint]
     return table
 
 
@@ -81,11 +115,17 @@ def outermorphism(basis: np.ndarray, masks: Sequence[int]) -> np.ndarray:
 
 
 def geometric_product(squares: Sequence[float], basis: np.ndarray, masks: Sequence[int]) -> np.ndarray:
-    """Geometric-product table in the user basis: ``C^-1 G_orth(C x, C y)``."""
+    """Geometric-product table in the user basis: ``C^-1 G_orth(C x, C y)`` with C the outermorphism of basis."""
+    ortho = orthogonal_geometric_product(squares)
+    if np.array_equal(basis, np.eye(len(squares))):
+        order = list(masks)
+        return ortho[order][:, order][:, :, order]
     change = outermorphism(basis, masks)
     inverse = np.linalg.inv(change)
-    ortho = orthogonal_geometric_product(squares)
-    table = np.einsum("km,mpq,pi,qj->kij", inverse, ortho, change, change, optimize=True)
+    # three matrix products instead of one four-operand einsum (whose path search costs more than the work)
+    table = np.matmul(ortho.transpose(0, 2, 1), change)  # [m, q, i]
+    table = np.matmul(table.transpose(0, 2, 1), change)  # [m, i, j]
+    table = np.tensordot(inverse, table, axes=(1, 0))  # [k, i, j]
     return snap(table)
 
 
@@ -95,7 +135,6 @@ GradeRule = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 GRADE_RULES: dict[str, GradeRule | None] = {
     "geometric": None,
-    "outer": lambda r, s, k: k == r + s,
     "left_contraction": lambda r, s, k: k == s - r,
     "right_contraction": lambda r, s, k: k == r - s,
     "scalar_product": lambda r, s, k: k == 0,
@@ -127,4 +166,6 @@ def complement_matrix(masks: Sequence[int], n: int) -> np.ndarray:
 
 def regressive_table(outer: np.ndarray, complement: np.ndarray) -> np.ndarray:
     """Regressive product A v B = comp^-1(comp(A) ^ comp(B)): metric-free, so it works in degenerate algebras."""
-    return snap(np.einsum("km,mpq,pi,qj->kij", complement.T, outer, complement, complement, optimize=True))
+    table = np.matmul(outer.transpose(0, 2, 1), complement)
+    table = np.matmul(table.transpose(0, 2, 1), complement)
+    return np.tensordot(complement.T, table, axes=(1, 0))
