@@ -146,9 +146,37 @@ def test_errors_name_the_problem():
         CGA.vector([1, 2, 3])
     with pytest.raises(CGAError, match="ambiguous"):
         bool(CGA.e1)
-    with pytest.raises(CGAError, match="index multivectors by blade name"):
+    with pytest.raises(CGAError, match="by blade name"):
         CGA.e1[0]
     with pytest.raises(CGAError, match="cannot multiply a multivector and a str"):
         CGA.e1 * "e2"
     with pytest.raises(ValueError):  # BatchShapeError is a ValueError too
         P3.vector(np.ones((2, 3)))
+
+
+def test_batch_indexing_like_numpy():
+    values = np.arange(20.0).reshape(4, 5)
+    points = CGA.vector(values)
+    assert points[2] == CGA.vector(values[2])
+    assert points[1:3].batch_shape == (2,)
+    assert points[np.array([True, False, True, False])].batch_shape == (2,)
+    with pytest.raises(CGAError, match="batch axes only"):
+        points[1, 2]
+    with pytest.raises(CGAError, match="by blade name"):
+        CGA.e1[0]
+
+
+def test_constructors_copy_their_input():
+    values = np.ones(5)
+    v = CGA.vector(values)
+    values[0] = 7.0
+    assert v["e1"] == 1.0
+
+
+def test_conformal_models_of_other_dimensions():
+    from cgalab.algebra import Algebra
+
+    cga2 = Algebra.conformal(2)
+    assert cga2.vector_names == ("e1", "e2", "einf", "e0")
+    assert (cga2.einf | cga2.e0).scalar() == -1.0
+    np.testing.assert_array_equal(Algebra.conformal(3).metric, CGA.metric)

@@ -17,18 +17,6 @@ P3 = Algebra(4, names=("e1", "e2", "e3", "e0"), name="P3")
 
 #: 5D conformal algebra G(4,1) on e1, e2, e3, einf, e0 with einf = e- + e+, e0 = (e- - e+)/2
 #: (thesis eq. 2.14, Table 2.4; CONVENTIONS.md).
-CGA = Algebra(
-    4,
-    1,
-    names=("e1", "e2", "e3", "einf", "e0"),
-    basis=[
-        [1, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0],
-        [0, 0, 1, 0, 0],
-        [0, 0, 0, 1, 1],  # einf = e+ + e-
-        [0, 0, 0, -0.5, 0.5],  # e0 = (e- - e+) / 2
-    ],
-    name="CGA",
-)
+CGA = Algebra.conformal(3, name="CGA")
 
 __all__ = ["Algebra", "BladeSet", "CGA", "G3", "MultiVector", "P3", "PRODUCTS"]

@@ -102,6 +102,22 @@ class Algebra:
         self.bilinear_kernels: dict[tuple[str, int, int], BilinearKernel] = {}
         self.sandwich_kernels: dict[tuple[int, int], SandwichKernel] = {}
 
+    @classmethod
+    def conformal(cls, base: int = 3, *, names: Sequence[str] | None = None, name: str | None = None) -> Algebra:
+        """The conformal model of ``base``-dimensional Euclidean space, G(base+1, 1) (thesis sec. 2.7).
+
+        Basis e1 ... e_base, einf, e0 with einf = e- + e+ and e0 = (e- - e+)/2 (eq. 2.14), so that
+        einf . e0 = -1 (eq. 2.16). ``Algebra.conformal(3)`` is :data:`cgalab.algebra.CGA`.
+        """
+        if base < 1:
+            raise CGAError(f"the conformal model needs a base space of dimension >= 1, got {base}")
+        n = base + 2
+        basis = np.eye(n)
+        basis[base, base:] = (1.0, 1.0)  # einf = e+ + e-
+        basis[base + 1, base:] = (-0.5, 0.5)  # e0 = (e- - e+) / 2
+        vector_names = names if names is not None else (*(f"e{i + 1}" for i in range(base)), "einf", "e0")
+        return cls(base + 1, 1, names=vector_names, basis=basis, name=name or f"CGA{base}")
+
     # ----------------------------------------------------------------- blades and names
     def _mask_name(self, mask: int) -> str:
         if mask == 0:

@@ -135,9 +135,21 @@ class Evaluator:
         self.source = source
         self.n_left, self.n_right, self.n_out = tensor.shape
         self.small = np.count_nonzero(tensor) <= _SMALL_KERNEL_TERMS
-        self._by_left = _fold_indices(tensor) if self.n_out else None
-        self._by_right = _fold_indices(tensor.transpose(1, 0, 2)) if self.n_out else None
+        self._by_left: tuple[np.ndarray, np.ndarray] | None = None  # gather forms, built on first use
+        self._by_right: tuple[np.ndarray, np.ndarray] | None = None
         self._flat = tensor.reshape(self.n_left * self.n_right, self.n_out)
+
+    def fold_left(self, a: np.ndarray) -> np.ndarray:
+        """The matrix M[j, k] = sum_i a_i c[i, j, k] of an unbatched left operand."""
+        if self._by_left is None:
+            self._by_left = _fold_indices(self.tensor)
+        return _fold(a, *self._by_left)
+
+    def fold_right(self, b: np.ndarray) -> np.ndarray:
+        """The matrix M[i, k] = sum_j b_j c[i, j, k] of an unbatched right operand."""
+        if self._by_right is None:
+            self._by_right = _fold_indices(self.tensor.transpose(1, 0, 2))
+        return _fold(b, *self._by_right)
 
     @property
     def generic(self):
@@ -153,10 +165,10 @@ class Evaluator:
             if b.ndim == 1:
                 if self.small:
                     return np.array(self.generic(a.tolist(), b.tolist()))
-                return np.dot(b, _fold(a, *self._by_left))
-            return b @ _fold(a, *self._by_left)
+                return np.dot(b, self.fold_left(a))
+            return b @ self.fold_left(a)
         if b.ndim == 1:
-            return a @ _fold(b, *self._by_right)
+            return a @ self.fold_right(b)
         return self._both_batched(a, b)
 
     def _both_batched(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -215,7 +227,7 @@ class BilinearKernel:
 
 def _restrict(block: np.ndarray, algebra: Algebra) -> tuple[BladeSet, np.ndarray]:
     """Keep the result blades (first axis of ``block``) with any non-zero term; tensor as (nA, nB, nO)."""
-    out_indices = [k for k in range(algebra.size) if np.any(block[k])]
+    out_indices = np.flatnonzero(np.any(block.reshape(len(block), -1), axis=1)).tolist()
     tensor = np.ascontiguousarray(np.moveaxis(block[out_indices], 0, -1))
     return algebra.blade_set(out_indices), tensor
 
@@ -282,7 +294,7 @@ def build_sandwich(algebra: Algebra, versor: BladeSet, operand: BladeSet) -> San
         stacked[:, p] = full[:, i, :, l] + (full[:, l, :, i] if i != l else 0.0)
     stacked = snap(stacked)
     stacked[np.abs(stacked) < 1e-12] = 0.0  # v_i v_l + v_l v_i terms that cancel exactly
-    used = [p for p in range(len(pairs)) if np.any(stacked[:, p])]
+    used = np.flatnonzero(np.any(stacked.transpose(1, 0, 2).reshape(len(pairs), -1), axis=1)).tolist()
     pairs = [pairs[p] for p in used]
     out, tensor = _restrict(stacked[:, used], algebra)
     name = f"sandwich__{versor.key}__{operand.key}"

@@ -23,9 +23,9 @@ from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotIn
 Coefficients = Any  # float, complex, NumPy array, or symbolic object
 
 
-def as_coefficients(values: Any) -> np.ndarray:
+def as_coefficients(values: Any, copy: bool = False) -> np.ndarray:
     """Coefficients as an array: integers and booleans become float64, objects stay objects."""
-    array = np.asarray(values)
+    array = np.array(values) if copy else np.asarray(values)
     if array.dtype.kind in "biu":
         return array.astype(np.float64)
     if array.dtype.kind == "f" and array.dtype != np.float64:
@@ -61,8 +61,8 @@ class MultiVector:
     # ------------------------------------------------------------------ construction
     @classmethod
     def from_blades(cls, algebra: Algebra, values: Any, blades: Iterable[str | int] | BladeSet) -> MultiVector:
-        """Coefficients (last axis) on the given blades (names with signs, or dense indices)."""
-        array = as_coefficients(values)
+        """Coefficients (last axis) on the given blades (names with signs, or dense indices); copies them."""
+        array = as_coefficients(values, copy=True)
         if isinstance(blades, BladeSet):
             indices, signs = list(blades.indices), None
         else:
@@ -104,8 +104,8 @@ class MultiVector:
 
     @classmethod
     def from_dense(cls, algebra: Algebra, array: Any) -> MultiVector:
-        """All 2**n coefficients in the dense (CONVENTIONS) order on the last axis."""
-        values = as_coefficients(array)
+        """All 2**n coefficients in the dense (CONVENTIONS) order on the last axis; copies them."""
+        values = as_coefficients(array, copy=True)
         if values.ndim == 0 or values.shape[-1] != algebra.size:
             raise BatchShapeError(
                 f"from_dense needs an array of shape (..., {algebra.size}) for {algebra.name}, got {values.shape}")
@@ -130,11 +130,19 @@ class MultiVector:
         """Grades this multivector can hold."""
         return self.type.grades
 
-    def __getitem__(self, blade: str) -> Coefficients:
-        """Coefficient of a blade by name, e.g. ``A['e1^einf']``; 0 for a blade outside the type."""
+    def __getitem__(self, blade: Any) -> Any:
+        """``A['e1^einf']``: the coefficient of a blade by name (0 for a blade outside the type).
+
+        Any other key indexes the batch like NumPy: ``points[3]``, ``points[::2]``, ``points[mask]``.
+        """
         if not isinstance(blade, str):
-            raise CGAError(
-                f"index multivectors by blade name (e.g. A['e1^einf']), not {blade!r}; use A.values for the array")
+            if not self.batch_shape:
+                raise CGAError(
+                    f"index a single multivector by blade name (e.g. A['e1^einf']), not {blade!r}")
+            key = blade if isinstance(blade, tuple) else (blade,)
+            if any(k is Ellipsis for k in key) or len(key) > len(self.batch_shape):
+                raise CGAError(f"batch index {blade!r} must address the {len(self.batch_shape)} batch axes only")
+            return self._new(self.type, self.values[key])
         index, sign = self.algebra.parse_blade(blade)
         position = self.type.position(index)
         if position is None:

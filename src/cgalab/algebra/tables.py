@@ -44,22 +44,14 @@ def snap(table: np.ndarray) -> np.ndarray:
     return np.where(close, rounded / 2.0**20, table)
 
 
-def _popcounts(values: np.ndarray) -> np.ndarray:
-    counts = np.zeros_like(values)
-    rest = values.copy()
-    while np.any(rest):
-        counts += rest & 1
-        rest >>= 1
-    return counts
+_POPCOUNT = np.array([popcount(i) for i in range(256)])  # algebras have at most 8 vectors
 
 
 def reorder_signs(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """:func:`reorder_sign` for arrays of masks."""
     swaps = np.zeros(np.broadcast_shapes(a.shape, b.shape), dtype=np.int64)
-    shifted = a >> 1
-    while np.any(shifted):
-        swaps += _popcounts(shifted & b)
-        shifted = shifted >> 1
+    for shift in range(1, 8):
+        swaps += _POPCOUNT[(a >> shift) & b]
     return np.where(swaps % 2 == 0, 1.0, -1.0)
 
 

@@ -1,0 +1,29 @@
+"""The README's example runs and prints what its comments say."""
+
+import contextlib
+import io
+import pathlib
+import re
+
+README = pathlib.Path(__file__).resolve().parents[1] / "README.md"
+
+
+def test_readme_example_runs():
+    code = re.search(r"```python\n(.*?)```", README.read_text(), re.S).group(1)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(code, str(README), "exec"), {})  # noqa: S102 - our own README
+    first, second = out.getvalue().splitlines()
+    assert first == "4e1 + 7einf + e0"
+    assert second.startswith("(1000000,)")
+
+
+def test_demo_prints_the_worked_examples():
+    from cgalab.cli import main
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["demo"]) == 0
+    text = out.getvalue()
+    assert "T S ~T = 4e1 + 7einf + e0" in text
+    assert "P(0.5, sqrt(3)/2, 0) | Z = 0 " in text
