@@ -26,6 +26,7 @@ PRODUCTS = {
     "scalar_product": (lambda a, b: a.scalar_product(b), lambda a, b: (a * b)(0)),
     "hestenes_inner": (lambda a, b: a.hestenes_inner(b), lambda a, b: a | b),
     "commutator": (lambda a, b: a.commutator(b), lambda a, b: a.commutator(b)),
+    "anticommutator": (lambda a, b: a.anticommutator(b), lambda a, b: a.anticommutator(b)),
     "regressive": (lambda a, b: a & b, lambda a, b: a.vee(b)),
 }
 

@@ -180,3 +180,12 @@ def test_conformal_models_of_other_dimensions():
     assert cga2.vector_names == ("e1", "e2", "einf", "e0")
     assert (cga2.einf | cga2.e0).scalar() == -1.0
     np.testing.assert_array_equal(Algebra.conformal(3).metric, CGA.metric)
+
+
+def test_integer_powers():
+    a = CGA.e1 + 2 * CGA.blade("e2^e3") + 0.5
+    assert a**0 == CGA.scalar(1.0)
+    assert a**3 == a * a * a
+    assert a**-2 == (a * a).inverse()
+    with pytest.raises(CGAError, match="integer exponent"):
+        a**0.5

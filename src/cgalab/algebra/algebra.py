@@ -35,6 +35,7 @@ PRODUCTS = (
     "scalar_product",
     "hestenes_inner",
     "commutator",
+    "anticommutator",
     "regressive",
 )
 
@@ -99,6 +100,8 @@ class Algebra:
         self._blade_sets: dict[tuple[int, ...], BladeSet] = {}
         self._tables: dict[str, np.ndarray] = {}
         self._sign_vectors: dict[tuple[str, int], np.ndarray] = {}
+        self._union_plans: dict[tuple[int, int], tuple[BladeSet, np.ndarray, np.ndarray]] = {}
+        self._grade_plans: dict[tuple[int, tuple[int, ...]], tuple[BladeSet, np.ndarray]] = {}
         self.bilinear_kernels: dict[tuple[str, int, int], BilinearKernel] = {}
         self.sandwich_kernels: dict[tuple[int, int], SandwichKernel] = {}
 
@@ -173,6 +176,27 @@ class Algebra:
     def grade_set(self, *grades: int) -> BladeSet:
         """All blades of the given grades, e.g. ``CGA.grade_set(1)`` (vectors) or ``(0, 2)`` (rotors...)."""
         return self.blade_set(i for i, g in enumerate(self.grade_of_index) if g in grades)
+
+    def union_plan(self, left: BladeSet, right: BladeSet) -> tuple[BladeSet, np.ndarray, np.ndarray]:
+        """The blade set of a sum, and where each operand's coefficients go in it (cached)."""
+        key = (left.bits, right.bits)
+        plan = self._union_plans.get(key)
+        if plan is None:
+            union = self.blade_set(left.indices + right.indices)
+            plan = (union, np.array([union.position(i) for i in left.indices], dtype=np.intp),
+                    np.array([union.position(i) for i in right.indices], dtype=np.intp))
+            self._union_plans[key] = plan
+        return plan
+
+    def grade_plan(self, type: BladeSet, grades: tuple[int, ...]) -> tuple[BladeSet, np.ndarray]:
+        """The blades of ``type`` of the given grades, and their positions in it (cached)."""
+        key = (type.bits, grades)
+        plan = self._grade_plans.get(key)
+        if plan is None:
+            keep = [p for p, i in enumerate(type.indices) if self.grade_of_index[i] in grades]
+            plan = (self.blade_set(type.indices[p] for p in keep), np.array(keep, dtype=np.intp))
+            self._grade_plans[key] = plan
+        return plan
 
     # ----------------------------------------------------------------- tables (built lazily)
     def table(self, product: str) -> np.ndarray:

@@ -18,6 +18,7 @@ import numpy as np
 
 from cgalab.algebra.algebra import Algebra
 from cgalab.algebra.bladeset import BladeSet
+from cgalab.algebra.kernels import broadcast_batch
 from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotInvertibleError
 
 Coefficients = Any  # float, complex, NumPy array, or symbolic object
@@ -249,6 +250,10 @@ class MultiVector:
         """Commutator product A x B = (AB - BA) / 2."""
         return self._product("commutator", other)
 
+    def anticommutator(self, other: Any) -> MultiVector:
+        """Anticommutator product (AB + BA) / 2."""
+        return self._product("anticommutator", other)
+
     def regressive(self, other: Any) -> MultiVector:
         """Regressive product A v B = comp^-1(comp(A) ^ comp(B)), with comp the right complement.
 
@@ -280,6 +285,21 @@ class MultiVector:
     def __rand__(self, other: Any) -> MultiVector:
         return self._product("regressive", other, reflected=True)
 
+    def __pow__(self, exponent: int) -> MultiVector:
+        """A**n by repeated squaring for integer n >= 0; A**-n is the inverse to the power n."""
+        if not isinstance(exponent, (int, np.integer)) or isinstance(exponent, bool):
+            raise CGAError(f"multivector powers need an integer exponent, got {exponent!r}; use exp/log otherwise")
+        base = self.inverse() if exponent < 0 else self
+        exponent = abs(int(exponent))
+        result = self._as_multivector(np.ones(self.batch_shape) if self.batch_shape else 1.0)
+        while exponent:
+            if exponent & 1:
+                result = result * base
+            exponent >>= 1
+            if exponent:
+                base = base * base
+        return result
+
     def sandwich(self, operand: MultiVector) -> MultiVector:
         """V X ~V with this multivector as V, in one fused kernel (thesis eq. 2.35, 2.39)."""
         other = self._operand(operand, "apply a versor to")
@@ -290,22 +310,24 @@ class MultiVector:
 
     # ------------------------------------------------------------------ linear operations
     def __add__(self, other: Any) -> MultiVector:
-        operand = self._operand(other, "add")
-        if operand is None:
-            operand = self._as_multivector(other)
-        if operand.type is self.type:
-            return self._new(self.type, self._sum(self.values, operand.values))
-        union = self.algebra.blade_set(self.type.indices + operand.type.indices)
-        return self._new(union, self._sum(self.embed(union).values, operand.embed(union).values))
+        if other.__class__ is not MultiVector or other.algebra is not self.algebra:
+            operand = self._operand(other, "add")
+            other = self._as_multivector(other) if operand is None else operand
+        a, b = self.values, other.values
+        if other.type is self.type:
+            return self._new(self.type, self._sum(a, b))
+        union, left, right = self.algebra.union_plan(self.type, other.type)
+        shape = broadcast_batch(a.shape[:-1], b.shape[:-1])
+        values = np.zeros(shape + (len(union),), dtype=np.result_type(a, b))
+        values[..., left] = a
+        values[..., right] += b
+        return self._new(union, values)
 
     __radd__ = __add__
 
     def _sum(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        try:
-            return a + b
-        except ValueError:
-            raise BatchShapeError(
-                f"cannot add multivectors of batch shapes {a.shape[:-1]} and {b.shape[:-1]}") from None
+        broadcast_batch(a.shape[:-1], b.shape[:-1])
+        return a + b
 
     def __sub__(self, other: Any) -> MultiVector:
         return self + (-other)
@@ -325,7 +347,7 @@ class MultiVector:
             divisor = as_coefficients(other)
             if divisor.dtype != object and np.any(divisor == 0):
                 raise NotInvertibleError("division of a multivector by zero")
-            return self._scaled(1.0 / divisor if divisor.dtype != object else 1 / divisor)
+            return self._new(self.type, self.values / (divisor[..., None] if divisor.ndim else divisor))
         return self * operand.inverse()
 
     def __rtruediv__(self, other: Any) -> MultiVector:
@@ -353,8 +375,8 @@ class MultiVector:
 
     def grade(self, *grades: int) -> MultiVector:
         """Grade projection <A>_k (several grades: their sum). ``A.grade(1)`` is the vector part."""
-        keep = [p for p, i in enumerate(self.type.indices) if self.algebra.grade_of_index[i] in grades]
-        return self._new(self.algebra.blade_set(self.type.indices[p] for p in keep), self.values[..., keep])
+        type, keep = self.algebra.grade_plan(self.type, grades)
+        return self._new(type, self.values[..., keep])
 
     def scalar(self) -> Coefficients:
         """The scalar part <A>_0, as a number (or an array for a batch)."""

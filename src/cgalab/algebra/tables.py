@@ -138,6 +138,8 @@ def product_table(name: str, gp: np.ndarray, grades: np.ndarray) -> np.ndarray:
     """The table of product ``name``, derived from the geometric-product table ``gp``."""
     if name == "commutator":  # A x B = (AB - BA) / 2
         return (gp - gp.transpose(0, 2, 1)) / 2
+    if name == "anticommutator":  # (AB + BA) / 2
+        return (gp + gp.transpose(0, 2, 1)) / 2
     rule = GRADE_RULES[name]
     if rule is None:
         return gp
