@@ -33,3 +33,11 @@ class NotInvertibleError(CGAError, ZeroDivisionError):
 
 class GradeError(CGAError, ValueError):
     """An operation got an element of a grade it is not defined for (e.g. ``exp`` of a vector)."""
+
+
+class DegenerateError(CGAError, ValueError):
+    """A geometric construction has no unique answer: coincident or collinear points, parallel planes, a zero axis."""
+
+
+class ImaginaryError(CGAError, ValueError):
+    """A real result was asked for where the geometry is imaginary (e.g. the points of a non-meeting point pair)."""

@@ -1,0 +1,103 @@
+"""The conformal basis and the bridges between Euclidean arrays and CGA vectors (thesis sec. 2.7, Table 2.4)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra import CGA, MultiVector
+from cgalab.errors import BatchShapeError, CGAError
+
+e1, e2, e3, einf, e0 = CGA.e1, CGA.e2, CGA.e3, CGA.einf, CGA.e0
+#: The pseudoscalar e1^e2^e3^einf^e0, I^2 = -1.
+I = CGA.I  # noqa: E741 - the thesis's name
+#: E = einf ^ e0 = e+ ^ e- (sec. 2.7).
+E = CGA.blade("einf^e0")
+#: The Euclidean pseudoscalar e1^e2^e3 (eq. 2.5).
+I3 = CGA.blade("e1^e2^e3")
+
+EUCLIDEAN = ("e1", "e2", "e3")
+VECTOR = ("e1", "e2", "e3", "einf", "e0")
+#: The blades of a line in standard form, u e123 + m ^ einf (eq. 3.27): the Pluecker blades.
+LINE = ("e1^e2", "e1^e3", "e2^e3", "e1^einf", "e2^einf", "e3^einf")
+
+#: Relative tolerance for the geometric decisions of this package (zero radius, parallel, on a sphere...).
+TOLERANCE = 1e-9
+
+
+def coordinates(x: Any, name: str = "x") -> np.ndarray:
+    """Euclidean coordinates as a float array of shape (..., 3), checked: finite, last axis 3."""
+    if isinstance(x, MultiVector):
+        raise CGAError(f"{name} must be Euclidean coordinates of shape (..., 3), not a multivector; use down()")
+    array = np.asarray(x, dtype=float)
+    if array.ndim == 0 or array.shape[-1] != 3:
+        raise BatchShapeError(f"{name} must have shape (..., 3) (Euclidean coordinates), got {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
+    return array
+
+
+def scalars(x: Any, name: str) -> np.ndarray:
+    """A finite float array (any batch shape) for a scalar parameter such as a radius or an angle."""
+    if isinstance(x, MultiVector):
+        raise CGAError(f"{name} must be a number or an array of numbers, not a multivector")
+    array = np.asarray(x, dtype=float)
+    if not np.all(np.isfinite(array)):
+        raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
+    return array
+
+
+def euclidean(x: Any, name: str = "x") -> MultiVector:
+    """The Euclidean vector x1 e1 + x2 e2 + x3 e3 of coordinates (..., 3)."""
+    return CGA.multivector(coordinates(x, name), blades=EUCLIDEAN)
+
+
+def euclidean_part(x: MultiVector) -> np.ndarray:
+    """The (e1, e2, e3) coefficients of a multivector, shape batch + (3,)."""
+    return np.stack(np.broadcast_arrays(*(np.asarray(x[b], dtype=float) for b in EUCLIDEAN)), axis=-1)
+
+
+def coefficients(x: MultiVector, blades: tuple[str, ...]) -> np.ndarray:
+    """The coefficients of ``blades`` (names, with signs), shape batch + (len(blades),); absent ones are 0."""
+    return np.stack(np.broadcast_arrays(*(np.asarray(x[b], dtype=float) for b in blades)), axis=-1)
+
+
+def restrict(x: MultiVector, blades: tuple[str, ...], what: str, tolerance: float = TOLERANCE) -> MultiVector:
+    """x on exactly ``blades``, after checking that its other coefficients vanish (relative to its size)."""
+    kept = CGA.multivector(coefficients(x, blades), blades=blades)
+    rest = x - kept
+    size = np.max(np.abs(x.values), axis=-1) if x.values.shape[-1] else np.zeros(x.batch_shape)
+    if rest.values.shape[-1] and np.any(np.max(np.abs(rest.values), axis=-1) > tolerance * np.maximum(size, 1e-300)):
+        raise CGAError(f"{what}: expected only the blades {', '.join(blades)}")
+    return kept
+
+
+def dual(x: MultiVector) -> MultiVector:
+    """X* = X I^-1 = -X I (CONVENTIONS.md): direct (OPNS) to standard (IPNS) form, Table 2.5."""
+    return x.dual()
+
+
+def undual(x: MultiVector) -> MultiVector:
+    """X I, the inverse of :func:`dual`: standard (IPNS) to direct (OPNS) form."""
+    return x.undual()
+
+
+def require_cga(x: Any, name: str) -> MultiVector:
+    """Check that ``x`` is a multivector of the conformal algebra."""
+    if not isinstance(x, MultiVector):
+        raise CGAError(f"{name} must be a CGA multivector, got {type(x).__name__}")
+    if x.algebra is not CGA:
+        raise CGAError(f"{name} belongs to {x.algebra.name}; cgalab.cga works in the conformal algebra CGA")
+    return x
+
+
+def check_nonzero(x: MultiVector, scale: Any, what: str) -> None:
+    """Raise :class:`~cgalab.errors.DegenerateError` where ``x`` vanishes relative to ``scale``."""
+    from cgalab.errors import DegenerateError
+
+    size = np.max(np.abs(x.values), axis=-1) if x.values.shape[-1] else np.zeros(x.batch_shape)
+    bad = size <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
+    if np.any(bad):
+        where = "" if np.ndim(bad) == 0 else f" ({int(np.sum(bad))} of {np.size(bad)} batch entries)"
+        raise DegenerateError(f"{what}{where}")

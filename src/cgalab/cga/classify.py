@@ -1,0 +1,309 @@
+"""What a blade represents, and its Euclidean parameters (thesis sec. 2.8, 6.2.2, 6.3.4).
+
+Every blade is analysed in its direct (OPNS) form X of grade k (a standard form is converted with
+:func:`~cgalab.cga.direct` first). With einf the point at infinity, the families are (Dorst et al.,
+*Geometric Algebra for Computer Science*, ch. 14):
+
+* flats contain einf: X ^ einf = 0 and einf . X != 0 -- flat point (k = 2), line (3), plane (4);
+* directions: X ^ einf = 0 and einf . X = 0 -- free vectors and bivectors times einf;
+* rounds: X ^ einf != 0, with squared radius rho^2 = <X Xhat>_0 / <(einf . X)^2>_0 -- point pair (2),
+  circle (3), sphere (4); imaginary when rho^2 < 0;
+* tangents: rounds of zero radius -- a point (k = 1 or 4) or a tangent (k = 2, 3).
+
+The centre of a round is the point X einf X (the thesis's P = Z einf Z of sec. 6.3.4); the two points of a point
+pair are P = (-+ sqrt(X . X) + X) / (einf . X) (eq. 6.11), the first with the minus sign; the axis of a circle
+is Z ^ einf for its standard form Z (eq. 6.31-6.32).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra import MultiVector
+from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, require_cga
+from cgalab.errors import CGAError, ImaginaryError
+
+KINDS = ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point", "tangent", "direction", "none")
+
+_ROUND_KINDS = {1: "none", 2: "point_pair", 3: "circle", 4: "sphere"}
+_TANGENT_KINDS = {1: "point", 2: "tangent", 3: "tangent", 4: "point"}
+_FLAT_KINDS = {1: "direction", 2: "flat_point", 3: "line", 4: "plane"}
+
+
+@dataclass(frozen=True)
+class Classification:
+    """The result of :func:`classify`. Parameters that do not apply are None (NaN inside a mixed batch).
+
+    Attributes
+    ----------
+    kind : str or ndarray of str
+        One of :data:`KINDS`.
+    real : bool or ndarray of bool
+        False for imaginary spheres, circles and point pairs (negative squared radius) and for "none".
+    representation : str
+        The representation the blade was given in: "standard" (IPNS) or "direct" (OPNS).
+    grade : int
+        Grade of the blade as given.
+    center : (..., 3)
+        Centre of a round, location of a tangent, point or flat point.
+    radius, radius_squared : (...)
+        Radius sqrt(|rho^2|) and the signed rho^2 of a round.
+    normal : (..., 3)
+        Unit normal of a plane, of a circle's plane, of a tangent or direction bivector.
+    distance : (...)
+        Signed distance of a plane from the origin: the plane is x . normal = distance.
+    direction : (..., 3)
+        Unit direction of a line (from its first to its second point), of a point pair, a tangent, a direction.
+    moment : (..., 3)
+        Moment of a line, support x direction (Pluecker).
+    support : (..., 3)
+        Point of a line or plane closest to the origin.
+    points : (..., 2, 3)
+        The two points of a real point pair (eq. 6.11), NaN where imaginary.
+    axis : MultiVector
+        Axis of a circle as a direct line, Z ^ einf (eq. 6.31).
+    """
+
+    kind: Any
+    real: Any
+    representation: str
+    grade: int
+    center: Any = None
+    radius: Any = None
+    radius_squared: Any = None
+    normal: Any = None
+    distance: Any = None
+    direction: Any = None
+    moment: Any = None
+    support: Any = None
+    points: Any = None
+    axis: Any = field(default=None, repr=False)
+
+
+def _max_abs(x: MultiVector) -> np.ndarray:
+    return np.max(np.abs(x.values), axis=-1) if x.values.shape[-1] else np.zeros(x.batch_shape)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    with np.errstate(all="ignore"):
+        return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _normal_of_bivector(b: np.ndarray) -> np.ndarray:
+    """Unit normal of a Euclidean bivector with coefficients (b12, b13, b23): its dual (b23, -b13, b12)."""
+    return _unit(np.stack([b[..., 2], -b[..., 1], b[..., 0]], axis=-1))
+
+
+def _pair_points(x: MultiVector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eq. 6.11 on a direct point pair x: the two points (..., 3) each, and whether they are real."""
+    square = np.asarray((x | x).scalar(), dtype=float)
+    real = square >= 0
+    root = np.sqrt(np.where(real, square, 0.0))
+    v = einf | x
+    v_inverse = v / np.where(np.asarray(v.norm2()) == 0, np.nan, v.norm2())
+    with np.errstate(all="ignore"):
+        first = ((x - root) * v_inverse).grade(1)
+        second = ((x + root) * v_inverse).grade(1)
+        results = []
+        for p in (first, second):
+            weight = -np.asarray((p | einf).scalar(), dtype=float)
+            coords = euclidean_part(p) / weight[..., None]
+            results.append(np.where(real[..., None], coords, np.nan))
+    return results[0], results[1], real
+
+
+def classify(x: MultiVector, representation: str = "standard", tolerance: float = TOLERANCE) -> Classification:
+    """What the blade ``x`` represents, in which representation, with its Euclidean parameters.
+
+    Parameters
+    ----------
+    x : MultiVector
+        A blade of CGA (or a batch of blades of one grade).
+    representation : {"standard", "direct"}
+        How to read ``x``: as a standard (IPNS, the thesis's default) or direct (OPNS) form.
+    tolerance : float
+        Relative tolerance for "zero" decisions (zero radius, einf in the blade...).
+
+    Examples
+    --------
+    >>> from cgalab.cga import point, sphere
+    >>> c = classify(sphere([1, 2, 3], 2.0))
+    >>> c.kind, c.real, c.center.tolist(), c.radius
+    ('sphere', True, [1.0, 2.0, 3.0], 2.0)
+    """
+    x = require_cga(x, "classify's argument")
+    if representation not in ("standard", "direct"):
+        raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
+    batch = x.batch_shape
+    size = _max_abs(x)
+    present = [g for g in sorted(x.grades) if np.any(_max_abs(x.grade(g)) > tolerance * size)]
+    if len(present) != 1:
+        if batch and len(present) > 1:
+            raise CGAError(f"classify a batch of one grade at a time; this one mixes grades {present}")
+        return _nothing(batch, representation, present[0] if present else 0)
+    grade = present[0]
+    k = 5 - grade if representation == "standard" else grade
+    if k in (0, 5):
+        return _nothing(batch, representation, grade)
+    blade = x.grade(grade)
+    opns = blade.undual() if representation == "standard" else blade
+    size = _max_abs(opns)
+    is_blade = _is_blade(opns, k, tolerance)
+
+    with_inf = opns ^ einf
+    contraction = einf | opns
+    flatlike = _max_abs(with_inf) <= tolerance * size
+    is_direction = flatlike & (_max_abs(contraction) <= tolerance * size)
+    is_flat = flatlike & ~is_direction
+    roundlike = ~flatlike
+
+    params: dict[str, Any] = {}
+    kind = np.full(batch, "none", dtype=object)
+    real = np.zeros(batch, dtype=bool)
+
+    if np.any(roundlike):
+        with np.errstate(all="ignore"):
+            rho2 = np.asarray((opns * opns.involution()).scalar(), dtype=float) / np.asarray(
+                (contraction * contraction).scalar(), dtype=float)
+            center_vector = (opns * einf * opns).grade(1)
+            weight = -np.asarray((center_vector | einf).scalar(), dtype=float)
+            center = euclidean_part(center_vector) / weight[..., None]
+        noise = tolerance * (1.0 + np.sum(np.where(np.isfinite(center), center, 0.0) ** 2, axis=-1))
+        tangent = roundlike & (np.abs(rho2) <= noise)
+        round_ = roundlike & ~tangent
+        rho2 = np.where(tangent, 0.0, rho2)
+        kind = np.where(tangent, _TANGENT_KINDS[k], kind)
+        kind = np.where(round_, _ROUND_KINDS[k], kind)
+        real = np.where(tangent, True, real)
+        real = np.where(round_, (rho2 > 0) & (_ROUND_KINDS[k] != "none"), real)
+        params["center"] = _masked(center, roundlike)
+        params["radius_squared"] = _masked(rho2, roundlike)
+        params["radius"] = _masked(np.sqrt(np.abs(rho2)), roundlike)
+        if k == 3:
+            carrier = (opns ^ einf).dual()  # the standard form n + d einf of the circle's plane
+            params["normal"] = _masked(_unit(euclidean_part(carrier)), roundlike)
+            params["axis"] = blade.undual().dual() ^ einf if representation == "direct" else blade ^ einf
+        if k == 2:
+            direction = coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf"))
+            params["direction"] = _masked(_unit(direction), roundlike)
+            first, second, pair_real = _pair_points(opns)
+            params["points"] = _masked(np.stack([first, second], axis=-2), round_ & pair_real)
+
+    if np.any(is_flat):
+        kind = np.where(is_flat, _FLAT_KINDS[k], kind)
+        real = np.where(is_flat, True, real)
+        with np.errstate(all="ignore"):
+            if k == 4:
+                dual_plane = opns.dual()
+                n = euclidean_part(dual_plane)
+                length = np.linalg.norm(n, axis=-1)
+                params["normal"] = _merge(params.get("normal"), n / length[..., None], is_flat)
+                distance = np.asarray(dual_plane["einf"], dtype=float) / length
+                params["distance"] = _masked(distance, is_flat)
+                params["support"] = _masked(n / length[..., None] * distance[..., None], is_flat)
+            elif k == 3:
+                d = coefficients(opns, ("e1^einf^e0", "e2^einf^e0", "e3^einf^e0"))
+                m = coefficients(opns, ("e2^e3^einf", "e1^e3^einf", "e1^e2^einf")) * np.array([1.0, -1.0, 1.0])
+                length = np.linalg.norm(d, axis=-1, keepdims=True)
+                direction, moment = d / length, m / length
+                params["direction"] = _merge(params.get("direction"), direction, is_flat)
+                params["moment"] = _masked(moment, is_flat)
+                params["support"] = _masked(np.cross(direction, moment), is_flat)
+            elif k == 2:
+                location = coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")) / -np.asarray(
+                    opns["einf^e0"], dtype=float)[..., None]
+                params["center"] = _merge(params.get("center"), location, is_flat)
+
+    if np.any(is_direction):
+        kind = np.where(is_direction, "direction", kind)
+        real = np.where(is_direction, True, real)
+        if k == 2:
+            d = _unit(coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")))
+            params["direction"] = _merge(params.get("direction"), d, is_direction)
+        elif k == 3:
+            b = coefficients(opns, ("e1^e2^einf", "e1^e3^einf", "e2^e3^einf"))
+            params["normal"] = _merge(params.get("normal"), _normal_of_bivector(b), is_direction)
+
+    kind = np.where(is_blade, kind, "none")
+    real = np.where(is_blade, real, False)
+    if not batch:
+        params = {name: (_scalarise(value) if not isinstance(value, MultiVector) else value)
+                  for name, value in params.items()}
+        if kind[()] == "none":
+            params = {}
+        return Classification(str(kind[()]), bool(real[()]), representation, grade, **params)
+    return Classification(kind.astype(str), real.astype(bool), representation, grade, **params)
+
+
+def _is_blade(x: MultiVector, k: int, tolerance: float) -> np.ndarray:
+    """Vectors and 4-vectors of a 5D algebra are always blades; a 2-vector B is one iff B ^ B = 0."""
+    if k in (1, 4):
+        return np.ones(x.batch_shape, dtype=bool)
+    two = x if k == 2 else x.dual()
+    return _max_abs(two ^ two) <= tolerance * np.maximum(_max_abs(two) ** 2, 1e-300)
+
+
+def _masked(value: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    value = np.asarray(value, dtype=float)
+    extra = value.ndim - np.ndim(mask)
+    return np.where(np.reshape(mask, np.shape(mask) + (1,) * extra), value, np.nan)
+
+
+def _merge(old: Any, value: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    new = _masked(value, mask)
+    if old is None:
+        return new
+    return np.where(np.isnan(new), old, new)
+
+
+def _scalarise(value: Any) -> Any:
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 0:
+        return float(array)
+    return array
+
+
+def _nothing(batch: tuple[int, ...], representation: str, grade: int) -> Classification:
+    if batch:
+        return Classification(np.full(batch, "none"), np.zeros(batch, dtype=bool), representation, grade)
+    return Classification("none", False, representation, grade)
+
+
+def dissect(point_pair: MultiVector, representation: str = "standard", strict: bool = True
+            ) -> tuple[MultiVector, MultiVector]:
+    """The two points of a point pair, P = (-+ sqrt(Pp* . Pp*) + Pp*) / (einf . Pp*) (eq. 6.11).
+
+    ``Pp*`` is the direct form (``direct(point_pair)`` for a standard one). Returns normalised conformal points
+    (e0 coefficient 1), the first with the minus sign: for ``point_pair_of(a, b)`` that is ``(a, b)``.
+    An imaginary pair (spheres that do not meet) raises :class:`~cgalab.errors.ImaginaryError`; with
+    ``strict=False`` its entries are NaN instead (check ``classify(pp).real``).
+    """
+    from cgalab.cga.entities import point
+
+    pp = require_cga(point_pair, "point_pair")
+    if representation not in ("standard", "direct"):
+        raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
+    wanted = 3 if representation == "standard" else 2
+    if not pp.grades <= {wanted}:
+        raise CGAError(f"a {representation} point pair has grade {wanted}, got grades {sorted(pp.grades)}")
+    opns = pp.undual() if representation == "standard" else pp
+    first, second, real = _pair_points(opns)
+    if strict and not np.all(real):
+        where = "" if np.ndim(real) == 0 else f" ({int(np.sum(~real))} of {np.size(real)} batch entries)"
+        raise ImaginaryError(f"dissect: the point pair is imaginary{where}; its spheres do not meet "
+                             "(pass strict=False for NaN entries instead)")
+    if strict:
+        return point(first), point(second)
+    return _nan_point(first), _nan_point(second)
+
+
+def _nan_point(coords: np.ndarray) -> MultiVector:
+    from cgalab.algebra import CGA
+    from cgalab.cga.basis import VECTOR
+
+    half_square = 0.5 * np.einsum("...i,...i->...", coords, coords)
+    values = np.concatenate([coords, half_square[..., None], np.ones(coords.shape[:-1] + (1,))], axis=-1)
+    return CGA.multivector(values, blades=VECTOR)

@@ -1,0 +1,233 @@
+"""The geometric entities of CGA in their two representations (thesis sec. 2.8, Table 2.5).
+
+=============  =================================  ==========================
+entity         standard representation (IPNS)     direct representation (OPNS)
+=============  =================================  ==========================
+point          P = x + x^2/2 einf + e0 (2.20)
+sphere         S = P - r^2/2 einf (2.24)           S* = P1^P2^P3^P4 (2.25)
+plane          pi = n + d einf (2.26)              pi* = P1^P2^P3^einf (2.27)
+circle         Z = S1 ^ S2 (2.28)                  Z* = P1^P2^P3 (2.29)
+line           L = pi1 ^ pi2 (2.30)                L* = P1^P2^einf (2.31)
+point pair     Pp = S1 ^ S2 ^ S3 (2.33)            Pp* = P1^P2 (2.34)
+=============  =================================  ==========================
+
+A point X lies on an entity when X . A = 0 (standard form A) or X ^ A* = 0 (direct form A*). The standard
+form is the dual of the direct one, ``standard(A*) = dual(A*) = A* I^-1``, and ``direct`` is its inverse, so
+the two conversions round-trip exactly. Constructors named after the thesis's formulas return the form the
+formula gives: ``sphere`` a standard form, ``sphere_through`` a direct one.
+
+Points may be given as Euclidean coordinates (arrays of shape (..., 3)) or as conformal points; all functions
+take NumPy batches.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra import CGA, MultiVector
+from cgalab.cga.basis import (
+    EUCLIDEAN,
+    TOLERANCE,
+    VECTOR,
+    check_nonzero,
+    coefficients,
+    coordinates,
+    einf,
+    euclidean_part,
+    require_cga,
+    restrict,
+    scalars,
+)
+from cgalab.errors import CGAError, DegenerateError
+
+PointLike = Any  # (..., 3) coordinates or a conformal point
+
+
+def point(x: Any) -> MultiVector:
+    """The conformal point P = x + (x^2/2) einf + e0 of Euclidean coordinates x (eq. 2.20, Table 5.1 erratum).
+
+    Examples
+    --------
+    >>> point([0, 1, 0])   # eq. 2.23
+    e2 + 0.5einf + e0
+    """
+    x = coordinates(x)
+    half_square = 0.5 * np.einsum("...i,...i->...", x, x)
+    values = np.concatenate([x, half_square[..., None], np.ones(x.shape[:-1] + (1,))], axis=-1)
+    return CGA.multivector(values, blades=VECTOR)
+
+
+def down(p: MultiVector) -> np.ndarray:
+    """Euclidean coordinates (..., 3) of a conformal point of any scale: x = P_E / (-P . einf).
+
+    For a sphere this is its centre. A vector with no e0 part (a plane, einf) has no finite location: a
+    :class:`~cgalab.errors.CGAError`.
+    """
+    p = restrict(require_cga(p, "down's argument"), VECTOR,
+                 "down() takes a conformal point (a vector); use classify() for other entities")
+    weight = np.asarray(-(p | einf).scalar(), dtype=float)
+    size = np.max(np.abs(p.values), axis=-1)
+    if np.any(np.abs(weight) <= TOLERANCE * size):
+        raise CGAError("down() needs a finite point: this vector has no e0 part (a plane or the point at infinity)")
+    return euclidean_part(p) / weight[..., None]
+
+
+def as_point(p: PointLike, name: str = "point") -> MultiVector:
+    """A conformal point from coordinates, or a conformal vector passed through."""
+    if isinstance(p, MultiVector):
+        p = require_cga(p, name)
+        if not p.grades <= {1}:
+            raise CGAError(f"{name} must be a point (a CGA vector) or coordinates, got grades {sorted(p.grades)}")
+        return p
+    return point(p)
+
+
+def _scale(*parts: MultiVector) -> np.ndarray:
+    size = np.ones(())
+    for part in parts:
+        size = size * np.max(np.abs(part.values), axis=-1)
+    return size
+
+
+def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None) -> MultiVector:
+    """The sphere S = P - (r^2/2) einf of centre P and radius r (eq. 2.24), standard form.
+
+    Give ``radius_squared`` instead of ``radius`` for an imaginary sphere (negative r^2).
+
+    Examples
+    --------
+    >>> sphere([0, 0, 0], 1.0)   # the sphere of eq. 2.40
+    -0.5einf + e0
+    """
+    if (radius is None) == (radius_squared is None):
+        raise CGAError("give exactly one of radius and radius_squared")
+    if radius is not None:
+        r = scalars(radius, "radius")
+        if np.any(r < 0):
+            raise CGAError("radius must be >= 0; use radius_squared < 0 for an imaginary sphere")
+        r2 = r * r
+    else:
+        r2 = scalars(radius_squared, "radius_squared")
+    p = as_point(center, "center")
+    return p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)
+
+
+def plane(normal: Any, distance: Any) -> MultiVector:
+    """The plane pi = n + d einf with unit normal n (normalised here) and distance d from the origin (eq. 2.26).
+
+    Examples
+    --------
+    >>> plane([0, 0, 2], 1.5)
+    e3 + 1.5einf
+    """
+    n = coordinates(normal, "normal")
+    length = np.linalg.norm(n, axis=-1)
+    if np.any(length == 0):
+        raise DegenerateError("a plane needs a non-zero normal vector")
+    n = n / length[..., None]
+    d = np.broadcast_to(scalars(distance, "distance"), n.shape[:-1])
+    return CGA.multivector(np.concatenate([n, d[..., None]], axis=-1), blades=(*EUCLIDEAN, "einf"))
+
+
+def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike) -> MultiVector:
+    """The sphere S* = P1 ^ P2 ^ P3 ^ P4 through four points, direct form (eq. 2.25).
+
+    Four coplanar points give the plane through them (a sphere of infinite radius); coincident points or
+    three collinear ones raise :class:`~cgalab.errors.DegenerateError`.
+    """
+    points = [as_point(p, f"p{i + 1}") for i, p in enumerate((p1, p2, p3, p4))]
+    result = points[0] ^ points[1] ^ points[2] ^ points[3]
+    check_nonzero(result, _scale(*points), "sphere_through: the four points do not span a sphere or plane "
+                  "(two coincide or three are collinear)")
+    return result
+
+
+def plane_through(p1: PointLike, p2: PointLike, p3: PointLike) -> MultiVector:
+    """The plane pi* = P1 ^ P2 ^ P3 ^ einf through three points, direct form (eq. 2.27)."""
+    points = [as_point(p, f"p{i + 1}") for i, p in enumerate((p1, p2, p3))]
+    result = points[0] ^ points[1] ^ points[2] ^ einf
+    check_nonzero(result, _scale(*points), "plane_through: the three points are collinear or coincide")
+    return result
+
+
+def circle(s1: MultiVector, s2: MultiVector) -> MultiVector:
+    """The circle Z = S1 ^ S2 where two spheres (or a sphere and a plane) meet, standard form (eq. 2.28).
+
+    Spheres that do not meet give an imaginary circle (see :func:`~cgalab.cga.classify`).
+    """
+    s1, s2 = require_cga(s1, "s1"), require_cga(s2, "s2")
+    result = s1 ^ s2
+    check_nonzero(result, _scale(s1, s2), "circle: the two spheres are the same sphere")
+    return result
+
+
+def circle_through(p1: PointLike, p2: PointLike, p3: PointLike) -> MultiVector:
+    """The circle Z* = P1 ^ P2 ^ P3 through three points, direct form (eq. 2.29).
+
+    Three collinear points give the line through them (a circle of infinite radius).
+    """
+    points = [as_point(p, f"p{i + 1}") for i, p in enumerate((p1, p2, p3))]
+    result = points[0] ^ points[1] ^ points[2]
+    check_nonzero(result, _scale(*points), "circle_through: two of the three points coincide")
+    return result
+
+
+def line(pi1: MultiVector, pi2: MultiVector) -> MultiVector:
+    """The line L = pi1 ^ pi2 where two planes meet, standard form (eq. 2.30).
+
+    Parallel planes meet only at infinity: :class:`~cgalab.errors.DegenerateError`.
+    """
+    pi1, pi2 = require_cga(pi1, "pi1"), require_cga(pi2, "pi2")
+    result = pi1 ^ pi2
+    # the Euclidean bivector part n1 ^ n2 carries the direction; it vanishes for parallel planes
+    size = np.max(np.abs(coefficients(result, ("e1^e2", "e1^e3", "e2^e3"))), axis=-1)
+    if np.any(size <= TOLERANCE * _scale(pi1, pi2)):
+        raise DegenerateError("line: the two planes are parallel (or the same); they do not meet in a line")
+    return result
+
+
+def line_through(p1: PointLike, p2: PointLike) -> MultiVector:
+    """The line L* = P1 ^ P2 ^ einf through two points, direct form (eq. 2.31), directed from p1 to p2."""
+    a, b = as_point(p1, "p1"), as_point(p2, "p2")
+    result = a ^ b ^ einf
+    check_nonzero(result, _scale(a, b), "line_through: the two points coincide")
+    return result
+
+
+def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> MultiVector:
+    """The point pair Pp = S1 ^ S2 ^ S3 where three spheres or planes meet, standard form (eq. 2.33)."""
+    s1, s2, s3 = (require_cga(s, f"s{i + 1}") for i, s in enumerate((s1, s2, s3)))
+    result = s1 ^ s2 ^ s3
+    check_nonzero(result, _scale(s1, s2, s3), "point_pair: the three spheres or planes are dependent "
+                  "(they share a circle or a line)")
+    return result
+
+
+def point_pair_of(p1: PointLike, p2: PointLike) -> MultiVector:
+    """The point pair Pp* = P1 ^ P2 of two points, direct form (eq. 2.34)."""
+    a, b = as_point(p1, "p1"), as_point(p2, "p2")
+    result = a ^ b
+    check_nonzero(result, _scale(a, b), "point_pair_of: the two points coincide")
+    return result
+
+
+def standard(direct_form: MultiVector) -> MultiVector:
+    """The standard (IPNS) form of a direct (OPNS) one: its dual, X* I^-1 (Table 2.5)."""
+    return require_cga(direct_form, "the direct form").dual()
+
+
+def direct(standard_form: MultiVector) -> MultiVector:
+    """The direct (OPNS) form of a standard (IPNS) one: X I, the inverse of :func:`standard`."""
+    return require_cga(standard_form, "the standard form").undual()
+
+
+def meet(a: MultiVector, b: MultiVector) -> MultiVector:
+    """Intersection of two direct forms: direct(standard(A) ^ standard(B)), e.g. two direct spheres -> circle."""
+    return direct(standard(a) ^ standard(b))
+
+
+def join(a: MultiVector, b: MultiVector) -> MultiVector:
+    """The smallest direct form containing two disjoint ones: A ^ B (e.g. a point and a line -> plane)."""
+    return require_cga(a, "a") ^ require_cga(b, "b")

@@ -1,0 +1,147 @@
+"""Complex numbers and quaternions inside CGA (thesis sec. 3.1-3.2).
+
+The quaternion units are the bivectors i = e3^e2, j = e1^e3, k = e2^e1 (i^2 = j^2 = k^2 = ijk = -1, CONVENTIONS.md).
+A unit quaternion Q = w + x i + y j + z k applied as Q X ~Q is the Hamilton quaternion (w, x, y, z): it turns
+like ``scipy.spatial.transform.Rotation.from_quat([x, y, z, w])`` (scalar-last there, scalar-first here).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra import CGA, MultiVector
+from cgalab.cga.basis import coefficients, euclidean_part, require_cga, restrict, scalars
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+
+#: Quaternion units (eq. 3.12): i = e3^e2, j = e1^e3, k = e2^e1.
+QUATERNION_UNITS = ("e3^e2", "e1^e3", "e2^e1")
+_QUATERNION = ("1", *QUATERNION_UNITS)
+#: The imaginary unit of the embedded complex numbers (sec. 3.1), i = e3^e2.
+COMPLEX_UNIT = "e3^e2"
+
+
+def complex_number(z: Any) -> MultiVector:
+    """The complex number a + b i as a + b (e3^e2) (sec. 3.1); z may be a complex array."""
+    z = np.asarray(z, dtype=complex)
+    return CGA.multivector(np.stack([z.real, z.imag], axis=-1), blades=("1", COMPLEX_UNIT))
+
+
+def to_complex(x: MultiVector) -> Any:
+    """The complex number a + b i of a + b (e3^e2)."""
+    x = restrict(require_cga(x, "x"), ("1", COMPLEX_UNIT), "not a complex number a + b e3^e2")
+    value = np.asarray(x["1"]) + 1j * np.asarray(x[COMPLEX_UNIT])
+    return complex(value) if value.ndim == 0 else value
+
+
+def quaternion(wxyz: Any) -> MultiVector:
+    """The CGA versor w + x i + y j + z k of Hamilton quaternions (..., 4) in scalar-first order (eq. 3.36).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = quaternion([np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)])  # 90 degrees about z
+    >>> q
+    0.707107 - 0.707107e1^e2
+    """
+    q = np.asarray(wxyz, dtype=float)
+    if q.ndim == 0 or q.shape[-1] != 4:
+        raise BatchShapeError(f"quaternions have shape (..., 4) in (w, x, y, z) order, got {q.shape}")
+    if not np.all(np.isfinite(q)):
+        raise CGAError("quaternion contains non-finite values")
+    return CGA.multivector(q, blades=_QUATERNION)
+
+
+def to_quaternion(q: MultiVector) -> np.ndarray:
+    """The (w, x, y, z) array of a rotor about the origin (a quaternion versor); other blades must vanish."""
+    q = restrict(require_cga(q, "q"), _QUATERNION, "not a quaternion (a rotor about the origin)")
+    return coefficients(q, _QUATERNION)
+
+
+def to_matrix(q: MultiVector) -> np.ndarray:
+    """The rotation matrix (..., 3, 3) of a unit quaternion versor: column i is Q e_i ~Q."""
+    q = quaternion(to_quaternion(q))
+    columns = [euclidean_part(q.sandwich(CGA.blade(name))) for name in ("e1", "e2", "e3")]
+    return np.stack(columns, axis=-1)
+
+
+def from_matrix(matrix: Any) -> MultiVector:
+    """The unit quaternion versor (w >= 0) of rotation matrices (..., 3, 3), by Shepperd's stable method."""
+    m = np.asarray(matrix, dtype=float)
+    if m.shape[-2:] != (3, 3):
+        raise BatchShapeError(f"rotation matrices have shape (..., 3, 3), got {m.shape}")
+    if not np.allclose(m @ np.swapaxes(m, -1, -2), np.eye(3), atol=1e-6) or np.any(np.linalg.det(m) <= 0):
+        raise CGAError("from_matrix needs proper rotation matrices (orthonormal, determinant +1)")
+    trace = np.trace(m, axis1=-2, axis2=-1)
+    diagonal = np.diagonal(m, axis1=-2, axis2=-1)
+    candidates = np.stack([
+        np.stack([1 + trace, m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]], -1),
+        np.stack([m[..., 2, 1] - m[..., 1, 2], 1 + 2 * diagonal[..., 0] - trace, m[..., 0, 1] + m[..., 1, 0],
+                  m[..., 0, 2] + m[..., 2, 0]], -1),
+        np.stack([m[..., 0, 2] - m[..., 2, 0], m[..., 0, 1] + m[..., 1, 0], 1 + 2 * diagonal[..., 1] - trace,
+                  m[..., 1, 2] + m[..., 2, 1]], -1),
+        np.stack([m[..., 1, 0] - m[..., 0, 1], m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1],
+                  1 + 2 * diagonal[..., 2] - trace], -1),
+    ], axis=-2)  # each row is 4 w_c q for the c-th largest of (w, x, y, z)
+    best = np.argmax(np.concatenate([trace[..., None], diagonal], axis=-1), axis=-1)
+    q = np.take_along_axis(candidates, best[..., None, None], axis=-2)[..., 0, :]
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    q = q * np.where(q[..., :1] < 0, -1.0, 1.0)
+    return quaternion(q)
+
+
+def from_rotation(rotation: Any) -> MultiVector:
+    """The quaternion versor of a ``scipy.spatial.transform.Rotation`` (single or stacked)."""
+    xyzw = np.asarray(rotation.as_quat())  # scipy is scalar-last by default
+    return quaternion(np.concatenate([xyzw[..., 3:], xyzw[..., :3]], axis=-1))
+
+
+def to_rotation(q: MultiVector):
+    """The ``scipy.spatial.transform.Rotation`` of a quaternion versor (scipy is needed for this one)."""
+    from scipy.spatial.transform import Rotation
+
+    wxyz = to_quaternion(q)
+    return Rotation.from_quat(np.concatenate([wxyz[..., 1:], wxyz[..., :1]], axis=-1))
+
+
+def slerp(q1: MultiVector, q2: MultiVector, t: Any) -> MultiVector:
+    """Spherical linear interpolation Q1 (~Q1 Q2)^t = Q1 exp(t log(~Q1 Q2)), along the shorter arc."""
+    a = quaternion(to_quaternion(q1))
+    b = quaternion(to_quaternion(q2))
+    relative = ~a * b
+    relative = relative * np.where(np.asarray(relative.scalar()) < 0, -1.0, 1.0)
+    t = scalars(t, "t")
+    return a * (relative.log() * (t if np.ndim(t) else float(t))).exp()
+
+
+def half_angle_quaternion(cos_angle: Any, axis: MultiVector, sign: Any = 1.0) -> MultiVector:
+    """The trig-free quaternion of eq. 7.6-7.9: sqrt((1 + c)/2) + s sqrt((1 - c)/2) L for cos(phi) = c.
+
+    ``axis`` is the unit rotation bivector L (e.g. a quaternion unit), ``sign`` the sign s of the sine, which
+    the thesis leaves to the application. c is clipped to [-1, 1] against round-off.
+    """
+    c = np.clip(scalars(cos_angle, "cos_angle"), -1.0, 1.0)
+    s = np.sign(scalars(sign, "sign"))
+    return require_cga(axis, "axis") * (s * np.sqrt((1 - c) / 2)) + np.sqrt((1 + c) / 2)
+
+
+def rotation_between(p1: MultiVector, p2: MultiVector) -> MultiVector:
+    """The quaternion that turns point P1 into P2 about the origin (sec. 7.1.1, eq. 7.1-7.4).
+
+    Both points must have the same distance from the origin. The rotation is by pi about the middle line
+    L_m = pi_e ^ pi_m of the middle plane pi_m = P1 - P2 and the plane pi_e* = e0 ^ P1 ^ P2 ^ einf, so
+    Q = L_m / |L_m| (eq. 7.4); it is undefined when P1 and P2 are opposite or equal (DegenerateError).
+    """
+    from cgalab.cga.basis import e0, einf
+
+    p1, p2 = require_cga(p1, "p1"), require_cga(p2, "p2")
+    middle_plane = p1 - p2  # eq. 7.1
+    plane_through_origin = (e0 ^ p1 ^ p2 ^ einf).dual()  # eq. 7.2
+    middle_line = plane_through_origin ^ middle_plane  # eq. 7.3
+    norm = np.asarray(abs(middle_line), dtype=float)
+    size = np.max(np.abs(p1.values), axis=-1) * np.max(np.abs(p2.values), axis=-1)
+    if np.any(norm <= 1e-12 * size):
+        raise DegenerateError("rotation_between: the points are equal or opposite; the rotation is not unique")
+    return restrict(middle_line / norm, _QUATERNION, "rotation_between needs two points at the same distance "
+                    "from the origin")
