@@ -185,7 +185,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
         if k == 3:
             carrier = (opns ^ einf).dual()  # the standard form n + d einf of the circle's plane
             params["normal"] = _masked(_unit(euclidean_part(carrier)), roundlike)
-            params["axis"] = blade.undual().dual() ^ einf if representation == "direct" else blade ^ einf
+            params["axis"] = (blade.dual() if representation == "direct" else blade) ^ einf
         if k == 2:
             direction = coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf"))
             params["direction"] = _masked(_unit(direction), roundlike)

@@ -140,7 +140,7 @@ def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike) -
     points = [as_point(p, f"p{i + 1}") for i, p in enumerate((p1, p2, p3, p4))]
     result = points[0] ^ points[1] ^ points[2] ^ points[3]
     check_nonzero(result, _scale(*points), "sphere_through: the four points do not span a sphere or plane "
-                  "(two coincide or three are collinear)")
+                  "(two coincide, three are collinear or all four lie on one circle)")
     return result
 
 
