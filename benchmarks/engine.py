@@ -188,16 +188,17 @@ def rotation_matrix(q):
     ])
 
 
-def numpy_rotor_sandwich(q, pts):
-    """Hand-written NumPy: the rotor's rotation matrix applied column by column to (N, 5) points."""
+def numpy_rotor_sandwich(q, rows):
+    """Hand-written NumPy: the rotor's rotation matrix applied to coordinate rows (5, N), the layout that
+    suits element-wise NumPy best (contiguous rows)."""
     m = rotation_matrix(q)
-    out = np.empty_like(pts)
-    x, y, z = pts[:, 0], pts[:, 1], pts[:, 2]
-    out[:, 0] = m[0, 0] * x + m[0, 1] * y + m[0, 2] * z
-    out[:, 1] = m[1, 0] * x + m[1, 1] * y + m[1, 2] * z
-    out[:, 2] = m[2, 0] * x + m[2, 1] * y + m[2, 2] * z
-    out[:, 3] = pts[:, 3]
-    out[:, 4] = pts[:, 4]
+    out = np.empty_like(rows)
+    x, y, z = rows[0], rows[1], rows[2]
+    out[0] = m[0, 0] * x + m[0, 1] * y + m[0, 2] * z
+    out[1] = m[1, 0] * x + m[1, 1] * y + m[1, 2] * z
+    out[2] = m[2, 0] * x + m[2, 1] * y + m[2, 2] * z
+    out[3] = rows[3]
+    out[4] = rows[4]
     return out
 
 
@@ -212,8 +213,9 @@ def numpy_rotation_matmul(q, pts):
 def check_agreement(cg: Cgalab, q, xyz):
     """The numbers compared are the same numbers: all libraries give the same rotated point."""
     p = cg.sandwich(cg.rotor(q), cg.point(xyz[0])).values
-    np.testing.assert_allclose(p, numpy_rotor_sandwich(q, cg.points(xyz[:1]).values)[0], atol=1e-12)
-    np.testing.assert_allclose(p, numpy_rotation_matmul(q, cg.points(xyz[:1]).values)[0], atol=1e-12)
+    rows = cg.points(xyz[:1]).values
+    np.testing.assert_allclose(p, numpy_rotor_sandwich(q, rows)[:, 0], atol=1e-12)
+    np.testing.assert_allclose(p, numpy_rotation_matmul(q, rows.T.copy())[0], atol=1e-12)
 
 
 def main() -> None:
@@ -276,8 +278,9 @@ def main() -> None:
         "clifford": median_seconds(lambda: apply(cr.value, (~cr).value, cvalues), repeats=runs, budget=0.3),
         "kingdon": median_seconds(lambda: kr >> kpts, repeats=runs, budget=0.3),
     }
-    numpy_time = median_seconds(lambda: numpy_rotor_sandwich(q, pts.values), repeats=runs, budget=0.3)
-    matmul_time = median_seconds(lambda: numpy_rotation_matmul(q, pts.values), repeats=runs, budget=0.3)
+    rows, block = pts.values, pts.to_array()  # each NumPy version gets the layout it prefers
+    numpy_time = median_seconds(lambda: numpy_rotor_sandwich(q, rows), repeats=runs, budget=0.3)
+    matmul_time = median_seconds(lambda: numpy_rotation_matmul(q, block), repeats=runs, budget=0.3)
     rows.append((f"rotor sandwich on {batch:.0e} points", big))
 
     print(f"machine: {platform.machine()} {cpu_name()}, {platform.system()} {platform.release()}")
@@ -291,7 +294,7 @@ def main() -> None:
         print(f"| {name:<34} | {fmt(t['cgalab']):>10} | {fmt(t['clifford']):>10} | {fmt(t['kingdon']):>10} | "
               f"{t['cgalab'] / t['clifford']:>9.3f} | {t['cgalab'] / t['kingdon']:>8.3f} |")
     print(f"\nhand-written NumPy, the same {batch:.0e} points:")
-    print(f"  rotation-matrix formula on coordinate columns: {fmt(numpy_time)}; "
+    print(f"  rotation-matrix formula on coordinate rows: {fmt(numpy_time)}; "
           f"cgalab / numpy = {big['cgalab'] / numpy_time:.2f} (target: below 2)")
     print(f"  the same matrix as one matmul on the xyz block: {fmt(matmul_time)}; "
           f"cgalab / numpy = {big['cgalab'] / matmul_time:.2f}")

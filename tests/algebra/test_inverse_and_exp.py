@@ -90,7 +90,7 @@ def test_log_inverts_exp_within_principal_range():
     bivector = CGA.multivector(np.concatenate([rotation, translation], axis=1), blades=blades)
     motor = bivector.exp()
     log = motor.log()
-    np.testing.assert_allclose(log.embed(bivector.type).values, bivector.values, atol=1e-10)
+    np.testing.assert_allclose(log.embed(bivector.type).to_array(), bivector.to_array(), atol=1e-10)
     assert (-0.25 * E12).exp().log() == -0.25 * E12
 
 

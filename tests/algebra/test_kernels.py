@@ -84,7 +84,7 @@ def test_large_double_batches_are_chunked():
     count = kernels._OUTER_PRODUCT_LIMIT // 25 + 10  # just past the limit for 5 x 5 vectors
     a = CGA.vector(rng.standard_normal((count, 5)))
     b = CGA.vector(rng.standard_normal((count, 5)))
-    result = (a ^ b).values
+    result = (a ^ b).to_array()
     for n in (0, count // 2, count - 1):
-        single = CGA.vector(a.values[n]) ^ CGA.vector(b.values[n])
+        single = CGA.vector(a.to_array()[n]) ^ CGA.vector(b.to_array()[n])
         np.testing.assert_allclose(result[n], single.values, atol=1e-14)

@@ -75,10 +75,11 @@ def test_batches_broadcast_like_numpy():
     moved = rotor.sandwich(points)
     assert moved.batch_shape == (1000,)
     for n in (0, 500, 999):
-        single = CGA.vector(points.values[n])
-        assert CGA.vector(moved.values[n]) == rotor * single * ~rotor
+        single = CGA.vector(points.to_array()[n])
+        assert CGA.vector(moved.to_array()[n]) == rotor * single * ~rotor
     scales = np.arange(1000.0)
-    assert (scales * points).values[7, 2] == 7 * points.values[7, 2]
+    assert (scales * points).to_array()[7, 2] == 7 * points.to_array()[7, 2]
+    assert points.values.shape == (5, 1000)  # stored blade-first: one contiguous row per blade
     grid = CGA.vector(rng.standard_normal((2, 1, 5))) ^ CGA.vector(rng.standard_normal((3, 5)))
     assert grid.batch_shape == (2, 3)
 

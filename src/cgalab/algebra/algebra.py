@@ -288,6 +288,12 @@ class Algebra:
             raise CGAError("multivector(values) needs the blades the values belong to (or use from_dense)")
         return MultiVector.from_blades(self, values, blades)
 
+    def from_rows(self, rows: Any, blades: Iterable[str] | BladeSet) -> MultiVector:
+        """A multivector from blade-first coefficient rows (see :meth:`MultiVector.from_rows`)."""
+        from cgalab.algebra.multivector import MultiVector
+
+        return MultiVector.from_rows(self, rows, blades)
+
     def from_dense(self, array: Any) -> MultiVector:
         """A multivector from an array of shape (..., 2**n) in the dense blade order (CONVENTIONS.md)."""
         from cgalab.algebra.multivector import MultiVector

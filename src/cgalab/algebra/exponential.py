@@ -174,7 +174,7 @@ def log(m: MultiVector) -> MultiVector:
 
 def _where(condition, a: MultiVector, b: MultiVector) -> MultiVector:
     union = a.algebra.blade_set(a.type.indices + b.type.indices)
-    values = np.where(np.asarray(condition)[..., None], a.embed(union).values, b.embed(union).values)
+    values = np.where(np.asarray(condition), a.embed(union).values, b.embed(union).values)
     return a._new(union, values)
 
 
@@ -184,7 +184,7 @@ def _split_bivector(b: MultiVector) -> tuple[MultiVector, MultiVector]:
         return b, b * 0.0
     # The split is homogeneous: do it on b scaled to unit size, so tiny and huge inputs neither under- nor
     # overflow, and scale back.
-    magnitude = np.max(np.abs(b.values), axis=-1)
+    magnitude = b.max_abs()
     magnitude = np.where(magnitude > 0, magnitude, 1.0)
     first, second = _split_unit_bivector(b / magnitude)
     return first * magnitude, second * magnitude
@@ -195,10 +195,10 @@ def _split_unit_bivector(b: MultiVector) -> tuple[MultiVector, MultiVector]:
     s = _scalar(b * b)
     w2 = _scalar(w * w)
     disc = s * s - w2  # (lambda1 - lambda2)^2
-    size = np.max(np.abs(b.values), axis=-1) ** 2
+    size = b.max_abs() ** 2
     # W = 2 B1 B2 can be a null 4-vector (a screw: rotation plus translation along the axis), so simplicity is
     # judged on W's coefficients, not on W^2.
-    simple = np.max(np.abs(w.values), axis=-1) <= 1e-12 * np.maximum(size, 1e-300)
+    simple = w.max_abs() <= 1e-12 * np.maximum(size, 1e-300)
     # lambda1 - lambda2 = sqrt(disc) is compared with the lambdas themselves (|s|, sqrt|W^2|), not with |B|^2:
     # a translation with a tiny rotation has tiny lambdas that are still well apart.
     spread = 1e-12 * np.maximum(s * s, np.abs(w2))

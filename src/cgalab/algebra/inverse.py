@@ -34,7 +34,7 @@ _SINGULAR = 1e-12
 def _scale(a: MultiVector) -> np.ndarray | float:
     if a.values.dtype == object:
         return 1.0
-    return np.max(np.abs(a.values), axis=-1) if a.values.shape[-1] else np.zeros(a.batch_shape)
+    return a.max_abs()
 
 
 def _check_denominator(a: MultiVector, denominator, degree: int, why: str) -> None:
@@ -56,7 +56,7 @@ def versor_inverse(a: MultiVector) -> MultiVector:
 
 def _negate_grades(x: MultiVector, *grades: int) -> MultiVector:
     signs = np.array([-1.0 if x.algebra.grade_of_index[i] in grades else 1.0 for i in x.type.indices])
-    return x._new(x.type, x.values * signs)
+    return x._new(x.type, x.values * signs.reshape(signs.shape + (1,) * (x.values.ndim - 1)))
 
 
 def _is_scalar(x: MultiVector, reference: MultiVector) -> bool:
@@ -67,7 +67,7 @@ def _is_scalar(x: MultiVector, reference: MultiVector) -> bool:
     if x.values.dtype == object:
         return False
     scale = np.maximum(_scale(reference), 1e-300) ** 2
-    return bool(np.all(np.abs(x.values[..., others]) <= 1e-12 * np.asarray(scale)[..., None]))
+    return bool(np.all(np.abs(x.values[others]) <= 1e-12 * np.asarray(scale)))
 
 
 def inverse(a: MultiVector) -> MultiVector:

@@ -10,8 +10,12 @@ touches the 22 other blades. The one term table is run in two ways:
   is generated on first use, and it is also the fastest route for two single multivectors of a small kernel.
 * the array route: an unbatched operand is folded into a matrix (``M[j, k] = sum_i a_i c[i, j, k]``,
   gathered along the few non-zero terms of each entry), and the other operand, batched or not, is multiplied
-  by it. A rotor applied to 10**6 points is one (N, 5) @ (5, 5) product. Two batched operands go through
-  their outer product, in chunks that bound the memory.
+  by it. A rotor applied to 10**6 points is one (5, 5) @ (5, N) product. Two batched operands run the
+  straight-line code on their coefficient rows when the kernel is sparse, and otherwise go through their
+  outer product, in chunks that bound the memory.
+
+Coefficient arrays have the blades on the first axis, ``(n_blades,) + batch_shape``: each blade's
+coefficients are one contiguous row, so straight-line code over rows is vectorised NumPy.
 
 A sandwich V X ~V gets its own fused kernel, quadratic in V: the pairwise products v_i v_l are computed once
 and the result is bilinear in (pairs, X), run by the same evaluator.
@@ -36,6 +40,8 @@ if TYPE_CHECKING:
 _OUTER_PRODUCT_LIMIT = 1 << 22
 # Kernels with at most this many terms run their straight-line code on two single float multivectors.
 _SMALL_KERNEL_TERMS = 48
+# Two batched operands use the straight-line code when it has at most this fraction of the dense terms.
+_SPARSE_FRACTION = 0.25
 
 
 def broadcast_batch(left: tuple[int, ...], right: tuple[int, ...]) -> tuple[int, ...]:
@@ -128,16 +134,19 @@ def _fold(x: np.ndarray, index: np.ndarray, coef: np.ndarray) -> np.ndarray:
 class Evaluator:
     """A bilinear map given as a tensor of shape (nA, nB, nO), evaluated on coefficient arrays (..., nA/nB)."""
 
-    __slots__ = ("tensor", "source", "n_left", "n_right", "n_out", "small", "_by_left", "_by_right", "_flat")
+    __slots__ = ("tensor", "source", "n_left", "n_right", "n_out", "small", "sparse", "_by_left", "_by_right",
+                 "_flat")
 
     def __init__(self, tensor: np.ndarray, source: Source):
         self.tensor = tensor
         self.source = source
         self.n_left, self.n_right, self.n_out = tensor.shape
-        self.small = np.count_nonzero(tensor) <= _SMALL_KERNEL_TERMS
+        terms = np.count_nonzero(tensor)
+        self.small = terms <= _SMALL_KERNEL_TERMS
+        self.sparse = terms <= _SPARSE_FRACTION * tensor.size
         self._by_left: tuple[np.ndarray, np.ndarray] | None = None  # gather forms, built on first use
         self._by_right: tuple[np.ndarray, np.ndarray] | None = None
-        self._flat = tensor.reshape(self.n_left * self.n_right, self.n_out)
+        self._flat = np.ascontiguousarray(tensor.reshape(self.n_left * self.n_right, self.n_out).T)  # (nO, nA nB)
 
     def fold_left(self, a: np.ndarray) -> np.ndarray:
         """The matrix M[j, k] = sum_i a_i c[i, j, k] of an unbatched left operand."""
@@ -157,45 +166,68 @@ class Evaluator:
         return self.source.function(self.tensor)
 
     def __call__(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Evaluate on coefficient arrays of shapes (nA, *batch) and (nB, *batch); returns (nO, *batch)."""
         if a.dtype == object or b.dtype == object:
             return self.run_generic(a, b)
         if self.n_out == 0:
-            return np.zeros(broadcast_batch(a.shape[:-1], b.shape[:-1]) + (0,), dtype=np.result_type(a, b))
+            return np.zeros((0,) + broadcast_batch(a.shape[1:], b.shape[1:]), dtype=np.result_type(a, b))
         if a.ndim == 1:
             if b.ndim == 1:
                 if self.small:
                     return np.array(self.generic(a.tolist(), b.tolist()))
                 return np.dot(b, self.fold_left(a))
-            return b @ self.fold_left(a)
+            return _contract(self.fold_left(a), b)
         if b.ndim == 1:
-            return a @ self.fold_right(b)
-        return self._both_batched(a, b)
+            return _contract(self.fold_right(b), a)
+        if self.sparse:
+            return self.run_generic(a, b)
+        return self._outer(a, b)
 
-    def _both_batched(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        shape = broadcast_batch(a.shape[:-1], b.shape[:-1])
-        width = self.n_left * self.n_right
+    def _outer(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Two batched operands: (nO, nA nB) @ (nA nB, N) over their outer product, chunked."""
+        shape = broadcast_batch(a.shape[1:], b.shape[1:])
         count = math.prod(shape)
-        if count * width <= _OUTER_PRODUCT_LIMIT:
-            pairs = a[..., :, None] * b[..., None, :]
-            return pairs.reshape(shape + (width,)) @ self._flat
-        a = np.broadcast_to(a, shape + (self.n_left,)).reshape(count, self.n_left)
-        b = np.broadcast_to(b, shape + (self.n_right,)).reshape(count, self.n_right)
-        out = np.empty((count, self.n_out), dtype=np.result_type(a, b, self._flat))
+        width = self.n_left * self.n_right
+        a = np.broadcast_to(lift(a, len(shape)), (self.n_left,) + shape).reshape(self.n_left, count)
+        b = np.broadcast_to(lift(b, len(shape)), (self.n_right,) + shape).reshape(self.n_right, count)
+        out = np.empty((self.n_out, count), dtype=np.result_type(a, b, self._flat))
         step = max(1, _OUTER_PRODUCT_LIMIT // width)
         for start in range(0, count, step):
             stop = start + step
-            pairs = a[start:stop, :, None] * b[start:stop, None, :]
-            out[start:stop] = pairs.reshape(-1, width) @ self._flat
-        return out.reshape(shape + (self.n_out,))
+            pairs = a[:, None, start:stop] * b[None, :, start:stop]
+            out[:, start:stop] = self._flat @ pairs.reshape(width, -1)
+        return out.reshape((self.n_out,) + shape)
 
     def run_generic(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Evaluate with the straight-line code: the route for object (symbolic) arrays."""
-        shape = broadcast_batch(a.shape[:-1], b.shape[:-1])
-        result = np.empty(shape + (self.n_out,), dtype=object)
-        if self.n_out:
-            for k, value in enumerate(self.generic(np.moveaxis(a, -1, 0), np.moveaxis(b, -1, 0))):
-                result[..., k] = value
-        return result
+        """Evaluate with the straight-line code over coefficient rows (object arrays, sparse batched kernels)."""
+        return run_rows(self.generic, self.n_out, a, b)
+
+
+def lift(values: np.ndarray, batch_ndim: int) -> np.ndarray:
+    """(k, *batch) padded on the left of the batch to ``batch_ndim`` axes, for NumPy broadcasting."""
+    extra = batch_ndim - (values.ndim - 1)
+    if extra <= 0:
+        return values
+    return values.reshape(values.shape[:1] + (1,) * extra + values.shape[1:])
+
+
+def _contract(matrix: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """sum_j matrix[j, k] x[j, ...]: (nO, *batch) from an (n, nO) matrix and (n, *batch) coefficients."""
+    if x.ndim == 2:
+        return matrix.T @ x
+    return np.tensordot(matrix, x, axes=([0], [0]))
+
+
+def run_rows(generic, n_out: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Run straight-line code on coefficient rows and collect the (n_out, *batch) result."""
+    shape = broadcast_batch(a.shape[1:], b.shape[1:])
+    ndim = len(shape)
+    dtype = object if a.dtype == object or b.dtype == object else np.result_type(a, b)
+    result = np.empty((n_out,) + shape, dtype=dtype)
+    if n_out:
+        for k, value in enumerate(generic(lift(a, ndim), lift(b, ndim))):
+            result[k] = value
+    return result
 
 
 class BilinearKernel:
@@ -268,14 +300,12 @@ class SandwichKernel:
 
     def __call__(self, v: np.ndarray, x: np.ndarray) -> np.ndarray:
         if v.dtype == object or x.dtype == object:
-            shape = broadcast_batch(v.shape[:-1], x.shape[:-1])
-            result = np.empty(shape + (len(self.out),), dtype=object)
-            for k, value in enumerate(self.generic(np.moveaxis(v, -1, 0), np.moveaxis(x, -1, 0))):
-                result[..., k] = value
-            return result
+            return run_rows(self.generic, len(self.out), v, x)
         if v.ndim == 1 and x.ndim == 1 and self.evaluate.small and len(self.out):
             return np.array(self.generic(v.tolist(), x.tolist()))
-        return self.evaluate(v[..., self._first] * v[..., self._second], x)
+        if v.ndim > 1 and x.ndim > 1 and self.evaluate.sparse and len(self.out):
+            return run_rows(self.generic, len(self.out), v, x)
+        return self.evaluate(v[self._first] * v[self._second], x)
 
     def __repr__(self) -> str:
         return f"<SandwichKernel {self.name}: {self.versor} on {self.operand} -> {self.out}>"

@@ -1,8 +1,12 @@
 """Sparse, typed multivectors (thesis sec. 2.3-2.4; the Gaigen 2 idea of sec. 2.13.2).
 
 A :class:`MultiVector` is an algebra, a :class:`~cgalab.algebra.bladeset.BladeSet` (which blades it can
-hold) and a coefficient array of shape ``batch_shape + (len(blades),)``. Coefficients may be floats,
-complex numbers, or any objects with ``+ - *`` (object arrays): the kernels are the same for all of them.
+hold) and its coefficients. Coefficients may be floats, complex numbers, or any objects with ``+ - *``
+(object arrays): the kernels are the same for all of them.
+
+Layout: ``values`` has shape ``(len(blades),) + batch_shape``, one contiguous array per blade (structure of
+arrays), which is what makes batched kernels fast. The public constructors and :meth:`MultiVector.to_array`
+use the NumPy convention instead, batch first and blades on the last axis.
 
 Operators: ``*`` geometric product, ``^`` outer product, ``|`` left contraction (the thesis's inner product,
 Table 2.6 ``LC``), ``&`` regressive product, ``~`` reverse, ``+ - /`` and mixing with scalars (``2*A + 1``),
@@ -18,10 +22,15 @@ import numpy as np
 
 from cgalab.algebra.algebra import Algebra
 from cgalab.algebra.bladeset import BladeSet
-from cgalab.algebra.kernels import broadcast_batch
+from cgalab.algebra.kernels import broadcast_batch, lift
 from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotInvertibleError
 
 Coefficients = Any  # float, complex, NumPy array, or symbolic object
+
+
+def per_blade(vector: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """A per-blade vector (k,) shaped to broadcast against (k, *batch) coefficients."""
+    return vector.reshape(vector.shape + (1,) * (values.ndim - 1))
 
 
 def as_coefficients(values: Any, copy: bool = False) -> np.ndarray:
@@ -79,15 +88,27 @@ class MultiVector:
             )
         if signs is not None and any(s != 1.0 for s in signs):
             array = array * np.array(signs)
-        if len(set(indices)) != len(indices):  # repeated blades add up
-            target = algebra.blade_set(indices)
-            out = np.zeros(array.shape[:-1] + (len(target),), dtype=array.dtype)
-            for col, index in enumerate(indices):
-                out[..., target.position(index)] += array[..., col]
-            return cls(algebra, target, out)
         target = algebra.blade_set(indices)
-        order = [indices.index(i) for i in target.indices]
-        return cls(algebra, target, array[..., order] if order != list(range(len(order))) else array)
+        out = np.zeros((len(target),) + array.shape[:-1], dtype=array.dtype)
+        for col, index in enumerate(indices):  # repeated blades add up
+            out[target.position(index)] += array[..., col]
+        return cls(algebra, target, out)
+
+    @classmethod
+    def from_rows(cls, algebra: Algebra, rows: Any, blades: Iterable[str] | BladeSet) -> MultiVector:
+        """Coefficients given blade-first, one row per blade (shape (len(blades), *batch)), on canonical blades.
+
+        The structure-of-arrays constructor: rows are used as they are (no copy, no reordering), so ``blades``
+        must be canonical names or a BladeSet, listed in the algebra's blade order.
+        """
+        target = blades if isinstance(blades, BladeSet) else algebra.blade_set(
+            algebra.parse_blade(b)[0] for b in blades)
+        array = as_coefficients(np.stack(np.broadcast_arrays(*rows)) if isinstance(rows, (list, tuple)) else rows)
+        names = blades.names if isinstance(blades, BladeSet) else tuple(blades)
+        if names != target.names or array.shape[:1] != (len(target),):
+            raise CGAError(f"from_rows needs {len(target)} rows on canonical blades in order {target.names}, "
+                           f"got {array.shape[0] if array.ndim else 0} rows on {names}")
+        return cls(algebra, target, array)
 
     @classmethod
     def from_mapping(cls, algebra: Algebra, mapping: Mapping[str, Any]) -> MultiVector:
@@ -106,11 +127,11 @@ class MultiVector:
     @classmethod
     def from_dense(cls, algebra: Algebra, array: Any) -> MultiVector:
         """All 2**n coefficients in the dense (CONVENTIONS) order on the last axis; copies them."""
-        values = as_coefficients(array, copy=True)
+        values = as_coefficients(array)
         if values.ndim == 0 or values.shape[-1] != algebra.size:
             raise BatchShapeError(
                 f"from_dense needs an array of shape (..., {algebra.size}) for {algebra.name}, got {values.shape}")
-        return cls(algebra, algebra.blade_set(range(algebra.size)), values)
+        return cls(algebra, algebra.blade_set(range(algebra.size)), np.ascontiguousarray(np.moveaxis(values, -1, 0)))
 
     def _new(self, type: BladeSet, values: np.ndarray) -> MultiVector:
         return MultiVector(self.algebra, type, values)
@@ -119,7 +140,7 @@ class MultiVector:
     @property
     def batch_shape(self) -> tuple[int, ...]:
         """Leading batch dimensions: () for a single multivector, (N,) for N of them."""
-        return self.values.shape[:-1]
+        return self.values.shape[1:]
 
     @property
     def blades(self) -> tuple[str, ...]:
@@ -143,14 +164,20 @@ class MultiVector:
             key = blade if isinstance(blade, tuple) else (blade,)
             if any(k is Ellipsis for k in key) or len(key) > len(self.batch_shape):
                 raise CGAError(f"batch index {blade!r} must address the {len(self.batch_shape)} batch axes only")
-            return self._new(self.type, self.values[key])
+            return self._new(self.type, self.values[(slice(None),) + key])
         index, sign = self.algebra.parse_blade(blade)
         position = self.type.position(index)
         if position is None:
             zero = np.zeros(self.batch_shape)
             return zero if self.batch_shape else 0.0
-        value = self.values[..., position]
+        value = self.values[position]
         return unwrap(value * sign if sign != 1.0 else value)
+
+    def max_abs(self) -> Any:
+        """The largest coefficient magnitude of each batch entry (0 for a multivector with no blades)."""
+        if not len(self.type):
+            return np.zeros(self.batch_shape)
+        return np.max(np.abs(self.values), axis=0)
 
     def coefficients(self) -> dict[str, Coefficients]:
         """``{blade name: coefficient}`` for every blade of the type."""
@@ -159,8 +186,12 @@ class MultiVector:
     def to_dense(self) -> np.ndarray:
         """Coefficients on all 2**n blades in the dense order, shape ``batch_shape + (2**n,)``."""
         dense = np.zeros(self.batch_shape + (self.algebra.size,), dtype=self.values.dtype)
-        dense[..., list(self.type.indices)] = self.values
+        dense[..., list(self.type.indices)] = np.moveaxis(self.values, 0, -1)
         return dense
+
+    def to_array(self) -> np.ndarray:
+        """Coefficients on this multivector's own blades, shape ``batch_shape + (len(blades),)`` (a copy)."""
+        return np.moveaxis(self.values, 0, -1).copy()
 
     def embed(self, type: BladeSet) -> MultiVector:
         """The same element on a larger blade set (zeros on the new blades)."""
@@ -170,14 +201,14 @@ class MultiVector:
         if missing:
             names = ", ".join(self.algebra.blade_names[i] for i in missing)
             raise CGAError(f"cannot embed into {type}: it lacks the blades {names}")
-        values = np.zeros(self.batch_shape + (len(type),), dtype=self.values.dtype)
-        values[..., [type.position(i) for i in self.type.indices]] = self.values
+        values = np.zeros((len(type),) + self.batch_shape, dtype=self.values.dtype)
+        values[[type.position(i) for i in self.type.indices]] = self.values
         return self._new(type, values)
 
     def prune(self, tol: float = 1e-12) -> MultiVector:
         """Drop the blades whose coefficients are within ``tol`` of zero in every batch entry."""
-        keep = [p for p in range(len(self.type)) if np.any(np.abs(self.values[..., p]) > tol)]
-        return self._new(self.algebra.blade_set(self.type.indices[p] for p in keep), self.values[..., keep])
+        keep = [p for p in range(len(self.type)) if np.any(np.abs(self.values[p]) > tol)]
+        return self._new(self.algebra.blade_set(self.type.indices[p] for p in keep), self.values[keep])
 
     # ------------------------------------------------------------------ operands
     def _operand(self, other: Any, what: str) -> MultiVector | None:
@@ -195,13 +226,11 @@ class MultiVector:
 
     def _as_multivector(self, scalar: Any) -> MultiVector:
         values = as_coefficients(scalar)
-        return self._new(self.algebra.blade_set((0,)), values[..., None])
+        return self._new(self.algebra.blade_set((0,)), values[None])
 
     def _scaled(self, factor: Any) -> MultiVector:
         factor = as_coefficients(factor)
-        if factor.ndim:
-            return self._new(self.type, self.values * factor[..., None])
-        return self._new(self.type, self.values * factor)
+        return self._new(self.type, lift(self.values, factor.ndim) * factor)
 
     def _product(self, product: str, other: Any, reflected: bool = False) -> MultiVector:
         algebra = self.algebra
@@ -317,17 +346,17 @@ class MultiVector:
         if other.type is self.type:
             return self._new(self.type, self._sum(a, b))
         union, left, right = self.algebra.union_plan(self.type, other.type)
-        shape = broadcast_batch(a.shape[:-1], b.shape[:-1])
-        values = np.zeros(shape + (len(union),), dtype=np.result_type(a, b))
-        values[..., left] = a
-        values[..., right] += b
+        shape = broadcast_batch(a.shape[1:], b.shape[1:])
+        values = np.zeros((len(union),) + shape, dtype=np.result_type(a, b))
+        values[left] = a
+        values[right] += b
         return self._new(union, values)
 
     __radd__ = __add__
 
     def _sum(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        broadcast_batch(a.shape[:-1], b.shape[:-1])
-        return a + b
+        ndim = len(broadcast_batch(a.shape[1:], b.shape[1:]))
+        return lift(a, ndim) + lift(b, ndim)
 
     def __sub__(self, other: Any) -> MultiVector:
         return self + (-other)
@@ -347,7 +376,7 @@ class MultiVector:
             divisor = as_coefficients(other)
             if divisor.dtype != object and np.any(divisor == 0):
                 raise NotInvertibleError("division of a multivector by zero")
-            return self._new(self.type, self.values / (divisor[..., None] if divisor.ndim else divisor))
+            return self._new(self.type, lift(self.values, divisor.ndim) / divisor)
         return self * operand.inverse()
 
     def __rtruediv__(self, other: Any) -> MultiVector:
@@ -355,7 +384,7 @@ class MultiVector:
 
     # ------------------------------------------------------------------ unary operations
     def _signed(self, kind: str) -> MultiVector:
-        return self._new(self.type, self.values * self.algebra.sign_vector(kind, self.type))
+        return self._new(self.type, self.values * per_blade(self.algebra.sign_vector(kind, self.type), self.values))
 
     def reverse(self) -> MultiVector:
         """Reverse ~A: the order of the vectors of each blade reversed, (-1)^(k(k-1)/2) on grade k."""
@@ -376,7 +405,7 @@ class MultiVector:
     def grade(self, *grades: int) -> MultiVector:
         """Grade projection <A>_k (several grades: their sum). ``A.grade(1)`` is the vector part."""
         type, keep = self.algebra.grade_plan(self.type, grades)
-        return self._new(type, self.values[..., keep])
+        return self._new(type, self.values[keep])
 
     def scalar(self) -> Coefficients:
         """The scalar part <A>_0, as a number (or an array for a batch)."""
@@ -393,10 +422,10 @@ class MultiVector:
     def norm2(self) -> Coefficients:
         """<A ~A>_0, the squared norm with its sign (0 for null elements such as points)."""
         kernel = self.algebra.bilinear_kernel("scalar_product", self.type, self.type)
-        value = kernel(self.values, self.values * self.algebra.sign_vector("reverse", self.type))
-        if value.shape[-1] == 0:
+        value = kernel(self.values, self.values * per_blade(self.algebra.sign_vector("reverse", self.type), self.values))
+        if value.shape[0] == 0:
             return np.zeros(self.batch_shape) if self.batch_shape else 0.0
-        return unwrap(value[..., 0])
+        return unwrap(value[0])
 
     def norm(self) -> Coefficients:
         """sqrt(|<A ~A>_0|), also ``abs(A)``."""
@@ -443,11 +472,9 @@ class MultiVector:
             operand = self._as_multivector(other)
         union = self.algebra.blade_set(self.type.indices + operand.type.indices)
         a, b = self.embed(union).values, operand.embed(union).values
-        try:
-            close = np.isclose(a, b, rtol=rtol, atol=atol)
-        except ValueError:
-            raise BatchShapeError(f"cannot compare batch shapes {a.shape[:-1]} and {b.shape[:-1]}") from None
-        result = np.all(close, axis=-1)
+        ndim = len(broadcast_batch(a.shape[1:], b.shape[1:]))
+        close = np.isclose(lift(a, ndim), lift(b, ndim), rtol=rtol, atol=atol)
+        result = np.all(close, axis=0)
         return bool(result) if result.ndim == 0 else result
 
     def __eq__(self, other: Any) -> bool:  # type: ignore[override]

@@ -67,8 +67,7 @@ def restrict(x: MultiVector, blades: tuple[str, ...], what: str, tolerance: floa
     """x on exactly ``blades``, after checking that its other coefficients vanish (relative to its size)."""
     kept = CGA.multivector(coefficients(x, blades), blades=blades)
     rest = x - kept
-    size = np.max(np.abs(x.values), axis=-1) if x.values.shape[-1] else np.zeros(x.batch_shape)
-    if rest.values.shape[-1] and np.any(np.max(np.abs(rest.values), axis=-1) > tolerance * np.maximum(size, 1e-300)):
+    if np.any(rest.max_abs() > tolerance * np.maximum(x.max_abs(), 1e-300)):
         raise CGAError(f"{what}: expected only the blades {', '.join(blades)}")
     return kept
 
@@ -96,8 +95,7 @@ def check_nonzero(x: MultiVector, scale: Any, what: str) -> None:
     """Raise :class:`~cgalab.errors.DegenerateError` where ``x`` vanishes relative to ``scale``."""
     from cgalab.errors import DegenerateError
 
-    size = np.max(np.abs(x.values), axis=-1) if x.values.shape[-1] else np.zeros(x.batch_shape)
-    bad = size <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
+    bad = x.max_abs() <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
     if np.any(bad):
         where = "" if np.ndim(bad) == 0 else f" ({int(np.sum(bad))} of {np.size(bad)} batch entries)"
         raise DegenerateError(f"{what}{where}")

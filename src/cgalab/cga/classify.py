@@ -84,7 +84,7 @@ class Classification:
 
 
 def _max_abs(x: MultiVector) -> np.ndarray:
-    return np.max(np.abs(x.values), axis=-1) if x.values.shape[-1] else np.zeros(x.batch_shape)
+    return x.max_abs()
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -301,9 +301,12 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
 
 
 def _nan_point(coords: np.ndarray) -> MultiVector:
+    """point() without its finiteness check: NaN coordinates stand for the missing points of imaginary pairs."""
     from cgalab.algebra import CGA
     from cgalab.cga.basis import VECTOR
 
-    half_square = 0.5 * np.einsum("...i,...i->...", coords, coords)
-    values = np.concatenate([coords, half_square[..., None], np.ones(coords.shape[:-1] + (1,))], axis=-1)
-    return CGA.multivector(values, blades=VECTOR)
+    rows = np.empty((5,) + coords.shape[:-1])
+    rows[:3] = np.moveaxis(coords, -1, 0)
+    rows[3] = 0.5 * np.einsum("...i,...i->...", coords, coords)
+    rows[4] = 1.0
+    return CGA.from_rows(rows, VECTOR)

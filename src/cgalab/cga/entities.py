@@ -54,9 +54,11 @@ def point(x: Any) -> MultiVector:
     e2 + 0.5einf + e0
     """
     x = coordinates(x)
-    half_square = 0.5 * np.einsum("...i,...i->...", x, x)
-    values = np.concatenate([x, half_square[..., None], np.ones(x.shape[:-1] + (1,))], axis=-1)
-    return CGA.multivector(values, blades=VECTOR)
+    rows = np.empty((5,) + x.shape[:-1])
+    rows[:3] = np.moveaxis(x, -1, 0)
+    rows[3] = 0.5 * np.einsum("...i,...i->...", x, x)
+    rows[4] = 1.0
+    return CGA.from_rows(rows, VECTOR)
 
 
 def down(p: MultiVector) -> np.ndarray:
@@ -68,7 +70,7 @@ def down(p: MultiVector) -> np.ndarray:
     p = restrict(require_cga(p, "down's argument"), VECTOR,
                  "down() takes a conformal point (a vector); use classify() for other entities")
     weight = np.asarray(-(p | einf).scalar(), dtype=float)
-    size = np.max(np.abs(p.values), axis=-1)
+    size = p.max_abs()
     if np.any(np.abs(weight) <= TOLERANCE * size):
         raise CGAError("down() needs a finite point: this vector has no e0 part (a plane or the point at infinity)")
     return euclidean_part(p) / weight[..., None]
@@ -87,7 +89,7 @@ def as_point(p: PointLike, name: str = "point") -> MultiVector:
 def _scale(*parts: MultiVector) -> np.ndarray:
     size = np.ones(())
     for part in parts:
-        size = size * np.max(np.abs(part.values), axis=-1)
+        size = size * part.max_abs()
     return size
 
 

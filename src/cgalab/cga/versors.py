@@ -26,8 +26,10 @@ def translator(t: Any) -> MultiVector:
     1 - 2e1^einf
     """
     t = coordinates(t, "t")
-    values = np.concatenate([np.ones(t.shape[:-1] + (1,)), -0.5 * t], axis=-1)
-    return CGA.multivector(values, blades=("1", "e1^einf", "e2^einf", "e3^einf"))
+    rows = np.empty((4,) + t.shape[:-1])
+    rows[0] = 1.0
+    rows[1:] = -0.5 * np.moveaxis(t, -1, 0)
+    return CGA.from_rows(rows, ("1", "e1^einf", "e2^einf", "e3^einf"))
 
 
 def axis_line(axis: Any) -> MultiVector:
@@ -49,7 +51,7 @@ def axis_line(axis: Any) -> MultiVector:
         line = line_through(np.zeros(direction.shape), direction).dual()
     line = restrict(line, LINE, "the axis is not a line")
     norm2 = np.asarray(line.norm2(), dtype=float)  # L ~L = -L^2 = |direction|^2 for a line
-    size = np.max(np.abs(line.values), axis=-1)
+    size = line.max_abs()
     if np.any(norm2 <= (TOLERANCE * size) ** 2):
         raise DegenerateError("the rotation axis has zero length (or is not a line)")
     return line / np.sqrt(norm2)
