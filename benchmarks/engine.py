@@ -278,8 +278,8 @@ def main() -> None:
         "clifford": median_seconds(lambda: apply(cr.value, (~cr).value, cvalues), repeats=runs, budget=0.3),
         "kingdon": median_seconds(lambda: kr >> kpts, repeats=runs, budget=0.3),
     }
-    rows, block = pts.values, pts.to_array()  # each NumPy version gets the layout it prefers
-    numpy_time = median_seconds(lambda: numpy_rotor_sandwich(q, rows), repeats=runs, budget=0.3)
+    soa, block = pts.values, pts.to_array()  # each NumPy version gets the layout it prefers
+    numpy_time = median_seconds(lambda: numpy_rotor_sandwich(q, soa), repeats=runs, budget=0.3)
     matmul_time = median_seconds(lambda: numpy_rotation_matmul(q, block), repeats=runs, budget=0.3)
     rows.append((f"rotor sandwich on {batch:.0e} points", big))
 

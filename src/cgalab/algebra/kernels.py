@@ -74,7 +74,8 @@ def _unpack(symbols: list[str], operand: str) -> str:
 class Source:
     """What is needed to generate a kernel's straight-line code; generated and compiled on first use."""
 
-    __slots__ = ("name", "doc", "args", "prelude", "left_syms", "right_syms", "out_names", "_text", "_function")
+    __slots__ = ("name", "doc", "args", "prelude", "left_syms", "right_syms", "out_names", "_text", "_function",
+                 "_rows_function")
 
     def __init__(self, name: str, doc: str, args: tuple[str, str], prelude: str, left_syms: list[str],
                  right_syms: list[str], out_names: tuple[str, ...]):
@@ -82,29 +83,67 @@ class Source:
         self.left_syms, self.right_syms, self.out_names = left_syms, right_syms, out_names
         self._text: str | None = None
         self._function = None
+        self._rows_function = None
+
+    def _terms(self, tensor: np.ndarray) -> list[list[tuple[float, int, int]]]:
+        terms: list[list[tuple[float, int, int]]] = [[] for _ in self.out_names]
+        for i, j, k in zip(*np.nonzero(tensor)):
+            terms[k].append((float(tensor[i, j, k]), int(i), int(j)))
+        for blade_terms in terms:  # a positive term first saves a negation in the in-place form
+            blade_terms.sort(key=lambda term: term[0] < 0)
+        return terms
 
     def text(self, tensor: np.ndarray) -> str:
         if self._text is None:
             lines = [f"def {self.name}({self.args[0]}, {self.args[1]}):\n", f'    """{self.doc}"""\n', self.prelude,
                      "    return [\n"]
-            terms: list[list[tuple[float, str]]] = [[] for _ in self.out_names]
-            for i, j, k in zip(*np.nonzero(tensor)):
-                terms[k].append((float(tensor[i, j, k]), f"{self.left_syms[i]}*{self.right_syms[j]}"))
-            for blade_terms, blade in zip(terms, self.out_names):
-                lines.append(f"        {_format_terms(blade_terms)},  # {blade}\n")
+            for blade_terms, blade in zip(self._terms(tensor), self.out_names):
+                monomials = [(c, f"{self.left_syms[i]}*{self.right_syms[j]}") for c, i, j in blade_terms]
+                lines.append(f"        {_format_terms(monomials)},  # {blade}\n")
             lines.append("    ]\n")
             self._text = "".join(lines)
         return self._text
 
     def function(self, tensor: np.ndarray):
+        """The straight-line function ``f(a, b) -> list`` (any coefficient type)."""
         if self._function is None:
-            text = self.text(tensor)
-            filename = f"<cgalab kernel {self.name}>"
-            namespace: dict[str, Any] = {}
-            exec(compile(text, filename, "exec"), namespace)  # noqa: S102 - generated from tables, not user text
-            linecache.cache[filename] = (len(text), None, text.splitlines(True), filename)
-            self._function = namespace[self.name]
+            self._function = _compile(self.name, self.text(tensor), {})
         return self._function
+
+    def rows_text(self, tensor: np.ndarray) -> str:
+        """The same terms as in-place NumPy calls on coefficient rows: ``f(a, b, out, t)`` fills ``out``.
+
+        The same sums as :meth:`text`, written with ``out=`` so that a batch allocates no temporary per term
+        (at 10**5 entries and more, allocating the temporaries costs more than the arithmetic).
+        """
+        lines = [f"def {self.name}__rows({self.args[0]}, {self.args[1]}, out, t):\n",
+                 f'    """{self.doc}, in place on rows"""\n', self.prelude]
+        for k, (blade_terms, blade) in enumerate(zip(self._terms(tensor), self.out_names)):
+            target = f"out[{k}]"
+            lines.append(f"    # {blade}\n")
+            for n, (c, i, j) in enumerate(blade_terms):
+                into = target if n == 0 else "t"
+                lines.append(f"    _mul({self.left_syms[i]}, {self.right_syms[j]}, out={into})\n")
+                if abs(c) != 1.0:
+                    lines.append(f"    _mul({into}, {abs(c)!r}, out={into})\n")
+                if n == 0 and c < 0:
+                    lines.append(f"    _neg({target}, out={target})\n")
+                elif n:
+                    lines.append(f"    {'_add' if c > 0 else '_sub'}({target}, t, out={target})\n")
+        return "".join(lines)
+
+    def rows_function(self, tensor: np.ndarray):
+        if self._rows_function is None:
+            helpers = {"_mul": np.multiply, "_add": np.add, "_sub": np.subtract, "_neg": np.negative}
+            self._rows_function = _compile(f"{self.name}__rows", self.rows_text(tensor), helpers)
+        return self._rows_function
+
+
+def _compile(name: str, text: str, namespace: dict[str, Any]):
+    filename = f"<cgalab kernel {name}>"
+    exec(compile(text, filename, "exec"), namespace)  # noqa: S102 - generated from tables, not user text
+    linecache.cache[filename] = (len(text), None, text.splitlines(True), filename)
+    return namespace[name]
 
 
 def _fold_indices(tensor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -200,7 +239,9 @@ class Evaluator:
 
     def run_generic(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Evaluate with the straight-line code over coefficient rows (object arrays, sparse batched kernels)."""
-        return run_rows(self.generic, self.n_out, a, b)
+        if a.dtype == object or b.dtype == object:
+            return run_rows(self.generic, self.n_out, a, b)
+        return run_rows_in_place(self.source.rows_function(self.tensor), self.n_out, a, b)
 
 
 def lift(values: np.ndarray, batch_ndim: int) -> np.ndarray:
@@ -216,6 +257,15 @@ def _contract(matrix: np.ndarray, x: np.ndarray) -> np.ndarray:
     if x.ndim == 2:
         return matrix.T @ x
     return np.tensordot(matrix, x, axes=([0], [0]))
+
+
+def run_rows_in_place(function, n_out: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Run a ``__rows`` kernel: numeric rows in, one preallocated (n_out, *batch) array out."""
+    shape = broadcast_batch(a.shape[1:], b.shape[1:])
+    dtype = np.result_type(a, b)
+    out = np.empty((n_out,) + shape, dtype=dtype)
+    function(lift(a, len(shape)), lift(b, len(shape)), out, np.empty(shape, dtype=dtype))
+    return out
 
 
 def run_rows(generic, n_out: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -304,7 +354,7 @@ class SandwichKernel:
         if v.ndim == 1 and x.ndim == 1 and self.evaluate.small and len(self.out):
             return np.array(self.generic(v.tolist(), x.tolist()))
         if v.ndim > 1 and x.ndim > 1 and self.evaluate.sparse and len(self.out):
-            return run_rows(self.generic, len(self.out), v, x)
+            return run_rows_in_place(self._source.rows_function(self.evaluate.tensor), len(self.out), v, x)
         return self.evaluate(v[self._first] * v[self._second], x)
 
     def __repr__(self) -> str:

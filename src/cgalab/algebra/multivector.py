@@ -179,6 +179,16 @@ class MultiVector:
             return np.zeros(self.batch_shape)
         return np.max(np.abs(self.values), axis=0)
 
+    def coefficient_norm(self) -> Any:
+        """The Euclidean norm of each batch entry's coefficients (a size for tolerances, not the GA norm)."""
+        if not len(self.type):
+            return np.zeros(self.batch_shape)
+        if self.values.dtype == object:
+            return np.sqrt(np.sum(np.abs(self.values) ** 2, axis=0))
+        if np.iscomplexobj(self.values):
+            return np.sqrt(np.einsum("i...,i...->...", self.values, np.conj(self.values)).real)
+        return np.sqrt(np.einsum("i...,i...->...", self.values, self.values))
+
     def coefficients(self) -> dict[str, Coefficients]:
         """``{blade name: coefficient}`` for every blade of the type."""
         return {name: self[name] for name in self.type.names}
@@ -339,30 +349,31 @@ class MultiVector:
 
     # ------------------------------------------------------------------ linear operations
     def __add__(self, other: Any) -> MultiVector:
+        return self._combine(other, np.add, "add")
+
+    __radd__ = __add__
+
+    def __sub__(self, other: Any) -> MultiVector:
+        return self._combine(other, np.subtract, "subtract")
+
+    def __rsub__(self, other: Any) -> MultiVector:
+        return (-self) + other
+
+    def _combine(self, other: Any, ufunc: np.ufunc, what: str) -> MultiVector:
+        """self + other or self - other, on the union of the two blade sets."""
         if other.__class__ is not MultiVector or other.algebra is not self.algebra:
-            operand = self._operand(other, "add")
+            operand = self._operand(other, what)
             other = self._as_multivector(other) if operand is None else operand
         a, b = self.values, other.values
+        ndim = len(broadcast_batch(a.shape[1:], b.shape[1:]))
         if other.type is self.type:
-            return self._new(self.type, self._sum(a, b))
+            return self._new(self.type, ufunc(lift(a, ndim), lift(b, ndim)))
         union, left, right = self.algebra.union_plan(self.type, other.type)
         shape = broadcast_batch(a.shape[1:], b.shape[1:])
         values = np.zeros((len(union),) + shape, dtype=np.result_type(a, b))
         values[left] = a
-        values[right] += b
+        values[right] = ufunc(values[right], b)
         return self._new(union, values)
-
-    __radd__ = __add__
-
-    def _sum(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        ndim = len(broadcast_batch(a.shape[1:], b.shape[1:]))
-        return lift(a, ndim) + lift(b, ndim)
-
-    def __sub__(self, other: Any) -> MultiVector:
-        return self + (-other)
-
-    def __rsub__(self, other: Any) -> MultiVector:
-        return (-self) + other
 
     def __neg__(self) -> MultiVector:
         return self._new(self.type, -self.values)

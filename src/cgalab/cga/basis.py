@@ -26,14 +26,14 @@ LINE = ("e1^e2", "e1^e3", "e2^e3", "e1^einf", "e2^einf", "e3^einf")
 TOLERANCE = 1e-9
 
 
-def coordinates(x: Any, name: str = "x") -> np.ndarray:
-    """Euclidean coordinates as a float array of shape (..., 3), checked: finite, last axis 3."""
+def coordinates(x: Any, name: str = "x", check_finite: bool = True) -> np.ndarray:
+    """Euclidean coordinates as a float array of shape (..., 3), checked: last axis 3, and finite."""
     if isinstance(x, MultiVector):
         raise CGAError(f"{name} must be Euclidean coordinates of shape (..., 3), not a multivector; use down()")
     array = np.asarray(x, dtype=float)
     if array.ndim == 0 or array.shape[-1] != 3:
         raise BatchShapeError(f"{name} must have shape (..., 3) (Euclidean coordinates), got {array.shape}")
-    if not np.all(np.isfinite(array)):
+    if check_finite and not np.all(np.isfinite(array)):
         raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
     return array
 
@@ -67,7 +67,7 @@ def restrict(x: MultiVector, blades: tuple[str, ...], what: str, tolerance: floa
     """x on exactly ``blades``, after checking that its other coefficients vanish (relative to its size)."""
     kept = CGA.multivector(coefficients(x, blades), blades=blades)
     rest = x - kept
-    if np.any(rest.max_abs() > tolerance * np.maximum(x.max_abs(), 1e-300)):
+    if np.any(rest.coefficient_norm() > tolerance * np.maximum(x.coefficient_norm(), 1e-300)):
         raise CGAError(f"{what}: expected only the blades {', '.join(blades)}")
     return kept
 
@@ -95,7 +95,7 @@ def check_nonzero(x: MultiVector, scale: Any, what: str) -> None:
     """Raise :class:`~cgalab.errors.DegenerateError` where ``x`` vanishes relative to ``scale``."""
     from cgalab.errors import DegenerateError
 
-    bad = x.max_abs() <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
+    bad = x.coefficient_norm() <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
     if np.any(bad):
         where = "" if np.ndim(bad) == 0 else f" ({int(np.sum(bad))} of {np.size(bad)} batch entries)"
         raise DegenerateError(f"{what}{where}")

@@ -31,6 +31,7 @@ KINDS = ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point
 _ROUND_KINDS = {1: "none", 2: "point_pair", 3: "circle", 4: "sphere"}
 _TANGENT_KINDS = {1: "point", 2: "tangent", 3: "tangent", 4: "point"}
 _FLAT_KINDS = {1: "direction", 2: "flat_point", 3: "line", 4: "plane"}
+_CODE = {kind: code for code, kind in enumerate(KINDS)}
 
 
 @dataclass(frozen=True)
@@ -83,8 +84,18 @@ class Classification:
     axis: Any = field(default=None, repr=False)
 
 
+def _round_center(x: MultiVector, k: int) -> MultiVector:
+    """The vector part of X einf X for a k-blade X: the centre of a round, up to scale (sec. 6.3.4).
+
+    With A = X einf (grades k - 1 and k + 1), <A X>_1 = <A>_{k-1} _| X + <A>_{k+1} |_ X, so only the vector
+    part is ever computed.
+    """
+    a = x * einf
+    return a.grade(k - 1).left_contraction(x) + a.grade(k + 1).right_contraction(x)
+
+
 def _max_abs(x: MultiVector) -> np.ndarray:
-    return x.max_abs()
+    return x.coefficient_norm()
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -97,22 +108,22 @@ def _normal_of_bivector(b: np.ndarray) -> np.ndarray:
     return _unit(np.stack([b[..., 2], -b[..., 1], b[..., 0]], axis=-1))
 
 
-def _pair_points(x: MultiVector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eq. 6.11 on a direct point pair x: the two points (..., 3) each, and whether they are real."""
-    square = np.asarray((x | x).scalar(), dtype=float)
+def _pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
+    """Eq. 6.11 on a direct point pair x: the two points (normalised, NaN where imaginary) and whether real.
+
+    With w = (einf . X)^-1, (-+ sqrt(X . X) + X) w has the vector part X |_ w -+ sqrt(X . X) w (a bivector
+    times a vector is its right contraction plus a trivector), which is all that is computed.
+    """
+    square = np.asarray(x.scalar_product(x).scalar(), dtype=float)  # X . X for a bivector
     real = square >= 0
     root = np.sqrt(np.where(real, square, 0.0))
     v = einf | x
-    v_inverse = v / np.where(np.asarray(v.norm2()) == 0, np.nan, v.norm2())
     with np.errstate(all="ignore"):
-        first = ((x - root) * v_inverse).grade(1)
-        second = ((x + root) * v_inverse).grade(1)
-        results = []
-        for p in (first, second):
-            weight = -np.asarray((p | einf).scalar(), dtype=float)
-            coords = euclidean_part(p) / weight[..., None]
-            results.append(np.where(real[..., None], coords, np.nan))
-    return results[0], results[1], real
+        w = v / np.asarray(v.scalar_product(v).scalar(), dtype=float)
+        middle = x.right_contraction(w)
+        first, second = (p / np.where(real, np.asarray(p["e0"], dtype=float), np.nan)
+                         for p in (middle - w * root, middle + w * root))
+    return first, second, real
 
 
 def classify(x: MultiVector, representation: str = "standard", tolerance: float = TOLERANCE) -> Classification:
@@ -139,7 +150,8 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
         raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
     batch = x.batch_shape
     size = _max_abs(x)
-    present = [g for g in sorted(x.grades) if np.any(_max_abs(x.grade(g)) > tolerance * size)]
+    present = sorted(x.grades) if len(x.grades) == 1 and np.any(size > 0) else [
+        g for g in sorted(x.grades) if np.any(_max_abs(x.grade(g)) > tolerance * size)]
     if len(present) != 1:
         if batch and len(present) > 1:
             raise CGAError(f"classify a batch of one grade at a time; this one mixes grades {present}")
@@ -161,22 +173,21 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
     roundlike = ~flatlike
 
     params: dict[str, Any] = {}
-    kind = np.full(batch, "none", dtype=object)
+    kind = np.full(batch, _CODE["none"], dtype=np.int8)  # codes into KINDS; strings only at the end
     real = np.zeros(batch, dtype=bool)
 
     if np.any(roundlike):
         with np.errstate(all="ignore"):
-            rho2 = np.asarray((opns * opns.involution()).scalar(), dtype=float) / np.asarray(
-                (contraction * contraction).scalar(), dtype=float)
-            center_vector = (opns * einf * opns).grade(1)
-            weight = -np.asarray((center_vector | einf).scalar(), dtype=float)
-            center = euclidean_part(center_vector) / weight[..., None]
+            rho2 = np.asarray(opns.scalar_product(opns.involution()).scalar(), dtype=float) / np.asarray(
+                contraction.scalar_product(contraction).scalar(), dtype=float)
+            center_vector = _round_center(opns, k)
+            center = euclidean_part(center_vector) / np.asarray(center_vector["e0"], dtype=float)[..., None]
         noise = tolerance * (1.0 + np.sum(np.where(np.isfinite(center), center, 0.0) ** 2, axis=-1))
         tangent = roundlike & (np.abs(rho2) <= noise)
         round_ = roundlike & ~tangent
         rho2 = np.where(tangent, 0.0, rho2)
-        kind = np.where(tangent, _TANGENT_KINDS[k], kind)
-        kind = np.where(round_, _ROUND_KINDS[k], kind)
+        kind = np.where(tangent, _CODE[_TANGENT_KINDS[k]], kind)
+        kind = np.where(round_, _CODE[_ROUND_KINDS[k]], kind)
         real = np.where(tangent, True, real)
         real = np.where(round_, (rho2 > 0) & (_ROUND_KINDS[k] != "none"), real)
         params["center"] = _masked(center, roundlike)
@@ -190,10 +201,11 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
             direction = coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf"))
             params["direction"] = _masked(_unit(direction), roundlike)
             first, second, pair_real = _pair_points(opns)
-            params["points"] = _masked(np.stack([first, second], axis=-2), round_ & pair_real)
+            params["points"] = _masked(np.stack([euclidean_part(first), euclidean_part(second)], axis=-2),
+                                       round_ & pair_real)
 
     if np.any(is_flat):
-        kind = np.where(is_flat, _FLAT_KINDS[k], kind)
+        kind = np.where(is_flat, _CODE[_FLAT_KINDS[k]], kind)
         real = np.where(is_flat, True, real)
         with np.errstate(all="ignore"):
             if k == 4:
@@ -218,7 +230,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
                 params["center"] = _merge(params.get("center"), location, is_flat)
 
     if np.any(is_direction):
-        kind = np.where(is_direction, "direction", kind)
+        kind = np.where(is_direction, _CODE["direction"], kind)
         real = np.where(is_direction, True, real)
         if k == 2:
             d = _unit(coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")))
@@ -227,15 +239,15 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
             b = coefficients(opns, ("e1^e2^einf", "e1^e3^einf", "e2^e3^einf"))
             params["normal"] = _merge(params.get("normal"), _normal_of_bivector(b), is_direction)
 
-    kind = np.where(is_blade, kind, "none")
+    kind = np.asarray(KINDS)[np.where(is_blade, kind, _CODE["none"])]
     real = np.where(is_blade, real, False)
     if not batch:
         params = {name: (_scalarise(value) if not isinstance(value, MultiVector) else value)
                   for name, value in params.items()}
-        if kind[()] == "none":
+        if str(kind) == "none":
             params = {}
-        return Classification(str(kind[()]), bool(real[()]), representation, grade, **params)
-    return Classification(kind.astype(str), real.astype(bool), representation, grade, **params)
+        return Classification(str(kind), bool(real[()]), representation, grade, **params)
+    return Classification(kind, real.astype(bool), representation, grade, **params)
 
 
 def _is_blade(x: MultiVector, k: int, tolerance: float) -> np.ndarray:
@@ -281,7 +293,6 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
     An imaginary pair (spheres that do not meet) raises :class:`~cgalab.errors.ImaginaryError`; with
     ``strict=False`` its entries are NaN instead (check ``classify(pp).real``).
     """
-    from cgalab.cga.entities import point
 
     pp = require_cga(point_pair, "point_pair")
     if representation not in ("standard", "direct"):
@@ -295,18 +306,4 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
         where = "" if np.ndim(real) == 0 else f" ({int(np.sum(~real))} of {np.size(real)} batch entries)"
         raise ImaginaryError(f"dissect: the point pair is imaginary{where}; its spheres do not meet "
                              "(pass strict=False for NaN entries instead)")
-    if strict:
-        return point(first), point(second)
-    return _nan_point(first), _nan_point(second)
-
-
-def _nan_point(coords: np.ndarray) -> MultiVector:
-    """point() without its finiteness check: NaN coordinates stand for the missing points of imaginary pairs."""
-    from cgalab.algebra import CGA
-    from cgalab.cga.basis import VECTOR
-
-    rows = np.empty((5,) + coords.shape[:-1])
-    rows[:3] = np.moveaxis(coords, -1, 0)
-    rows[3] = 0.5 * np.einsum("...i,...i->...", coords, coords)
-    rows[4] = 1.0
-    return CGA.from_rows(rows, VECTOR)
+    return first, second

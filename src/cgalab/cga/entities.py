@@ -53,11 +53,14 @@ def point(x: Any) -> MultiVector:
     >>> point([0, 1, 0])   # eq. 2.23
     e2 + 0.5einf + e0
     """
-    x = coordinates(x)
+    x = coordinates(x, check_finite=False)
     rows = np.empty((5,) + x.shape[:-1])
     rows[:3] = np.moveaxis(x, -1, 0)
-    rows[3] = 0.5 * np.einsum("...i,...i->...", x, x)
+    rows[3] = np.einsum("i...,i...->...", rows[:3], rows[:3])
+    rows[3] *= 0.5
     rows[4] = 1.0
+    if not np.all(np.isfinite(rows[3])):  # one pass: x^2 is finite exactly when every coordinate is
+        raise CGAError("x contains non-finite values (NaN or infinity) or coordinates too large to square")
     return CGA.from_rows(rows, VECTOR)
 
 
@@ -67,11 +70,11 @@ def down(p: MultiVector) -> np.ndarray:
     For a sphere this is its centre. A vector with no e0 part (a plane, einf) has no finite location: a
     :class:`~cgalab.errors.CGAError`.
     """
-    p = restrict(require_cga(p, "down's argument"), VECTOR,
-                 "down() takes a conformal point (a vector); use classify() for other entities")
-    weight = np.asarray(-(p | einf).scalar(), dtype=float)
-    size = p.max_abs()
-    if np.any(np.abs(weight) <= TOLERANCE * size):
+    p = require_cga(p, "down's argument")
+    if not p.grades <= {1}:
+        p = restrict(p, VECTOR, "down() takes a conformal point (a vector); use classify() for other entities")
+    weight = np.asarray(p["e0"], dtype=float)  # -P . einf: the e0 coefficient in this basis
+    if np.any(np.abs(weight) <= TOLERANCE * p.coefficient_norm()):
         raise CGAError("down() needs a finite point: this vector has no e0 part (a plane or the point at infinity)")
     return euclidean_part(p) / weight[..., None]
 
@@ -89,7 +92,7 @@ def as_point(p: PointLike, name: str = "point") -> MultiVector:
 def _scale(*parts: MultiVector) -> np.ndarray:
     size = np.ones(())
     for part in parts:
-        size = size * part.max_abs()
+        size = size * part.coefficient_norm()
     return size
 
 

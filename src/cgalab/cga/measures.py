@@ -27,7 +27,7 @@ def normalize_round(s: MultiVector, name: str = "sphere") -> MultiVector:
     """A point or sphere (vector) scaled to e0 coefficient 1, i.e. -S . einf = 1."""
     s = restrict(require_cga(s, name), VECTOR, f"{name} must be a vector (a point or a sphere)")
     weight = -_inner(s, einf)
-    if np.any(np.abs(weight) <= TOLERANCE * s.max_abs()):
+    if np.any(np.abs(weight) <= TOLERANCE * s.coefficient_norm()):
         raise CGAError(f"{name} has no e0 part: it is a plane (or einf), not a point or sphere")
     return s / weight
 

@@ -140,7 +140,7 @@ def rotation_between(p1: MultiVector, p2: MultiVector) -> MultiVector:
     plane_through_origin = (e0 ^ p1 ^ p2 ^ einf).dual()  # eq. 7.2
     middle_line = plane_through_origin ^ middle_plane  # eq. 7.3
     norm = np.asarray(abs(middle_line), dtype=float)
-    size = p1.max_abs() * p2.max_abs()
+    size = p1.coefficient_norm() * p2.coefficient_norm()
     if np.any(norm <= 1e-12 * size):
         raise DegenerateError("rotation_between: the points are equal or opposite; the rotation is not unique")
     return restrict(middle_line / norm, _QUATERNION, "rotation_between needs two points at the same distance "

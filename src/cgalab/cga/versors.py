@@ -51,7 +51,7 @@ def axis_line(axis: Any) -> MultiVector:
         line = line_through(np.zeros(direction.shape), direction).dual()
     line = restrict(line, LINE, "the axis is not a line")
     norm2 = np.asarray(line.norm2(), dtype=float)  # L ~L = -L^2 = |direction|^2 for a line
-    size = line.max_abs()
+    size = line.coefficient_norm()
     if np.any(norm2 <= (TOLERANCE * size) ** 2):
         raise DegenerateError("the rotation axis has zero length (or is not a line)")
     return line / np.sqrt(norm2)
