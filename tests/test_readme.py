@@ -9,13 +9,15 @@ README = pathlib.Path(__file__).resolve().parents[1] / "README.md"
 
 
 def test_readme_example_runs():
-    code = re.search(r"```python\n(.*?)```", README.read_text(), re.S).group(1)
+    code = "\n".join(re.findall(r"```python\n(.*?)```", README.read_text(), re.S))
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         exec(compile(code, str(README), "exec"), {})  # noqa: S102 - our own README
-    first, second = out.getvalue().splitlines()
+    first, second, third, fourth = out.getvalue().splitlines()
     assert first == "4e1 + 7einf + e0"
     assert second.startswith("(1000000,)")
+    assert third.startswith("circle [0.  0.  0.5] 0.866")
+    assert fourth == "[1. 1. 0.]"
 
 
 def test_demo_prints_the_worked_examples():
@@ -26,4 +28,7 @@ def test_demo_prints_the_worked_examples():
         assert main(["demo"]) == 0
     text = out.getvalue()
     assert "T S ~T = 4e1 + 7einf + e0" in text
+    assert "a sphere of radius 1.41421 at [4.0, 0.0, 0.0]" in text
+    assert "circle, centre [0.5, 0.0, 0.0], radius 0.866025" in text
     assert "P(0.5, sqrt(3)/2, 0) | Z = 0 " in text
+    assert "[0.5, -0.866025, 0.0]" in text and "[0.5, 0.866025, 0.0]" in text

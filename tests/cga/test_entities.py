@@ -203,3 +203,10 @@ def test_degenerate_inputs_raise_clear_errors():
     assert cga.classify(cga.sphere_through([0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 3, 0]), "direct").kind == "plane"
     with pytest.raises(DegenerateError, match="one circle"):
         cga.sphere_through([0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0])  # four concyclic points
+
+
+def test_sphere_and_plane_that_do_not_meet_give_an_imaginary_circle():
+    z = cga.classify(cga.circle(cga.sphere([0, 0, 0], 1.0), cga.plane([0, 0, 1], 2.0)))
+    assert (z.kind, z.real) == ("circle", False)
+    np.testing.assert_allclose(z.center, [0, 0, 2], atol=1e-12)  # the foot of the centre on the plane
+    assert z.radius_squared == pytest.approx(1.0 - 4.0)  # r^2 - d^2 < 0
