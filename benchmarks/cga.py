@@ -62,7 +62,10 @@ class Cgalab:
         return self.cga.point(self.xyz)
 
     def intersect(self):
-        return self.cga.circle(self.s1, self.s2)
+        return self.s1 ^ self.s2  # eq. 2.28, as the peers compute it
+
+    def checked_circle(self):
+        return self.cga.circle(self.s1, self.s2)  # the same, plus the check for degenerate (equal) spheres
 
     def dissect(self):
         p, q = self.cga.dissect(self.pairs, "direct")
@@ -228,7 +231,7 @@ def main() -> None:
     libs = [Cgalab(*inputs), Clifford(*inputs), Kingdon(*inputs)]
     cross_check(libs[0], libs[2], libs[1])
     rows = []
-    for label, method in [(f"construct {n:.0e} points", "points"), (f"{n:.0e} sphere pairs -> circles", "intersect"),
+    for label, method in [(f"construct {n:.0e} points", "points"), (f"{n:.0e} sphere pairs -> circles S1^S2", "intersect"),
                           (f"dissect {n:.0e} point pairs", "dissect"), (f"classify {n:.0e} circles", "classify")]:
         times = {lib.name: median_time(getattr(lib, method), runs) for lib in libs}
         if method == "classify":
@@ -246,7 +249,9 @@ def main() -> None:
     for label, t in rows:
         print(f"| {label:<44} | {fmt(t['cgalab']):>10} | {fmt(t['clifford']):>10} | {fmt(t['kingdon']):>10} | "
               f"{t['cgalab'] / t['clifford']:>9.3f} | {t['cgalab'] / t['kingdon']:>8.3f} |")
-    print(f"\n* clifford's get_circle_in_euc is Python-level: timed on {n // Clifford.scaled_classify:.0e} circles, "
+    checked = median_time(libs[0].checked_circle, runs)
+    print(f"\ncga.circle(s1, s2), the same intersection plus its check for degenerate pairs: {fmt(checked)}.")
+    print(f"* clifford's get_circle_in_euc is Python-level: timed on {n // Clifford.scaled_classify:.0e} circles, "
           f"scaled by {Clifford.scaled_classify}.")
 
 

@@ -28,6 +28,22 @@ from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotIn
 Coefficients = Any  # float, complex, NumPy array, or symbolic object
 
 
+_BLOCK = 4096  # rows per block of the cache-friendly transposition below
+
+
+def to_rows(array: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """(..., k) coefficients as contiguous rows (k, ...), transposed block by block (faster than one copy)."""
+    k = array.shape[-1]
+    batch = array.shape[:-1]
+    if out is None:
+        out = np.empty((k,) + batch, dtype=array.dtype)
+    flat = array.reshape(-1, k)
+    target = out.reshape(k, -1)
+    for start in range(0, len(flat), _BLOCK):
+        target[:, start:start + _BLOCK] = flat[start:start + _BLOCK].T
+    return out
+
+
 def per_blade(vector: np.ndarray, values: np.ndarray) -> np.ndarray:
     """A per-blade vector (k,) shaped to broadcast against (k, *batch) coefficients."""
     return vector.reshape(vector.shape + (1,) * (values.ndim - 1))
@@ -89,6 +105,8 @@ class MultiVector:
         if signs is not None and any(s != 1.0 for s in signs):
             array = array * np.array(signs)
         target = algebra.blade_set(indices)
+        if list(target.indices) == indices:  # canonical order, no repeats: a plain transposition
+            return cls(algebra, target, to_rows(array))
         out = np.zeros((len(target),) + array.shape[:-1], dtype=array.dtype)
         for col, index in enumerate(indices):  # repeated blades add up
             out[target.position(index)] += array[..., col]
@@ -131,7 +149,7 @@ class MultiVector:
         if values.ndim == 0 or values.shape[-1] != algebra.size:
             raise BatchShapeError(
                 f"from_dense needs an array of shape (..., {algebra.size}) for {algebra.name}, got {values.shape}")
-        return cls(algebra, algebra.blade_set(range(algebra.size)), np.ascontiguousarray(np.moveaxis(values, -1, 0)))
+        return cls(algebra, algebra.blade_set(range(algebra.size)), to_rows(values))
 
     def _new(self, type: BladeSet, values: np.ndarray) -> MultiVector:
         return MultiVector(self.algebra, type, values)

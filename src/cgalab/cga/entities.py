@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.multivector import to_rows
 from cgalab.cga.basis import (
     EUCLIDEAN,
     TOLERANCE,
@@ -55,11 +56,11 @@ def point(x: Any) -> MultiVector:
     """
     x = coordinates(x, check_finite=False)
     rows = np.empty((5,) + x.shape[:-1])
-    rows[:3] = np.moveaxis(x, -1, 0)
+    to_rows(x, rows[:3])
     rows[3] = np.einsum("i...,i...->...", rows[:3], rows[:3])
     rows[3] *= 0.5
     rows[4] = 1.0
-    if not np.all(np.isfinite(rows[3])):  # one pass: x^2 is finite exactly when every coordinate is
+    if not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
         raise CGAError("x contains non-finite values (NaN or infinity) or coordinates too large to square")
     return CGA.from_rows(rows, VECTOR)
 
