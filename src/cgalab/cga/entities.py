@@ -57,7 +57,7 @@ def point(x: Any) -> MultiVector:
     x = coordinates(x, check_finite=False)
     rows = np.empty((5,) + x.shape[:-1])
     to_rows(x, rows[:3])
-    np.einsum("i...,i...->...", rows[:3], rows[:3], out=rows[3])
+    np.einsum("i...,i...->...", rows[:3], rows[:3], out=rows[3:4].reshape(rows.shape[1:]))  # a view, even 0-d
     rows[3] *= 0.5
     rows[4] = 1.0
     if not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
