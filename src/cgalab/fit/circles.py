@@ -1,0 +1,44 @@
+"""The best circle through points in 3D: the meet of the best plane and the best sphere centred in it."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from cgalab import cga
+from cgalab.fit.accumulate import check_points
+from cgalab.fit.geometric import plane_pca
+from cgalab.fit.result import FitResult, scalar_or_array
+from cgalab.fit.spheres import METHODS, fit_vector
+
+
+def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult:
+    """The least-squares circle through points (..., N, 3), beyond the thesis.
+
+    The carrier plane is the orthogonal-regression plane; within it the circle is fitted by ``method`` (the
+    sphere methods of :func:`~cgalab.fit.sphere` in the plane's 2D conformal model), and the result is the
+    standard form Z = S ^ pi of the sphere with that centre and radius and the plane (eq. 2.28). Residuals are
+    the distances of the points from the circle.
+    """
+    x, w = check_points(points, weights, minimum=3)
+    if method not in METHODS:
+        fit_vector(x, w, method, allow_plane=False)  # raises the unknown-method error
+    normal, distance = plane_pca(x, w)
+    # an orthonormal frame (u, v) of the plane, so that in-plane coordinates are x . u, x . v
+    helper = np.where(np.abs(normal[..., :1]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
+    u = np.cross(normal, helper)
+    u /= np.linalg.norm(u, axis=-1, keepdims=True)
+    v = np.cross(normal, u)
+    local = np.stack([np.einsum("...ni,...i->...n", x, u), np.einsum("...ni,...i->...n", x, v)], axis=-1)
+    p = fit_vector(local, w, method, allow_plane=False)
+    center = (p["center"][..., :1] * u + p["center"][..., 1:] * v) + distance[..., None] * normal
+    radius = p["radius"]
+    offset = x - center[..., None, :]
+    height = np.einsum("...ni,...i->...n", offset, normal)
+    in_plane = np.sqrt(np.maximum(np.sum(offset**2, axis=-1) - height**2, 0.0))
+    residuals = np.sqrt((in_plane - radius[..., None]) ** 2 + height**2)
+    rms = np.sqrt(np.sum(w * residuals**2, axis=-1) / np.sum(w, axis=-1))
+    vector = cga.sphere(center, radius) ^ cga.plane(normal, distance)
+    return FitResult(scalar_or_array(np.full(radius.shape, "circle")), center, scalar_or_array(radius), normal,
+                     scalar_or_array(distance), vector, residuals, scalar_or_array(rms), method)

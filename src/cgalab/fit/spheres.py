@@ -1,0 +1,139 @@
+"""Least-squares spheres and planes through point sets (thesis ch. 5, with the errata of CONVENTIONS.md)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra import CGA
+from cgalab.errors import CGAError, DegenerateError
+from cgalab.fit import solvers
+from cgalab.fit.accumulate import accumulator, check_points, normalise
+from cgalab.fit.geometric import plane_pca, refine_sphere
+from cgalab.fit.result import FitResult, scalar_or_array
+
+METHODS = ("thesis-linear", "thesis-eigen", "pratt", "geometric")
+# In normalised units (unit RMS radius), a solution whose e0 coefficient is below this fraction of its normal is a
+# plane: a sphere of radius above ~1e9 times the data's size.
+_FLAT = 1e-9
+
+
+def _algebraic(x: np.ndarray, w: np.ndarray, method: str) -> np.ndarray:
+    if method == "thesis-linear":
+        return solvers.kasa(accumulator(x, w))
+    if method == "thesis-eigen":
+        return solvers.eigen(accumulator(x, w))
+    return solvers.pratt(accumulator(x, w))
+
+
+def _parameters(s: np.ndarray) -> dict[str, np.ndarray]:
+    """Centre/radius or normal/distance of coefficient vectors s on (e1, e2, e3, einf, e0), batched."""
+    euclid, s4, s5 = s[..., :-2], s[..., -2], s[..., -1]
+    length = np.linalg.norm(euclid, axis=-1)
+    flat = np.abs(s5) <= _FLAT * np.maximum(length, 1e-300)
+    with np.errstate(all="ignore"):
+        center = euclid / s5[..., None]
+        radius_squared = np.sum(center * center, axis=-1) - 2 * s4 / s5
+        normal = euclid / length[..., None]
+        distance = s4 / length
+    return {"flat": flat, "center": center, "radius_squared": radius_squared, "normal": normal, "distance": distance}
+
+
+def fit_vector(x: np.ndarray, w: np.ndarray, method: str, allow_plane: bool) -> dict[str, np.ndarray]:
+    """Fit spheres (and planes) to (..., N, d) points; parameters in the original coordinates."""
+    if method not in METHODS:
+        raise CGAError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method == "thesis-eigen":  # faithful: no normalisation
+        params = _parameters(_algebraic(x, w, method))
+        mean, spread = np.zeros(x.shape[:-2] + (x.shape[-1],)), np.ones(x.shape[:-2])
+        local = x
+    else:
+        local, mean, spread = normalise(x, w)
+        params = _parameters(_algebraic(local, w, "thesis-linear" if method == "thesis-linear" else "pratt"))
+    flat = params["flat"]
+    if not allow_plane and np.any(flat):
+        raise DegenerateError("the points are coplanar: the best sphere has infinite radius (use sphere_or_plane)")
+    with np.errstate(all="ignore"):
+        radius = np.sqrt(params["radius_squared"])
+    if np.any(~flat & ~(params["radius_squared"] > 0)):
+        raise DegenerateError(f"{method}: no real sphere fits these points (they are degenerate)")
+    center, normal, distance = params["center"], params["normal"], params["distance"]
+    if method == "geometric":
+        if np.any(~flat):
+            c, r = refine_sphere(local, w, np.where(flat[..., None], 0.0, center), np.where(flat, 1.0, radius))
+            center, radius = np.where(flat[..., None], center, c), np.where(flat, radius, r)
+        if np.any(flat):
+            n, d = plane_pca(local, w)
+            normal, distance = np.where(flat[..., None], n, normal), np.where(flat, d, distance)
+    # map back: x = mean + spread x'
+    center = mean + spread[..., None] * center
+    radius = spread * radius
+    distance = spread * distance + np.einsum("...i,...i->...", normal, mean)
+    nan3 = np.full(center.shape, np.nan)
+    return {
+        "flat": flat,
+        "center": np.where(flat[..., None], nan3, center),
+        "radius": np.where(flat, np.nan, radius),
+        "normal": np.where(flat[..., None], normal, nan3),
+        "distance": np.where(flat, distance, np.nan),
+    }
+
+
+def _result(x: np.ndarray, w: np.ndarray, p: dict[str, np.ndarray], method: str, inliers: Any = None) -> FitResult:
+    flat = p["flat"]
+    with np.errstate(invalid="ignore"):
+        sphere_res = np.linalg.norm(x - p["center"][..., None, :], axis=-1) - p["radius"][..., None]
+        plane_res = np.einsum("...ni,...i->...n", x, p["normal"]) - p["distance"][..., None]
+    residuals = np.where(flat[..., None], plane_res, sphere_res)
+    rms = np.sqrt(np.sum(w * residuals**2, axis=-1) / np.sum(w, axis=-1))
+    kind = np.where(flat, "plane", "sphere")
+    vector = _standard_form(flat, p)
+    return FitResult(scalar_or_array(kind), _value(p["center"]), scalar_or_array(p["radius"]), _value(p["normal"]),
+                     scalar_or_array(p["distance"]), vector, residuals, scalar_or_array(rms), method, inliers)
+
+
+def _standard_form(flat: np.ndarray, p: dict[str, np.ndarray]):
+    """The standard forms c + (c^2 - r^2)/2 einf + e0 of spheres and n + d einf of planes (eq. 2.24, 2.26)."""
+    with np.errstate(invalid="ignore"):
+        sphere_values = np.concatenate([p["center"], (0.5 * (np.sum(p["center"] ** 2, axis=-1) - p["radius"] ** 2))
+                                        [..., None], np.ones(flat.shape + (1,))], axis=-1)
+    plane_values = np.concatenate([p["normal"], p["distance"][..., None], np.zeros(flat.shape + (1,))], axis=-1)
+    return CGA.vector(np.where(flat[..., None], plane_values, sphere_values))
+
+
+def _value(array: np.ndarray) -> np.ndarray:
+    return np.asarray(array)
+
+
+def sphere(points: Any, method: str = "pratt", weights: Any = None) -> FitResult:
+    """The least-squares sphere through points (..., N, 3) (thesis sec. 5.2-5.3).
+
+    Methods: "thesis-linear" (eq. 5.22, Kasa's fit), "thesis-eigen" (sec. 5.3, s^T s = 1 on the raw data),
+    "pratt" (the default: the conformal norm S . S = 1, invariant and unbiased on small arcs), "geometric"
+    (orthogonal distances, Levenberg-Marquardt from Pratt). ``weights`` (..., N) weight each point.
+    Coplanar points raise :class:`~cgalab.errors.DegenerateError`: use :func:`sphere_or_plane`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> fit = sphere([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, 0, 1], [0, 0, -1]])
+    >>> fit.kind, np.round(fit.center, 12).tolist(), round(fit.radius, 12)
+    ('sphere', [0.0, 0.0, 0.0], 1.0)
+    """
+    x, w = check_points(points, weights, minimum=4)
+    return _result(x, w, fit_vector(x, w, method, allow_plane=False), method)
+
+
+def sphere_or_plane(points: Any, method: str = "pratt", weights: Any = None) -> FitResult:
+    """The best sphere or plane through points (..., N, 3): a plane where the data are flat (sec. 5.3).
+
+    "thesis-linear" fixes the e0 coefficient and so cannot give a plane; the other methods can.
+    """
+    x, w = check_points(points, weights, minimum=3 if method != "thesis-linear" else 4)
+    if x.shape[-2] == 3 and method != "thesis-linear":  # three points: their plane
+        n, d = plane_pca(x, w)
+        p = {"flat": np.ones(x.shape[:-2], bool), "center": np.full(x.shape[:-2] + (3,), np.nan),
+             "radius": np.full(x.shape[:-2], np.nan), "normal": n, "distance": d}
+        return _result(x, w, p, method)
+    return _result(x, w, fit_vector(x, w, method, allow_plane=method != "thesis-linear"), method)
