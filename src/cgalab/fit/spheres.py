@@ -118,7 +118,7 @@ def sphere(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
     --------
     >>> import numpy as np
     >>> fit = sphere([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, 0, 1], [0, 0, -1]])
-    >>> fit.kind, np.round(fit.center, 12).tolist(), round(fit.radius, 12)
+    >>> fit.kind, (np.round(fit.center, 12) + 0.0).tolist(), round(fit.radius, 12)
     ('sphere', [0.0, 0.0, 0.0], 1.0)
     """
     x, w = check_points(points, weights, minimum=4)
