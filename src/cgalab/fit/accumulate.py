@@ -56,12 +56,14 @@ def check_points(points: Any, weights: Any, minimum: int, dimension: int = 3) ->
 
 def normalise(x: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(x - m) / sigma with m the weighted centroid and sigma the weighted RMS distance from it."""
-    total = np.sum(w, axis=-1, keepdims=True)
-    mean = np.sum(w[..., None] * x, axis=-2, keepdims=True) / total[..., None]
-    spread = np.sqrt(np.sum(w * np.sum((x - mean) ** 2, axis=-1), axis=-1, keepdims=True) / total)
+    total = np.sum(w, axis=-1)
+    mean = np.einsum("...n,...ni->...i", w, x) / total[..., None]
+    local = x - mean[..., None, :]
+    spread = np.sqrt(np.einsum("...n,...ni,...ni->...", w, local, local) / total)
     if np.any(spread == 0):
         raise DegenerateError("all points coincide: no sphere, plane or circle is determined")
-    return (x - mean) / spread[..., None], mean[..., 0, :], spread[..., 0]
+    local /= spread[..., None, None]
+    return local, mean, spread
 
 
 def conformal_rows(x: np.ndarray) -> np.ndarray:
@@ -78,6 +80,7 @@ def conformal_rows(x: np.ndarray) -> np.ndarray:
 def accumulator(x: np.ndarray, w: np.ndarray) -> np.ndarray:
     """B = sum_i w_i G P_i P_i^T G (eq. 5.28), shape (..., d + 2, d + 2)."""
     rows = np.moveaxis(conformal_rows(x), 0, -2)  # (..., d + 2, N)
-    moments = (rows * w[..., None, :]) @ np.swapaxes(rows, -1, -2)  # sum_i w_i P_i P_i^T: one BLAS pass
+    weighted = rows if np.all(w == 1) else rows * w[..., None, :]
+    moments = weighted @ np.swapaxes(rows, -1, -2)  # sum_i w_i P_i P_i^T: one BLAS pass
     metric = conformal_metric(x.shape[-1])
     return metric @ moments @ metric

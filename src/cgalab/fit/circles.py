@@ -34,11 +34,12 @@ def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
     p = fit_vector(local, w, method, allow_plane=False)
     center = (p["center"][..., :1] * u + p["center"][..., 1:] * v) + distance[..., None] * normal
     radius = p["radius"]
-    offset = x - center[..., None, :]
-    height = np.einsum("...ni,...i->...n", offset, normal)
-    in_plane = np.sqrt(np.maximum(np.sum(offset**2, axis=-1) - height**2, 0.0))
-    residuals = np.sqrt((in_plane - radius[..., None]) ** 2 + height**2)
-    rms = np.sqrt(np.sum(w * residuals**2, axis=-1) / np.sum(w, axis=-1))
+    def residuals() -> np.ndarray:
+        offset = x - center[..., None, :]
+        height = np.einsum("...ni,...i->...n", offset, normal)
+        in_plane = np.sqrt(np.maximum(np.sum(offset**2, axis=-1) - height**2, 0.0))
+        return np.sqrt((in_plane - radius[..., None]) ** 2 + height**2)
+
     vector = cga.sphere(center, radius) ^ cga.plane(normal, distance)
     return FitResult(scalar_or_array(np.full(radius.shape, "circle")), center, scalar_or_array(radius), normal,
-                     scalar_or_array(distance), vector, residuals, scalar_or_array(rms), method)
+                     scalar_or_array(distance), vector, residuals, w, method)

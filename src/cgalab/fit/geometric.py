@@ -44,6 +44,24 @@ def refine_sphere(x: np.ndarray, w: np.ndarray, center: np.ndarray, radius: np.n
         damping = np.where(better, damping / 3, damping * 4)
         if np.all(np.max(np.abs(step), axis=-1) <= 1e-14 * (1 + np.abs(r))) or np.all(damping > 1e12):
             break
+    # Near the minimum the cost no longer resolves a flat valley (its changes drown in round-off), so finish with
+    # plain Gauss-Newton steps: they solve the normal equations for the stationary point itself.
+    for _ in range(3):
+        delta = x - c[..., None, :]
+        dist = np.sqrt(np.sum(delta * delta, axis=-1))
+        with np.errstate(all="ignore"):
+            unit = delta / np.where(dist > 0, dist, 1.0)[..., None]
+        jac = np.concatenate([-unit, -np.ones(unit.shape[:-1] + (1,))], axis=-1)
+        res = dist - r[..., None]
+        jtj = np.einsum("...ni,...n,...nj->...ij", jac, w, jac)
+        jtr = np.einsum("...ni,...n,...n->...i", jac, w, res)
+        step = np.linalg.solve(jtj + 1e-14 * np.eye(d + 1) * np.trace(jtj, axis1=-2, axis2=-1)[..., None, None],
+                               -jtr[..., None])[..., 0]
+        new_c, new_r = c + step[..., :d], r + step[..., d]
+        new_cost = cost_and_parts(new_c, new_r)[0]
+        keep = new_cost <= cost * (1 + 1e-12) + 1e-300  # never a real step backwards
+        c, r = np.where(keep[..., None], new_c, c), np.where(keep, new_r, r)
+        cost = np.where(keep, new_cost, cost)
     return c, np.abs(r)
 
 

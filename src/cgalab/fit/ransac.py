@@ -90,7 +90,7 @@ def ransac(points: Any, model: str = "sphere", threshold: float | None = None, i
     final = np.abs(_residuals(x, refit)) < threshold
     result = (sphere if model == "sphere" else sphere_or_plane)(x[final], method=method)
     return FitResult(result.kind, result.center, result.radius, result.normal, result.distance, result.vector,
-                     _residuals(x, result), result.rms, f"ransac+{method}", final)
+                     lambda: _residuals(x, result), np.where(final, 1.0, 0.0), f"ransac+{method}", final)
 
 
 def _residuals(x: np.ndarray, fit: FitResult) -> np.ndarray:

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 
-@dataclass(frozen=True)
 class FitResult:
     """A fitted sphere, plane or circle. Parameters that do not apply are NaN.
 
@@ -24,25 +23,41 @@ class FitResult:
         The standard (IPNS) form: a sphere normalised to e0 coefficient 1, a plane to a unit normal, a circle as
         sphere ^ plane.
     residuals : (..., N)
-        Signed geometric distance of every point from the fitted object.
+        Signed geometric distance of every point from the fitted object (computed on first access).
     rms : (...)
-        Root-mean-square of the (weighted) residuals.
+        Root-mean-square of the (weighted) residuals (computed on first access).
     method : str
         The method used.
-    inliers : (..., N) bool, optional
+    inliers : (..., N) bool or None
         For :func:`~cgalab.fit.ransac`: which points the model explains.
     """
 
-    kind: Any
-    center: Any
-    radius: Any
-    normal: Any
-    distance: Any
-    vector: Any = field(repr=False)
-    residuals: Any = field(repr=False)
-    rms: Any
-    method: str
-    inliers: Any = field(default=None, repr=False)
+    __slots__ = ("kind", "center", "radius", "normal", "distance", "vector", "method", "inliers", "_residual_fn",
+                 "_weights", "_residuals")
+
+    def __init__(self, kind: Any, center: Any, radius: Any, normal: Any, distance: Any, vector: Any,
+                 residuals: Callable[[], np.ndarray] | np.ndarray, weights: np.ndarray, method: str,
+                 inliers: Any = None):
+        self.kind, self.center, self.radius, self.normal, self.distance = kind, center, radius, normal, distance
+        self.vector, self.method, self.inliers = vector, method, inliers
+        self._residual_fn = residuals if callable(residuals) else None
+        self._residuals = None if callable(residuals) else residuals
+        self._weights = weights
+
+    @property
+    def residuals(self) -> np.ndarray:
+        if self._residuals is None:
+            self._residuals = self._residual_fn()
+        return self._residuals
+
+    @property
+    def rms(self) -> Any:
+        w = self._weights
+        return scalar_or_array(np.sqrt(np.sum(w * self.residuals**2, axis=-1) / np.sum(w, axis=-1)))
+
+    def __repr__(self) -> str:
+        return (f"FitResult(kind={self.kind!r}, center={self.center!r}, radius={self.radius!r}, "
+                f"normal={self.normal!r}, distance={self.distance!r}, method={self.method!r})")
 
 
 def scalar_or_array(value: Any) -> Any:

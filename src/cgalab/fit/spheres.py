@@ -80,17 +80,19 @@ def fit_vector(x: np.ndarray, w: np.ndarray, method: str, allow_plane: bool) -> 
     }
 
 
-def _result(x: np.ndarray, w: np.ndarray, p: dict[str, np.ndarray], method: str, inliers: Any = None) -> FitResult:
+def _result(x: np.ndarray, w: np.ndarray, p: dict[str, np.ndarray], method: str) -> FitResult:
     flat = p["flat"]
-    with np.errstate(invalid="ignore"):
-        sphere_res = np.linalg.norm(x - p["center"][..., None, :], axis=-1) - p["radius"][..., None]
-        plane_res = np.einsum("...ni,...i->...n", x, p["normal"]) - p["distance"][..., None]
-    residuals = np.where(flat[..., None], plane_res, sphere_res)
-    rms = np.sqrt(np.sum(w * residuals**2, axis=-1) / np.sum(w, axis=-1))
+
+    def residuals() -> np.ndarray:
+        with np.errstate(invalid="ignore"):
+            to_sphere = np.linalg.norm(x - p["center"][..., None, :], axis=-1) - p["radius"][..., None]
+            to_plane = np.einsum("...ni,...i->...n", x, p["normal"]) - p["distance"][..., None]
+        return np.where(flat[..., None], to_plane, to_sphere)
+
     kind = np.where(flat, "plane", "sphere")
-    vector = _standard_form(flat, p)
-    return FitResult(scalar_or_array(kind), _value(p["center"]), scalar_or_array(p["radius"]), _value(p["normal"]),
-                     scalar_or_array(p["distance"]), vector, residuals, scalar_or_array(rms), method, inliers)
+    return FitResult(scalar_or_array(kind), np.asarray(p["center"]), scalar_or_array(p["radius"]),
+                     np.asarray(p["normal"]), scalar_or_array(p["distance"]), _standard_form(flat, p), residuals, w,
+                     method)
 
 
 def _standard_form(flat: np.ndarray, p: dict[str, np.ndarray]):
@@ -100,10 +102,6 @@ def _standard_form(flat: np.ndarray, p: dict[str, np.ndarray]):
                                         [..., None], np.ones(flat.shape + (1,))], axis=-1)
     plane_values = np.concatenate([p["normal"], p["distance"][..., None], np.zeros(flat.shape + (1,))], axis=-1)
     return CGA.vector(np.where(flat[..., None], plane_values, sphere_values))
-
-
-def _value(array: np.ndarray) -> np.ndarray:
-    return np.asarray(array)
 
 
 def sphere(points: Any, method: str = "pratt", weights: Any = None) -> FitResult:
