@@ -206,7 +206,7 @@ def cross_check(cg: Cgalab, kg: Kingdon, cl: Clifford) -> None:
     k_center, k_radius, k_normal = kg.classify()
     np.testing.assert_allclose(center[:100], k_center[:100], atol=1e-9)
     np.testing.assert_allclose(radius[:100], k_radius[:100], atol=1e-9)
-    for n, (c_center, c_normal, c_radius) in enumerate(cl.classify(count=5)):
+    for n, (c_center, _normal, c_radius) in enumerate(cl.classify(count=5)):
         np.testing.assert_allclose(c_center.value[1:4], center[n], atol=1e-9)  # already Euclidean
         assert abs(abs(c_radius) - radius[n]) < 1e-9
     p, q = cg.dissect()

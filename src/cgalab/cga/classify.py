@@ -94,7 +94,8 @@ def _round_center(x: MultiVector, k: int) -> MultiVector:
     return a.grade(k - 1).left_contraction(x) + a.grade(k + 1).right_contraction(x)
 
 
-def _max_abs(x: MultiVector) -> np.ndarray:
+def _size(x: MultiVector) -> np.ndarray:
+    """The scale that tolerances are relative to: the norm of each entry's coefficients."""
     return x.coefficient_norm()
 
 
@@ -149,9 +150,9 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
     if representation not in ("standard", "direct"):
         raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
     batch = x.batch_shape
-    size = _max_abs(x)
+    size = _size(x)
     present = sorted(x.grades) if len(x.grades) == 1 and np.any(size > 0) else [
-        g for g in sorted(x.grades) if np.any(_max_abs(x.grade(g)) > tolerance * size)]
+        g for g in sorted(x.grades) if np.any(_size(x.grade(g)) > tolerance * size)]
     if len(present) != 1:
         if batch and len(present) > 1:
             raise CGAError(f"classify a batch of one grade at a time; this one mixes grades {present}")
@@ -162,13 +163,13 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
         return _nothing(batch, representation, grade)
     blade = x.grade(grade)
     opns = blade.undual() if representation == "standard" else blade
-    size = _max_abs(opns)
+    size = _size(opns)
     is_blade = _is_blade(opns, k, tolerance)
 
     with_inf = opns ^ einf
     contraction = einf | opns
-    flatlike = _max_abs(with_inf) <= tolerance * size
-    is_direction = flatlike & (_max_abs(contraction) <= tolerance * size)
+    flatlike = _size(with_inf) <= tolerance * size
+    is_direction = flatlike & (_size(contraction) <= tolerance * size)
     is_flat = flatlike & ~is_direction
     roundlike = ~flatlike
 
@@ -255,7 +256,7 @@ def _is_blade(x: MultiVector, k: int, tolerance: float) -> np.ndarray:
     if k in (1, 4):
         return np.ones(x.batch_shape, dtype=bool)
     two = x if k == 2 else x.dual()
-    return _max_abs(two ^ two) <= tolerance * np.maximum(_max_abs(two) ** 2, 1e-300)
+    return _size(two ^ two) <= tolerance * np.maximum(_size(two) ** 2, 1e-300)
 
 
 def _masked(value: np.ndarray, mask: np.ndarray) -> np.ndarray:

@@ -15,7 +15,7 @@ import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.cga.basis import LINE, coefficients, coordinates, einf, require_cga, restrict
-from cgalab.cga.quaternions import _QUATERNION, from_matrix, quaternion, to_matrix, to_quaternion
+from cgalab.cga.quaternions import _QUATERNION, from_matrix, quaternion, to_matrix
 from cgalab.cga.versors import translator
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError
 
