@@ -116,11 +116,13 @@ def _pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
     times a vector is its right contraction plus a trivector), which is all that is computed.
     """
     square = np.asarray(x.scalar_product(x).scalar(), dtype=float)  # X . X for a bivector
-    real = square >= 0
-    root = np.sqrt(np.where(real, square, 0.0))
     v = einf | x
+    vv = np.asarray(v.scalar_product(v).scalar(), dtype=float)
+    # X . X / (einf . X)^2 is the squared radius: a pair of (numerically) coincident points is real, not imaginary
+    real = square >= -TOLERANCE * np.abs(vv)
+    root = np.sqrt(np.where(square > 0, square, 0.0))
     with np.errstate(all="ignore"):
-        w = v / np.asarray(v.scalar_product(v).scalar(), dtype=float)
+        w = v / vv
         middle = x.right_contraction(w)
         first, second = (p / np.where(real, np.asarray(p["e0"], dtype=float), np.nan)
                          for p in (middle - w * root, middle + w * root))

@@ -1,0 +1,165 @@
+"""Inverse kinematics of the 7-DOF human arm that outputs quaternions (thesis ch. 7, sec. 7.2).
+
+The shoulder is at the origin; at rest the upper arm (length d1) and the forearm (length d2) point along +e3 and
+the elbow turns about the local x axis. Forward kinematics (CONVENTIONS.md):
+
+    elbow = Qs (d1 e3) ~Qs,        wrist = Qs (d1 e3 + Qe (d2 e3) ~Qe) ~Qs.
+
+``solve`` follows sec. 7.2 step by step, in CGA: the swivel plane (eq. 7.10-7.14), the elbow circle of two
+spheres and its point pair with the swivel plane (eq. 7.15-7.17, 6.11), the elbow quaternion from the
+trig-free half angles (eq. 7.18-7.22), Q12 from the middle line (eq. 7.23-7.27) and Q3 from the rotated
+yz-plane (eq. 7.28-7.33), with the consistent signs of the chapter 7 erratum in CONVENTIONS.md. The swivel angle
+phi sweeps the whole elbow circle: elbow(phi) = c + rho (cos(phi) a + sin(phi) (u x a)), with u the unit
+shoulder-wrist direction and a the unit projection of e3 orthogonal to u.
+
+Documented fallbacks, each without NaN:
+* wrist on the e3 axis (a undefined): the swivel reference is e1 instead of e3;
+* elbow at its rest position (P_e = d1 e3): Q12 = 1; elbow opposite it (P_e = -d1 e3): Q12 = i (pi about e1);
+* fully stretched or folded arm: the elbow circle has radius 0 and the elbow is its centre.
+
+Accuracy: the trig-free half angles sqrt((1 -+ c)/2) of eq. 7.8-7.9 lose half the digits when an angle is
+near 0 or pi (the square root of a rounding error is about 1e-8), so forward(solve(x)) is exact to about 1e-15
+for general targets and to about 1e-8 in those configurations (e.g. the elbow within 1e-8 of hanging straight
+down).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra import CGA, MultiVector
+from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
+from cgalab.cga.basis import coordinates, scalars
+from cgalab.errors import CGAError
+
+I_UNIT = CGA.blade("e3^e2")  # quaternion i: rotation about x (eq. 3.12)
+K_UNIT = CGA.blade("e2^e1")  # quaternion k: rotation about z
+QUATERNION_BLADES = ("1", "e3^e2", "e1^e3", "e2^e1")  # (w, x, y, z): NaN entries allowed for invalid targets
+
+
+@dataclass(frozen=True)
+class ArmSolution:
+    """Joint quaternions of a solved arm, as (w, x, y, z) arrays and as CGA versors."""
+
+    shoulder: np.ndarray  #: (..., 4) shoulder quaternion Qs = Q12 Q3 (eq. 7.33)
+    elbow: np.ndarray  #: (..., 4) elbow quaternion Qe (eq. 7.22)
+    elbow_point: np.ndarray  #: (..., 3) position of the elbow
+    elbow_angle: Any  #: theta4 in [0, pi]: 0 for a stretched arm
+    valid: Any  #: False where the target was out of reach (entries NaN)
+    shoulder_versor: MultiVector
+    elbow_versor: MultiVector
+
+
+def _norm(v: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(v, axis=-1)
+
+
+def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp: bool = False) -> ArmSolution:
+    """Shoulder and elbow quaternions that put the wrist at ``wrist`` (..., 3) with swivel angle ``swivel``.
+
+    Out of reach (|wrist| > d1 + d2 or < |d1 - d2|): with ``strict=True`` a :class:`CGAError` giving the
+    distance; with ``clamp=True`` the wrist is moved radially onto the reachable shell; otherwise those entries
+    are NaN and ``valid`` is False.
+    """
+    target = coordinates(wrist, "wrist")
+    phi = scalars(swivel, "swivel")
+    d1, d2 = scalars(d1, "d1"), scalars(d2, "d2")
+    if np.any(d1 <= 0) or np.any(d2 <= 0):
+        raise CGAError("the link lengths d1 and d2 must be positive")
+    shape = np.broadcast_shapes(target.shape[:-1], phi.shape, d1.shape, d2.shape)
+    target = np.broadcast_to(target, shape + (3,)).astype(float)
+    phi, d1, d2 = (np.broadcast_to(v, shape).astype(float) for v in (phi, d1, d2))
+    reach = _norm(target)
+    low, high = np.abs(d1 - d2), d1 + d2
+    slack = 1e-12 * high
+    outside = (reach > high + slack) | (reach < low - slack)
+    if np.any(outside):
+        if strict:
+            where = int(np.argmax(outside.ravel()))
+            raise CGAError(f"wrist target out of reach: its distance {reach.ravel()[where]:.6g} from the shoulder "
+                           f"is outside [{low.ravel()[where]:.6g}, {high.ravel()[where]:.6g}] = [|d1 - d2|, d1 + d2]")
+        if clamp:
+            with np.errstate(all="ignore"):
+                direction = np.where(reach[..., None] > 0, target / reach[..., None], np.array([0.0, 0.0, 1.0]))
+            target = direction * np.clip(reach, low, high)[..., None]
+            outside = np.zeros(shape, bool)
+    valid = ~outside
+    target = np.where(valid[..., None], target, np.array([0.0, 0.0, 1.0]) * (d1 + d2)[..., None] * 0.5)
+    target = np.where(_norm(target)[..., None] > 0, target, np.array([0.0, 0.0, 1.0]) * np.abs(d1 - d2)[..., None])
+
+    p_w = point(target)
+    # 7.2.1 the swivel plane through e0, P_z and P_w, turned by phi about the shoulder-wrist line
+    u = target / _norm(target)[..., None]
+    on_axis = _norm(np.cross(u, [0.0, 0.0, 1.0])) < 1e-9
+    reference = np.where(on_axis[..., None], np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))
+    p_z = point(reference)  # eq. 7.12 (e1 instead of e3 on the e3 axis)
+    shoulder_wrist = (e0 ^ p_w ^ einf).dual()  # eq. 7.10
+    q_swivel = shoulder_wrist * (np.sin(phi / 2) / abs(shoulder_wrist)) + np.cos(phi / 2)  # eq. 7.11
+    swivel_plane = apply(q_swivel, (e0 ^ p_z ^ p_w ^ einf).dual())  # eq. 7.13-7.14
+    # 7.2.2 the elbow: spheres about wrist and shoulder, their circle, its point pair with the swivel plane
+    s1 = p_w - einf * (0.5 * d2 * d2)  # eq. 7.15
+    s2 = e0 - einf * (0.5 * d1 * d1)
+    pair = (s1 ^ s2) ^ swivel_plane  # eq. 7.16-7.17
+    _, p_e = dissect(pair, strict=False)  # eq. 6.11: the point whose swivel angle is phi
+    elbow_point = down(p_e)
+    degenerate = ~np.isfinite(elbow_point).all(axis=-1)  # stretched/folded: a circle of radius 0
+    center = u * ((d1 * d1 - d2 * d2 + reach**2) / (2 * np.where(reach > 0, reach, 1)))[..., None]
+    elbow_point = np.where(degenerate[..., None], center, elbow_point)
+    p_e = point(elbow_point)
+    # 7.2.3 the elbow quaternion from the angle between upper arm and forearm
+    upper = (e0 ^ p_e ^ einf).dual()  # eq. 7.18
+    fore = (p_e ^ p_w ^ einf).dual()  # eq. 7.19
+    c4 = np.clip(-np.asarray((upper | fore).scalar()) / (d1 * d2), -1.0, 1.0)  # eq. 7.20 (erratum sign)
+    q_e = I_UNIT * -np.sqrt((1 - c4) / 2) + np.sqrt((1 + c4) / 2)  # eq. 7.22
+    # 7.2.4 rotate the arm at rest to the elbow: pi about the middle line of P_ze and P_e
+    p_ze = point(np.zeros(shape + (3,)) + np.array([0.0, 0.0, 1.0]) * d1[..., None])  # eq. 7.23
+    middle = (e0 ^ p_ze ^ p_e ^ einf).dual() ^ (p_ze - p_e)  # eq. 7.24-7.26
+    size = np.asarray(abs(middle), dtype=float)
+    at_rest = _norm(elbow_point - np.array([0.0, 0.0, 1.0]) * d1[..., None]) <= 1e-9 * d1
+    opposite = _norm(elbow_point + np.array([0.0, 0.0, 1.0]) * d1[..., None]) <= 1e-9 * d1
+    plain = ~(at_rest | opposite) & (size > 0)
+    q12_values = to_quaternion(middle / np.where(plain, size, 1.0))  # eq. 7.27
+    q12_values = np.where(plain[..., None], q12_values, np.where(opposite[..., None], [0.0, 1.0, 0, 0],
+                                                                 [1.0, 0, 0, 0]))
+    q12 = quaternion(q12_values)
+    # 7.2.5 rotate about the local z axis until the forearm reaches the wrist
+    plane_yz2 = apply(q12, e1)  # eq. 7.28-7.29
+    c3 = np.clip(np.asarray((plane_yz2 | swivel_plane).scalar()) / np.asarray(abs(swivel_plane)), -1.0, 1.0)
+    side = -np.sign(np.asarray((plane_yz2 | p_w).scalar()))  # eq. 7.32's sign
+    side = np.where(side == 0, 1.0, side)
+    q3 = K_UNIT * (side * np.sqrt((1 - c3) / 2)) + np.sqrt((1 + c3) / 2)
+    q_s = q12 * q3  # eq. 7.33
+
+    shoulder, elbow = to_quaternion(q_s), to_quaternion(q_e)
+    nan = np.where(valid[..., None], 1.0, np.nan)
+    shoulder, elbow = shoulder * nan, elbow * nan
+    return ArmSolution(shoulder, elbow, elbow_point * nan, _maybe_float(np.where(valid, np.arccos(c4), np.nan)),
+                       _maybe_bool(valid), CGA.multivector(shoulder, blades=QUATERNION_BLADES),
+                       CGA.multivector(elbow, blades=QUATERNION_BLADES))
+
+
+def forward(shoulder: Any, elbow: Any, d1: Any, d2: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Elbow and wrist points (..., 3) of shoulder and elbow quaternions ((..., 4) arrays or versors)."""
+    q_s = shoulder if isinstance(shoulder, MultiVector) else quaternion(shoulder)
+    q_e = elbow if isinstance(elbow, MultiVector) else quaternion(elbow)
+    d1, d2 = scalars(d1, "d1"), scalars(d2, "d2")
+    upper = e3 * d1
+    fore = apply(q_e, e3 * d2)
+    elbow_point = _euclidean(apply(q_s, upper))
+    wrist_point = _euclidean(apply(q_s, upper + fore))
+    return elbow_point, wrist_point
+
+
+def _euclidean(v: MultiVector) -> np.ndarray:
+    return np.stack(np.broadcast_arrays(*(np.asarray(v[b], dtype=float) for b in ("e1", "e2", "e3"))), axis=-1)
+
+
+def _maybe_float(x: np.ndarray) -> Any:
+    return float(x) if np.ndim(x) == 0 else x
+
+
+def _maybe_bool(x: np.ndarray) -> Any:
+    return bool(x) if np.ndim(x) == 0 else x

@@ -1,0 +1,118 @@
+"""The 7-DOF arm IK of thesis ch. 7 against its forward kinematics and the closed-form elbow circle."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cgalab.errors import CGAError
+from cgalab.kinematics import arm7
+
+RNG = np.random.default_rng(7)
+
+
+def closed_form_elbow(wrist, phi, d1, d2):
+    """elbow(phi) = c + rho (cos(phi) a + sin(phi) (u x a)) (CONVENTIONS.md, chapter 7)."""
+    r = np.linalg.norm(wrist, axis=-1)
+    u = wrist / r[..., None]
+    c = u * ((d1**2 - d2**2 + r**2) / (2 * r))[..., None]
+    rho = np.sqrt(np.maximum(d1**2 - np.sum(c**2, axis=-1), 0))
+    a = np.array([0, 0, 1.0]) - u * u[..., 2:3]
+    a /= np.linalg.norm(a, axis=-1, keepdims=True)
+    return c + rho[..., None] * (np.cos(phi)[..., None] * a + np.sin(phi)[..., None] * np.cross(u, a))
+
+
+def random_reachable(n):
+    d1, d2 = RNG.uniform(0.3, 1.5, n), RNG.uniform(0.3, 1.5, n)
+    direction = RNG.standard_normal((n, 3))
+    direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+    reach = RNG.uniform(np.abs(d1 - d2) + 1e-3, d1 + d2 - 1e-3)
+    return direction * reach[:, None], RNG.uniform(0, 2 * np.pi, n), d1, d2
+
+
+def test_forward_of_solve_reproduces_100000_targets():
+    wrist, phi, d1, d2 = random_reachable(100_000)
+    solution = arm7.solve(wrist, phi, d1, d2)
+    assert solution.valid.all()
+    elbow, reached = arm7.forward(solution.shoulder, solution.elbow, d1, d2)
+    np.testing.assert_allclose(reached, wrist, atol=1e-10)
+    np.testing.assert_allclose(elbow, solution.elbow_point, atol=1e-10)
+    # the elbow lies on the elbow circle at the requested swivel angle
+    np.testing.assert_allclose(solution.elbow_point, closed_form_elbow(wrist, phi, d1, d2), atol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(solution.shoulder, axis=1), 1, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(solution.elbow, axis=1), 1, atol=1e-12)
+
+
+def test_scalar_mode_matches_batch():
+    wrist, phi, d1, d2 = random_reachable(5)
+    batch = arm7.solve(wrist, phi, d1, d2)
+    for n in range(5):
+        single = arm7.solve(wrist[n], phi[n], d1[n], d2[n])
+        assert single.valid is True and isinstance(single.elbow_angle, float)
+        np.testing.assert_allclose(single.shoulder, batch.shoulder[n], atol=1e-14)
+        np.testing.assert_allclose(single.elbow, batch.elbow[n], atol=1e-14)
+
+
+def test_swivel_sweeps_the_whole_circle():
+    wrist, d1, d2 = np.array([0.4, 0.3, 0.9]), 1.0, 0.8
+    phis = np.linspace(0, 2 * np.pi, 9)[:-1]
+    elbows = arm7.solve(np.broadcast_to(wrist, (8, 3)), phis, d1, d2).elbow_point
+    np.testing.assert_allclose(elbows, closed_form_elbow(wrist, phis, d1, d2), atol=1e-12)
+    assert np.linalg.norm(elbows[0] - elbows[4]) > 0.5  # phi and phi + pi are different elbows
+
+
+def test_out_of_reach_targets():
+    far = np.array([3.0, 0.0, 0.0])
+    with pytest.raises(CGAError, match="distance 3 .* outside \\[0.2, 1.8\\]"):
+        arm7.solve(far, 0.0, 1.0, 0.8, strict=True)
+    batch = arm7.solve(np.array([[3.0, 0, 0], [1.0, 0.5, 0.2]]), 0.3, 1.0, 0.8)
+    assert batch.valid.tolist() == [False, True]
+    assert np.isnan(batch.shoulder[0]).all() and np.isfinite(batch.shoulder[1]).all()
+    clamped = arm7.solve(far, 0.0, 1.0, 0.8, clamp=True)
+    _, reached = arm7.forward(clamped.shoulder, clamped.elbow, 1.0, 0.8)
+    np.testing.assert_allclose(reached, [1.8, 0, 0], atol=1e-9)  # moved onto the reachable shell
+    near = arm7.solve([0.05, 0, 0], 0.0, 1.0, 0.8, clamp=True)
+    _, reached = arm7.forward(near.shoulder, near.elbow, 1.0, 0.8)
+    np.testing.assert_allclose(reached, [0.2, 0, 0], atol=1e-9)
+
+
+@pytest.mark.parametrize("wrist", [[0, 0, 1.2], [0, 0, -1.2], [0, 0, 0.5]])
+def test_wrist_on_the_e3_axis_uses_the_e1_fallback(wrist):
+    solution = arm7.solve(wrist, 0.7, 1.0, 0.8)
+    assert solution.valid and np.isfinite(solution.shoulder).all()
+    _, reached = arm7.forward(solution.shoulder, solution.elbow, 1.0, 0.8)
+    np.testing.assert_allclose(reached, wrist, atol=1e-10)
+
+
+@pytest.mark.parametrize("wrist", [[1.8, 0, 0], [0, 0.2, 0], [0.3, -1.0, 1.4]])
+def test_stretched_and_folded_arms(wrist):
+    wrist = np.asarray(wrist, float)
+    wrist = wrist / np.linalg.norm(wrist) * (1.8 if np.linalg.norm(wrist) > 1 else 0.2)
+    solution = arm7.solve(wrist, 1.3, 1.0, 0.8)
+    assert solution.valid
+    _, reached = arm7.forward(solution.shoulder, solution.elbow, 1.0, 0.8)
+    np.testing.assert_allclose(reached, wrist, atol=1e-7)
+    expected_angle = 0.0 if np.linalg.norm(wrist) > 1 else np.pi
+    assert solution.elbow_angle == pytest.approx(expected_angle, abs=1e-6)
+
+
+def test_elbow_at_rest_and_opposite():
+    # wrist straight above with the elbow at rest (d1 e3): Q12 = 1
+    at_rest = arm7.solve([0.0, 0.8, 1.0], np.pi / 2, 1.0, 0.8)
+    assert at_rest.valid
+    _, reached = arm7.forward(at_rest.shoulder, at_rest.elbow, 1.0, 0.8)
+    np.testing.assert_allclose(reached, [0.0, 0.8, 1.0], atol=1e-10)
+    # elbow straight down (-d1 e3): Q12 = i, a half turn about e1. Near there the half-angle formulas of
+    # eq. 7.8-7.9 are only good to about sqrt(eps) (module docstring)
+    for phi in np.linspace(0, 2 * np.pi, 12):
+        down = arm7.solve([0.0, 0.8, -1.0], phi, 1.0, 0.8)
+        _, reached = arm7.forward(down.shoulder, down.elbow, 1.0, 0.8)
+        np.testing.assert_allclose(reached, [0.0, 0.8, -1.0], atol=1e-7)
+        assert np.isfinite(down.shoulder).all()
+
+
+def test_bad_input():
+    with pytest.raises(CGAError, match="positive"):
+        arm7.solve([1, 0, 0], 0.0, -1.0, 0.8)
+    with pytest.raises(CGAError, match="non-finite"):
+        arm7.solve([np.nan, 0, 0], 0.0, 1.0, 0.8)
