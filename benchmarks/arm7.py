@@ -1,8 +1,8 @@
 """7-DOF arm IK benchmark (issue 5): cgalab's interpreted CGA solve against the conventional NumPy baseline.
 
 Solves per second for one target at a time and for a batch of 10**6 targets, same inputs, results checked
-against each other first. (The same algorithm written with clifford and kingdon, the C baseline and the
-compiled cgalab path are still to come: see the issue notes.)
+against each other first: cgalab, the conventional NumPy baseline, and the same CGA algorithm written with
+kingdon (``peers_arm7.py``). (clifford, the C baseline and the compiled cgalab path are still to come.)
 
 Run: ``.venv/bin/python benchmarks/arm7.py [--quick]``.
 """
@@ -22,6 +22,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 from baselines import arm7_numpy  # noqa: E402
 from engine import cpu_name  # noqa: E402
+from peers_arm7 import KingdonArm  # noqa: E402
 
 
 def median_time(fn, runs: int) -> float:
@@ -51,23 +52,30 @@ def main() -> None:
     ours = arm7.solve(wrist[:1000], phi[:1000], d1, d2)
     theirs = arm7_numpy.solve(wrist[:1000], phi[:1000], d1, d2)
     assert np.allclose(ours.elbow_point, theirs[2], atol=1e-12)
+    kingdon = KingdonArm()
+    # kingdon's dual has the opposite sign, so its direct point pair lists the points the other way round
+    assert np.allclose(kingdon.solve(wrist[:1000], phi[:1000], d1, d2, second=False)[2], ours.elbow_point, atol=1e-9)
 
     singles = 200
     cga_single = median_time(lambda: [arm7.solve(wrist[i], phi[i], d1, d2) for i in range(singles)], runs) / singles
     np_single = median_time(lambda: [arm7_numpy.solve(wrist[i], phi[i], d1, d2) for i in range(singles)],
                             runs) / singles
+    kg_single = median_time(lambda: [kingdon.solve(wrist[i], phi[i], d1, d2, False) for i in range(singles)],
+                            runs) / singles
     cga_batch = median_time(lambda: arm7.solve(wrist, phi, d1, d2), runs) / n
     np_batch = median_time(lambda: arm7_numpy.solve(wrist, phi, d1, d2), runs) / n
+    kg_batch = median_time(lambda: kingdon.solve(wrist, phi, d1, d2, False), runs) / n
 
     print(f"machine: {platform.machine()} {cpu_name()}, {platform.system()} {platform.release()}")
     print(f"python {platform.python_version()}, numpy {np.__version__}, cgalab {version('cgalab')}")
-    print(f"medians of {runs} runs; ratio = cgalab / numpy baseline (time per solve; below 1: cgalab is faster)\n")
-    print(f"| {'mode':<22} | {'cgalab solves/s':>16} | {'numpy solves/s':>16} | {'ratio':>7} |")
-    print(f"|{'-' * 24}|{'-' * 18}|{'-' * 18}|{'-' * 9}|")
-    print(f"| {'one target per call':<22} | {1 / cga_single:>16,.0f} | {1 / np_single:>16,.0f} |"
-          f" {cga_single / np_single:>7.2f} |")
-    print(f"| {f'batch of {n:.0e}':<22} | {1 / cga_batch:>16,.0f} | {1 / np_batch:>16,.0f} |"
-          f" {cga_batch / np_batch:>7.2f} |")
+    print(f"kingdon {version('kingdon')}; medians of {runs} runs; ratios = time per solve, cgalab / peer "
+          "(below 1: cgalab is faster)\n")
+    print(f"| {'mode':<22} | {'cgalab solves/s':>16} | {'numpy solves/s':>16} | {'kingdon solves/s':>16} |"
+          f" {'/numpy':>7} | {'/kingdon':>8} |")
+    print(f"|{'-' * 24}|{'-' * 18}|{'-' * 18}|{'-' * 18}|{'-' * 9}|{'-' * 10}|")
+    for mode, c, p, k in ((("one target per call"), cga_single, np_single, kg_single),
+                          (f"batch of {n:.0e}", cga_batch, np_batch, kg_batch)):
+        print(f"| {mode:<22} | {1 / c:>16,.0f} | {1 / p:>16,.0f} | {1 / k:>16,.0f} | {c / p:>7.2f} | {c / k:>8.2f} |")
 
 
 if __name__ == "__main__":

@@ -77,14 +77,18 @@ def test_tracebacks_show_the_generated_source():
     assert linecache.getline(kernel_frame.filename, kernel_frame.lineno).strip() == kernel_frame.line
 
 
-def test_large_double_batches_are_chunked():
-    from cgalab.algebra import kernels
-
+def test_large_double_batches():
+    """Two large batches run the in-place row kernel: one output array, one temporary."""
     rng = np.random.default_rng(0)
-    count = kernels._OUTER_PRODUCT_LIMIT // 25 + 10  # just past the limit for 5 x 5 vectors
+    count = 200_000
     a = CGA.vector(rng.standard_normal((count, 5)))
     b = CGA.vector(rng.standard_normal((count, 5)))
     result = (a ^ b).to_array()
     for n in (0, count // 2, count - 1):
         single = CGA.vector(a.to_array()[n]) ^ CGA.vector(b.to_array()[n])
         np.testing.assert_allclose(result[n], single.values, atol=1e-14)
+    left, right = rng.standard_normal((2, 50, 32))
+    full = (CGA.from_dense(left) * CGA.from_dense(right)).to_dense()  # a dense kernel, 1024 terms, on rows
+    for n in (0, 49):
+        single = (CGA.from_dense(left[n]) * CGA.from_dense(right[n])).to_dense()
+        np.testing.assert_allclose(full[n], single, atol=1e-12)

@@ -11,8 +11,8 @@ touches the 22 other blades. The one term table is run in two ways:
 * the array route: an unbatched operand is folded into a matrix (``M[j, k] = sum_i a_i c[i, j, k]``,
   gathered along the few non-zero terms of each entry), and the other operand, batched or not, is multiplied
   by it. A rotor applied to 10**6 points is one (5, 5) @ (5, N) product. Two batched operands run the
-  straight-line code on their coefficient rows when the kernel is sparse, and otherwise go through their
-  outer product, in chunks that bound the memory.
+  straight-line code on their coefficient rows, in place (one output array and one temporary: memory stays
+  bounded however large the batch).
 
 Coefficient arrays have the blades on the first axis, ``(n_blades,) + batch_shape``: each blade's
 coefficients are one contiguous row, so straight-line code over rows is vectorised NumPy.
@@ -24,7 +24,6 @@ and the result is bilinear in (pairs, X), run by the same evaluator.
 from __future__ import annotations
 
 import linecache
-import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -36,12 +35,8 @@ if TYPE_CHECKING:
     from cgalab.algebra.algebra import Algebra
     from cgalab.algebra.bladeset import BladeSet
 
-# Above this many elements, the outer product of two batched operands is formed chunk by chunk.
-_OUTER_PRODUCT_LIMIT = 1 << 22
 # Kernels with at most this many terms run their straight-line code on two single float multivectors.
 _SMALL_KERNEL_TERMS = 48
-# Two batched operands use the straight-line code when it has at most this fraction of the dense terms.
-_SPARSE_FRACTION = 0.25
 
 
 def broadcast_batch(left: tuple[int, ...], right: tuple[int, ...]) -> tuple[int, ...]:
@@ -173,19 +168,15 @@ def _fold(x: np.ndarray, index: np.ndarray, coef: np.ndarray) -> np.ndarray:
 class Evaluator:
     """A bilinear map given as a tensor of shape (nA, nB, nO), evaluated on coefficient arrays (..., nA/nB)."""
 
-    __slots__ = ("tensor", "source", "n_left", "n_right", "n_out", "small", "sparse", "_by_left", "_by_right",
-                 "_flat")
+    __slots__ = ("tensor", "source", "n_left", "n_right", "n_out", "small", "_by_left", "_by_right")
 
     def __init__(self, tensor: np.ndarray, source: Source):
         self.tensor = tensor
         self.source = source
         self.n_left, self.n_right, self.n_out = tensor.shape
-        terms = np.count_nonzero(tensor)
-        self.small = terms <= _SMALL_KERNEL_TERMS
-        self.sparse = terms <= _SPARSE_FRACTION * tensor.size
+        self.small = np.count_nonzero(tensor) <= _SMALL_KERNEL_TERMS
         self._by_left: tuple[np.ndarray, np.ndarray] | None = None  # gather forms, built on first use
         self._by_right: tuple[np.ndarray, np.ndarray] | None = None
-        self._flat = np.ascontiguousarray(tensor.reshape(self.n_left * self.n_right, self.n_out).T)  # (nO, nA nB)
 
     def fold_left(self, a: np.ndarray) -> np.ndarray:
         """The matrix M[j, k] = sum_i a_i c[i, j, k] of an unbatched left operand."""
@@ -218,24 +209,7 @@ class Evaluator:
             return _contract(self.fold_left(a), b)
         if b.ndim == 1:
             return _contract(self.fold_right(b), a)
-        if self.sparse:
-            return self.run_generic(a, b)
-        return self._outer(a, b)
-
-    def _outer(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Two batched operands: (nO, nA nB) @ (nA nB, N) over their outer product, chunked."""
-        shape = broadcast_batch(a.shape[1:], b.shape[1:])
-        count = math.prod(shape)
-        width = self.n_left * self.n_right
-        a = np.broadcast_to(lift(a, len(shape)), (self.n_left,) + shape).reshape(self.n_left, count)
-        b = np.broadcast_to(lift(b, len(shape)), (self.n_right,) + shape).reshape(self.n_right, count)
-        out = np.empty((self.n_out, count), dtype=np.result_type(a, b, self._flat))
-        step = max(1, _OUTER_PRODUCT_LIMIT // width)
-        for start in range(0, count, step):
-            stop = start + step
-            pairs = a[:, None, start:stop] * b[None, :, start:stop]
-            out[:, start:stop] = self._flat @ pairs.reshape(width, -1)
-        return out.reshape((self.n_out,) + shape)
+        return self.run_generic(a, b)
 
     def run_generic(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Evaluate with the straight-line code over coefficient rows (object arrays, sparse batched kernels)."""
@@ -353,7 +327,7 @@ class SandwichKernel:
             return run_rows(self.generic, len(self.out), v, x)
         if v.ndim == 1 and x.ndim == 1 and self.evaluate.small and len(self.out):
             return np.array(self.generic(v.tolist(), x.tolist()))
-        if v.ndim > 1 and x.ndim > 1 and self.evaluate.sparse and len(self.out):
+        if v.ndim > 1 and x.ndim > 1 and len(self.out):
             return run_rows_in_place(self._source.rows_function(self.evaluate.tensor), len(self.out), v, x)
         return self.evaluate(v[self._first] * v[self._second], x)
 
