@@ -100,7 +100,7 @@ class Algebra:
         self._blade_sets: dict[tuple[int, ...], BladeSet] = {}
         self._tables: dict[str, np.ndarray] = {}
         self._sign_vectors: dict[tuple[str, int], np.ndarray] = {}
-        self._union_plans: dict[tuple[int, int], tuple[BladeSet, np.ndarray, np.ndarray]] = {}
+        self._union_plans: dict[tuple[int, int], tuple[BladeSet, np.ndarray, np.ndarray, np.ndarray]] = {}
         self._grade_plans: dict[tuple[int, tuple[int, ...]], tuple[BladeSet, np.ndarray]] = {}
         self.bilinear_kernels: dict[tuple[str, int, int], BilinearKernel] = {}
         self.sandwich_kernels: dict[tuple[int, int], SandwichKernel] = {}
@@ -177,14 +177,16 @@ class Algebra:
         """All blades of the given grades, e.g. ``CGA.grade_set(1)`` (vectors) or ``(0, 2)`` (rotors...)."""
         return self.blade_set(i for i, g in enumerate(self.grade_of_index) if g in grades)
 
-    def union_plan(self, left: BladeSet, right: BladeSet) -> tuple[BladeSet, np.ndarray, np.ndarray]:
-        """The blade set of a sum, and where each operand's coefficients go in it (cached)."""
+    def union_plan(self, left: BladeSet, right: BladeSet) -> tuple[BladeSet, np.ndarray, np.ndarray, np.ndarray]:
+        """The blade set of a sum, where each operand's coefficients go in it, and which of the right operand's
+        blades the left one lacks (cached)."""
         key = (left.bits, right.bits)
         plan = self._union_plans.get(key)
         if plan is None:
             union = self.blade_set(left.indices + right.indices)
             plan = (union, np.array([union.position(i) for i in left.indices], dtype=np.intp),
-                    np.array([union.position(i) for i in right.indices], dtype=np.intp))
+                    np.array([union.position(i) for i in right.indices], dtype=np.intp),
+                    np.array([i not in left for i in right.indices], dtype=bool))
             self._union_plans[key] = plan
         return plan
 

@@ -105,11 +105,14 @@ class MultiVector:
         if signs is not None and any(s != 1.0 for s in signs):
             array = array * np.array(signs)
         target = algebra.blade_set(indices)
+        rows = to_rows(array)
         if list(target.indices) == indices:  # canonical order, no repeats: a plain transposition
-            return cls(algebra, target, to_rows(array))
+            return cls(algebra, target, rows)
+        if len(target) == len(indices):  # a permutation: one gather of rows
+            return cls(algebra, target, rows[[indices.index(i) for i in target.indices]])
         out = np.zeros((len(target),) + array.shape[:-1], dtype=array.dtype)
-        for col, index in enumerate(indices):  # repeated blades add up
-            out[target.position(index)] += array[..., col]
+        for row, index in zip(rows, indices):  # repeated blades add up
+            out[target.position(index)] += row
         return cls(algebra, target, out)
 
     @classmethod
@@ -386,11 +389,16 @@ class MultiVector:
         ndim = len(broadcast_batch(a.shape[1:], b.shape[1:]))
         if other.type is self.type:
             return self._new(self.type, ufunc(lift(a, ndim), lift(b, ndim)))
-        union, left, right = self.algebra.union_plan(self.type, other.type)
+        union, left, right, only = self.algebra.union_plan(self.type, other.type)
         shape = broadcast_batch(a.shape[1:], b.shape[1:])
-        values = np.zeros((len(union),) + shape, dtype=np.result_type(a, b))
+        a, b = lift(a, len(shape)), lift(b, len(shape))
+        values = np.empty((len(union),) + shape, dtype=np.result_type(a, b))
         values[left] = a
-        values[right] = ufunc(values[right], b)
+        if np.any(only):  # rows of the right operand that the left one lacks
+            values[right[only]] = b[only] if ufunc is np.add else -b[only]
+        if not np.all(only):
+            shared = right[~only]
+            values[shared] = ufunc(values[shared], b[~only])
         return self._new(union, values)
 
     def __neg__(self) -> MultiVector:
