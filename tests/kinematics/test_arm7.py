@@ -116,3 +116,21 @@ def test_bad_input():
         arm7.solve([1, 0, 0], 0.0, -1.0, 0.8)
     with pytest.raises(CGAError, match="non-finite"):
         arm7.solve([np.nan, 0, 0], 0.0, 1.0, 0.8)
+
+
+def test_continuous_motion_and_slerp_between_solutions():
+    d1, d2 = 1.0, 0.8
+    path = np.stack([np.full(20, 0.5), np.linspace(-0.6, 0.6, 20), np.full(20, 0.9)], axis=1)
+    previous, solutions = None, []
+    for wrist in path:
+        previous = arm7.solve(wrist, 0.4, d1, d2, previous=previous)
+        solutions.append(previous)
+    for a, b in zip(solutions, solutions[1:]):  # no sign flips between neighbouring frames
+        assert a.shoulder @ b.shoulder > 0 and a.elbow @ b.elbow > 0
+    shoulder, elbow = arm7.interpolate(solutions[0], solutions[1], np.array([0.0, 1.0]))
+    np.testing.assert_allclose(shoulder, [solutions[0].shoulder, solutions[1].shoulder], atol=1e-12)
+    np.testing.assert_allclose(elbow, [solutions[0].elbow, solutions[1].elbow], atol=1e-12)
+    middle_s, middle_e = arm7.interpolate(solutions[0], solutions[-1], 0.5)
+    np.testing.assert_allclose(np.linalg.norm(middle_s), 1, atol=1e-12)
+    _, wrist = arm7.forward(middle_s, middle_e, d1, d2)
+    assert np.linalg.norm(wrist) <= d1 + d2 + 1e-12  # a pose of the arm between the two

@@ -57,12 +57,15 @@ def _norm(v: np.ndarray) -> np.ndarray:
     return np.linalg.norm(v, axis=-1)
 
 
-def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp: bool = False) -> ArmSolution:
+def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp: bool = False,
+          previous: ArmSolution | None = None) -> ArmSolution:
     """Shoulder and elbow quaternions that put the wrist at ``wrist`` (..., 3) with swivel angle ``swivel``.
 
     Out of reach (|wrist| > d1 + d2 or < |d1 - d2|): with ``strict=True`` a :class:`CGAError` giving the
     distance; with ``clamp=True`` the wrist is moved radially onto the reachable shell; otherwise those entries
-    are NaN and ``valid`` is False.
+    are NaN and ``valid`` is False. With ``previous`` (the solution of the last frame of a motion) the signs of
+    the quaternions are chosen closest to it (q and -q are the same rotation), so that SLERP between frames
+    takes the short way.
     """
     target = coordinates(wrist, "wrist")
     phi = scalars(swivel, "swivel")
@@ -134,11 +137,23 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     q_s = q12 * q3  # eq. 7.33
 
     shoulder, elbow = to_quaternion(q_s), to_quaternion(q_e)
+    if previous is not None:
+        shoulder = shoulder * np.where(np.sum(shoulder * previous.shoulder, axis=-1) < 0, -1.0, 1.0)[..., None]
+        elbow = elbow * np.where(np.sum(elbow * previous.elbow, axis=-1) < 0, -1.0, 1.0)[..., None]
     nan = np.where(valid[..., None], 1.0, np.nan)
     shoulder, elbow = shoulder * nan, elbow * nan
     return ArmSolution(shoulder, elbow, elbow_point * nan, _maybe_float(np.where(valid, np.arccos(c4), np.nan)),
                        _maybe_bool(valid), CGA.multivector(shoulder, blades=QUATERNION_BLADES),
                        CGA.multivector(elbow, blades=QUATERNION_BLADES))
+
+
+def interpolate(start: ArmSolution, end: ArmSolution, t: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Shoulder and elbow quaternions (..., 4) between two IK solutions by SLERP (sec. 7.2.5, ref. [86])."""
+    from cgalab.cga import slerp
+
+    shoulder = to_quaternion(slerp(start.shoulder_versor, end.shoulder_versor, t))
+    elbow = to_quaternion(slerp(start.elbow_versor, end.elbow_versor, t))
+    return shoulder, elbow
 
 
 def forward(shoulder: Any, elbow: Any, d1: Any, d2: Any) -> tuple[np.ndarray, np.ndarray]:
