@@ -11,28 +11,15 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
-import statistics
 import sys
-import time
-from importlib.metadata import version
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 from baselines import arm7_numpy  # noqa: E402
-from engine import cpu_name  # noqa: E402
+from common import median_time, print_machine  # noqa: E402
 from peers_arm7 import KingdonArm  # noqa: E402
 
-
-def median_time(fn, runs: int) -> float:
-    fn()
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -66,9 +53,8 @@ def main() -> None:
     np_batch = median_time(lambda: arm7_numpy.solve(wrist, phi, d1, d2), runs) / n
     kg_batch = median_time(lambda: kingdon.solve(wrist, phi, d1, d2, False), runs) / n
 
-    print(f"machine: {platform.machine()} {cpu_name()}, {platform.system()} {platform.release()}")
-    print(f"python {platform.python_version()}, numpy {np.__version__}, cgalab {version('cgalab')}")
-    print(f"kingdon {version('kingdon')}; medians of {runs} runs; ratios = time per solve, cgalab / peer "
+    print_machine("numpy", "cgalab", "kingdon")
+    print(f"medians of {runs} runs; ratios = time per solve, cgalab / peer "
           "(below 1: cgalab is faster)\n")
     print(f"| {'mode':<22} | {'cgalab solves/s':>16} | {'numpy solves/s':>16} | {'kingdon solves/s':>16} |"
           f" {'/numpy':>7} | {'/kingdon':>8} |")

@@ -14,28 +14,15 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
-import statistics
 import sys
-import time
-from importlib.metadata import version
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from engine import cpu_name, fmt  # noqa: E402 - shared formatting of the engine benchmark
+from common import fmt, median_time, print_machine  # noqa: E402
 
 RNG = np.random.default_rng(1)
 
-
-def median_time(fn, runs: int) -> float:
-    fn()  # warm-up: kernels, numba compilation
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def data(n: int):
@@ -238,9 +225,7 @@ def main() -> None:
             times["clifford"] *= Clifford.scaled_classify
         rows.append((label + (" (clifford*)" if method == "classify" else ""), times))
 
-    print(f"machine: {platform.machine()} {cpu_name()}, {platform.system()} {platform.release()}")
-    print(f"python {platform.python_version()}, numpy {np.__version__}, cgalab {version('cgalab')}, "
-          f"clifford {version('clifford')}, kingdon {version('kingdon')}, numba {version('numba')}")
+    print_machine("numpy", "cgalab", "clifford", "kingdon", "numba")
     print(f"medians of {runs} runs; ratio = cgalab / peer (below 1: cgalab is faster)\n")
     header = (f"| {'operation':<44} | {'cgalab':>10} | {'clifford':>10} | {'kingdon':>10} | {'/clifford':>9} |"
               f" {'/kingdon':>8} |")

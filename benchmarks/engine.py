@@ -12,15 +12,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import statistics
 import subprocess
 import sys
 import textwrap
 import timeit
-from importlib.metadata import version
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+from common import fmt, print_machine  # noqa: E402
 
 RNG = np.random.default_rng(0)
 BATCH = 10**6
@@ -283,9 +284,7 @@ def main() -> None:
     matmul_time = median_seconds(lambda: numpy_rotation_matmul(q, block), repeats=runs, budget=0.3)
     rows.append((f"rotor sandwich on {batch:.0e} points", big))
 
-    print(f"machine: {platform.machine()} {cpu_name()}, {platform.system()} {platform.release()}")
-    print(f"python {platform.python_version()}, numpy {np.__version__}, cgalab {version('cgalab')}, "
-          f"clifford {version('clifford')}, kingdon {version('kingdon')}, numba {version('numba')}")
+    print_machine("numpy", "cgalab", "clifford", "kingdon", "numba")
     print(f"medians of {runs} runs; ratio = cgalab / peer (below 1: cgalab is faster)\n")
     header = f"| {'operation':<34} | {'cgalab':>10} | {'clifford':>10} | {'kingdon':>10} | {'/clifford':>9} | {'/kingdon':>8} |"
     print(header)
@@ -298,25 +297,6 @@ def main() -> None:
           f"cgalab / numpy = {big['cgalab'] / numpy_time:.2f} (target: below 2)")
     print(f"  the same matrix as one matmul on the xyz block: {fmt(matmul_time)}; "
           f"cgalab / numpy = {big['cgalab'] / matmul_time:.2f}")
-
-
-def fmt(seconds: float) -> str:
-    if seconds >= 1:
-        return f"{seconds:.2f} s"
-    if seconds >= 1e-3:
-        return f"{seconds * 1e3:.2f} ms"
-    return f"{seconds * 1e6:.2f} us"
-
-
-def cpu_name() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 if __name__ == "__main__":

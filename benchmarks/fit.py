@@ -13,16 +13,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
-import statistics
 import sys
-import time
-from importlib.metadata import version
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from engine import cpu_name, fmt  # noqa: E402
+from common import fmt, median_time, print_machine  # noqa: E402
 
 RNG = np.random.default_rng(11)
 
@@ -35,15 +31,6 @@ def cap(n: int, sets: int = 0) -> np.ndarray:
     p = np.stack([s * np.cos(phi), s * np.sin(phi), z], axis=-1) * 2.0 + np.array([1.0, -2.0, 0.5])
     return p + 0.01 * RNG.standard_normal(p.shape)
 
-
-def median_time(fn, runs: int) -> float:
-    fn()
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def skspatial_fit(points):
@@ -99,9 +86,7 @@ def main() -> None:
             "scipy": median_time(lambda: [scipy_fit(p) for p in many[:loop_sets]], runs) * n_sets / loop_sets,
         }),
     ]
-    print(f"machine: {platform.machine()} {cpu_name()}, {platform.system()} {platform.release()}")
-    print(f"python {platform.python_version()}, numpy {np.__version__}, cgalab {version('cgalab')}, "
-          f"scikit-spatial {version('scikit-spatial')}, scipy {version('scipy')}")
+    print_machine("numpy", "cgalab", "scikit-spatial", "scipy")
     print(f"medians of {runs} runs; ratios are cgalab / peer (below 1: cgalab is faster)\n")
     header = (f"| {'fit':<30} | {'pratt':>9} | {'geometric':>9} | {'skspatial':>9} | {'scipy':>9} |"
               f" {'pratt/sk':>8} | {'geom/scipy':>10} |")

@@ -1,0 +1,44 @@
+"""Shared helpers of the benchmarks: timing, formatting, and the machine line every report starts with."""
+
+from __future__ import annotations
+
+import platform
+import statistics
+import time
+from importlib.metadata import version
+
+
+def median_time(fn, runs: int) -> float:
+    """Median wall time of ``runs`` calls of ``fn`` after one warm-up call (kernels, JIT compilation)."""
+    fn()
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def fmt(seconds: float) -> str:
+    if seconds >= 1:
+        return f"{seconds:.2f} s"
+    if seconds >= 1e-3:
+        return f"{seconds * 1e3:.2f} ms"
+    return f"{seconds * 1e6:.2f} us"
+
+
+def cpu_name() -> str:
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def print_machine(*packages: str) -> None:
+    """The machine and the versions of Python and of ``packages``."""
+    print(f"machine: {platform.machine()} {cpu_name()}, {platform.system()} {platform.release()}")
+    print(f"python {platform.python_version()}, " + ", ".join(f"{p} {version(p)}" for p in packages))
