@@ -210,3 +210,11 @@ def test_sphere_and_plane_that_do_not_meet_give_an_imaginary_circle():
     assert (z.kind, z.real) == ("circle", False)
     np.testing.assert_allclose(z.center, [0, 0, 2], atol=1e-12)  # the foot of the centre on the plane
     assert z.radius_squared == pytest.approx(1.0 - 4.0)  # r^2 - d^2 < 0
+
+
+def test_plane_broadcasts_normal_and_distance():
+    planes = cga.plane([0, 0, 2], np.array([0.0, 1.0, 2.5]))
+    assert planes.batch_shape == (3,)
+    np.testing.assert_allclose(cga.classify(planes).distance, [0.0, 1.0, 2.5])
+    with pytest.raises(BatchShapeError, match="do not broadcast"):
+        cga.plane(np.ones((2, 3)), np.ones(3))

@@ -41,7 +41,7 @@ from cgalab.cga.basis import (
     restrict,
     scalars,
 )
-from cgalab.errors import CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError
 
 PointLike = Any  # (..., 3) coordinates or a conformal point
 
@@ -133,7 +133,12 @@ def plane(normal: Any, distance: Any) -> MultiVector:
     if np.any(length == 0):
         raise DegenerateError("a plane needs a non-zero normal vector")
     n = n / length[..., None]
-    d = np.broadcast_to(scalars(distance, "distance"), n.shape[:-1])
+    d = scalars(distance, "distance")
+    try:
+        shape = np.broadcast_shapes(n.shape[:-1], d.shape)
+    except ValueError:
+        raise BatchShapeError(f"normal of shape {n.shape} and distance of shape {d.shape} do not broadcast") from None
+    n, d = np.broadcast_to(n, shape + (3,)), np.broadcast_to(d, shape)
     return CGA.multivector(np.concatenate([n, d[..., None]], axis=-1), blades=(*EUCLIDEAN, "einf"))
 
 
