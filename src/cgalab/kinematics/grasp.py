@@ -95,7 +95,7 @@ def plan(object_points: Any, gripper_center: Any, gripper_a: Any, gripper_b: Any
     gripper_plane = standard(plane_through(p_h, gripper_a, gripper_b))  # eq. 6.28
     gripper = sphere(p_h, r) ^ gripper_plane  # eq. 6.27, 6.29
     # 6.3.4 translation and rotation
-    target, start = classify(grasping), classify(gripper)
+    target = classify(grasping)
     p_t = target.center
     l_t = point(p_h) ^ point(p_t) ^ einf  # eq. 6.30
     distance = float(abs(l_t))
