@@ -134,3 +134,21 @@ def test_continuous_motion_and_slerp_between_solutions():
     np.testing.assert_allclose(np.linalg.norm(middle_s), 1, atol=1e-12)
     _, wrist = arm7.forward(middle_s, middle_e, d1, d2)
     assert np.linalg.norm(wrist) <= d1 + d2 + 1e-12  # a pose of the arm between the two
+
+
+def test_full_goal_pose_and_euler_angles():
+    from scipy.spatial.transform import Rotation
+
+    from cgalab import cga
+
+    rng = np.random.default_rng(11)
+    wrist, phi, d1, d2 = random_reachable(50)
+    hand = rng.standard_normal((50, 4))
+    hand /= np.linalg.norm(hand, axis=1, keepdims=True)
+    arm, wrist_q = arm7.solve_pose(wrist, hand, phi, d1, d2)
+    total = cga.quaternion(arm.shoulder) * cga.quaternion(arm.elbow) * cga.quaternion(wrist_q)
+    composed = cga.to_quaternion(total)
+    np.testing.assert_allclose(np.abs(np.sum(composed * hand, axis=1)), 1, atol=1e-12)  # Qs Qe Qw = Qh (+-)
+    angles = arm7.euler_zyx(arm.shoulder)
+    np.testing.assert_allclose(angles, Rotation.from_quat(arm.shoulder, scalar_first=True).as_euler("ZYX"),
+                               atol=1e-10)

@@ -147,6 +147,35 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
                        CGA.multivector(elbow, blades=QUATERNION_BLADES))
 
 
+def solve_pose(wrist: Any, hand: Any, swivel: Any, d1: Any, d2: Any, **options: Any) -> tuple[ArmSolution, np.ndarray]:
+    """A full goal pose: the arm for the wrist position (:func:`solve`) and the wrist joint's quaternion.
+
+    ``hand`` is the hand's orientation in the shoulder frame, (w, x, y, z) (..., 4). The spherical wrist joint
+    turns the forearm frame Qs Qe onto it: Qw = ~(Qs Qe) Qh, so that Qs Qe Qw = Qh (the thesis leaves the hand's
+    orientation out, sec. 7.2; this is the wrist's 3 DOF as IKAN solves them).
+    """
+    arm = solve(wrist, swivel, d1, d2, **options)
+    goal = quaternion(hand)
+    forearm = quaternion(np.nan_to_num(arm.shoulder)) * quaternion(np.nan_to_num(arm.elbow))
+    wrist_q = to_quaternion(~forearm * goal)
+    wrist_q = wrist_q * np.where(wrist_q[..., :1] < 0, -1.0, 1.0)
+    return arm, wrist_q * np.where(np.asarray(arm.valid)[..., None], 1.0, np.nan)
+
+
+def euler_zyx(q: Any) -> np.ndarray:
+    """Intrinsic z-y'-x'' (yaw, pitch, roll) angles (..., 3) of unit quaternions (w, x, y, z) (..., 4).
+
+    The documented joint-angle convention for the shoulder and wrist: R = Rz(yaw) Ry(pitch) Rx(roll), as
+    ``scipy.spatial.transform.Rotation.as_euler("ZYX")``. The elbow is one angle, ``ArmSolution.elbow_angle``.
+    """
+    q = np.asarray(q, dtype=float)
+    w, x, y, z = (q[..., k] for k in range(4))
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
+    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    return np.stack([yaw, pitch, roll], axis=-1)
+
+
 def interpolate(start: ArmSolution, end: ArmSolution, t: Any) -> tuple[np.ndarray, np.ndarray]:
     """Shoulder and elbow quaternions (..., 4) between two IK solutions by SLERP (sec. 7.2.5, ref. [86])."""
     from cgalab.cga import slerp
