@@ -1,0 +1,43 @@
+"""Feasible swivel intervals under joint limits, checked by brute force over the swivel angle."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cgalab.errors import CGAError
+from cgalab.kinematics.limits import JointLimits, feasible_swivel, within_limits
+
+
+def inside_intervals(phi, intervals):
+    result = np.zeros(phi.shape, bool)
+    for start, end in intervals:
+        result |= (phi >= start) & (phi <= end) if start <= end else (phi >= start) | (phi <= end)
+    return result
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_intervals_match_brute_force(seed):
+    rng = np.random.default_rng(seed)
+    d1, d2 = 1.0, 0.8
+    direction = rng.standard_normal(3)
+    wrist = direction / np.linalg.norm(direction) * rng.uniform(0.5, 1.6)
+    limits = JointLimits(shoulder=[[-2.0, 2.0], [-0.9, 1.2], [-1.5, 1.0]])
+    hand = rng.standard_normal(4)
+    limits_with_wrist = JointLimits(shoulder=limits.shoulder, wrist=[[-1.5, 1.5], [-1.0, 1.0], [-2.5, 2.5]])
+    for lim, h in ((limits, None), (limits_with_wrist, hand / np.linalg.norm(hand))):
+        intervals = feasible_swivel(wrist, d1, d2, lim, hand=h)
+        fine = np.linspace(0, 2 * np.pi, 20_000, endpoint=False)
+        truth = within_limits(wrist, fine, d1, d2, lim, hand=h)
+        ours = inside_intervals(fine, intervals)
+        boundary = np.zeros_like(truth)  # points within 1e-9 of a boundary may go either way
+        for start, end in intervals:
+            boundary |= (np.abs(fine - start) < 1e-9) | (np.abs(fine - end) < 1e-9)
+        assert np.all((ours == truth) | boundary)
+
+
+def test_no_limits_whole_circle_and_impossible_limits():
+    assert feasible_swivel([0.5, 0.3, 0.9], 1.0, 0.8, JointLimits()) == [(0.0, 2 * np.pi)]
+    assert feasible_swivel([0.5, 0.3, 0.9], 1.0, 0.8, JointLimits(elbow=(3.0, 3.1))) == []
+    with pytest.raises(CGAError, match="hand orientation"):
+        feasible_swivel([0.5, 0.3, 0.9], 1.0, 0.8, JointLimits(wrist=[[-1, 1]] * 3))
