@@ -104,3 +104,13 @@ def test_exp_and_log_reject_bad_input():
     e4 = Algebra(4)
     with pytest.raises(CGAError, match="not unique"):
         (0.7 * e4.blade("e1^e2") + 0.7 * e4.blade("e3^e4")).exp().log()
+
+
+def test_numerically_singular_element_is_rejected():
+    """Found by hypothesis: equal coefficients on these 22 blades give a singular element whose determinant
+    rounds to a small non-zero number; the inverse must refuse it, not return garbage."""
+    names = ("1 e1 e2 e3 einf e0 e1^e2 e1^e3 e1^e0 e2^einf e2^e0 e3^einf e1^e2^einf e1^e2^e0 e1^e3^einf "
+             "e2^e3^einf e2^e3^e0 e3^einf^e0 e1^e2^e3^e0 e1^e3^einf^e0 e2^e3^einf^e0 e1^e2^e3^einf^e0").split()
+    element = CGA.multivector({name: 1.765625 for name in names})
+    with pytest.raises(NotInvertibleError):
+        element.inverse()

@@ -32,9 +32,10 @@ _SINGULAR = 1e-12
 
 
 def _scale(a: MultiVector) -> np.ndarray | float:
+    """The sum of |coefficients|: a bound on the size of every product of A with itself, for tolerances."""
     if a.values.dtype == object:
         return 1.0
-    return a.max_abs()
+    return np.sum(np.abs(a.values), axis=0) if len(a.type) else np.zeros(a.batch_shape)
 
 
 def _check_denominator(a: MultiVector, denominator, degree: int, why: str) -> None:
@@ -94,7 +95,21 @@ def inverse(a: MultiVector) -> MultiVector:
         return _inverse_by_solve(a)
     denominator = (a * numerator).scalar()
     _check_denominator(a, denominator, degree, "its determinant is zero (a zero divisor)")
-    return numerator / denominator
+    result = numerator / denominator
+    _check_result(a, result)
+    return result
+
+
+def _check_result(a: MultiVector, result: MultiVector) -> None:
+    """A posteriori: A A^-1 must be 1. A nearly singular A passes the determinant test but fails this one."""
+    if a.values.dtype == object:
+        return
+    residual = (a * result - 1.0).max_abs()
+    if np.any(~(residual <= 1e-6)):
+        bad = ~(residual <= 1e-6)
+        where = "" if np.ndim(bad) == 0 else f" ({int(np.sum(bad))} of {np.size(bad)} batch entries)"
+        raise NotInvertibleError(f"{a._describe()} has no inverse{where}: it is numerically singular "
+                                 f"(A A^-1 differs from 1 by {float(np.max(residual)):.3g})")
 
 
 def _inverse_by_solve(a: MultiVector) -> MultiVector:
@@ -104,7 +119,11 @@ def _inverse_by_solve(a: MultiVector) -> MultiVector:
     matrix = np.einsum("kij,...i->...kj", algebra.table("geometric"), dense)
     unit = np.zeros(algebra.size)
     unit[0] = 1.0
-    determinant = np.linalg.det(matrix)
-    _check_denominator(a, determinant, algebra.size, "its left-multiplication matrix is singular")
+    singular = ~(np.linalg.cond(matrix) < 1e12)
+    if np.any(singular):
+        where = "" if np.ndim(singular) == 0 else f" ({int(np.sum(singular))} of {np.size(singular)} batch entries)"
+        raise NotInvertibleError(f"{a._describe()} has no inverse{where}: its left-multiplication matrix is singular")
     solution = np.linalg.solve(matrix, np.broadcast_to(unit, dense.shape)[..., None])[..., 0]
-    return algebra.from_dense(solution).prune(0.0)
+    result = algebra.from_dense(solution).prune(0.0)
+    _check_result(a, result)
+    return result
