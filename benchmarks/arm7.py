@@ -2,8 +2,8 @@
 
 Solves per second for one target at a time and for a batch of 10**6 targets, same inputs, results checked
 against each other first: cgalab, the conventional NumPy baseline, and the same CGA algorithm written with
-kingdon (``peers_arm7.py``), and the conventional C baseline (``baselines/arm7.c``). (clifford and the compiled
-cgalab path are still to come.)
+kingdon and with clifford (``peers_arm7.py``), and the conventional C baseline (``baselines/arm7.c``). (The
+compiled cgalab path comes with the compiler issue.)
 
 Run: ``.venv/bin/python benchmarks/arm7.py [--quick]``.
 """
@@ -19,7 +19,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 from baselines import arm7_c, arm7_numpy  # noqa: E402
 from common import median_time, print_machine  # noqa: E402
-from peers_arm7 import KingdonArm  # noqa: E402
+from peers_arm7 import CliffordArm, KingdonArm  # noqa: E402
 
 
 
@@ -53,6 +53,10 @@ def main() -> None:
     cga_batch = median_time(lambda: arm7.solve(wrist, phi, d1, d2), runs) / n
     np_batch = median_time(lambda: arm7_numpy.solve(wrist, phi, d1, d2), runs) / n
     kg_batch = median_time(lambda: kingdon.solve(wrist, phi, d1, d2, False), runs) / n
+    clifford = CliffordArm()
+    assert np.allclose(clifford.solve(wrist[0], phi[0], d1, d2)[2], ours.elbow_point[0], atol=1e-9)
+    cl_single = median_time(lambda: [clifford.solve(wrist[i], phi[i], d1, d2) for i in range(singles)],
+                            runs) / singles
     solve_c = arm7_c.load()
     assert np.allclose(solve_c(wrist[:1000], phi[:1000], d1, d2)[2], ours.elbow_point, atol=1e-12)
     c_batch = median_time(lambda: solve_c(wrist, phi, d1, d2), runs) / n
@@ -66,6 +70,8 @@ def main() -> None:
     for mode, c, p, k in ((("one target per call"), cga_single, np_single, kg_single),
                           (f"batch of {n:.0e}", cga_batch, np_batch, kg_batch)):
         print(f"| {mode:<22} | {1 / c:>16,.0f} | {1 / p:>16,.0f} | {1 / k:>16,.0f} | {c / p:>7.2f} | {c / k:>8.2f} |")
+    print(f"\nclifford (no batch type: one target per call, a batch is a loop): {1 / cl_single:,.0f} solves/s; "
+          f"cgalab / clifford = {cga_single / cl_single:.2f} one at a time, {cga_batch / cl_single:.4f} batched")
     print(f"\nconventional C baseline (baselines/arm7.c, gcc -O3, batch loop): {1 / c_batch:,.0f} solves/s, "
           f"{c_batch * 1e9:.0f} ns per solve; cgalab batch / C = {cga_batch / c_batch:.1f}")
 

@@ -58,3 +58,45 @@ class KingdonArm:
         q_s = q12 * q3  # eq. 7.33
         elbow = np.stack([p_e.e1, p_e.e2, p_e.e3], axis=-1)
         return q_s, q_e, elbow
+
+
+class CliffordArm:
+    """The same steps with clifford's conformal model (g3c). clifford has no batch type: one target per call."""
+
+    def __init__(self):
+        from clifford import g3c
+
+        self.g = g3c
+        self.i = -g3c.e23  # i = e3^e2
+        self.k = -g3c.e12  # k = e2^e1
+
+    def solve(self, wrist, phi, d1, d2):
+        g = self.g
+        einf, eo = g.einf, g.eo
+        p_w = g.up(wrist[0] * g.e1 + wrist[1] * g.e2 + wrist[2] * g.e3)
+        p_z = g.up(g.e3)
+        l_sw = (eo ^ p_w ^ einf).dual()  # eq. 7.10
+        q_sw = np.cos(phi / 2) + l_sw * (np.sin(phi / 2) / abs(l_sw))  # eq. 7.11
+        swivel = q_sw * (eo ^ p_z ^ p_w ^ einf).dual() * ~q_sw  # eq. 7.13-7.14
+        s1 = p_w - 0.5 * d2 * d2 * einf  # eq. 7.15
+        s2 = eo - 0.5 * d1 * d1 * einf
+        x = ((s1 ^ s2) ^ swivel).dual()  # eq. 7.16-7.17
+        root = np.sqrt(max(float((x | x)[()]), 0.0))  # eq. 6.11
+        v = einf | x
+        w = v / float((v | v)[()])
+        middle = (x * w)(1)
+        p_e = middle - root * w
+        p_e = p_e / -float((p_e | einf)[()])
+        upper = (eo ^ p_e ^ einf).dual()  # eq. 7.18-7.22
+        fore = (p_e ^ p_w ^ einf).dual()
+        c4 = min(max(-float((upper | fore)[()]) / (d1 * d2), -1.0), 1.0)
+        q_e = np.sqrt((1 + c4) / 2) - np.sqrt((1 - c4) / 2) * self.i
+        p_ze = g.up(d1 * g.e3)  # eq. 7.23-7.27
+        middle_line = (eo ^ p_ze ^ p_e ^ einf).dual() ^ (p_ze - p_e)
+        q12 = middle_line / abs(middle_line)
+        plane_yz2 = q12 * g.e1 * ~q12  # eq. 7.28-7.32
+        c3 = min(max(float((plane_yz2 | swivel)[()]) / abs(swivel), -1.0), 1.0)
+        side = -np.sign(float((plane_yz2 | p_w)[()]))
+        q3 = np.sqrt((1 + c3) / 2) + side * np.sqrt((1 - c3) / 2) * self.k
+        q_s = q12 * q3  # eq. 7.33
+        return q_s, q_e, p_e.value[1:4]
