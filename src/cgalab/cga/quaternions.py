@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.multivector import to_rows
 from cgalab.cga.basis import coefficients, euclidean_part, require_cga, restrict, scalars
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError
 
@@ -50,7 +51,8 @@ def quaternion(wxyz: Any) -> MultiVector:
         raise BatchShapeError(f"quaternions have shape (..., 4) in (w, x, y, z) order, got {q.shape}")
     if not np.all(np.isfinite(q)):
         raise CGAError("quaternion contains non-finite values")
-    return CGA.multivector(q, blades=_QUATERNION)
+    w, x, y, z = to_rows(q)  # i = e3^e2 = -e2^e3, j = e1^e3, k = e2^e1 = -e1^e2 on the canonical blades
+    return CGA.from_rows(np.stack([w, -z, y, -x]), ("1", "e1^e2", "e1^e3", "e2^e3"))
 
 
 def to_quaternion(q: MultiVector) -> np.ndarray:

@@ -90,8 +90,11 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
             target = direction * np.clip(reach, low, high)[..., None]
             outside = np.zeros(shape, bool)
     valid = ~outside
-    target = np.where(valid[..., None], target, np.array([0.0, 0.0, 1.0]) * (d1 + d2)[..., None] * 0.5)
-    target = np.where(_norm(target)[..., None] > 0, target, np.array([0.0, 0.0, 1.0]) * np.abs(d1 - d2)[..., None])
+    if not np.all(valid):  # placeholders keep the arithmetic finite; those entries become NaN at the end
+        target = np.where(valid[..., None], target, np.array([0.0, 0.0, 1.0]) * (d1 + d2)[..., None] * 0.5)
+    if np.any(reach == 0):
+        target = np.where((reach == 0)[..., None], np.array([0.0, 0.0, 1.0]) * np.abs(d1 - d2)[..., None], target)
+    reach = _norm(target)
 
     p_w = point(target)
     # 7.2.1 the swivel plane through e0, P_z and P_w, turned by phi about the shoulder-wrist line
@@ -109,9 +112,10 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     _, p_e = dissect(pair, strict=False)  # eq. 6.11: the point whose swivel angle is phi
     elbow_point = down(p_e)
     degenerate = ~np.isfinite(elbow_point).all(axis=-1)  # stretched/folded: a circle of radius 0
-    center = u * ((d1 * d1 - d2 * d2 + reach**2) / (2 * np.where(reach > 0, reach, 1)))[..., None]
-    elbow_point = np.where(degenerate[..., None], center, elbow_point)
-    p_e = point(elbow_point)
+    if np.any(degenerate):
+        center = u * ((d1 * d1 - d2 * d2 + reach**2) / (2 * reach))[..., None]
+        elbow_point = np.where(degenerate[..., None], center, elbow_point)
+        p_e = point(elbow_point)
     # 7.2.3 the elbow quaternion from the angle between upper arm and forearm
     upper = (e0 ^ p_e ^ einf).dual()  # eq. 7.18
     fore = (p_e ^ p_w ^ einf).dual()  # eq. 7.19
@@ -124,10 +128,13 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     at_rest = _norm(elbow_point - np.array([0.0, 0.0, 1.0]) * d1[..., None]) <= 1e-9 * d1
     opposite = _norm(elbow_point + np.array([0.0, 0.0, 1.0]) * d1[..., None]) <= 1e-9 * d1
     plain = ~(at_rest | opposite) & (size > 0)
-    q12_values = to_quaternion(middle / np.where(plain, size, 1.0))  # eq. 7.27
-    q12_values = np.where(plain[..., None], q12_values, np.where(opposite[..., None], [0.0, 1.0, 0, 0],
-                                                                 [1.0, 0, 0, 0]))
-    q12 = quaternion(q12_values)
+    q12 = middle / np.where(plain, size, 1.0)  # eq. 7.27
+    if not np.all(plain):
+        q12_values = np.where(plain[..., None], to_quaternion(q12),
+                              np.where(opposite[..., None], [0.0, 1.0, 0, 0], [1.0, 0, 0, 0]))
+        q12 = quaternion(q12_values)
+    else:
+        q12 = quaternion(to_quaternion(q12))  # the middle line through the origin is a pure quaternion
     # 7.2.5 rotate about the local z axis until the forearm reaches the wrist
     plane_yz2 = apply(q12, e1)  # eq. 7.28-7.29
     c3 = np.clip(np.asarray((plane_yz2 | swivel_plane).scalar()) / np.asarray(abs(swivel_plane)), -1.0, 1.0)
