@@ -8,6 +8,13 @@ shape mismatch, ...), so ``except ValueError`` keeps working in code that does n
 from __future__ import annotations
 
 
+def batch_entries(mask) -> str:
+    """The text ' (k of n batch entries)' for a boolean mask of offending entries, or '' for a single entry."""
+    import numpy as np
+
+    return "" if np.ndim(mask) == 0 else f" ({int(np.sum(mask))} of {np.size(mask)} batch entries)"
+
+
 class CGAError(Exception):
     """Base class of every error raised by cgalab on bad input."""
 

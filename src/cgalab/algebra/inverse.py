@@ -22,7 +22,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from cgalab.errors import NotInvertibleError
+from cgalab.algebra.multivector import per_blade
+from cgalab.errors import NotInvertibleError, batch_entries
 
 if TYPE_CHECKING:
     from cgalab.algebra.multivector import MultiVector
@@ -44,8 +45,7 @@ def _check_denominator(a: MultiVector, denominator, degree: int, why: str) -> No
     scale = _scale(a)
     singular = np.abs(denominator) <= _SINGULAR * np.maximum(scale, 1e-300) ** degree
     if np.any(singular):
-        where = "" if np.ndim(singular) == 0 else f" ({int(np.sum(singular))} of {np.size(singular)} batch entries)"
-        raise NotInvertibleError(f"{a._describe()} has no inverse{where}: {why}")
+        raise NotInvertibleError(f"{a._describe()} has no inverse{batch_entries(singular)}: {why}")
 
 
 def versor_inverse(a: MultiVector) -> MultiVector:
@@ -57,7 +57,7 @@ def versor_inverse(a: MultiVector) -> MultiVector:
 
 def _negate_grades(x: MultiVector, *grades: int) -> MultiVector:
     signs = np.array([-1.0 if x.algebra.grade_of_index[i] in grades else 1.0 for i in x.type.indices])
-    return x._new(x.type, x.values * signs.reshape(signs.shape + (1,) * (x.values.ndim - 1)))
+    return x._new(x.type, x.values * per_blade(signs, x.values))
 
 
 def _is_scalar(x: MultiVector, reference: MultiVector) -> bool:
@@ -106,9 +106,8 @@ def _check_result(a: MultiVector, result: MultiVector) -> None:
         return
     residual = (a * result - 1.0).max_abs()
     if np.any(~(residual <= 1e-6)):
-        bad = ~(residual <= 1e-6)
-        where = "" if np.ndim(bad) == 0 else f" ({int(np.sum(bad))} of {np.size(bad)} batch entries)"
-        raise NotInvertibleError(f"{a._describe()} has no inverse{where}: it is numerically singular "
+        raise NotInvertibleError(f"{a._describe()} has no inverse{batch_entries(~(residual <= 1e-6))}: it is "
+                                 "numerically singular "
                                  f"(A A^-1 differs from 1 by {float(np.max(residual)):.3g})")
 
 
@@ -121,8 +120,8 @@ def _inverse_by_solve(a: MultiVector) -> MultiVector:
     unit[0] = 1.0
     singular = ~(np.linalg.cond(matrix) < 1e12)
     if np.any(singular):
-        where = "" if np.ndim(singular) == 0 else f" ({int(np.sum(singular))} of {np.size(singular)} batch entries)"
-        raise NotInvertibleError(f"{a._describe()} has no inverse{where}: its left-multiplication matrix is singular")
+        raise NotInvertibleError(f"{a._describe()} has no inverse{batch_entries(singular)}: its left-multiplication "
+                                 "matrix is singular")
     solution = np.linalg.solve(matrix, np.broadcast_to(unit, dense.shape)[..., None])[..., 0]
     result = algebra.from_dense(solution).prune(0.0)
     _check_result(a, result)

@@ -549,7 +549,7 @@ class MultiVector:
 
 
 def unwrap(value: Any) -> Any:
-    """A 0-d array or NumPy scalar as a plain Python number (or object); arrays of a batch unchanged."""
+    """A 0-d array or NumPy scalar as a plain Python number, bool, string or object; arrays of a batch unchanged."""
     if isinstance(value, (np.ndarray, np.generic)) and np.ndim(value) == 0:
         return value.item()
     return value

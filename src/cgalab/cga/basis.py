@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.errors import BatchShapeError, CGAError
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, batch_entries
 
 e1, e2, e3, einf, e0 = CGA.e1, CGA.e2, CGA.e3, CGA.einf, CGA.e0
 #: The pseudoscalar e1^e2^e3^einf^e0, I^2 = -1.
@@ -55,7 +55,7 @@ def euclidean(x: Any, name: str = "x") -> MultiVector:
 
 def euclidean_part(x: MultiVector) -> np.ndarray:
     """The (e1, e2, e3) coefficients of a multivector, shape batch + (3,)."""
-    return np.stack(np.broadcast_arrays(*(np.asarray(x[b], dtype=float) for b in EUCLIDEAN)), axis=-1)
+    return coefficients(x, EUCLIDEAN)
 
 
 def coefficients(x: MultiVector, blades: tuple[str, ...]) -> np.ndarray:
@@ -93,9 +93,6 @@ def require_cga(x: Any, name: str) -> MultiVector:
 
 def check_nonzero(x: MultiVector, scale: Any, what: str) -> None:
     """Raise :class:`~cgalab.errors.DegenerateError` where ``x`` vanishes relative to ``scale``."""
-    from cgalab.errors import DegenerateError
-
     bad = x.coefficient_norm() <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
     if np.any(bad):
-        where = "" if np.ndim(bad) == 0 else f" ({int(np.sum(bad))} of {np.size(bad)} batch entries)"
-        raise DegenerateError(f"{what}{where}")
+        raise DegenerateError(f"{what}{batch_entries(bad)}")

@@ -24,7 +24,7 @@ import numpy as np
 
 from cgalab.algebra import MultiVector
 from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, require_cga
-from cgalab.errors import CGAError, ImaginaryError
+from cgalab.errors import CGAError, ImaginaryError, batch_entries
 
 KINDS = ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point", "tangent", "direction", "none")
 
@@ -306,7 +306,6 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
     opns = pp.undual() if representation == "standard" else pp
     first, second, real = _pair_points(opns)
     if strict and not np.all(real):
-        where = "" if np.ndim(real) == 0 else f" ({int(np.sum(~real))} of {np.size(real)} batch entries)"
-        raise ImaginaryError(f"dissect: the point pair is imaginary{where}; its spheres do not meet "
+        raise ImaginaryError(f"dissect: the point pair is imaginary{batch_entries(~real)}; its spheres do not meet "
                              "(pass strict=False for NaN entries instead)")
     return first, second

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import MultiVector
+from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import TOLERANCE, VECTOR, einf, euclidean_part, require_cga, restrict
 from cgalab.cga.entities import as_point
 from cgalab.errors import CGAError
@@ -44,22 +45,22 @@ def normalize_plane(p: MultiVector, name: str = "plane") -> MultiVector:
 def distance(a: Any, b: Any) -> Any:
     """Euclidean distance of two points, sqrt(-2 P . Q) (eq. 5.11); points as coordinates or conformal points."""
     p, q = normalize_round(as_point(a, "a"), "a"), normalize_round(as_point(b, "b"), "b")
-    return _float(np.sqrt(np.maximum(-2.0 * _inner(p, q), 0.0)))
+    return unwrap(np.sqrt(np.maximum(-2.0 * _inner(p, q), 0.0)))
 
 
 def signed_distance(x: Any, plane: MultiVector) -> Any:
     """Signed distance P . pi = x . n - d of a point from a plane (eq. 5.12): positive on the normal's side."""
-    return _float(_inner(normalize_round(as_point(x, "x"), "x"), normalize_plane(plane)))
+    return unwrap(_inner(normalize_round(as_point(x, "x"), "x"), normalize_plane(plane)))
 
 
 def plane_sphere_distance(plane: MultiVector, sphere: MultiVector) -> Any:
     """pi . S = n . s - d (eq. 5.13): signed distance of the sphere's centre from the plane."""
-    return _float(_inner(normalize_plane(plane), normalize_round(sphere)))
+    return unwrap(_inner(normalize_plane(plane), normalize_round(sphere)))
 
 
 def sphere_product(s1: MultiVector, s2: MultiVector) -> Any:
     """S1 . S2 of normalised spheres: (r1^2 + r2^2 - |s2 - s1|^2) / 2 (eq. 5.14)."""
-    return _float(_inner(normalize_round(s1, "s1"), normalize_round(s2, "s2")))
+    return unwrap(_inner(normalize_round(s1, "s1"), normalize_round(s2, "s2")))
 
 
 def side(x: Any, sphere: MultiVector, tolerance: float = TOLERANCE) -> Any:
@@ -70,14 +71,12 @@ def side(x: Any, sphere: MultiVector, tolerance: float = TOLERANCE) -> Any:
     s = normalize_round(sphere)
     value = 2.0 * _inner(normalize_round(as_point(x, "x"), "x"), s)
     r2 = np.asarray((s * s).scalar(), dtype=float)
-    result = np.where(np.abs(value) <= tolerance * (1.0 + np.abs(r2)), 0, np.sign(value)).astype(int)
-    return int(result) if result.ndim == 0 else result
+    return unwrap(np.where(np.abs(value) <= tolerance * (1.0 + np.abs(r2)), 0, np.sign(value)).astype(int))
 
 
 def inside(x: Any, sphere: MultiVector, tolerance: float = TOLERANCE) -> Any:
     """Is the point strictly inside the sphere (eq. 5.15)?"""
-    result = np.asarray(side(x, sphere, tolerance)) > 0
-    return bool(result) if result.ndim == 0 else result
+    return unwrap(np.asarray(side(x, sphere, tolerance)) > 0)
 
 
 def angle(o1: MultiVector, o2: MultiVector) -> Any:
@@ -94,8 +93,4 @@ def angle(o1: MultiVector, o2: MultiVector) -> Any:
     if np.any(aa == 0) or np.any(bb == 0):
         raise CGAError("angle: one of the objects has zero magnitude")
     cosine = ab / (np.sign(aa) * np.sqrt(np.abs(aa) * np.abs(bb)))
-    return _float(np.arccos(np.clip(cosine, -1.0, 1.0)))
-
-
-def _float(value: np.ndarray) -> Any:
-    return float(value) if np.ndim(value) == 0 else value
+    return unwrap(np.arccos(np.clip(cosine, -1.0, 1.0)))

@@ -9,8 +9,9 @@ import numpy as np
 from cgalab import cga
 from cgalab.fit.accumulate import check_points
 from cgalab.fit.geometric import plane_pca
-from cgalab.fit.result import FitResult, scalar_or_array
-from cgalab.fit.spheres import METHODS, fit_vector
+from cgalab.algebra.multivector import unwrap
+from cgalab.fit.result import FitResult
+from cgalab.fit.spheres import check_method, fit_vector
 
 
 def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult:
@@ -21,9 +22,8 @@ def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
     standard form Z = S ^ pi of the sphere with that centre and radius and the plane (eq. 2.28). Residuals are
     the distances of the points from the circle.
     """
+    check_method(method)
     x, w = check_points(points, weights, minimum=3)
-    if method not in METHODS:
-        fit_vector(x, w, method, allow_plane=False)  # raises the unknown-method error
     normal, distance = plane_pca(x, w)
     # an orthonormal frame (u, v) of the plane, so that in-plane coordinates are x . u, x . v
     helper = np.where(np.abs(normal[..., :1]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
@@ -41,5 +41,5 @@ def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
         return np.sqrt((in_plane - radius[..., None]) ** 2 + height**2)
 
     vector = cga.sphere(center, radius) ^ cga.plane(normal, distance)
-    return FitResult(scalar_or_array(np.full(radius.shape, "circle")), center, scalar_or_array(radius), normal,
-                     scalar_or_array(distance), vector, residuals, w, method)
+    return FitResult(unwrap(np.full(radius.shape, "circle")), center, unwrap(radius), normal,
+                     unwrap(distance), vector, residuals, w, method)

@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.multivector import unwrap
+
 
 class FitResult:
     """A fitted sphere, plane or circle. Parameters that do not apply are NaN.
@@ -53,15 +55,8 @@ class FitResult:
     @property
     def rms(self) -> Any:
         w = self._weights
-        return scalar_or_array(np.sqrt(np.sum(w * self.residuals**2, axis=-1) / np.sum(w, axis=-1)))
+        return unwrap(np.sqrt(np.sum(w * self.residuals**2, axis=-1) / np.sum(w, axis=-1)))
 
     def __repr__(self) -> str:
         return (f"FitResult(kind={self.kind!r}, center={self.center!r}, radius={self.radius!r}, "
                 f"normal={self.normal!r}, distance={self.distance!r}, method={self.method!r})")
-
-
-def scalar_or_array(value: Any) -> Any:
-    array = np.asarray(value)
-    if array.ndim == 0:
-        return str(array) if array.dtype.kind in "US" else float(array)
-    return array

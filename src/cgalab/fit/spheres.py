@@ -11,7 +11,8 @@ from cgalab.errors import CGAError, DegenerateError
 from cgalab.fit import solvers
 from cgalab.fit.accumulate import accumulator, check_points, normalise
 from cgalab.fit.geometric import plane_pca, refine_sphere
-from cgalab.fit.result import FitResult, scalar_or_array
+from cgalab.algebra.multivector import unwrap
+from cgalab.fit.result import FitResult
 
 METHODS = ("thesis-linear", "thesis-eigen", "pratt", "geometric")
 # In normalised units (unit RMS radius), a solution whose e0 coefficient is below this fraction of its normal is a
@@ -40,10 +41,14 @@ def _parameters(s: np.ndarray) -> dict[str, np.ndarray]:
     return {"flat": flat, "center": center, "radius_squared": radius_squared, "normal": normal, "distance": distance}
 
 
-def fit_vector(x: np.ndarray, w: np.ndarray, method: str, allow_plane: bool) -> dict[str, np.ndarray]:
-    """Fit spheres (and planes) to (..., N, d) points; parameters in the original coordinates."""
+def check_method(method: str) -> None:
     if method not in METHODS:
         raise CGAError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+
+
+def fit_vector(x: np.ndarray, w: np.ndarray, method: str, allow_plane: bool) -> dict[str, np.ndarray]:
+    """Fit spheres (and planes) to (..., N, d) points; parameters in the original coordinates."""
+    check_method(method)
     if method == "thesis-eigen":  # faithful: no normalisation
         params = _parameters(_algebraic(x, w, method))
         mean, spread = np.zeros(x.shape[:-2] + (x.shape[-1],)), np.ones(x.shape[:-2])
@@ -90,8 +95,8 @@ def _result(x: np.ndarray, w: np.ndarray, p: dict[str, np.ndarray], method: str)
         return np.where(flat[..., None], to_plane, to_sphere)
 
     kind = np.where(flat, "plane", "sphere")
-    return FitResult(scalar_or_array(kind), np.asarray(p["center"]), scalar_or_array(p["radius"]),
-                     np.asarray(p["normal"]), scalar_or_array(p["distance"]), _standard_form(flat, p), residuals, w,
+    return FitResult(unwrap(kind), np.asarray(p["center"]), unwrap(p["radius"]),
+                     np.asarray(p["normal"]), unwrap(p["distance"]), _standard_form(flat, p), residuals, w,
                      method)
 
 

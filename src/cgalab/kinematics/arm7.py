@@ -32,7 +32,8 @@ import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
-from cgalab.cga.basis import coordinates, scalars
+from cgalab.algebra.multivector import unwrap
+from cgalab.cga.basis import coordinates, euclidean_part, scalars
 from cgalab.errors import CGAError
 
 I_UNIT = CGA.blade("e3^e2")  # quaternion i: rotation about x (eq. 3.12)
@@ -149,8 +150,8 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
         elbow = elbow * np.where(np.sum(elbow * previous.elbow, axis=-1) < 0, -1.0, 1.0)[..., None]
     nan = np.where(valid[..., None], 1.0, np.nan)
     shoulder, elbow = shoulder * nan, elbow * nan
-    return ArmSolution(shoulder, elbow, elbow_point * nan, _maybe_float(np.where(valid, np.arccos(c4), np.nan)),
-                       _maybe_bool(valid), CGA.multivector(shoulder, blades=QUATERNION_BLADES),
+    return ArmSolution(shoulder, elbow, elbow_point * nan, unwrap(np.where(valid, np.arccos(c4), np.nan)),
+                       unwrap(valid), CGA.multivector(shoulder, blades=QUATERNION_BLADES),
                        CGA.multivector(elbow, blades=QUATERNION_BLADES))
 
 
@@ -199,18 +200,6 @@ def forward(shoulder: Any, elbow: Any, d1: Any, d2: Any) -> tuple[np.ndarray, np
     d1, d2 = scalars(d1, "d1"), scalars(d2, "d2")
     upper = e3 * d1
     fore = apply(q_e, e3 * d2)
-    elbow_point = _euclidean(apply(q_s, upper))
-    wrist_point = _euclidean(apply(q_s, upper + fore))
+    elbow_point = euclidean_part(apply(q_s, upper))
+    wrist_point = euclidean_part(apply(q_s, upper + fore))
     return elbow_point, wrist_point
-
-
-def _euclidean(v: MultiVector) -> np.ndarray:
-    return np.stack(np.broadcast_arrays(*(np.asarray(v[b], dtype=float) for b in ("e1", "e2", "e3"))), axis=-1)
-
-
-def _maybe_float(x: np.ndarray) -> Any:
-    return float(x) if np.ndim(x) == 0 else x
-
-
-def _maybe_bool(x: np.ndarray) -> Any:
-    return bool(x) if np.ndim(x) == 0 else x

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.cga import angle, dissect, down, e0, einf, line_through, plane, point
+from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, scalars
 from cgalab.errors import CGAError
 
@@ -99,7 +100,7 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
     safe = np.where(valid[..., None], p1, base + np.array([0.0, 1.0, 0.0]) * d2[..., None])
     angles = _joint_angles(base, safe, p2, t, h)
     nan = np.where(valid[..., None], 1.0, np.nan)
-    return RobotSolution(angles * nan, np.array(base), p1 * nan, p2, _maybe_bool(valid))
+    return RobotSolution(angles * nan, np.array(base), p1 * nan, p2, unwrap(valid))
 
 
 def _joint_angles(p0, p1, p2, t, h):
@@ -118,7 +119,3 @@ def _joint_angles(p0, p1, p2, t, h):
     theta3 = angle(l1, l2) * turn(u1, u2)  # eq. 6.21
     theta4 = angle(l2, l3) * turn(u2, u3)  # eq. 6.22
     return np.stack([theta1, theta2, theta3, theta4, np.zeros_like(theta1)], axis=-1)  # eq. 6.23: theta5 = 0
-
-
-def _maybe_bool(x: np.ndarray) -> Any:
-    return bool(x) if np.ndim(x) == 0 else x
