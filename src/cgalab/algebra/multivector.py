@@ -15,7 +15,8 @@ Table 2.6 ``LC``), ``&`` regressive product, ``~`` reverse, ``+ - /`` and mixing
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
+from contextvars import ContextVar
 from typing import Any
 
 import numpy as np
@@ -24,6 +25,9 @@ from cgalab.algebra.algebra import Algebra
 from cgalab.algebra.bladeset import BladeSet
 from cgalab.algebra.kernels import broadcast_batch, lift
 from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotInvertibleError
+
+#: While the compiler traces an algorithm, a callback told of every multivector made (its types report).
+TYPE_OBSERVER: ContextVar[Callable[[MultiVector], None] | None] = ContextVar("cgalab_type_observer", default=None)
 
 Coefficients = Any  # float, complex, NumPy array, or symbolic object
 
@@ -83,6 +87,9 @@ class MultiVector:
         self.algebra = algebra
         self.type = type
         self.values = values
+        observer = TYPE_OBSERVER.get()
+        if observer is not None:
+            observer(self)
 
     # ------------------------------------------------------------------ construction
     @classmethod

@@ -1,0 +1,216 @@
+"""``cgalab.compile``: trace, optimise, emit, build; a callable over NumPy arrays.
+
+>>> import numpy as np
+>>> from cgalab import compile
+>>> @compile(inputs={"x": "vector"}, backend="numpy")
+... def length(x):
+...     return np.sqrt(np.sum(x * x))
+>>> float(length(np.array([3.0, 4.0, 0.0])))
+5.0
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra.multivector import MultiVector
+from cgalab.compiler import emit_c, emit_js, emit_numpy, jit
+from cgalab.compiler.graph import Graph, Leaf
+from cgalab.compiler.passes import count_operations, optimize
+from cgalab.compiler.trace import trace
+from cgalab.errors import BatchShapeError, CGAError
+
+BACKENDS = ("auto", "c", "numpy")
+
+
+class CompiledFunction:
+    """A traced and optimised algorithm, callable on arrays with any leading batch shape.
+
+    Attributes: ``graph`` (optimised), ``traced`` (as recorded), ``types`` (the multivector types the
+    algorithm used: the Gaigen 2 specialisation), ``backend`` (``"c"`` or ``"numpy"``). ``source(target)``
+    gives the C, NumPy or JavaScript text; ``operations()`` the operation counts per entry.
+    """
+
+    def __init__(self, fn: Callable[..., Any], inputs: Mapping[str, Any], backend: str = "auto",
+                 name: str | None = None, optimise: bool = True):
+        if backend not in BACKENDS:
+            raise CGAError(f"backend must be one of {BACKENDS}, got {backend!r}")
+        self.fn = fn
+        self.traced = trace(fn, inputs, name)
+        self.graph: Graph = optimize(self.traced) if optimise else self.traced
+        self.name = self.graph.name
+        if not self.name.isidentifier():
+            raise CGAError(f"kernel name must be an identifier, got {self.name!r}")
+        self.types = self.graph.types
+        self._numpy = None
+        self._c: dict[frozenset[str], Any] = {}
+        if backend == "auto":
+            backend = "c" if jit.find_compiler() else "numpy"
+            if backend == "numpy":
+                warnings.warn("no C compiler found: cgalab.compile falls back to the NumPy emitter", stacklevel=3)
+        self.backend = backend
+        self.__doc__ = getattr(fn, "__doc__", None)
+        self.__name__ = getattr(fn, "__name__", self.name)
+
+    # ------------------------------------------------------------------ text
+    def source(self, target: str = "c", uniform: tuple[str, ...] = ()) -> str:
+        """The emitted source for ``target`` in ``"c"``, ``"numpy"``, ``"js"``."""
+        if target == "c":
+            return emit_c.emit(self.graph, uniform=uniform)
+        if target == "numpy":
+            return emit_numpy.emit(self.graph)
+        if target == "js":
+            return emit_js.emit(self.graph)
+        raise CGAError(f"target must be 'c', 'numpy' or 'js', got {target!r}")
+
+    def operations(self) -> dict[str, int]:
+        """Operation counts of one evaluation (after optimisation)."""
+        return count_operations(self.graph)
+
+    def __repr__(self) -> str:
+        return f"<compiled {self.name}: {len(self.graph.nodes)} nodes, backend {self.backend!r}>"
+
+    # ------------------------------------------------------------------ calling
+    def _arguments(self, args: tuple[Any, ...], kwargs: dict[str, Any]) -> list[np.ndarray]:
+        names = [leaf.name for leaf in self.graph.inputs]
+        if len(args) > len(names):
+            raise CGAError(f"{self.name} takes {len(names)} inputs ({', '.join(names)}), got {len(args)}")
+        bound = dict(zip(names, args))
+        for key, value in kwargs.items():
+            if key not in names:
+                raise CGAError(f"{self.name} has no input {key!r} (inputs: {', '.join(names)})")
+            if key in bound:
+                raise CGAError(f"{self.name}: input {key!r} given twice")
+            bound[key] = value
+        missing = [n for n in names if n not in bound]
+        if missing:
+            raise CGAError(f"{self.name}: missing inputs {missing}")
+        return [_input_array(leaf, bound[leaf.name]) for leaf in self.graph.inputs]
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        arrays = self._arguments(args, kwargs)
+        batches = [a.shape[:a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
+        try:
+            batch = np.broadcast_shapes(*batches)
+        except ValueError:
+            raise BatchShapeError(f"{self.name}: input batch shapes {batches} do not broadcast") from None
+        if self.backend == "c":
+            leaves = self._run_c(arrays, batches, batch)
+        else:
+            leaves = self._run_numpy(arrays)
+        return _restructure(self.graph.structure, [_output_value(leaf, value)
+                                                   for leaf, value in zip(self.graph.outputs, leaves)])
+
+    def _run_numpy(self, arrays: list[np.ndarray]) -> tuple[np.ndarray, ...]:
+        if self._numpy is None:
+            namespace: dict[str, Any] = {}
+            exec(compile(self.source("numpy"), f"<cgalab compiled {self.name}>", "exec"), namespace)  # noqa: S102
+            self._numpy = namespace[self.name]
+        return self._numpy(*arrays)
+
+    def c_function(self, uniform: frozenset[str] = frozenset()):
+        """The loaded ``NAME_batch`` for this set of uniform inputs (built and cached on first use)."""
+        if uniform not in self._c:
+            import ctypes
+
+            library = jit.load(self.source("c", tuple(sorted(uniform))))
+            function = getattr(library, f"{self.name}_batch")
+            pointer = ctypes.POINTER(ctypes.c_double)
+            function.argtypes = [ctypes.c_size_t] + [pointer] * (len(self.graph.inputs) + len(self.graph.outputs))
+            function.restype = None
+            self._c[uniform] = function
+        return self._c[uniform]
+
+    def _run_c(self, arrays: list[np.ndarray], batches: list[tuple[int, ...]],
+               batch: tuple[int, ...]) -> list[np.ndarray]:
+        import ctypes
+
+        uniform = frozenset(leaf.name for leaf, b in zip(self.graph.inputs, batches) if b == () and batch != ())
+        function = self.c_function(uniform)
+        pointer = ctypes.POINTER(ctypes.c_double)
+        inputs = []
+        for leaf, array, b in zip(self.graph.inputs, arrays, batches):
+            if b != batch and leaf.name not in uniform:
+                array = np.broadcast_to(array, batch + leaf.shape)
+            inputs.append(np.ascontiguousarray(array, dtype=float))
+        outputs = [np.empty(batch + leaf.shape) for leaf in self.graph.outputs]
+        n = int(np.prod(batch, dtype=np.int64)) if batch else 1
+        if n:
+            function(n, *(a.ctypes.data_as(pointer) for a in inputs + outputs))
+        return [o != 0 if leaf.dtype == "b" else o for leaf, o in zip(self.graph.outputs, outputs)]
+
+
+def _input_array(leaf: Leaf, value: Any) -> np.ndarray:
+    if leaf.kind == "multivector":
+        if isinstance(value, MultiVector):
+            value = _blade_coefficients(value, leaf)
+    elif isinstance(value, MultiVector):
+        raise CGAError(f"input {leaf.name!r} is an array input, not a multivector")
+    array = np.asarray(value, dtype=float)
+    if array.shape[array.ndim - len(leaf.shape):] != leaf.shape or array.ndim < len(leaf.shape):
+        raise BatchShapeError(f"input {leaf.name!r} must have shape (..., {', '.join(map(str, leaf.shape))}) "
+                              f"per entry, got {array.shape}" if leaf.shape else
+                              f"input {leaf.name!r} must be scalars, got shape {array.shape}")
+    return array
+
+
+def _blade_coefficients(value: MultiVector, leaf: Leaf) -> np.ndarray:
+    """A multivector's coefficients (..., k) on the input's blades, in its order and orientation."""
+    if value.algebra is not leaf.algebra:
+        raise CGAError(f"input {leaf.name!r} must be a multivector of {leaf.algebra.name}")
+    parsed = [leaf.algebra.parse_blade(b) for b in leaf.blades]
+    wanted = {index for index, _ in parsed}
+    extra = [value.algebra.blade_names[i] for i in value.type.indices if i not in wanted]
+    if extra and np.any(value.to_dense()[..., [value.algebra.blade_set([i]).indices[0] for i in
+                                                [value.algebra.parse_blade(b)[0] for b in extra]]] != 0):
+        raise CGAError(f"input {leaf.name!r} has blades {extra} outside its declared type {leaf.blades}")
+    dense = value.to_dense()
+    return np.stack([dense[..., index] * sign for index, sign in parsed], axis=-1)
+
+
+def _output_value(leaf: Leaf, value: np.ndarray) -> Any:
+    if leaf.kind == "multivector":
+        return leaf.algebra.multivector(value, blades=leaf.blades)
+    return value[()] if value.ndim == 0 else value
+
+
+def _restructure(structure: Any, leaves: list[Any]) -> Any:
+    if isinstance(structure, tuple):
+        return tuple(_restructure(s, leaves) for s in structure)
+    if isinstance(structure, list):
+        return [_restructure(s, leaves) for s in structure]
+    if isinstance(structure, dict):
+        return {k: _restructure(s, leaves) for k, s in structure.items()}
+    return leaves[structure]
+
+
+def compile(fn: Callable[..., Any] | None = None, *, inputs: Mapping[str, Any], backend: str = "auto",
+            name: str | None = None, optimise: bool = True) -> Any:
+    """Compile an algorithm written with cgalab into a fast kernel (also usable as a decorator).
+
+    Parameters
+    ----------
+    fn : callable
+        The algorithm; called once with symbolic values of ``inputs`` (tracing). Data-dependent choices must
+        use :mod:`cgalab.algebra.numeric` (``where``, ``sign``, ``needs``) rather than Python ``if``.
+    inputs : mapping
+        Argument name -> ``"scalar"``, ``"vector"``, a shape tuple, or
+        :func:`cgalab.compiler.multivector` (an algebra and a blade set).
+    backend : {"auto", "c", "numpy"}
+        ``"auto"``: C through the system compiler, or the NumPy emitter (with a warning) where none exists.
+    name : str, optional
+        The kernel's name in the emitted code (an identifier; default: the function's name).
+
+    Returns
+    -------
+    CompiledFunction
+        Called with arrays (any common leading batch shape); returns what ``fn`` returns, with arrays
+        (batch + entry shape) and multivectors in place of the traced values.
+    """
+    if fn is None:
+        return lambda f: CompiledFunction(f, inputs, backend, name, optimise)
+    return CompiledFunction(fn, inputs, backend, name, optimise)

@@ -1,0 +1,149 @@
+"""C99 emitter: a dependency-free, header-only kernel and a vectorisable batch loop (thesis sec. 7.3.2).
+
+The output is one file a user can copy into a project (the Maple route of the thesis, automated)::
+
+    static inline void NAME_kernel(const double *restrict wrist, const double *restrict swivel, ...,
+                                   double *restrict shoulder, ...);   /* one entry */
+    void NAME_batch(size_t n, const double *restrict wrist, ..., double *restrict shoulder, ...);
+
+Every argument is an array of doubles, entries batch-first and contiguous (``wrist[3*i + k]``, the layout of a
+C-contiguous NumPy array of shape (n, 3)); an input named in ``uniform`` is one entry shared by the whole batch
+(the link lengths of an arm, say). Booleans are doubles 0.0/1.0. The loop is branch-free (``select`` is a
+conditional expression the compiler turns into a blend) and carries ``#pragma omp simd``; built with
+``-O3 -fopenmp-simd -fno-math-errno`` (and ``-DCGALAB_LIBMVEC -lmvec`` on glibc) sin, cos, acos ... are
+glibc's vector versions, so no scalar libm call is left inside the loop.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from cgalab.compiler.graph import Graph
+from cgalab.errors import CGAError
+
+#: math functions with vector variants in glibc's libmvec (declared for ``omp simd`` when CGALAB_LIBMVEC)
+VECTOR_MATH = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "pow")
+
+_BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
+_COMPARE = {"lt": "<", "le": "<=", "gt": ">", "ge": ">=", "eq": "==", "ne": "!="}
+
+
+def _literal(value: float) -> str:
+    if value != value:
+        return "(0.0/0.0)"
+    if value in (float("inf"), float("-inf")):
+        return "(1.0/0.0)" if value > 0 else "(-1.0/0.0)"
+    text = repr(float(value))
+    return f"({text})" if text.startswith("-") else text
+
+
+_FORMS = {
+    "neg": "-{0}", "recip": "1.0 / {0}", "square": "{0} * {0}", "rsqrt": "1.0 / sqrt({0})", "abs": "fabs({0})",
+    "sign": "(({0} > 0.0) ? 1.0 : 0.0) - (({0} < 0.0) ? 1.0 : 0.0)",
+    "isfinite": "(fabs({0}) <= DBL_MAX) ? 1.0 : 0.0", "not": "({0} == 0.0) ? 1.0 : 0.0",
+    "and": "(({0} != 0.0) & ({1} != 0.0)) ? 1.0 : 0.0", "or": "(({0} != 0.0) | ({1} != 0.0)) ? 1.0 : 0.0",
+    "min": "({0} < {1} || {0} != {0}) ? {0} : {1}",  # NaN propagates, as np.minimum
+    "max": "({0} > {1} || {0} != {0}) ? {0} : {1}",
+    "select": "({0} != 0.0) ? {1} : {2}",
+}
+
+
+def expression(op: str, a: list[str]) -> str:
+    """The C expression of one node over its argument names."""
+    if op in _BINARY:
+        return f"{a[0]} {_BINARY[op]} {a[1]}"
+    if op in _COMPARE:
+        return f"({a[0]} {_COMPARE[op]} {a[1]}) ? 1.0 : 0.0"
+    if op in _FORMS:
+        return _FORMS[op].format(*a)
+    if op in ("sqrt", *VECTOR_MATH):
+        return f"{op}({', '.join(a)})"
+    raise CGAError(f"the C emitter has no form for operation {op!r}")
+
+
+def body(graph: Graph, indent: str = "    ") -> list[str]:
+    """Straight-line statements computing every node into ``t<k>``, then the output stores."""
+    lines = []
+    for k, node in enumerate(graph.nodes):
+        if node.op == "input":
+            name, index = node.value
+            leaf = next(i for i in graph.inputs if i.name == name)
+            lines.append(f"{indent}const double t{k} = in_{name}[{_flat(index, leaf.shape)}];")
+        elif node.op == "const":
+            lines.append(f"{indent}const double t{k} = {_literal(node.value)};")
+        else:
+            lines.append(f"{indent}const double t{k} = {expression(node.op, [f't{a}' for a in node.args])};")
+    for leaf in graph.outputs:
+        for position, k in enumerate(leaf.nodes):
+            lines.append(f"{indent}out_{leaf.name}[{position}] = t{k};")
+    return lines
+
+
+def _flat(index: tuple[int, ...], shape: tuple[int, ...]) -> int:
+    flat = 0
+    for i, n in zip(index, shape):
+        flat = flat * n + i
+    return flat
+
+
+def entry_size(shape: tuple[int, ...]) -> int:
+    size = 1
+    for n in shape:
+        size *= n
+    return size
+
+
+def _used_math(graph: Graph) -> list[str]:
+    return sorted({node.op for node in graph.nodes if node.op in VECTOR_MATH})
+
+
+def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = ()) -> str:
+    """The C99 source of ``graph``: ``NAME_kernel`` for one entry and ``NAME_batch`` over n entries."""
+    name = name or graph.name
+    if not name.isidentifier():
+        raise CGAError(f"kernel name must be a C identifier, got {name!r}")
+    uniform = set(uniform)
+    unknown = uniform - {leaf.name for leaf in graph.inputs}
+    if unknown:
+        raise CGAError(f"uniform inputs {sorted(unknown)} are not inputs of {name}")
+    params = [f"const double *restrict in_{leaf.name}" for leaf in graph.inputs]
+    params += [f"double *restrict out_{leaf.name}" for leaf in graph.outputs]
+    declarations = "".join(f"#pragma omp declare simd notinbranch\ndouble {f}(double{', double' * (f in ('atan2', 'pow'))});\n"
+                           for f in _used_math(graph))
+    doc = "\n".join(f" *   in  {leaf.name}: {entry_size(leaf.shape)} double(s) per entry"
+                    + (f" ({' '.join(leaf.blades)})" if leaf.blades else "") for leaf in graph.inputs)
+    doc += "\n" + "\n".join(f" *   out {leaf.name}: {entry_size(leaf.shape)} double(s) per entry"
+                            + (f" ({' '.join(leaf.blades)})" if leaf.blades else "") for leaf in graph.outputs)
+    offsets = [f"in_{leaf.name}" if leaf.name in uniform else f"in_{leaf.name} + {entry_size(leaf.shape)}*i"
+               for leaf in graph.inputs]
+    offsets += [f"out_{leaf.name} + {entry_size(leaf.shape)}*i" for leaf in graph.outputs]
+    lines = [
+        f"/* {name}: generated by cgalab.compile from a CGA algorithm. Dependency-free C99.",
+        " * Arrays are entries one after another (batch-first, like a C-contiguous NumPy array).",
+        doc,
+        f" * uniform (one entry for the whole batch): {', '.join(sorted(uniform)) or 'none'}",
+        " * Build: cc -std=c99 -O3 -march=native -fopenmp-simd -fno-math-errno [-DCGALAB_LIBMVEC ... -lmvec] -lm",
+        " */",
+        "#include <float.h>",
+        "#include <math.h>",
+        "#include <stddef.h>",
+        "",
+        "#if defined(CGALAB_LIBMVEC)",
+        "/* glibc's libmvec has vector versions of these: let the simd loop call them */",
+        declarations.rstrip("\n"),
+        "#endif",
+        "",
+        f"static inline void {name}_kernel({', '.join(params)})",
+        "{",
+        *body(graph),
+        "}",
+        "",
+        f"void {name}_batch(size_t n, {', '.join(params)})",
+        "{",
+        "#pragma omp simd",
+        "    for (size_t i = 0; i < n; i++)",
+        f"        {name}_kernel({', '.join(offsets)});",
+        "}",
+        "",
+    ]
+    return "\n".join(lines)

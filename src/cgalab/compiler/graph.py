@@ -1,0 +1,341 @@
+"""The typed expression graph the compiler records, and the traced values that record it.
+
+A graph is a list of scalar nodes in topological order (SSA form): node ``k`` is ``(op, args, value)`` with
+``args`` indices of earlier nodes. ``value`` is the number of a ``const`` node and ``(name, index)`` of an
+``input`` node. Every node has a dtype: ``"f"`` (double) or ``"b"`` (boolean: comparisons, ``and``, ``or``,
+``not``, ``isfinite``). Multivectors never appear as nodes: a traced multivector is an object array of
+scalar nodes, one per blade of its (known, static) blade set, so the graph is already specialised per type.
+
+:class:`Builder` appends nodes; with ``share`` it reuses an identical node (hash-consing: common
+subexpressions are found while tracing), with ``fold`` it evaluates operations on constants, with
+``identities`` it applies ``x + 0 = x``, ``x * 1 = x``, ``x * 0 = 0`` ... (so structurally zero terms of
+the engine's kernels vanish). The passes in :mod:`cgalab.compiler.passes` rebuild a graph through a builder.
+
+:class:`Traced` is a node seen from Python: the operators, NumPy's ufuncs (``np.sqrt``, ``np.arctan2`` ...)
+and the ``select``/``sign``/``isfinite`` protocol of :mod:`cgalab.algebra.numeric` make new nodes, so the
+engine's generic kernels and the library's NumPy code run on it unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from cgalab.errors import CGAError
+
+
+class TracingError(CGAError):
+    """An algorithm did something that cannot be compiled (a Python branch on a traced value)."""
+
+
+#: op -> (arity, dtype of the result, dtypes of the arguments)
+OPS: dict[str, tuple[int, str]] = {
+    "input": (0, "f"), "const": (0, "f"),
+    "add": (2, "f"), "sub": (2, "f"), "mul": (2, "f"), "div": (2, "f"), "neg": (1, "f"),
+    "recip": (1, "f"), "square": (1, "f"), "pow": (2, "f"),
+    "sqrt": (1, "f"), "rsqrt": (1, "f"), "sin": (1, "f"), "cos": (1, "f"), "tan": (1, "f"),
+    "asin": (1, "f"), "acos": (1, "f"), "atan": (1, "f"), "atan2": (2, "f"), "exp": (1, "f"), "log": (1, "f"),
+    "abs": (1, "f"), "sign": (1, "f"), "min": (2, "f"), "max": (2, "f"),
+    "lt": (2, "b"), "le": (2, "b"), "gt": (2, "b"), "ge": (2, "b"), "eq": (2, "b"), "ne": (2, "b"),
+    "and": (2, "b"), "or": (2, "b"), "not": (1, "b"), "isfinite": (1, "b"),
+    "select": (3, "f"),
+}
+COMMUTATIVE = frozenset({"add", "mul", "min", "max", "eq", "ne", "and", "or"})
+
+_NUMPY = {
+    "add": np.add, "sub": np.subtract, "mul": np.multiply, "div": np.divide, "neg": np.negative,
+    "recip": lambda x: 1.0 / x, "square": np.square, "pow": np.power, "sqrt": np.sqrt,
+    "rsqrt": lambda x: 1.0 / np.sqrt(x), "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin,
+    "acos": np.arccos, "atan": np.arctan, "atan2": np.arctan2, "exp": np.exp, "log": np.log, "abs": np.abs,
+    "sign": np.sign, "min": np.minimum, "max": np.maximum, "lt": np.less, "le": np.less_equal,
+    "gt": np.greater, "ge": np.greater_equal, "eq": np.equal, "ne": np.not_equal, "and": np.logical_and,
+    "or": np.logical_or, "not": np.logical_not, "isfinite": np.isfinite, "select": np.where,
+}
+
+
+def evaluate_op(op: str, *args: Any) -> Any:
+    """One operation on numbers or arrays, with NumPy's (IEEE) semantics: the reference for every emitter."""
+    with np.errstate(all="ignore"):
+        result = _NUMPY[op](*args)
+    if OPS[op][1] == "b":
+        return np.asarray(result, dtype=bool)[()] if np.ndim(result) == 0 else result
+    return np.float64(result) if np.ndim(result) == 0 else result
+
+
+@dataclass(frozen=True)
+class Node:
+    op: str
+    args: tuple[int, ...] = ()
+    value: Any = None
+
+    @property
+    def dtype(self) -> str:
+        return OPS[self.op][1]
+
+
+@dataclass(frozen=True)
+class Leaf:
+    """One input or output array: its name, per-entry shape, node ids (row-major), and what it is."""
+
+    name: str
+    shape: tuple[int, ...]
+    nodes: tuple[int, ...]
+    kind: str = "array"  # "array" or "multivector"
+    blades: tuple[str, ...] = ()  # the blade set of a multivector leaf
+    algebra: Any = None
+    dtype: str = "f"
+
+
+@dataclass
+class Graph:
+    """A traced algorithm: nodes, input and output leaves, and the multivector types seen while tracing."""
+
+    nodes: list[Node]
+    inputs: list[Leaf]
+    outputs: list[Leaf]
+    structure: Any = None  # how the output leaves nest (tuples, dicts, ...), for the compiled callable
+    types: list[tuple[str, tuple[str, ...]]] = field(default_factory=list)
+    name: str = "kernel"
+
+    def output_nodes(self) -> list[int]:
+        return [k for leaf in self.outputs for k in leaf.nodes]
+
+    def with_nodes(self, nodes: list[Node], remap: list[int]) -> Graph:
+        """The same interface over rebuilt nodes; ``remap[old] = new`` for the output ids."""
+        outputs = [Leaf(o.name, o.shape, tuple(remap[k] for k in o.nodes), o.kind, o.blades, o.algebra, o.dtype)
+                   for o in self.outputs]
+        inputs = [Leaf(i.name, i.shape, tuple(remap[k] if remap[k] is not None else -1 for k in i.nodes),
+                       i.kind, i.blades, i.algebra, i.dtype) for i in self.inputs]
+        return Graph(nodes, inputs, outputs, self.structure, self.types, self.name)
+
+    def evaluate(self, values: dict[str, np.ndarray]) -> list[Any]:
+        """Run the graph node by node on arrays (the slow reference interpreter used by the tests)."""
+        results: list[Any] = [None] * len(self.nodes)
+        for k, node in enumerate(self.nodes):
+            if node.op == "input":
+                name, index = node.value
+                results[k] = np.asarray(values[name], dtype=float)[(..., *index)]
+            elif node.op == "const":
+                results[k] = np.float64(node.value)
+            else:
+                results[k] = evaluate_op(node.op, *(results[a] for a in node.args))
+        return [results[k] for k in self.output_nodes()]
+
+    def __repr__(self) -> str:
+        return (f"Graph({self.name!r}: {len(self.nodes)} nodes, inputs {[i.name for i in self.inputs]}, "
+                f"outputs {[o.name for o in self.outputs]})")
+
+
+def _const_key(value: float) -> tuple[str, Any]:
+    return ("const", (), float(value).hex() if not math.isnan(value) else "nan")
+
+
+class Builder:
+    """Appends nodes, with optional hash-consing (``share``), constant folding and identities."""
+
+    def __init__(self, share: bool = True, fold: bool = True, identities: bool = True):
+        self.nodes: list[Node] = []
+        self.share, self.fold, self.identities = share, fold, identities
+        self._index: dict[Any, int] = {}
+
+    def _append(self, node: Node, key: Any) -> int:
+        if self.share and key in self._index:
+            return self._index[key]
+        self.nodes.append(node)
+        self._index[key] = len(self.nodes) - 1
+        return len(self.nodes) - 1
+
+    def const(self, value: float) -> int:
+        value = float(value)
+        return self._append(Node("const", (), value), _const_key(value))
+
+    def input(self, name: str, index: tuple[int, ...]) -> int:
+        return self._append(Node("input", (), (name, index)), ("input", name, index))
+
+    def constant_value(self, k: int) -> float | None:
+        node = self.nodes[k]
+        return node.value if node.op == "const" else None
+
+    def op(self, op: str, *args: int) -> int:
+        """Node ``op(args)`` after the enabled simplifications."""
+        if op not in OPS or OPS[op][0] != len(args):
+            raise TracingError(f"unknown operation {op!r} with {len(args)} arguments")
+        values = [self.constant_value(a) for a in args]
+        if self.fold and all(v is not None for v in values) and op != "select":
+            result = evaluate_op(op, *values)
+            return self.const(float(result))
+        if self.identities:
+            simpler = self._identity(op, args, values)
+            if simpler is not None:
+                return simpler
+        if op in COMMUTATIVE and args[0] > args[1]:
+            args = (args[1], args[0])
+        return self._append(Node(op, tuple(args)), (op, tuple(args)))
+
+    def _identity(self, op: str, args: tuple[int, ...], values: list[float | None]) -> int | None:
+        a = args[0]
+        va = values[0]
+        b, vb = (args[1], values[1]) if len(args) > 1 else (None, None)
+        if op == "add":
+            if va == 0:
+                return b
+            if vb == 0:
+                return a
+        elif op == "sub":
+            if vb == 0:
+                return a
+            if va == 0:
+                return self.op("neg", b)
+            if a == b:
+                return self.const(0.0)
+        elif op == "mul":
+            for x, vx, other in ((a, va, b), (b, vb, a)):
+                if vx == 0:
+                    return self.const(0.0)
+                if vx == 1:
+                    return other
+                if vx == -1:
+                    return self.op("neg", other)
+        elif op == "div":
+            if vb == 1:
+                return a
+            if va == 0:
+                return self.const(0.0)
+        elif op == "neg":
+            node = self.nodes[a]
+            if node.op == "neg":
+                return node.args[0]
+        elif op == "select":
+            vc = values[0]
+            if vc is not None:
+                return args[1] if vc else args[2]
+            if args[1] == args[2]:
+                return args[1]
+        return None
+
+
+class Traced:
+    """A scalar node of a graph being traced; arithmetic and NumPy functions on it record new nodes."""
+
+    __slots__ = ("builder", "index")
+
+    def __init__(self, builder: Builder, index: int):
+        self.builder, self.index = builder, index
+
+    # -- plumbing ---------------------------------------------------------------------------------------
+    def _node(self, other: Any) -> int:
+        if isinstance(other, Traced):
+            if other.builder is not self.builder:
+                raise TracingError("values of two different traces were combined")
+            return other.index
+        if isinstance(other, (bool, np.bool_)):
+            return self.builder.const(1.0 if other else 0.0)
+        try:
+            return self.builder.const(float(other))
+        except (TypeError, ValueError):
+            raise TracingError(f"cannot combine a traced value with {type(other).__name__}") from None
+
+    def _make(self, op: str, *others: Any) -> Traced:
+        return Traced(self.builder, self.builder.op(op, self.index, *(self._node(o) for o in others)))
+
+    def _rmake(self, op: str, other: Any) -> Traced:
+        return Traced(self.builder, self.builder.op(op, self._node(other), self.index))
+
+    @property
+    def dtype(self) -> str:
+        return self.builder.nodes[self.index].dtype
+
+    def __repr__(self) -> str:
+        node = self.builder.nodes[self.index]
+        return f"Traced(%{self.index} = {node.op}{node.args if node.args else ''}{'' if node.value is None else ' ' + repr(node.value)})"
+
+    def __bool__(self) -> bool:
+        raise TracingError("a traced value has no truth value: a data-dependent branch in a compiled algorithm "
+                           "must use cgalab.algebra.numeric.where (a select node) or needs()")
+
+    def __float__(self) -> float:
+        raise TracingError("a traced value has no numeric value while tracing")
+
+    __hash__ = object.__hash__
+
+    # -- arithmetic -------------------------------------------------------------------------------------
+    def __add__(self, o): return self._make("add", o)
+    def __radd__(self, o): return self._rmake("add", o)
+    def __sub__(self, o): return self._make("sub", o)
+    def __rsub__(self, o): return self._rmake("sub", o)
+    def __mul__(self, o): return self._make("mul", o)
+    def __rmul__(self, o): return self._rmake("mul", o)
+    def __truediv__(self, o): return self._make("div", o)
+    def __rtruediv__(self, o): return self._rmake("div", o)
+    def __neg__(self): return self._make("neg")
+    def __pos__(self): return self
+    def __abs__(self): return self._make("abs")
+
+    def __pow__(self, o):
+        if isinstance(o, (int, float, np.integer, np.floating)):
+            if o == 2:
+                return self._make("mul", self)
+            if o == 0.5:
+                return self._make("sqrt")
+            if o == 1:
+                return self
+        return self._make("pow", o)
+
+    def __rpow__(self, o): return self._rmake("pow", o)
+    def __lt__(self, o): return self._make("lt", o)
+    def __le__(self, o): return self._make("le", o)
+    def __gt__(self, o): return self._make("gt", o)
+    def __ge__(self, o): return self._make("ge", o)
+    def __eq__(self, o): return self._make("eq", o)  # type: ignore[override]
+    def __ne__(self, o): return self._make("ne", o)  # type: ignore[override]
+    def __and__(self, o): return self._make("and", o)
+    def __rand__(self, o): return self._rmake("and", o)
+    def __or__(self, o): return self._make("or", o)
+    def __ror__(self, o): return self._rmake("or", o)
+    def __invert__(self): return self._make("not")
+
+    # -- the methods NumPy's object loops call, and the protocol of cgalab.algebra.numeric --------------
+    def sqrt(self): return self._make("sqrt")
+    def sin(self): return self._make("sin")
+    def cos(self): return self._make("cos")
+    def tan(self): return self._make("tan")
+    def arcsin(self): return self._make("asin")
+    def arccos(self): return self._make("acos")
+    def arctan(self): return self._make("atan")
+    def arctan2(self, o): return self._make("atan2", o)
+    def exp(self): return self._make("exp")
+    def log(self): return self._make("log")
+    def conjugate(self): return self
+    def sign(self): return self._make("sign")
+    def isfinite(self): return self._make("isfinite")
+    def minimum(self, o): return self._make("min", o)
+    def maximum(self, o): return self._make("max", o)
+
+    def select(self, if_true: Any, if_false: Any) -> Traced:
+        """``if_true`` where this (boolean) value holds, else ``if_false``: a branch-free select node."""
+        return self._make("select", if_true, if_false)
+
+    def __array_ufunc__(self, ufunc, method, *inputs, **kwargs):
+        if method != "__call__" or kwargs or any(isinstance(x, np.ndarray) for x in inputs):
+            # let NumPy's object loop call our methods entry by entry
+            inputs = [np.asarray(x, dtype=object) if isinstance(x, Traced) else x for x in inputs]
+            return getattr(ufunc, method)(*inputs, **kwargs)
+        op = _UFUNCS.get(ufunc.__name__)
+        if op is None:
+            raise TracingError(f"np.{ufunc.__name__} is not supported on traced values")
+        first = next(x for x in inputs if isinstance(x, Traced))
+        return Traced(first.builder, first.builder.op(op, *(first._node(x) for x in inputs)))
+
+
+_UFUNCS = {
+    "add": "add", "subtract": "sub", "multiply": "mul", "divide": "div", "true_divide": "div",
+    "negative": "neg", "sqrt": "sqrt", "sin": "sin", "cos": "cos", "tan": "tan", "arcsin": "asin",
+    "arccos": "acos", "arctan": "atan", "arctan2": "atan2", "exp": "exp", "log": "log", "absolute": "abs",
+    "power": "pow", "less": "lt", "less_equal": "le", "greater": "gt", "greater_equal": "ge", "equal": "eq",
+    "not_equal": "ne", "logical_and": "and", "logical_or": "or", "logical_not": "not", "bitwise_and": "and",
+    "bitwise_or": "or", "invert": "not", "sign": "sign", "isfinite": "isfinite", "minimum": "min",
+    "maximum": "max",
+}
