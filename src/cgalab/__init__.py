@@ -1,10 +1,13 @@
 """cgalab: Conformal Geometric Algebra for computer graphics and robotics.
 
-The layers, lowest first: :mod:`cgalab.algebra` (the metric-generic engine). Importing cgalab builds no
+The layers, lowest first: :mod:`cgalab.algebra` (the metric-generic engine), :mod:`cgalab.cga` (the
+conformal model) and :mod:`cgalab.compiler` (``cgalab.compile``), then the applications :mod:`cgalab.fit` and
+:mod:`cgalab.kinematics`. Importing cgalab builds no
 kernels and reads no files; kernels are generated on first use and cached.
 """
 
 from cgalab.algebra import CGA, G3, P3, Algebra, MultiVector
+from cgalab.compiler import compile
 from cgalab.errors import (
     AlgebraMismatchError,
     BatchShapeError,
@@ -32,4 +35,5 @@ __all__ = [
     "MultiVector",
     "NotInvertibleError",
     "UnknownBladeError",
+    "compile",
 ]

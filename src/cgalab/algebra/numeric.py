@@ -7,6 +7,9 @@ These helpers are the traceable forms. On numeric arrays they are the NumPy func
 elements are traced values (anything with a ``select`` method) they become expression nodes the compiler
 keeps (``select``, ``sign``, ``isfinite``, ``minimum``, ``maximum``).
 
+NumPy compares object arrays to Python booleans, so compare single traced values before indexing them:
+``where((reach > 0)[..., None], ...)``, not ``where(reach[..., None] > 0, ...)``.
+
 ``needs(mask)`` is the guard for an optional fix-up pass: ``np.any(mask)`` on numbers (skip the pass when no
 entry needs it), ``True`` when traced (the compiled code always computes the fix-up and selects per entry).
 """
@@ -68,7 +71,10 @@ def _object(x: Any) -> bool:
 
 
 def _array(result: Any) -> Any:
-    return result if isinstance(result, np.ndarray) else np.asarray(result, dtype=object)
+    """Object results as arrays, except a single traced value, which stays a node (as ``as_float``)."""
+    if isinstance(result, np.ndarray):
+        return result[()] if result.ndim == 0 else result
+    return result
 
 
 def where(condition: Any, if_true: Any, if_false: Any) -> Any:
@@ -127,3 +133,12 @@ def needs(mask: Any) -> bool:
     if _object(mask):
         return True
     return bool(np.any(mask))
+
+
+def as_float(x: Any) -> np.ndarray:
+    """``np.asarray(x, dtype=float)``, except that traced values stay nodes (an object array, or one node)."""
+    array = np.asarray(x)
+    if array.dtype == object and is_traced(array):
+        return array[()] if array.ndim == 0 else array
+    return np.asarray(array, dtype=float)
+

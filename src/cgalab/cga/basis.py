@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.numeric import as_float
 from cgalab.algebra import CGA, MultiVector
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError, batch_entries
 
@@ -30,10 +31,10 @@ def coordinates(x: Any, name: str = "x", check_finite: bool = True) -> np.ndarra
     """Euclidean coordinates as a float array of shape (..., 3), checked: last axis 3, and finite."""
     if isinstance(x, MultiVector):
         raise CGAError(f"{name} must be Euclidean coordinates of shape (..., 3), not a multivector; use down()")
-    array = np.asarray(x, dtype=float)
+    array = as_float(x)
     if array.ndim == 0 or array.shape[-1] != 3:
         raise BatchShapeError(f"{name} must have shape (..., 3) (Euclidean coordinates), got {array.shape}")
-    if check_finite and not np.all(np.isfinite(array)):
+    if check_finite and array.dtype != object and not np.all(np.isfinite(array)):
         raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
     return array
 
@@ -42,8 +43,8 @@ def scalars(x: Any, name: str) -> np.ndarray:
     """A finite float array (any batch shape) for a scalar parameter such as a radius or an angle."""
     if isinstance(x, MultiVector):
         raise CGAError(f"{name} must be a number or an array of numbers, not a multivector")
-    array = np.asarray(x, dtype=float)
-    if not np.all(np.isfinite(array)):
+    array = as_float(x)
+    if array.dtype != object and not np.all(np.isfinite(array)):  # (object: traced by the compiler)
         raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
     return array
 
@@ -60,12 +61,14 @@ def euclidean_part(x: MultiVector) -> np.ndarray:
 
 def coefficients(x: MultiVector, blades: tuple[str, ...]) -> np.ndarray:
     """The coefficients of ``blades`` (names, with signs), shape batch + (len(blades),); absent ones are 0."""
-    return np.stack(np.broadcast_arrays(*(np.asarray(x[b], dtype=float) for b in blades)), axis=-1)
+    return np.stack(np.broadcast_arrays(*(as_float(x[b]) for b in blades)), axis=-1)
 
 
 def restrict(x: MultiVector, blades: tuple[str, ...], what: str, tolerance: float = TOLERANCE) -> MultiVector:
     """x on exactly ``blades``, after checking that its other coefficients vanish (relative to its size)."""
     kept = CGA.multivector(coefficients(x, blades), blades=blades)
+    if x.values.dtype == object:  # traced by the compiler: a check on values, made by the caller instead
+        return kept
     rest = x - kept
     if np.any(rest.coefficient_norm() > tolerance * np.maximum(x.coefficient_norm(), 1e-300)):
         raise CGAError(f"{what}: expected only the blades {', '.join(blades)}")
@@ -93,6 +96,6 @@ def require_cga(x: Any, name: str) -> MultiVector:
 
 def check_nonzero(x: MultiVector, scale: Any, what: str) -> None:
     """Raise :class:`~cgalab.errors.DegenerateError` where ``x`` vanishes relative to ``scale``."""
-    bad = x.coefficient_norm() <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
+    bad = x.coefficient_norm() <= TOLERANCE * np.maximum(as_float(scale), 1e-300)
     if np.any(bad):
         raise DegenerateError(f"{what}{batch_entries(bad)}")

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.numeric import as_float, where
 from cgalab.algebra import MultiVector
 from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, require_cga
 from cgalab.errors import CGAError, ImaginaryError, batch_entries
@@ -115,16 +116,16 @@ def _pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
     With w = (einf . X)^-1, (-+ sqrt(X . X) + X) w has the vector part X |_ w -+ sqrt(X . X) w (a bivector
     times a vector is its right contraction plus a trivector), which is all that is computed.
     """
-    square = np.asarray(x.scalar_product(x).scalar(), dtype=float)  # X . X for a bivector
+    square = as_float(x.scalar_product(x).scalar())  # X . X for a bivector
     v = einf | x
-    vv = np.asarray(v.scalar_product(v).scalar(), dtype=float)
+    vv = as_float(v.scalar_product(v).scalar())
     # X . X / (einf . X)^2 is the squared radius: a pair of (numerically) coincident points is real, not imaginary
     real = square >= -TOLERANCE * np.abs(vv)
-    root = np.sqrt(np.where(square > 0, square, 0.0))
+    root = np.sqrt(where(square > 0, square, 0.0))
     with np.errstate(all="ignore"):
         w = v / vv
         middle = x.right_contraction(w)
-        first, second = (p / np.where(real, np.asarray(p["e0"], dtype=float), np.nan)
+        first, second = (p / where(real, as_float(p["e0"]), np.nan)
                          for p in (middle - w * root, middle + w * root))
     return first, second, real
 
@@ -181,10 +182,10 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
 
     if np.any(roundlike):
         with np.errstate(all="ignore"):
-            rho2 = np.asarray(opns.scalar_product(opns.involution()).scalar(), dtype=float) / np.asarray(
-                contraction.scalar_product(contraction).scalar(), dtype=float)
+            rho2 = as_float(opns.scalar_product(opns.involution()).scalar()) / as_float(
+                contraction.scalar_product(contraction).scalar())
             center_vector = _round_center(opns, k)
-            center = euclidean_part(center_vector) / np.asarray(center_vector["e0"], dtype=float)[..., None]
+            center = euclidean_part(center_vector) / as_float(center_vector["e0"])[..., None]
         noise = tolerance * (1.0 + np.sum(np.where(np.isfinite(center), center, 0.0) ** 2, axis=-1))
         tangent = roundlike & (np.abs(rho2) <= noise)
         round_ = roundlike & ~tangent
@@ -216,7 +217,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
                 n = euclidean_part(dual_plane)
                 length = np.linalg.norm(n, axis=-1)
                 params["normal"] = _merge(params.get("normal"), n / length[..., None], is_flat)
-                distance = np.asarray(dual_plane["einf"], dtype=float) / length
+                distance = as_float(dual_plane["einf"]) / length
                 params["distance"] = _masked(distance, is_flat)
                 params["support"] = _masked(n / length[..., None] * distance[..., None], is_flat)
             elif k == 3:
@@ -228,8 +229,8 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
                 params["moment"] = _masked(moment, is_flat)
                 params["support"] = _masked(np.cross(direction, moment), is_flat)
             elif k == 2:
-                location = coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")) / -np.asarray(
-                    opns["einf^e0"], dtype=float)[..., None]
+                location = coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")) / -as_float(
+                    opns["einf^e0"])[..., None]
                 params["center"] = _merge(params.get("center"), location, is_flat)
 
     if np.any(is_direction):
@@ -262,7 +263,7 @@ def _is_blade(x: MultiVector, k: int, tolerance: float) -> np.ndarray:
 
 
 def _masked(value: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    value = np.asarray(value, dtype=float)
+    value = as_float(value)
     extra = value.ndim - np.ndim(mask)
     return np.where(np.reshape(mask, np.shape(mask) + (1,) * extra), value, np.nan)
 
@@ -275,7 +276,7 @@ def _merge(old: Any, value: np.ndarray, mask: np.ndarray) -> np.ndarray:
 
 
 def _scalarise(value: Any) -> Any:
-    array = np.asarray(value, dtype=float)
+    array = as_float(value)
     if array.ndim == 0:
         return float(array)
     return array

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.numeric import as_float, is_traced
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
 from cgalab.cga.basis import (
@@ -55,6 +56,12 @@ def point(x: Any) -> MultiVector:
     e2 + 0.5einf + e0
     """
     x = coordinates(x, check_finite=False)
+    if x.dtype == object:  # traced by the compiler: the same formula on expression nodes
+        rows = np.empty((5,) + x.shape[:-1], dtype=object)
+        rows[:3] = np.moveaxis(x, -1, 0)
+        rows[3] = 0.5 * np.sum(x * x, axis=-1)
+        rows[4] = 1.0
+        return CGA.from_rows(rows, VECTOR)
     rows = np.empty((5,) + x.shape[:-1])
     to_rows(x, rows[:3])
     np.einsum("i...,i...->...", rows[:3], rows[:3], out=rows[3:4].reshape(rows.shape[1:]))  # a view, even 0-d
@@ -74,8 +81,8 @@ def down(p: MultiVector) -> np.ndarray:
     p = require_cga(p, "down's argument")
     if not p.grades <= {1}:
         p = restrict(p, VECTOR, "down() takes a conformal point (a vector); use classify() for other entities")
-    weight = np.asarray(p["e0"], dtype=float)  # -P . einf: the e0 coefficient in this basis
-    if np.any(np.abs(weight) <= TOLERANCE * p.coefficient_norm()):
+    weight = as_float(p["e0"])  # -P . einf: the e0 coefficient in this basis
+    if not is_traced(weight) and np.any(np.abs(weight) <= TOLERANCE * p.coefficient_norm()):
         raise CGAError("down() needs a finite point: this vector has no e0 part (a plane or the point at infinity)")
     return euclidean_part(p) / weight[..., None]
 

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.numeric import as_float
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
 from cgalab.cga.basis import coefficients, euclidean_part, require_cga, restrict, scalars
@@ -46,10 +47,10 @@ def quaternion(wxyz: Any) -> MultiVector:
     >>> q
     0.707107 - 0.707107e1^e2
     """
-    q = np.asarray(wxyz, dtype=float)
+    q = as_float(wxyz)
     if q.ndim == 0 or q.shape[-1] != 4:
         raise BatchShapeError(f"quaternions have shape (..., 4) in (w, x, y, z) order, got {q.shape}")
-    if not np.all(np.isfinite(q)):
+    if q.dtype != object and not np.all(np.isfinite(q)):  # (object: traced by the compiler)
         raise CGAError("quaternion contains non-finite values")
     w, x, y, z = to_rows(q)  # i = e3^e2 = -e2^e3, j = e1^e3, k = e2^e1 = -e1^e2 on the canonical blades
     return CGA.from_rows(np.stack([w, -z, y, -x]), ("1", "e1^e2", "e1^e3", "e2^e3"))
@@ -70,7 +71,7 @@ def to_matrix(q: MultiVector) -> np.ndarray:
 
 def from_matrix(matrix: Any) -> MultiVector:
     """The unit quaternion versor (w >= 0) of rotation matrices (..., 3, 3), by Shepperd's stable method."""
-    m = np.asarray(matrix, dtype=float)
+    m = as_float(matrix)
     if m.shape[-2:] != (3, 3):
         raise BatchShapeError(f"rotation matrices have shape (..., 3, 3), got {m.shape}")
     if not np.allclose(m @ np.swapaxes(m, -1, -2), np.eye(3), atol=1e-6) or np.any(np.linalg.det(m) <= 0):
@@ -141,7 +142,7 @@ def rotation_between(p1: MultiVector, p2: MultiVector) -> MultiVector:
     middle_plane = p1 - p2  # eq. 7.1
     plane_through_origin = (e0 ^ p1 ^ p2 ^ einf).dual()  # eq. 7.2
     middle_line = plane_through_origin ^ middle_plane  # eq. 7.3
-    norm = np.asarray(abs(middle_line), dtype=float)
+    norm = as_float(abs(middle_line))
     size = p1.coefficient_norm() * p2.coefficient_norm()
     if np.any(norm <= 1e-12 * size):
         raise DegenerateError("rotation_between: the points are equal or opposite; the rotation is not unique")

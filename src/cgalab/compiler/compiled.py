@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import builtins
 import warnings
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -108,7 +109,7 @@ class CompiledFunction:
     def _run_numpy(self, arrays: list[np.ndarray]) -> tuple[np.ndarray, ...]:
         if self._numpy is None:
             namespace: dict[str, Any] = {}
-            exec(compile(self.source("numpy"), f"<cgalab compiled {self.name}>", "exec"), namespace)  # noqa: S102
+            exec(builtins.compile(self.source("numpy"), f"<cgalab compiled {self.name}>", "exec"), namespace)  # noqa: S102
             self._numpy = namespace[self.name]
         return self._numpy(*arrays)
 

@@ -10,7 +10,8 @@ Every argument is an array of doubles, entries batch-first and contiguous (``wri
 C-contiguous NumPy array of shape (n, 3)); an input named in ``uniform`` is one entry shared by the whole batch
 (the link lengths of an arm, say). Booleans are doubles 0.0/1.0. The loop is branch-free (``select`` is a
 conditional expression the compiler turns into a blend) and carries ``#pragma omp simd``; built with
-``-O3 -fopenmp-simd -fno-math-errno`` (and ``-DCGALAB_LIBMVEC -lmvec`` on glibc) sin, cos, acos ... are
+``-O3 -fopenmp-simd -fno-math-errno`` (and ``-DCGALAB_LIBMVEC -fno-builtin-sin -fno-builtin-cos -lmvec``
+on x86_64 glibc) sin, cos, acos ... are
 glibc's vector versions, so no scalar libm call is left inside the loop.
 """
 
@@ -37,13 +38,15 @@ def _literal(value: float) -> str:
     return f"({text})" if text.startswith("-") else text
 
 
+# Booleans are doubles 0.0/1.0 and every choice is a conditional expression between doubles: mixing in C's
+# int-valued comparisons (a & b of two tests) keeps gcc from vectorising the loop.
 _FORMS = {
     "neg": "-{0}", "recip": "1.0 / {0}", "square": "{0} * {0}", "rsqrt": "1.0 / sqrt({0})", "abs": "fabs({0})",
-    "sign": "(({0} > 0.0) ? 1.0 : 0.0) - (({0} < 0.0) ? 1.0 : 0.0)",
-    "isfinite": "(fabs({0}) <= DBL_MAX) ? 1.0 : 0.0", "not": "({0} == 0.0) ? 1.0 : 0.0",
-    "and": "(({0} != 0.0) & ({1} != 0.0)) ? 1.0 : 0.0", "or": "(({0} != 0.0) | ({1} != 0.0)) ? 1.0 : 0.0",
-    "min": "({0} < {1} || {0} != {0}) ? {0} : {1}",  # NaN propagates, as np.minimum
-    "max": "({0} > {1} || {0} != {0}) ? {0} : {1}",
+    "sign": "({0} > 0.0) ? 1.0 : (({0} < 0.0) ? -1.0 : 0.0)",
+    "isfinite": "(fabs({0}) <= DBL_MAX) ? 1.0 : 0.0", "not": "1.0 - {0}",
+    "and": "({0} != 0.0) ? {1} : 0.0", "or": "({0} != 0.0) ? 1.0 : {1}",
+    "min": "({0} != {0}) ? {0} : (({0} < {1}) ? {0} : {1})",  # NaN propagates, as np.minimum
+    "max": "({0} != {0}) ? {0} : (({0} > {1}) ? {0} : {1})",
     "select": "({0} != 0.0) ? {1} : {2}",
 }
 
@@ -108,7 +111,8 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = ()) -> 
         raise CGAError(f"uniform inputs {sorted(unknown)} are not inputs of {name}")
     params = [f"const double *restrict in_{leaf.name}" for leaf in graph.inputs]
     params += [f"double *restrict out_{leaf.name}" for leaf in graph.outputs]
-    declarations = "".join(f"#pragma omp declare simd notinbranch\ndouble {f}(double{', double' * (f in ('atan2', 'pow'))});\n"
+    declarations = "".join(f"#pragma omp declare simd notinbranch\n"
+                           f"double {f}(double{', double' * (f in ('atan2', 'pow'))}) CGALAB_CONST;\n"
                            for f in _used_math(graph))
     doc = "\n".join(f" *   in  {leaf.name}: {entry_size(leaf.shape)} double(s) per entry"
                     + (f" ({' '.join(leaf.blades)})" if leaf.blades else "") for leaf in graph.inputs)
@@ -122,14 +126,21 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = ()) -> 
         " * Arrays are entries one after another (batch-first, like a C-contiguous NumPy array).",
         doc,
         f" * uniform (one entry for the whole batch): {', '.join(sorted(uniform)) or 'none'}",
-        " * Build: cc -std=c99 -O3 -march=native -fopenmp-simd -fno-math-errno [-DCGALAB_LIBMVEC ... -lmvec] -lm",
+        " * Build: cc -std=c99 -O3 -march=native -fopenmp-simd -fno-math-errno -lm; on x86_64 glibc add",
+        " * -DCGALAB_LIBMVEC -fno-builtin-sin -fno-builtin-cos ... -lmvec for vectorised sin, cos, acos.",
         " */",
         "#include <float.h>",
         "#include <math.h>",
         "#include <stddef.h>",
         "",
         "#if defined(CGALAB_LIBMVEC)",
-        "/* glibc's libmvec has vector versions of these: let the simd loop call them */",
+        "/* glibc's libmvec has vector versions of these: let the simd loop call them. Build with",
+        " * -fno-builtin-sin -fno-builtin-cos, or gcc fuses sin and cos into a scalar sincos. */",
+        "#if defined(__GNUC__)",
+        "#define CGALAB_CONST __attribute__((const))",
+        "#else",
+        "#define CGALAB_CONST",
+        "#endif",
         declarations.rstrip("\n"),
         "#endif",
         "",

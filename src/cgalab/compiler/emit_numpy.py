@@ -24,6 +24,14 @@ _FORMS = {
 }
 
 
+def _literal(value: float) -> str:
+    if value != value:
+        return "np.nan"
+    if value in (float("inf"), float("-inf")):
+        return "np.inf" if value > 0 else "-np.inf"
+    return repr(float(value))
+
+
 def expression(op: str, a: list[str]) -> str:
     if op in _BINARY:
         return f"{a[0]} {_BINARY[op]} {a[1]}"
@@ -64,7 +72,7 @@ def emit(graph: Graph, name: str | None = None) -> str:
             lines.append(f"        t{k} = {leaf_name}[..., {', '.join(map(str, index))}]" if index
                          else f"        t{k} = {leaf_name}")
         elif node.op == "const":
-            lines.append(f"        t{k} = np.float64({node.value!r})")
+            lines.append(f"        t{k} = np.float64({_literal(node.value)})")
         else:
             lines.append(f"        t{k} = {expression(node.op, [f't{a}' for a in node.args])}")
     outputs = []

@@ -261,6 +261,20 @@ class Traced:
 
     __hash__ = object.__hash__
 
+    # a traced scalar behaves as a 0-d array where the algorithm indexes it (``reach[..., None]``)
+    shape: tuple[int, ...] = ()
+    ndim = 0
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        if dtype is not None and np.dtype(dtype) != object:
+            raise TracingError(f"a traced value cannot become a {np.dtype(dtype)} array while tracing")
+        holder = np.empty((), dtype=object)
+        holder[()] = self
+        return holder
+
+    def __getitem__(self, key: Any) -> np.ndarray:
+        return self.__array__()[key]
+
     # -- arithmetic -------------------------------------------------------------------------------------
     def __add__(self, o): return self._make("add", o)
     def __radd__(self, o): return self._rmake("add", o)
@@ -319,17 +333,18 @@ class Traced:
         return self._make("select", if_true, if_false)
 
     def __array_ufunc__(self, ufunc, method, *inputs, **kwargs):
-        if method != "__call__" or kwargs or any(isinstance(x, np.ndarray) for x in inputs):
+        op = _UFUNCS.get(ufunc.__name__)
+        if method != "__call__" or kwargs or op is None or any(isinstance(x, np.ndarray) for x in inputs):
             # let NumPy's object loop call our methods entry by entry
             inputs = [np.asarray(x, dtype=object) if isinstance(x, Traced) else x for x in inputs]
+            if ufunc.__name__ in _COMPARISONS and method == "__call__":
+                kwargs.setdefault("dtype", object)  # a comparison's entries stay nodes, not Python bools
             return getattr(ufunc, method)(*inputs, **kwargs)
-        op = _UFUNCS.get(ufunc.__name__)
-        if op is None:
-            raise TracingError(f"np.{ufunc.__name__} is not supported on traced values")
         first = next(x for x in inputs if isinstance(x, Traced))
         return Traced(first.builder, first.builder.op(op, *(first._node(x) for x in inputs)))
 
 
+_COMPARISONS = frozenset({"less", "less_equal", "greater", "greater_equal", "equal", "not_equal"})
 _UFUNCS = {
     "add": "add", "subtract": "sub", "multiply": "mul", "divide": "div", "true_divide": "div",
     "negative": "neg", "sqrt": "sqrt", "sin": "sin", "cos": "cos", "tan": "tan", "arcsin": "asin",

@@ -56,11 +56,24 @@ def libmvec() -> bool:
     return platform.machine() in ("x86_64", "AMD64") and platform.libc_ver()[0] == "glibc"
 
 
+def _cpu_flags() -> set[str]:
+    try:
+        with open("/proc/cpuinfo") as f:
+            line = next((line for line in f if line.startswith("flags")), "")
+    except OSError:
+        return set()
+    return set(line.split(":", 1)[-1].split())
+
+
 def build_flags() -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(compile flags, link libraries) for this machine."""
+    flags = FLAGS
+    if "avx512f" in _cpu_flags():  # gcc uses 256-bit vectors unless told: 512 is ~1.25x faster on the arm IK
+        flags = flags + ("-mprefer-vector-width=512",)
     if libmvec():
-        return FLAGS + ("-DCGALAB_LIBMVEC",), ("-lmvec", "-lm")
-    return FLAGS, ("-lm",)
+        # (without the two -fno-builtin flags gcc fuses sin and cos into sincos, which has no vector form)
+        return flags + ("-DCGALAB_LIBMVEC", "-fno-builtin-sin", "-fno-builtin-cos"), ("-lmvec", "-lm")
+    return flags, ("-lm",)
 
 
 def _machine() -> str:

@@ -25,16 +25,20 @@ down).
 
 from __future__ import annotations
 
+import functools
+import os
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.numeric import all_finite, as_float, clip, needs, norm, sign, where
+from cgalab.compiler import compile as compile_
 from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, euclidean_part, scalars
-from cgalab.errors import CGAError
+from cgalab.errors import BatchShapeError, CGAError
 
 I_UNIT = CGA.blade("e3^e2")  # quaternion i: rotation about x (eq. 3.12)
 K_UNIT = CGA.blade("e2^e1")  # quaternion k: rotation about z
@@ -50,16 +54,23 @@ class ArmSolution:
     elbow_point: np.ndarray  #: (..., 3) position of the elbow
     elbow_angle: Any  #: theta4 in [0, pi]: 0 for a stretched arm
     valid: Any  #: False where the target was out of reach (entries NaN)
-    shoulder_versor: MultiVector
-    elbow_versor: MultiVector
+
+    @functools.cached_property
+    def shoulder_versor(self) -> MultiVector:
+        """Qs as a CGA rotor (made on first use: a batch of 10**6 costs as much as the compiled solve)."""
+        return CGA.multivector(self.shoulder, blades=QUATERNION_BLADES)
+
+    @functools.cached_property
+    def elbow_versor(self) -> MultiVector:
+        """Qe as a CGA rotor."""
+        return CGA.multivector(self.elbow, blades=QUATERNION_BLADES)
 
 
-def _norm(v: np.ndarray) -> np.ndarray:
-    return np.linalg.norm(v, axis=-1)
+BACKENDS = ("auto", "c", "numpy", "interpreted")
 
 
 def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp: bool = False,
-          previous: ArmSolution | None = None) -> ArmSolution:
+          previous: ArmSolution | None = None, backend: str = "auto") -> ArmSolution:
     """Shoulder and elbow quaternions that put the wrist at ``wrist`` (..., 3) with swivel angle ``swivel``.
 
     Out of reach (|wrist| > d1 + d2 or < |d1 - d2|): with ``strict=True`` a :class:`CGAError` giving the
@@ -67,42 +78,89 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     are NaN and ``valid`` is False. With ``previous`` (the solution of the last frame of a motion) the signs of
     the quaternions are chosen closest to it (q and -q are the same rotation), so that SLERP between frames
     takes the short way.
+
+    ``backend``: ``"interpreted"`` runs the CGA code below through the engine; ``"c"`` and ``"numpy"`` run the
+    same code compiled by :func:`cgalab.compile` (traced once per process, the C build cached on disk);
+    ``"auto"`` (the default) is ``"c"`` where a C compiler exists, else ``"numpy"``. The environment variable
+    ``CGALAB_BACKEND=interpreted`` forces the interpreted path everywhere.
     """
+    if backend not in BACKENDS:
+        raise CGAError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    backend = os.environ.get("CGALAB_BACKEND", backend) if backend == "auto" else backend
     target = coordinates(wrist, "wrist")
     phi = scalars(swivel, "swivel")
     d1, d2 = scalars(d1, "d1"), scalars(d2, "d2")
     if np.any(d1 <= 0) or np.any(d2 <= 0):
         raise CGAError("the link lengths d1 and d2 must be positive")
-    shape = np.broadcast_shapes(target.shape[:-1], phi.shape, d1.shape, d2.shape)
-    target = np.broadcast_to(target, shape + (3,)).astype(float)
-    phi, d1, d2 = (np.broadcast_to(v, shape).astype(float) for v in (phi, d1, d2))
-    reach = _norm(target)
+    try:
+        shape = np.broadcast_shapes(target.shape[:-1], phi.shape, d1.shape, d2.shape)
+    except ValueError:
+        raise BatchShapeError(f"batch shapes of wrist {target.shape[:-1]}, swivel {phi.shape}, d1 {d1.shape} "
+                              f"and d2 {d2.shape} do not broadcast") from None
+    if strict:
+        reach = np.linalg.norm(target, axis=-1)
+        low, high = np.abs(d1 - d2), d1 + d2
+        slack = 1e-12 * high
+        outside = np.broadcast_to((reach > high + slack) | (reach < low - slack), shape)
+        if np.any(outside):
+            where = int(np.argmax(outside.ravel()))
+            reach, low, high = (np.broadcast_to(v, shape).ravel()[where] for v in (reach, low, high))
+            raise CGAError(f"wrist target out of reach: its distance {reach:.6g} from the shoulder "
+                           f"is outside [{low:.6g}, {high:.6g}] = [|d1 - d2|, d1 + d2]")
+    if backend == "interpreted":
+        with np.errstate(all="ignore"):
+            result = solve_kernel(target, phi, d1, d2, clamp)
+    else:
+        result = _compiled(clamp, backend)(target, phi, d1, d2)
+    shoulder, elbow = result["shoulder"], result["elbow"]
+    if previous is not None:
+        shoulder = shoulder * np.where(np.sum(shoulder * previous.shoulder, axis=-1) < 0, -1.0, 1.0)[..., None]
+        elbow = elbow * np.where(np.sum(elbow * previous.elbow, axis=-1) < 0, -1.0, 1.0)[..., None]
+    shoulder, elbow = (np.broadcast_to(v, shape + (4,)) for v in (shoulder, elbow))
+    return ArmSolution(shoulder, elbow, np.broadcast_to(result["elbow_point"], shape + (3,)),
+                       unwrap(np.broadcast_to(result["elbow_angle"], shape)),
+                       unwrap(np.broadcast_to(result["valid"], shape)))
+
+
+@functools.lru_cache(maxsize=None)
+def _compiled(clamp: bool, backend: str) -> Any:
+    """:func:`solve_kernel` compiled (a cache: traced once per process and flag)."""
+    return compile_(functools.partial(solve_kernel, clamp=clamp),
+                    inputs={"target": "vector", "phi": "scalar", "d1": "scalar", "d2": "scalar"},
+                    backend=backend, name="arm7_solve_clamped" if clamp else "arm7_solve")
+
+
+def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -> dict[str, Any]:
+    """Sec. 7.2 step by step for checked inputs: the algorithm that :func:`solve` runs or compiles.
+
+    Branch-free where it is traced (the fix-ups of the documented fallbacks are computed for every entry and
+    chosen per entry by ``where``); interpreted, a fix-up is skipped when no entry needs it.
+    Returns ``shoulder`` (4), ``elbow`` (4), ``elbow_point`` (3), ``elbow_angle`` and ``valid``.
+    """
+    ez = np.array([0.0, 0.0, 1.0])
+    reach = norm(target)
     low, high = np.abs(d1 - d2), d1 + d2
     slack = 1e-12 * high
-    outside = (reach > high + slack) | (reach < low - slack)
-    if np.any(outside):
-        if strict:
-            where = int(np.argmax(outside.ravel()))
-            raise CGAError(f"wrist target out of reach: its distance {reach.ravel()[where]:.6g} from the shoulder "
-                           f"is outside [{low.ravel()[where]:.6g}, {high.ravel()[where]:.6g}] = [|d1 - d2|, d1 + d2]")
-        if clamp:
-            with np.errstate(all="ignore"):
-                direction = np.where(reach[..., None] > 0, target / reach[..., None], np.array([0.0, 0.0, 1.0]))
-            target = direction * np.clip(reach, low, high)[..., None]
-            outside = np.zeros(shape, bool)
-    valid = ~outside
-    if not np.all(valid):  # placeholders keep the arithmetic finite; those entries become NaN at the end
-        target = np.where(valid[..., None], target, np.array([0.0, 0.0, 1.0]) * (d1 + d2)[..., None] * 0.5)
-    if np.any(reach == 0):
-        target = np.where((reach == 0)[..., None], np.array([0.0, 0.0, 1.0]) * np.abs(d1 - d2)[..., None], target)
-    reach = _norm(target)
+    if clamp:
+        direction = where((reach > 0)[..., None], target / where(reach > 0, reach, 1.0)[..., None], ez)
+        reach = clip(reach, low, high)
+        target = direction * reach[..., None]
+        valid = np.ones(np.shape(reach), bool)
+    else:
+        valid = ~((reach > high + slack) | (reach < low - slack))
+        if needs(~valid):  # placeholders keep the arithmetic finite; those entries become NaN at the end
+            target = where(valid[..., None], target, ez * (0.5 * (d1 + d2))[..., None])
+            reach = where(valid, reach, 0.5 * (d1 + d2))
+    if needs(reach == 0):  # the shoulder itself (d1 = d2): any direction will do
+        target = where((reach == 0)[..., None], ez * np.abs(d1 - d2)[..., None], target)
+        reach = where(reach == 0, np.abs(d1 - d2), reach)
 
     p_w = point(target)
     # 7.2.1 the swivel plane through e0, P_z and P_w, turned by phi about the shoulder-wrist line
-    u = target / _norm(target)[..., None]
-    on_axis = _norm(np.cross(u, [0.0, 0.0, 1.0])) < 1e-9
-    reference = np.where(on_axis[..., None], np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))
-    p_z = point(reference)  # eq. 7.12 (e1 instead of e3 on the e3 axis)
+    u = target / reach[..., None]
+    off_axis = np.cross(u, ez)
+    on_axis = np.sum(off_axis * off_axis, axis=-1) < 1e-18  # |u x e3| < 1e-9
+    p_z = point(where(on_axis[..., None], np.array([1.0, 0, 0]), ez))  # eq. 7.12 (e1 instead of e3 on the axis)
     shoulder_wrist = (e0 ^ p_w ^ einf).dual()  # eq. 7.10
     q_swivel = shoulder_wrist * (np.sin(phi / 2) / abs(shoulder_wrist)) + np.cos(phi / 2)  # eq. 7.11
     swivel_plane = apply(q_swivel, (e0 ^ p_z ^ p_w ^ einf).dual())  # eq. 7.13-7.14
@@ -112,47 +170,42 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     pair = (s1 ^ s2) ^ swivel_plane  # eq. 7.16-7.17
     _, p_e = dissect(pair, strict=False)  # eq. 6.11: the point whose swivel angle is phi
     elbow_point = down(p_e)
-    degenerate = ~np.isfinite(elbow_point).all(axis=-1)  # stretched/folded: a circle of radius 0
-    if np.any(degenerate):
-        center = u * ((d1 * d1 - d2 * d2 + reach**2) / (2 * reach))[..., None]
-        elbow_point = np.where(degenerate[..., None], center, elbow_point)
+    degenerate = ~all_finite(elbow_point)  # stretched/folded: a circle of radius 0
+    if needs(degenerate):
+        center = u * ((d1 * d1 - d2 * d2 + reach * reach) / (2 * reach))[..., None]
+        elbow_point = where(degenerate[..., None], center, elbow_point)
         p_e = point(elbow_point)
     # 7.2.3 the elbow quaternion from the angle between upper arm and forearm
     upper = (e0 ^ p_e ^ einf).dual()  # eq. 7.18
     fore = (p_e ^ p_w ^ einf).dual()  # eq. 7.19
-    c4 = np.clip(-np.asarray((upper | fore).scalar()) / (d1 * d2), -1.0, 1.0)  # eq. 7.20 (erratum sign)
+    c4 = clip(-as_float((upper | fore).scalar()) / (d1 * d2), -1.0, 1.0)  # eq. 7.20 (erratum sign)
     q_e = I_UNIT * -np.sqrt((1 - c4) / 2) + np.sqrt((1 + c4) / 2)  # eq. 7.22
     # 7.2.4 rotate the arm at rest to the elbow: pi about the middle line of P_ze and P_e
-    p_ze = point(np.zeros(shape + (3,)) + np.array([0.0, 0.0, 1.0]) * d1[..., None])  # eq. 7.23
+    p_ze = point(ez * as_float(d1)[..., None])  # eq. 7.23
     middle = (e0 ^ p_ze ^ p_e ^ einf).dual() ^ (p_ze - p_e)  # eq. 7.24-7.26
-    size = np.asarray(abs(middle), dtype=float)
-    at_rest = _norm(elbow_point - np.array([0.0, 0.0, 1.0]) * d1[..., None]) <= 1e-9 * d1
-    opposite = _norm(elbow_point + np.array([0.0, 0.0, 1.0]) * d1[..., None]) <= 1e-9 * d1
+    size = as_float(abs(middle))
+    rest = ez * as_float(d1)[..., None]
+    at_rest = np.sum((elbow_point - rest) ** 2, axis=-1) <= (1e-9 * d1) ** 2
+    opposite = np.sum((elbow_point + rest) ** 2, axis=-1) <= (1e-9 * d1) ** 2
     plain = ~(at_rest | opposite) & (size > 0)
-    q12 = middle / np.where(plain, size, 1.0)  # eq. 7.27
-    if not np.all(plain):
-        q12_values = np.where(plain[..., None], to_quaternion(q12),
-                              np.where(opposite[..., None], [0.0, 1.0, 0, 0], [1.0, 0, 0, 0]))
-        q12 = quaternion(q12_values)
-    else:
-        q12 = quaternion(to_quaternion(q12))  # the middle line through the origin is a pure quaternion
+    q12 = to_quaternion(middle / where(plain, size, 1.0))  # eq. 7.27: a line through the origin, pure
+    if needs(~plain):
+        q12 = where(plain[..., None], q12, where(opposite[..., None], np.array([0.0, 1.0, 0, 0]),
+                                                 np.array([1.0, 0, 0, 0])))
+    q12 = quaternion(q12)
     # 7.2.5 rotate about the local z axis until the forearm reaches the wrist
     plane_yz2 = apply(q12, e1)  # eq. 7.28-7.29
-    c3 = np.clip(np.asarray((plane_yz2 | swivel_plane).scalar()) / np.asarray(abs(swivel_plane)), -1.0, 1.0)
-    side = -np.sign(np.asarray((plane_yz2 | p_w).scalar()))  # eq. 7.32's sign
-    side = np.where(side == 0, 1.0, side)
+    c3 = clip(as_float((plane_yz2 | swivel_plane).scalar()) / as_float(abs(swivel_plane)), -1.0, 1.0)
+    side = -sign(as_float((plane_yz2 | p_w).scalar()))  # eq. 7.32's sign
+    side = where(side == 0, 1.0, side)
     q3 = K_UNIT * (side * np.sqrt((1 - c3) / 2)) + np.sqrt((1 + c3) / 2)
     q_s = q12 * q3  # eq. 7.33
 
-    shoulder, elbow = to_quaternion(q_s), to_quaternion(q_e)
-    if previous is not None:
-        shoulder = shoulder * np.where(np.sum(shoulder * previous.shoulder, axis=-1) < 0, -1.0, 1.0)[..., None]
-        elbow = elbow * np.where(np.sum(elbow * previous.elbow, axis=-1) < 0, -1.0, 1.0)[..., None]
-    nan = np.where(valid[..., None], 1.0, np.nan)
-    shoulder, elbow = shoulder * nan, elbow * nan
-    return ArmSolution(shoulder, elbow, elbow_point * nan, unwrap(np.where(valid, np.arccos(c4), np.nan)),
-                       unwrap(valid), CGA.multivector(shoulder, blades=QUATERNION_BLADES),
-                       CGA.multivector(elbow, blades=QUATERNION_BLADES))
+    def masked(value: Any) -> Any:  # NaN where out of reach (a select, not a product: 0 * NaN folds to 0)
+        return where(np.reshape(valid, np.shape(valid) + (1,) * (np.ndim(value) - np.ndim(valid))), value, np.nan)
+
+    return {"shoulder": masked(to_quaternion(q_s)), "elbow": masked(to_quaternion(q_e)),
+            "elbow_point": masked(elbow_point), "elbow_angle": masked(np.arccos(c4)), "valid": valid}
 
 
 def solve_pose(wrist: Any, hand: Any, swivel: Any, d1: Any, d2: Any, **options: Any) -> tuple[ArmSolution, np.ndarray]:
