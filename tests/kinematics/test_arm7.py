@@ -11,6 +11,13 @@ from cgalab.kinematics import arm7
 RNG = np.random.default_rng(7)
 
 
+@pytest.fixture(autouse=True, params=["c", "interpreted"])
+def backend(request, monkeypatch):
+    """Every test runs on the compiled default path and on the interpreted CGA code."""
+    monkeypatch.setenv("CGALAB_BACKEND", request.param)
+    return request.param
+
+
 def closed_form_elbow(wrist, phi, d1, d2):
     """elbow(phi) = c + rho (cos(phi) a + sin(phi) (u x a)) (CONVENTIONS.md, chapter 7)."""
     r = np.linalg.norm(wrist, axis=-1)

@@ -27,7 +27,7 @@ def translator(t: Any) -> MultiVector:
     1 - 2e1^einf
     """
     t = coordinates(t, "t")
-    rows = np.empty((4,) + t.shape[:-1])
+    rows = np.empty((4,) + t.shape[:-1], dtype=t.dtype)  # (object: traced by the compiler)
     rows[0] = 1.0
     rows[1:] = -0.5 * np.moveaxis(t, -1, 0)
     return CGA.from_rows(rows, ("1", "e1^einf", "e2^einf", "e3^einf"))

@@ -192,7 +192,7 @@ class Builder:
             if a == b:
                 return self.const(0.0)
         elif op == "mul":
-            for x, vx, other in ((a, va, b), (b, vb, a)):
+            for vx, other in ((va, b), (vb, a)):
                 if vx == 0:
                     return self.const(0.0)
                 if vx == 1:
@@ -244,9 +244,8 @@ class Traced:
     def _rmake(self, op: str, other: Any) -> Traced:
         return Traced(self.builder, self.builder.op(op, self._node(other), self.index))
 
-    @property
-    def dtype(self) -> str:
-        return self.builder.nodes[self.index].dtype
+    #: as a 0-d array of nodes would say (its value type, "f" or "b", is the node's ``dtype``)
+    dtype = np.dtype(object)
 
     def __repr__(self) -> str:
         node = self.builder.nodes[self.index]

@@ -100,7 +100,7 @@ def _polynomials(graph: Graph) -> list[Polynomial | None]:
         p = polys[k]
         return {(k,): 1.0} if p is None else p
 
-    for k, node in enumerate(graph.nodes):
+    for node in graph.nodes:
         p: Polynomial | None = None
         if node.op == "const":
             p = {(): node.value} if node.value != 0 else {}

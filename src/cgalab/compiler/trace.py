@@ -143,4 +143,7 @@ def trace(fn: Callable[..., Any], inputs: Mapping[str, Any], name: str | None = 
     for o in names:
         _check_name(o)
     types = [(f"{len(blades)} blades", blades) for blades in seen]
-    return Graph(builder.nodes, leaves, outputs, structure, types, name or getattr(fn, "__name__", "kernel"))
+    if name is None:
+        name = getattr(fn, "__name__", "kernel")
+        name = name if name.isidentifier() else "kernel"  # a lambda
+    return Graph(builder.nodes, leaves, outputs, structure, types, name)
