@@ -1,9 +1,11 @@
-"""7-DOF arm IK benchmark (issue 5): cgalab's interpreted CGA solve against the conventional NumPy baseline.
+"""7-DOF arm IK benchmark (issues 5 and 6): cgalab's CGA solve, interpreted and compiled, against its peers.
 
 Solves per second for one target at a time and for a batch of 10**6 targets, same inputs, results checked
-against each other first: cgalab, the conventional NumPy baseline, and the same CGA algorithm written with
-kingdon and with clifford (``peers_arm7.py``), and the conventional C baseline (``baselines/arm7.c``). (The
-compiled cgalab path comes with the compiler issue.)
+against each other first: cgalab interpreted, the conventional NumPy baseline, and the same CGA algorithm
+written with kingdon and with clifford (``peers_arm7.py``); then the compiled CGA kernel (``cgalab.compile``
+of the same ``arm7.solve_kernel``) against the conventional C baselines, IKAN-style (``baselines/arm7.c``:
+rotation matrices, then matrix to quaternion) and hand-optimised (``baselines/arm7_direct.c``: quaternions
+directly), built with the same compiler and flags, plus the operation counts of the compiled kernel.
 
 Run: ``.venv/bin/python benchmarks/arm7.py [--quick]``.
 """
@@ -45,12 +47,15 @@ def main() -> None:
     assert np.allclose(kingdon.solve(wrist[:1000], phi[:1000], d1, d2, second=False)[2], ours.elbow_point, atol=1e-9)
 
     singles = 200
-    cga_single = median_time(lambda: [arm7.solve(wrist[i], phi[i], d1, d2) for i in range(singles)], runs) / singles
+    cga_single = median_time(lambda: [arm7.solve(wrist[i], phi[i], d1, d2, backend="interpreted")
+                                      for i in range(singles)], runs) / singles
+    default_single = median_time(lambda: [arm7.solve(wrist[i], phi[i], d1, d2) for i in range(singles)],
+                                 runs) / singles
     np_single = median_time(lambda: [arm7_numpy.solve(wrist[i], phi[i], d1, d2) for i in range(singles)],
                             runs) / singles
     kg_single = median_time(lambda: [kingdon.solve(wrist[i], phi[i], d1, d2, False) for i in range(singles)],
                             runs) / singles
-    cga_batch = median_time(lambda: arm7.solve(wrist, phi, d1, d2), runs) / n
+    cga_batch = median_time(lambda: arm7.solve(wrist, phi, d1, d2, backend="interpreted"), runs) / n
     np_batch = median_time(lambda: arm7_numpy.solve(wrist, phi, d1, d2), runs) / n
     kg_batch = median_time(lambda: kingdon.solve(wrist, phi, d1, d2, False), runs) / n
     clifford = CliffordArm()
@@ -64,6 +69,7 @@ def main() -> None:
     print_machine("numpy", "cgalab", "kingdon")
     print(f"medians of {runs} runs; ratios = time per solve, cgalab / peer "
           "(below 1: cgalab is faster)\n")
+    print("cgalab = arm7.solve(backend='interpreted'): the CGA code run by the engine, no compiler\n")
     print(f"| {'mode':<22} | {'cgalab solves/s':>16} | {'numpy solves/s':>16} | {'kingdon solves/s':>16} |"
           f" {'/numpy':>7} | {'/kingdon':>8} |")
     print(f"|{'-' * 24}|{'-' * 18}|{'-' * 18}|{'-' * 18}|{'-' * 9}|{'-' * 10}|")
@@ -73,7 +79,58 @@ def main() -> None:
     print(f"\nclifford (no batch type: one target per call, a batch is a loop): {1 / cl_single:,.0f} solves/s; "
           f"cgalab / clifford = {cga_single / cl_single:.2f} one at a time, {cga_batch / cl_single:.4f} batched")
     print(f"\nconventional C baseline (baselines/arm7.c, gcc -O3, batch loop): {1 / c_batch:,.0f} solves/s, "
-          f"{c_batch * 1e9:.0f} ns per solve; cgalab batch / C = {cga_batch / c_batch:.1f}")
+          f"{c_batch * 1e9:.0f} ns per solve; cgalab interpreted batch / C = {cga_batch / c_batch:.1f}")
+    print(f"\narm7.solve with the default backend (compiled) one target per call: {1 / default_single:,.0f} "
+          f"solves/s, {kg_single / default_single:.1f}x kingdon's")
+    compiled_report(wrist, phi, d1, d2, runs, kg_batch)
+
+
+def compiled_report(wrist, phi, d1, d2, runs, kg_batch) -> None:
+    """The compiled kernel against the C baselines: same 10**6 inputs, same compiler and flags, medians."""
+    import ctypes
+
+    from cgalab.compiler import jit
+    from cgalab.kinematics import arm7
+
+    n = len(wrist)
+    compiled = arm7._compiled(False, "c")
+    kernel = compiled.c_function(frozenset({"d1", "d2"}))
+    pointer = ctypes.POINTER(ctypes.c_double)
+    outputs = [np.empty((n, 4)), np.empty((n, 4)), np.empty((n, 3)), np.empty(n), np.empty(n)]
+    arguments = [a.ctypes.data_as(pointer) for a in [wrist, phi, np.array(d1), np.array(d2)] + outputs]
+    ours = median_time(lambda: kernel(n, *arguments), runs) / n
+    api = median_time(lambda: arm7.solve(wrist, phi, d1, d2, backend="c"), runs) / n
+    check = arm7.solve(wrist[:1000], phi[:1000], d1, d2, backend="c")
+    baselines = {}
+    for variant in ("matrix", "direct"):
+        best = None
+        for flags in ("cgalab", "plain"):  # the same flags as ours, and the baseline's own -O3 -march=native
+            solve = arm7_c.load(variant, flags)
+            assert np.allclose(solve(wrist[:1000], phi[:1000], d1, d2)[2], check.elbow_point, atol=1e-12)
+            out = (np.empty((n, 4)), np.empty((n, 4)), np.empty((n, 3)))
+            t = median_time(lambda: solve(wrist, phi, d1, d2, out), runs) / n
+            best = t if best is None else min(best, t)
+        baselines[variant] = best
+    flags, libs = jit.build_flags()
+    print(f"\ncompiled CGA kernel ({jit.find_compiler()} {' '.join(flags)} {' '.join(libs)}; the baselines "
+          "with these flags and with plain -O3 -march=native, the faster counted), 10**6 targets, "
+          f"medians of {runs} runs; ratio = baseline time / compiled time (above 1: compiled is faster)\n")
+    print(f"| {'version':<52} | {'ns per solve':>12} | {'solves/s':>14} | {'ratio':>6} |")
+    print(f"|{'-' * 54}|{'-' * 14}|{'-' * 16}|{'-' * 8}|")
+    rows = [("compiled CGA kernel (cgalab.compile of arm7.solve_kernel)", ours),
+            ("arm7.solve(backend='c'): checks, kernel, result arrays", api),
+            ("C baseline, IKAN-style: matrices, then quaternion", baselines["matrix"]),
+            ("C baseline, hand-optimised: quaternions directly", baselines["direct"])]
+    for label, t in rows:
+        print(f"| {label:<52} | {t * 1e9:>12.1f} | {1 / t:>14,.0f} | {t / ours:>6.2f} |")
+    print(f"\nIKAN-style / compiled = {baselines['matrix'] / ours:.2f} (thesis: 3.3; target >= 3.3); "
+          f"hand-optimised / compiled = {baselines['direct'] / ours:.2f} (target >= 1); "
+          f"kingdon batch / arm7.solve(backend='c') = {kg_batch / api:.1f}")
+    counts = compiled.operations()
+    print("operations per solve, compiled kernel: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+    print("operations per solve, hand-optimised C (read off arm7_direct.c): 8 square roots, 4 divisions, "
+          "sin and cos, about 110 multiplications and 70 additions; IKAN-style: 6 square roots, 10 divisions, "
+          "sin, cos and acos for the elbow, and the matrix-to-quaternion branch")
 
 
 if __name__ == "__main__":

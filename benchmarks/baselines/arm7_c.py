@@ -1,4 +1,8 @@
-"""Build and load the C baseline arm7.c with the system compiler (gcc or cc), as a NumPy-facing function."""
+"""Build and load the C baselines (arm7.c: matrices then quaternion; arm7_direct.c: quaternions directly).
+
+They are built with the same compiler and flags as cgalab's compiled kernels (``cgalab.compiler.jit``), or with
+``flags="plain"`` as ``cc -O3 -march=native``, cached by the source's hash in the temporary directory.
+"""
 
 from __future__ import annotations
 
@@ -11,39 +15,54 @@ import tempfile
 
 import numpy as np
 
-SOURCE = os.path.join(os.path.dirname(__file__), "arm7.c")
+HERE = os.path.dirname(__file__)
+SOURCES = {"matrix": ("arm7.c", "arm7_solve"), "direct": ("arm7_direct.c", "arm7_solve_direct")}
 
 
 def compiler() -> str | None:
-    return shutil.which("gcc") or shutil.which("cc")
+    from cgalab.compiler import jit
+
+    return jit.find_compiler()
 
 
-def load():
-    """The compiled arm7_solve, cached by the source's hash in the temporary directory."""
+def build_command(flags: str) -> tuple[list[str], list[str]]:
+    from cgalab.compiler import jit
+
+    if flags == "plain":
+        return ["-O3", "-march=native", "-shared", "-fPIC"], ["-lm"]
+    compile_flags, libs = jit.build_flags()
+    return list(compile_flags), list(libs)
+
+
+def load(variant: str = "matrix", flags: str = "cgalab"):
+    """The compiled baseline as ``solve(wrist, swivel, d1, d2) -> (shoulder, elbow, elbow_point)``."""
     cc = compiler()
     if cc is None:
         raise RuntimeError("no C compiler (gcc or cc) on this machine")
-    with open(SOURCE, "rb") as f:
-        digest = hashlib.sha256(f.read()).hexdigest()[:16]
-    library = os.path.join(tempfile.gettempdir(), f"cgalab_arm7_baseline_{digest}.so")
+    name, symbol = SOURCES[variant]
+    source = os.path.join(HERE, name)
+    options, libs = build_command(flags)
+    with open(source, "rb") as f:
+        digest = hashlib.sha256(f.read() + " ".join([cc, *options, *libs]).encode()).hexdigest()[:16]
+    library = os.path.join(tempfile.gettempdir(), f"cgalab_baseline_{variant}_{digest}.so")
     if not os.path.exists(library):
         partial = library + f".{os.getpid()}"
-        subprocess.run([cc, "-O3", "-march=native", "-shared", "-fPIC", SOURCE, "-o", partial, "-lm"], check=True)
+        subprocess.run([shutil.which(cc) or cc, *options, source, "-o", partial, *libs], check=True)
         os.replace(partial, library)
-    lib = ctypes.CDLL(library)
+    function = getattr(ctypes.CDLL(library), symbol)
     pointer = ctypes.POINTER(ctypes.c_double)
-    lib.arm7_solve.argtypes = [ctypes.c_size_t, pointer, pointer, ctypes.c_double, ctypes.c_double,
-                               pointer, pointer, pointer]
-    lib.arm7_solve.restype = None
+    function.argtypes = [ctypes.c_size_t, pointer, pointer, ctypes.c_double, ctypes.c_double,
+                         pointer, pointer, pointer]
+    function.restype = None
 
-    def solve(wrist, swivel, d1, d2):
+    def solve(wrist, swivel, d1, d2, out=None):
         w = np.ascontiguousarray(wrist, dtype=float).reshape(-1, 3)
         phi = np.ascontiguousarray(np.broadcast_to(swivel, w.shape[:1]), dtype=float)
         n = len(w)
-        shoulder, elbow, elbow_point = np.empty((n, 4)), np.empty((n, 4)), np.empty((n, 3))
-        lib.arm7_solve(n, w.ctypes.data_as(pointer), phi.ctypes.data_as(pointer), float(d1), float(d2),
-                       shoulder.ctypes.data_as(pointer), elbow.ctypes.data_as(pointer),
-                       elbow_point.ctypes.data_as(pointer))
+        shoulder, elbow, elbow_point = out if out is not None else (np.empty((n, 4)), np.empty((n, 4)),
+                                                                    np.empty((n, 3)))
+        function(n, w.ctypes.data_as(pointer), phi.ctypes.data_as(pointer), float(d1), float(d2),
+                 shoulder.ctypes.data_as(pointer), elbow.ctypes.data_as(pointer), elbow_point.ctypes.data_as(pointer))
         return shoulder, elbow, elbow_point
 
     return solve

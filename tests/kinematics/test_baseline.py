@@ -33,8 +33,9 @@ def test_numpy_baseline_agrees_with_cga_solution():
     assert_same_solution(arm7.solve(wrist, phi, D1, D2), *arm7_numpy.solve(wrist, phi, D1, D2))
 
 
-def test_c_baseline_agrees_with_cga_solution():
+@pytest.mark.parametrize("variant", ["matrix", "direct"])
+def test_c_baselines_agree_with_cga_solution(variant):
     if arm7_c.compiler() is None:
         pytest.skip("no C compiler on this machine")
     wrist, phi = random_targets(4)
-    assert_same_solution(arm7.solve(wrist, phi, D1, D2), *arm7_c.load()(wrist, phi, D1, D2))
+    assert_same_solution(arm7.solve(wrist, phi, D1, D2), *arm7_c.load(variant)(wrist, phi, D1, D2))
