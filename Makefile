@@ -21,6 +21,8 @@ bench: $(STAMP)
 	$(PY) benchmarks/engine.py
 	$(PY) benchmarks/cga.py
 	$(PY) benchmarks/fit.py
+	$(PY) benchmarks/compiler.py
+	$(PY) benchmarks/arm7.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .hypothesis

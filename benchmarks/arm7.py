@@ -108,7 +108,7 @@ def compiled_report(wrist, phi, d1, d2, runs, kg_batch) -> None:
             solve = arm7_c.load(variant, flags)
             assert np.allclose(solve(wrist[:1000], phi[:1000], d1, d2)[2], check.elbow_point, atol=1e-12)
             out = (np.empty((n, 4)), np.empty((n, 4)), np.empty((n, 3)))
-            t = median_time(lambda: solve(wrist, phi, d1, d2, out), runs) / n
+            t = median_time(lambda solve=solve, out=out: solve(wrist, phi, d1, d2, out), runs) / n
             best = t if best is None else min(best, t)
         baselines[variant] = best
     flags, libs = jit.build_flags()

@@ -49,11 +49,67 @@ def _clean(values) -> list[float]:
     return (np.round(values, 6) + 0.0).tolist()
 
 
+#: algorithms of the library that ``cgalab compile`` knows by name
+BUILTIN_KERNELS = ("arm7",)
+
+
+def compile_command(file: str, target: str, output: str | None, function: str | None) -> int:
+    """``cgalab compile FILE``: emit the C, NumPy or JavaScript of a compiled algorithm.
+
+    FILE is a Python file defining ``cgalab.compile``-d functions (``--function`` picks one when there are
+    several), or the name of a library algorithm (``arm7``: the 7-DOF arm IK of sec. 7.2). CLUScript files
+    come with the script language.
+    """
+    import runpy
+    import sys
+
+    from cgalab.compiler import CompiledFunction
+    from cgalab.errors import CGAError
+
+    try:
+        if file in BUILTIN_KERNELS:
+            from cgalab.kinematics import arm7
+
+            kernel = arm7._compiled(False, "numpy")
+        else:
+            namespace = runpy.run_path(file)
+            kernels = {k: v for k, v in namespace.items() if isinstance(v, CompiledFunction)}
+            if function is not None:
+                if function not in kernels:
+                    raise CGAError(f"{file} has no compiled function {function!r} (it has: {sorted(kernels)})")
+                kernel = kernels[function]
+            elif len(kernels) == 1:
+                kernel = next(iter(kernels.values()))
+            else:
+                raise CGAError(f"{file} defines {len(kernels)} compiled functions {sorted(kernels)}: "
+                               "choose one with --function" if kernels else
+                               f"{file} defines no function made with cgalab.compile")
+        text = kernel.source(target)
+    except (CGAError, OSError) as error:
+        print(f"cgalab compile: {error}", file=sys.stderr)
+        return 2
+    if output:
+        with open(output, "w") as f:
+            f.write(text)
+        counts = ", ".join(f"{v} {k}" for k, v in kernel.operations().items())
+        print(f"wrote {output}: {kernel.name}, {len(kernel.graph.nodes)} nodes ({counts})")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="cgalab", description="Conformal Geometric Algebra toolkit")
     commands = parser.add_subparsers(dest="command", required=True)
     commands.add_parser("demo", help="print the thesis's worked examples")
+    compiler = commands.add_parser("compile", help="emit C, NumPy or JavaScript for an algorithm")
+    compiler.add_argument("file", help=f"a Python file with cgalab.compile-d functions, or one of {BUILTIN_KERNELS}")
+    compiler.add_argument("--target", choices=("c", "numpy", "js"), default="c")
+    compiler.add_argument("-o", "--output", help="write here instead of standard output")
+    compiler.add_argument("--function", help="which compiled function of FILE")
     args = parser.parse_args(argv)
     if args.command == "demo":
         demo()
+    elif args.command == "compile":
+        return compile_command(args.file, args.target, args.output, args.function)
     return 0

@@ -308,3 +308,22 @@ def test_javascript_agrees(tmp_path):
                                        "js_kernel([1, 2, 2], -1).out]));\n")
     printed = subprocess.run(["node", str(script)], check=True, capture_output=True, text=True).stdout
     np.testing.assert_allclose(eval(printed), [9.0, np.arctan2(1, 2)], rtol=1e-15)  # noqa: S307
+
+
+# ------------------------------------------------------------------ the command line
+def test_cgalab_compile_command(tmp_path, capsys):
+    from cgalab.cli import main
+
+    script = tmp_path / "kernels.py"
+    script.write_text("from cgalab import CGA, compile, cga\nfrom cgalab.compiler import multivector\n\n"
+                      "@compile(inputs={'q': multivector(CGA, '1 e3^e2 e1^e3 e2^e1')}, backend='numpy')\n"
+                      "def apply_versor(q):\n    return cga.apply(q, cga.e1)\n")
+    for target, marker in (("c", "void apply_versor_batch("), ("numpy", "def apply_versor("),
+                           ("js", "function apply_versor(")):
+        out = tmp_path / f"out.{target}"
+        assert main(["compile", str(script), "--target", target, "-o", str(out)]) == 0
+        assert marker in out.read_text()
+    assert main(["compile", "arm7", "--target", "c"]) == 0
+    assert "void arm7_solve_batch(" in capsys.readouterr().out
+    assert main(["compile", str(tmp_path / "missing.py")]) == 2
+    assert "No such file" in capsys.readouterr().err
