@@ -43,27 +43,22 @@ def _isfinite(x: Any) -> Any:
     return x.isfinite() if hasattr(x, "isfinite") else math.isfinite(x)
 
 
-def _minimum(a: Any, b: Any) -> Any:
-    if hasattr(a, "minimum"):
-        return a.minimum(b)
-    if hasattr(b, "minimum"):
-        return b.minimum(a)
-    return min(a, b)
-
-
-def _maximum(a: Any, b: Any) -> Any:
-    if hasattr(a, "maximum"):
-        return a.maximum(b)
-    if hasattr(b, "maximum"):
-        return b.maximum(a)
-    return max(a, b)
+def _extremum(method: str, plain: Any) -> Any:
+    """The entry-wise minimum or maximum: a node where either side is traced, else ``plain``."""
+    def pick(a: Any, b: Any) -> Any:
+        if hasattr(a, method):
+            return getattr(a, method)(b)
+        if hasattr(b, method):
+            return getattr(b, method)(a)
+        return plain(a, b)
+    return pick
 
 
 _select_u = np.frompyfunc(_select, 3, 1)
 _sign_u = np.frompyfunc(_sign, 1, 1)
 _isfinite_u = np.frompyfunc(_isfinite, 1, 1)
-_minimum_u = np.frompyfunc(_minimum, 2, 1)
-_maximum_u = np.frompyfunc(_maximum, 2, 1)
+_minimum_u = np.frompyfunc(_extremum("minimum", min), 2, 1)
+_maximum_u = np.frompyfunc(_extremum("maximum", max), 2, 1)
 
 
 def _object(x: Any) -> bool:
@@ -119,6 +114,15 @@ def all_finite(x: Any, axis: int = -1) -> Any:
     for flag in flags[1:]:
         result = result & flag
     return result
+
+
+def mask_nan(value: Any, keep: Any) -> Any:
+    """``value`` where ``keep`` holds, NaN elsewhere; ``keep`` has the batch shape, ``value`` may have more axes.
+
+    A select, not a product with a NaN mask: the compiler folds ``0 * NaN`` of a structural zero to 0.
+    """
+    extra = np.ndim(value) - np.ndim(keep)
+    return where(np.reshape(keep, np.shape(keep) + (1,) * extra), value, np.nan)
 
 
 def norm(v: Any) -> Any:

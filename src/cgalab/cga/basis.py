@@ -6,8 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float
 from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.numeric import as_float
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError, batch_entries
 
 e1, e2, e3, einf, e0 = CGA.e1, CGA.e2, CGA.e3, CGA.einf, CGA.e0
@@ -96,6 +96,6 @@ def require_cga(x: Any, name: str) -> MultiVector:
 
 def check_nonzero(x: MultiVector, scale: Any, what: str) -> None:
     """Raise :class:`~cgalab.errors.DegenerateError` where ``x`` vanishes relative to ``scale``."""
-    bad = x.coefficient_norm() <= TOLERANCE * np.maximum(as_float(scale), 1e-300)
+    bad = x.coefficient_norm() <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
     if np.any(bad):
         raise DegenerateError(f"{what}{batch_entries(bad)}")

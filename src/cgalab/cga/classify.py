@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float, where
 from cgalab.algebra import MultiVector
+from cgalab.algebra.numeric import as_float, mask_nan, where
 from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, require_cga
 from cgalab.errors import CGAError, ImaginaryError, batch_entries
 
@@ -182,10 +182,10 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
 
     if np.any(roundlike):
         with np.errstate(all="ignore"):
-            rho2 = as_float(opns.scalar_product(opns.involution()).scalar()) / as_float(
-                contraction.scalar_product(contraction).scalar())
+            rho2 = np.asarray(opns.scalar_product(opns.involution()).scalar(), dtype=float) / np.asarray(
+                contraction.scalar_product(contraction).scalar(), dtype=float)
             center_vector = _round_center(opns, k)
-            center = euclidean_part(center_vector) / as_float(center_vector["e0"])[..., None]
+            center = euclidean_part(center_vector) / np.asarray(center_vector["e0"], dtype=float)[..., None]
         noise = tolerance * (1.0 + np.sum(np.where(np.isfinite(center), center, 0.0) ** 2, axis=-1))
         tangent = roundlike & (np.abs(rho2) <= noise)
         round_ = roundlike & ~tangent
@@ -217,7 +217,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
                 n = euclidean_part(dual_plane)
                 length = np.linalg.norm(n, axis=-1)
                 params["normal"] = _merge(params.get("normal"), n / length[..., None], is_flat)
-                distance = as_float(dual_plane["einf"]) / length
+                distance = np.asarray(dual_plane["einf"], dtype=float) / length
                 params["distance"] = _masked(distance, is_flat)
                 params["support"] = _masked(n / length[..., None] * distance[..., None], is_flat)
             elif k == 3:
@@ -229,8 +229,8 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
                 params["moment"] = _masked(moment, is_flat)
                 params["support"] = _masked(np.cross(direction, moment), is_flat)
             elif k == 2:
-                location = coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")) / -as_float(
-                    opns["einf^e0"])[..., None]
+                location = coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")) / -np.asarray(
+                    opns["einf^e0"], dtype=float)[..., None]
                 params["center"] = _merge(params.get("center"), location, is_flat)
 
     if np.any(is_direction):
@@ -263,9 +263,7 @@ def _is_blade(x: MultiVector, k: int, tolerance: float) -> np.ndarray:
 
 
 def _masked(value: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    value = as_float(value)
-    extra = value.ndim - np.ndim(mask)
-    return np.where(np.reshape(mask, np.shape(mask) + (1,) * extra), value, np.nan)
+    return mask_nan(np.asarray(value, dtype=float), mask)
 
 
 def _merge(old: Any, value: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -276,7 +274,7 @@ def _merge(old: Any, value: np.ndarray, mask: np.ndarray) -> np.ndarray:
 
 
 def _scalarise(value: Any) -> Any:
-    array = as_float(value)
+    array = np.asarray(value, dtype=float)
     if array.ndim == 0:
         return float(array)
     return array

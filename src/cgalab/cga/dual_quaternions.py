@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float
 from cgalab.algebra import CGA, MultiVector
 from cgalab.cga.basis import LINE, coefficients, coordinates, einf, require_cga, restrict
 from cgalab.cga.quaternions import _QUATERNION, from_matrix, quaternion, to_matrix
@@ -28,7 +27,7 @@ _MOTOR = _QUATERNION + _DUAL_PART
 
 def dual_number(real: Any, dual: Any) -> MultiVector:
     """The dual number a + b eps (sec. 3.4)."""
-    a, b = np.broadcast_arrays(as_float(real), as_float(dual))
+    a, b = np.broadcast_arrays(np.asarray(real, dtype=float), np.asarray(dual, dtype=float))
     return CGA.multivector(np.stack([a, b], axis=-1), blades=("1", "e1^e2^e3^einf"))
 
 
@@ -40,7 +39,7 @@ def to_dual_quaternion(m: MultiVector) -> np.ndarray:
 
 def from_dual_quaternion(dq: Any) -> MultiVector:
     """The CGA motor q_r - eps q_d of dual quaternions (..., 8) in (q_r, q_d) order (eq. 3.37)."""
-    dq = as_float(dq)
+    dq = np.asarray(dq, dtype=float)
     if dq.ndim == 0 or dq.shape[-1] != 8:
         raise BatchShapeError(f"dual quaternions have shape (..., 8) as (q_r, q_d), got {dq.shape}")
     if not np.all(np.isfinite(dq)):
@@ -63,7 +62,7 @@ def to_matrix4(m: MultiVector) -> np.ndarray:
 
 def from_matrix4(h: Any) -> MultiVector:
     """The motor T R of homogeneous rigid-motion matrices (..., 4, 4)."""
-    h = as_float(h)
+    h = np.asarray(h, dtype=float)
     if h.shape[-2:] != (4, 4):
         raise BatchShapeError(f"homogeneous matrices have shape (..., 4, 4), got {h.shape}")
     if not np.allclose(h[..., 3, :], [0, 0, 0, 1]):
@@ -90,7 +89,7 @@ def plucker(line: MultiVector, representation: str = "direct") -> np.ndarray:
 
 def line_from_plucker(coordinates6: Any) -> MultiVector:
     """The standard form u e123 + m ^ einf of Pluecker coordinates (u : m) with u != 0 and u . m = 0 (eq. 3.27)."""
-    c = as_float(coordinates6)
+    c = np.asarray(coordinates6, dtype=float)
     if c.ndim == 0 or c.shape[-1] != 6:
         raise BatchShapeError(f"Pluecker coordinates have shape (..., 6) as (u, m), got {c.shape}")
     u, m = coordinates(c[..., :3], "u"), coordinates(c[..., 3:], "m")

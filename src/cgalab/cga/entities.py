@@ -26,9 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float, is_traced
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
+from cgalab.algebra.numeric import as_float, is_traced
 from cgalab.cga.basis import (
     EUCLIDEAN,
     TOLERANCE,
@@ -56,18 +56,12 @@ def point(x: Any) -> MultiVector:
     e2 + 0.5einf + e0
     """
     x = coordinates(x, check_finite=False)
-    if x.dtype == object:  # traced by the compiler: the same formula on expression nodes
-        rows = np.empty((5,) + x.shape[:-1], dtype=object)
-        rows[:3] = np.moveaxis(x, -1, 0)
-        rows[3] = 0.5 * np.sum(x * x, axis=-1)
-        rows[4] = 1.0
-        return CGA.from_rows(rows, VECTOR)
-    rows = np.empty((5,) + x.shape[:-1])
+    rows = np.empty((5,) + x.shape[:-1], dtype=x.dtype)  # (object: traced by the compiler)
     to_rows(x, rows[:3])
     np.einsum("i...,i...->...", rows[:3], rows[:3], out=rows[3:4].reshape(rows.shape[1:]))  # a view, even 0-d
     rows[3] *= 0.5
     rows[4] = 1.0
-    if not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
+    if x.dtype != object and not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
         raise CGAError("x contains non-finite values (NaN or infinity) or coordinates too large to square")
     return CGA.from_rows(rows, VECTOR)
 

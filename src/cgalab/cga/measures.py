@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float
 from cgalab.algebra import MultiVector
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import TOLERANCE, VECTOR, einf, euclidean_part, require_cga, restrict
@@ -22,7 +21,7 @@ from cgalab.errors import CGAError
 
 
 def _inner(a: MultiVector, b: MultiVector) -> np.ndarray:
-    return as_float((a | b).scalar())
+    return np.asarray((a | b).scalar(), dtype=float)
 
 
 def normalize_round(s: MultiVector, name: str = "sphere") -> MultiVector:
@@ -71,7 +70,7 @@ def side(x: Any, sphere: MultiVector, tolerance: float = TOLERANCE) -> Any:
     """
     s = normalize_round(sphere)
     value = 2.0 * _inner(normalize_round(as_point(x, "x"), "x"), s)
-    r2 = as_float((s * s).scalar())
+    r2 = np.asarray((s * s).scalar(), dtype=float)
     return unwrap(np.where(np.abs(value) <= tolerance * (1.0 + np.abs(r2)), 0, np.sign(value)).astype(int))
 
 

@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
+from cgalab.algebra.numeric import as_float
 from cgalab.cga.basis import coefficients, euclidean_part, require_cga, restrict, scalars
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError
 
@@ -71,7 +71,7 @@ def to_matrix(q: MultiVector) -> np.ndarray:
 
 def from_matrix(matrix: Any) -> MultiVector:
     """The unit quaternion versor (w >= 0) of rotation matrices (..., 3, 3), by Shepperd's stable method."""
-    m = as_float(matrix)
+    m = np.asarray(matrix, dtype=float)
     if m.shape[-2:] != (3, 3):
         raise BatchShapeError(f"rotation matrices have shape (..., 3, 3), got {m.shape}")
     if not np.allclose(m @ np.swapaxes(m, -1, -2), np.eye(3), atol=1e-6) or np.any(np.linalg.det(m) <= 0):
@@ -142,7 +142,7 @@ def rotation_between(p1: MultiVector, p2: MultiVector) -> MultiVector:
     middle_plane = p1 - p2  # eq. 7.1
     plane_through_origin = (e0 ^ p1 ^ p2 ^ einf).dual()  # eq. 7.2
     middle_line = plane_through_origin ^ middle_plane  # eq. 7.3
-    norm = as_float(abs(middle_line))
+    norm = np.asarray(abs(middle_line), dtype=float)
     size = p1.coefficient_norm() * p2.coefficient_norm()
     if np.any(norm <= 1e-12 * size):
         raise DegenerateError("rotation_between: the points are equal or opposite; the rotation is not unique")

@@ -11,7 +11,6 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float
 from cgalab.algebra import CGA, MultiVector
 from cgalab.cga.basis import LINE, TOLERANCE, coefficients, coordinates, require_cga, restrict, scalars
 from cgalab.cga.entities import line_through
@@ -51,7 +50,7 @@ def axis_line(axis: Any) -> MultiVector:
             raise DegenerateError("a rotation axis needs a non-zero direction")
         line = line_through(np.zeros(direction.shape), direction).dual()
     line = restrict(line, LINE, "the axis is not a line")
-    norm2 = as_float(line.norm2())  # L ~L = -L^2 = |direction|^2 for a line
+    norm2 = np.asarray(line.norm2(), dtype=float)  # L ~L = -L^2 = |direction|^2 for a line
     size = line.coefficient_norm()
     if np.any(norm2 <= (TOLERANCE * size) ** 2):
         raise DegenerateError("the rotation axis has zero length (or is not a line)")
