@@ -159,3 +159,18 @@ def test_full_goal_pose_and_euler_angles():
     angles = arm7.euler_zyx(arm.shoulder)
     np.testing.assert_allclose(angles, Rotation.from_quat(arm.shoulder, scalar_first=True).as_euler("ZYX"),
                                atol=1e-10)
+
+
+def test_results_are_writable_arrays_of_the_whole_batch(backend):
+    solution = arm7.solve([0.3, 0.4, 0.5], np.linspace(0, 1, 4), 1.0, 0.8)  # valid does not depend on phi
+    for field in ("shoulder", "elbow", "elbow_point", "elbow_angle", "valid"):
+        value = getattr(solution, field)
+        assert value.shape[:1] == (4,) and value.flags.writeable, field
+
+
+def test_unknown_backend_names_the_setting(monkeypatch):
+    with pytest.raises(CGAError, match="backend must be one of"):
+        arm7.solve([0.3, 0.4, 0.5], 0.0, 1.0, 0.8, backend="gpu")
+    monkeypatch.setenv("CGALAB_BACKEND", "fast")
+    with pytest.raises(CGAError, match="CGALAB_BACKEND"):
+        arm7.solve([0.3, 0.4, 0.5], 0.0, 1.0, 0.8)

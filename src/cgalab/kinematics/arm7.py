@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.algebra.numeric import all_finite, as_float, clip, needs, norm, sign, where
+from cgalab.algebra.numeric import all_finite, as_float, clip, mask_nan, needs, norm, sign, where
 from cgalab.compiler import compile as compile_
 from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.algebra.multivector import unwrap
@@ -86,7 +86,10 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     """
     if backend not in BACKENDS:
         raise CGAError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    backend = os.environ.get("CGALAB_BACKEND", backend) if backend == "auto" else backend
+    if backend == "auto":
+        backend = os.environ.get("CGALAB_BACKEND", backend)
+        if backend not in BACKENDS:
+            raise CGAError(f"the environment variable CGALAB_BACKEND must be one of {BACKENDS}, got {backend!r}")
     target = coordinates(wrist, "wrist")
     phi = scalars(swivel, "swivel")
     d1, d2 = scalars(d1, "d1"), scalars(d2, "d2")
@@ -99,12 +102,10 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
                               f"and d2 {d2.shape} do not broadcast") from None
     if strict:
         reach = np.linalg.norm(target, axis=-1)
-        low, high = np.abs(d1 - d2), d1 + d2
-        slack = 1e-12 * high
-        outside = np.broadcast_to((reach > high + slack) | (reach < low - slack), shape)
+        outside = np.broadcast_to(_out_of_reach(reach, d1, d2), shape)
         if np.any(outside):
             where = int(np.argmax(outside.ravel()))
-            reach, low, high = (np.broadcast_to(v, shape).ravel()[where] for v in (reach, low, high))
+            reach, low, high = (np.broadcast_to(v, shape).ravel()[where] for v in (reach, np.abs(d1 - d2), d1 + d2))
             raise CGAError(f"wrist target out of reach: its distance {reach:.6g} from the shoulder "
                            f"is outside [{low:.6g}, {high:.6g}] = [|d1 - d2|, d1 + d2]")
     if backend == "interpreted":
@@ -116,10 +117,20 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     if previous is not None:
         shoulder = shoulder * np.where(np.sum(shoulder * previous.shoulder, axis=-1) < 0, -1.0, 1.0)[..., None]
         elbow = elbow * np.where(np.sum(elbow * previous.elbow, axis=-1) < 0, -1.0, 1.0)[..., None]
-    shoulder, elbow = (np.broadcast_to(v, shape + (4,)) for v in (shoulder, elbow))
-    return ArmSolution(shoulder, elbow, np.broadcast_to(result["elbow_point"], shape + (3,)),
-                       unwrap(np.broadcast_to(result["elbow_angle"], shape)),
-                       unwrap(np.broadcast_to(result["valid"], shape)))
+    return ArmSolution(_full(shoulder, shape + (4,)), _full(elbow, shape + (4,)),
+                       _full(result["elbow_point"], shape + (3,)), unwrap(_full(result["elbow_angle"], shape)),
+                       unwrap(_full(result["valid"], shape)))
+
+
+def _full(value: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """``value`` as a writable array of the whole batch shape (an output that did not depend on every input)."""
+    return value if np.shape(value) == shape else np.array(np.broadcast_to(value, shape))
+
+
+def _out_of_reach(reach: Any, d1: Any, d2: Any) -> Any:
+    """|wrist| > d1 + d2 or < |d1 - d2|, with a relative slack of 1e-12 for targets on the boundary."""
+    slack = 1e-12 * (d1 + d2)
+    return (reach > d1 + d2 + slack) | (reach < np.abs(d1 - d2) - slack)
 
 
 @functools.lru_cache(maxsize=None)
@@ -139,15 +150,13 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     """
     ez = np.array([0.0, 0.0, 1.0])
     reach = norm(target)
-    low, high = np.abs(d1 - d2), d1 + d2
-    slack = 1e-12 * high
     if clamp:
         direction = where((reach > 0)[..., None], target / where(reach > 0, reach, 1.0)[..., None], ez)
-        reach = clip(reach, low, high)
+        reach = clip(reach, np.abs(d1 - d2), d1 + d2)
         target = direction * reach[..., None]
         valid = np.ones(np.shape(reach), bool)
     else:
-        valid = ~((reach > high + slack) | (reach < low - slack))
+        valid = ~_out_of_reach(reach, d1, d2)
         if needs(~valid):  # placeholders keep the arithmetic finite; those entries become NaN at the end
             target = where(valid[..., None], target, ez * (0.5 * (d1 + d2))[..., None])
             reach = where(valid, reach, 0.5 * (d1 + d2))
@@ -181,10 +190,10 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     c4 = clip(-as_float((upper | fore).scalar()) / (d1 * d2), -1.0, 1.0)  # eq. 7.20 (erratum sign)
     q_e = I_UNIT * -np.sqrt((1 - c4) / 2) + np.sqrt((1 + c4) / 2)  # eq. 7.22
     # 7.2.4 rotate the arm at rest to the elbow: pi about the middle line of P_ze and P_e
-    p_ze = point(ez * as_float(d1)[..., None])  # eq. 7.23
+    rest = ez * as_float(d1)[..., None]  # the elbow of the arm at rest
+    p_ze = point(rest)  # eq. 7.23
     middle = (e0 ^ p_ze ^ p_e ^ einf).dual() ^ (p_ze - p_e)  # eq. 7.24-7.26
     size = as_float(abs(middle))
-    rest = ez * as_float(d1)[..., None]
     at_rest = np.sum((elbow_point - rest) ** 2, axis=-1) <= (1e-9 * d1) ** 2
     opposite = np.sum((elbow_point + rest) ** 2, axis=-1) <= (1e-9 * d1) ** 2
     plain = ~(at_rest | opposite) & (size > 0)
@@ -201,11 +210,9 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     q3 = K_UNIT * (side * np.sqrt((1 - c3) / 2)) + np.sqrt((1 + c3) / 2)
     q_s = q12 * q3  # eq. 7.33
 
-    def masked(value: Any) -> Any:  # NaN where out of reach (a select, not a product: 0 * NaN folds to 0)
-        return where(np.reshape(valid, np.shape(valid) + (1,) * (np.ndim(value) - np.ndim(valid))), value, np.nan)
-
-    return {"shoulder": masked(to_quaternion(q_s)), "elbow": masked(to_quaternion(q_e)),
-            "elbow_point": masked(elbow_point), "elbow_angle": masked(np.arccos(c4)), "valid": valid}
+    return {"shoulder": mask_nan(to_quaternion(q_s), valid), "elbow": mask_nan(to_quaternion(q_e), valid),
+            "elbow_point": mask_nan(elbow_point, valid), "elbow_angle": mask_nan(np.arccos(c4), valid),
+            "valid": valid}
 
 
 def solve_pose(wrist: Any, hand: Any, swivel: Any, d1: Any, d2: Any, **options: Any) -> tuple[ArmSolution, np.ndarray]:
