@@ -17,6 +17,7 @@ glibc's vector versions, so no scalar libm call is left inside the loop.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 
 from cgalab.compiler.graph import Graph
@@ -66,34 +67,16 @@ def expression(op: str, a: list[str]) -> str:
 
 def body(graph: Graph, indent: str = "    ") -> list[str]:
     """Straight-line statements computing every node into ``t<k>``, then the output stores."""
-    lines = []
-    for k, node in enumerate(graph.nodes):
-        if node.op == "input":
-            name, index = node.value
-            leaf = next(i for i in graph.inputs if i.name == name)
-            lines.append(f"{indent}const double t{k} = in_{name}[{_flat(index, leaf.shape)}];")
-        elif node.op == "const":
-            lines.append(f"{indent}const double t{k} = {_literal(node.value)};")
-        else:
-            lines.append(f"{indent}const double t{k} = {expression(node.op, [f't{a}' for a in node.args])};")
+    sides = graph.straight_line(lambda leaf, index, flat: f"in_{leaf.name}[{flat}]", _literal, expression)
+    lines = [f"{indent}const double t{k} = {side};" for k, side in enumerate(sides)]
     for leaf in graph.outputs:
         for position, k in enumerate(leaf.nodes):
             lines.append(f"{indent}out_{leaf.name}[{position}] = t{k};")
     return lines
 
 
-def _flat(index: tuple[int, ...], shape: tuple[int, ...]) -> int:
-    flat = 0
-    for i, n in zip(index, shape):
-        flat = flat * n + i
-    return flat
-
-
 def entry_size(shape: tuple[int, ...]) -> int:
-    size = 1
-    for n in shape:
-        size *= n
-    return size
+    return math.prod(shape)
 
 
 def _used_math(graph: Graph) -> list[str]:

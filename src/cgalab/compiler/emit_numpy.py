@@ -66,15 +66,10 @@ def emit(graph: Graph, name: str | None = None) -> str:
     batch = ", ".join(f"{leaf.name}.shape[:{leaf.name}.ndim - {len(leaf.shape)}]" for leaf in graph.inputs)
     lines.append(f"    batch = np.broadcast_shapes({batch})")
     lines.append("    with np.errstate(all='ignore'):")
-    for k, node in enumerate(graph.nodes):
-        if node.op == "input":
-            leaf_name, index = node.value
-            lines.append(f"        t{k} = {leaf_name}[..., {', '.join(map(str, index))}]" if index
-                         else f"        t{k} = {leaf_name}")
-        elif node.op == "const":
-            lines.append(f"        t{k} = np.float64({_literal(node.value)})")
-        else:
-            lines.append(f"        t{k} = {expression(node.op, [f't{a}' for a in node.args])}")
+    sides = graph.straight_line(
+        lambda leaf, index, flat: f"{leaf.name}[..., {', '.join(map(str, index))}]" if index else leaf.name,
+        lambda value: f"np.float64({_literal(value)})", expression)
+    lines += [f"        t{k} = {side}" for k, side in enumerate(sides)]
     outputs = []
     for leaf in graph.outputs:
         entries = "".join(f", t{k}" for k in leaf.nodes)

@@ -19,6 +19,7 @@ engine's generic kernels and the library's NumPy code run on it unchanged.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -111,6 +112,25 @@ class Graph:
                        i.kind, i.blades, i.algebra, i.dtype) for i in self.inputs]
         return Graph(nodes, inputs, outputs, self.structure, self.types, self.name)
 
+    def straight_line(self, load: Callable[[Leaf, tuple[int, ...], int], str], literal: Callable[[float], str],
+                      expression: Callable[[str, list[str]], str]) -> list[str]:
+        """The right-hand side computing each node, in order, for an emitter whose node ``k`` is ``t<k>``.
+
+        ``load(leaf, index, flat)`` reads an input entry (``flat``: its row-major position in the entry),
+        ``literal(value)`` writes a constant, ``expression(op, argument_names)`` any other operation.
+        """
+        inputs = {leaf.name: leaf for leaf in self.inputs}
+        sides = []
+        for node in self.nodes:
+            if node.op == "input":
+                name, index = node.value
+                sides.append(load(inputs[name], index, flat_index(index, inputs[name].shape)))
+            elif node.op == "const":
+                sides.append(literal(node.value))
+            else:
+                sides.append(expression(node.op, [f"t{a}" for a in node.args]))
+        return sides
+
     def evaluate(self, values: dict[str, np.ndarray]) -> list[Any]:
         """Run the graph node by node on arrays (the slow reference interpreter used by the tests)."""
         results: list[Any] = [None] * len(self.nodes)
@@ -127,6 +147,14 @@ class Graph:
     def __repr__(self) -> str:
         return (f"Graph({self.name!r}: {len(self.nodes)} nodes, inputs {[i.name for i in self.inputs]}, "
                 f"outputs {[o.name for o in self.outputs]})")
+
+
+def flat_index(index: tuple[int, ...], shape: tuple[int, ...]) -> int:
+    """The row-major position of ``index`` in an entry of ``shape``."""
+    flat = 0
+    for i, n in zip(index, shape):
+        flat = flat * n + i
+    return flat
 
 
 def _const_key(value: float) -> tuple[str, Any]:
