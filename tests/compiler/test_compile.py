@@ -274,6 +274,11 @@ def test_bad_calls_name_the_problem():
         f(np.zeros(3), 1.0, y=2)
     with pytest.raises(BatchShapeError, match="do not broadcast"):
         f(np.zeros((4, 3)), np.ones(5))
+    rotate = compile(lambda q: cga.apply(q, cga.e1), inputs={"q": multivector(CGA, QUATERNION)}, backend="numpy")
+    q = CGA.multivector([0.6, 0.0, 0.8, 0.0], blades=QUATERNION)
+    np.testing.assert_allclose(rotate(q).to_array(), cga.apply(q, cga.e1).to_array(), atol=1e-15)
+    with pytest.raises(CGAError, match=r"blades \['e1'\] outside its declared type"):
+        rotate(q + cga.e1)
     with pytest.raises(CGAError, match="not parameters"):
         compile(lambda x: x, inputs={"y": "scalar"})
     with pytest.raises(CGAError, match="unknown spec"):

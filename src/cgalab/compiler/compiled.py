@@ -165,11 +165,11 @@ def _blade_coefficients(value: MultiVector, leaf: Leaf) -> np.ndarray:
         raise CGAError(f"input {leaf.name!r} must be a multivector of {leaf.algebra.name}")
     parsed = [leaf.algebra.parse_blade(b) for b in leaf.blades]
     wanted = {index for index, _ in parsed}
-    extra = [value.algebra.blade_names[i] for i in value.type.indices if i not in wanted]
-    if extra and np.any(value.to_dense()[..., [value.algebra.blade_set([i]).indices[0] for i in
-                                                [value.algebra.parse_blade(b)[0] for b in extra]]] != 0):
-        raise CGAError(f"input {leaf.name!r} has blades {extra} outside its declared type {leaf.blades}")
+    extra = [i for i in value.type.indices if i not in wanted]
     dense = value.to_dense()
+    if extra and np.any(dense[..., extra] != 0):
+        names = [value.algebra.blade_names[i] for i in extra]
+        raise CGAError(f"input {leaf.name!r} has blades {names} outside its declared type {leaf.blades}")
     return np.stack([dense[..., index] * sign for index, sign in parsed], axis=-1)
 
 

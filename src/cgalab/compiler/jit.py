@@ -9,6 +9,7 @@ to a temporary file and rename it into place, so concurrent builds of the same k
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import platform
@@ -51,39 +52,38 @@ def find_compiler() -> str | None:
     return None
 
 
+@functools.lru_cache(maxsize=None)
 def libmvec() -> bool:
     """Whether glibc's vector math library can back the simd loop's sin, cos, acos ... (x86_64 glibc)."""
     return platform.machine() in ("x86_64", "AMD64") and platform.libc_ver()[0] == "glibc"
 
 
-def _cpu_flags() -> set[str]:
+@functools.lru_cache(maxsize=None)
+def _cpu() -> tuple[str, frozenset[str]]:
+    """This machine's CPU model line and feature flags, read once (the cache key and the vector width)."""
+    model, flags = "", ""
     try:
         with open("/proc/cpuinfo") as f:
-            line = next((line for line in f if line.startswith("flags")), "")
+            for line in f:
+                if line.startswith("model name") and not model:
+                    model = line.strip()
+                elif line.startswith("flags") and not flags:
+                    flags = line.split(":", 1)[-1]
     except OSError:
-        return set()
-    return set(line.split(":", 1)[-1].split())
+        pass
+    return f"{platform.machine()} {model}", frozenset(flags.split())
 
 
+@functools.lru_cache(maxsize=None)
 def build_flags() -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(compile flags, link libraries) for this machine."""
     flags = FLAGS
-    if "avx512f" in _cpu_flags():  # gcc uses 256-bit vectors unless told: 512 is ~1.25x faster on the arm IK
+    if "avx512f" in _cpu()[1]:  # gcc uses 256-bit vectors unless told: 512 is ~1.25x faster on the arm IK
         flags = flags + ("-mprefer-vector-width=512",)
     if libmvec():
         # (without the two -fno-builtin flags gcc fuses sin and cos into sincos, which has no vector form)
         return flags + ("-DCGALAB_LIBMVEC", "-fno-builtin-sin", "-fno-builtin-cos"), ("-lmvec", "-lm")
     return flags, ("-lm",)
-
-
-def _machine() -> str:
-    model = ""
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next((line for line in f if line.startswith(("model name", "flags"))), "")
-    except OSError:
-        pass
-    return f"{platform.machine()} {model}"
 
 
 def build(source: str, compiler: str | None = None) -> Path:
@@ -92,7 +92,7 @@ def build(source: str, compiler: str | None = None) -> Path:
     if cc is None:
         raise CompilerError("no C compiler found (set CC, or install gcc or clang)")
     flags, libs = build_flags()
-    key = hashlib.sha256("\0".join((source, cc, *flags, *libs, _machine())).encode()).hexdigest()[:24]
+    key = hashlib.sha256("\0".join((source, cc, *flags, *libs, _cpu()[0], *sorted(_cpu()[1]))).encode()).hexdigest()[:24]
     folder = cache_dir()
     library = folder / f"cgalab_{key}.so"
     if library.exists():

@@ -195,8 +195,7 @@ def simplify_polynomials(graph: Graph) -> Graph:
     for k, node in enumerate(graph.nodes):  # inputs first keep their order
         if node.op == "input":
             emit(k)
-    stack_safe = sorted(set(graph.output_nodes()))
-    for k in stack_safe:
+    for k in sorted(outputs):
         _emit_iterative(graph, k, emit, memo, chosen, polys)
     remap = [memo.get(k, -1) for k in range(len(graph.nodes))]
     return graph.with_nodes(builder.nodes, remap)
