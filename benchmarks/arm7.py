@@ -20,7 +20,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 from baselines import arm7_c, arm7_numpy  # noqa: E402
-from common import median_time, print_machine  # noqa: E402
+from common import median_time, print_header, print_machine  # noqa: E402
 from peers_arm7 import CliffordArm, KingdonArm  # noqa: E402
 
 
@@ -70,9 +70,8 @@ def main() -> None:
     print(f"medians of {runs} runs; ratios = time per solve, cgalab / peer "
           "(below 1: cgalab is faster)\n")
     print("cgalab = arm7.solve(backend='interpreted'): the CGA code run by the engine, no compiler\n")
-    print(f"| {'mode':<22} | {'cgalab solves/s':>16} | {'numpy solves/s':>16} | {'kingdon solves/s':>16} |"
-          f" {'/numpy':>7} | {'/kingdon':>8} |")
-    print(f"|{'-' * 24}|{'-' * 18}|{'-' * 18}|{'-' * 18}|{'-' * 9}|{'-' * 10}|")
+    print_header(f"| {'mode':<22} | {'cgalab solves/s':>16} | {'numpy solves/s':>16} | {'kingdon solves/s':>16} |"
+                 f" {'/numpy':>7} | {'/kingdon':>8} |")
     for mode, c, p, k in ((("one target per call"), cga_single, np_single, kg_single),
                           (f"batch of {n:.0e}", cga_batch, np_batch, kg_batch)):
         print(f"| {mode:<22} | {1 / c:>16,.0f} | {1 / p:>16,.0f} | {1 / k:>16,.0f} | {c / p:>7.2f} | {c / k:>8.2f} |")
@@ -115,8 +114,7 @@ def compiled_report(wrist, phi, d1, d2, runs, kg_batch) -> None:
     print(f"\ncompiled CGA kernel ({jit.find_compiler()} {' '.join(flags)} {' '.join(libs)}; the baselines "
           "with these flags and with plain -O3 -march=native, the faster counted), 10**6 targets, "
           f"medians of {runs} runs; ratio = baseline time / compiled time (above 1: compiled is faster)\n")
-    print(f"| {'version':<52} | {'ns per solve':>12} | {'solves/s':>14} | {'ratio':>6} |")
-    print(f"|{'-' * 54}|{'-' * 14}|{'-' * 16}|{'-' * 8}|")
+    print_header(f"| {'version':<52} | {'ns per solve':>12} | {'solves/s':>14} | {'ratio':>6} |")
     rows = [("compiled CGA kernel (cgalab.compile of arm7.solve_kernel)", ours),
             ("arm7.solve(backend='c'): checks, kernel, result arrays", api),
             ("C baseline, IKAN-style: matrices, then quaternion", baselines["matrix"]),

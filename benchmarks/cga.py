@@ -19,7 +19,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import fmt, median_time, print_machine  # noqa: E402
+from common import fmt, median_time, print_header, print_machine  # noqa: E402
 
 RNG = np.random.default_rng(1)
 
@@ -229,8 +229,7 @@ def main() -> None:
     print(f"medians of {runs} runs; ratio = cgalab / peer (below 1: cgalab is faster)\n")
     header = (f"| {'operation':<44} | {'cgalab':>10} | {'clifford':>10} | {'kingdon':>10} | {'/clifford':>9} |"
               f" {'/kingdon':>8} |")
-    print(header)
-    print("|" + "|".join("-" * len(c) for c in header.split("|")[1:-1]) + "|")
+    print_header(header)
     for label, t in rows:
         print(f"| {label:<44} | {fmt(t['cgalab']):>10} | {fmt(t['clifford']):>10} | {fmt(t['kingdon']):>10} | "
               f"{t['cgalab'] / t['clifford']:>9.3f} | {t['cgalab'] / t['kingdon']:>8.3f} |")

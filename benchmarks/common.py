@@ -19,6 +19,12 @@ def median_time(fn, runs: int) -> float:
     return statistics.median(times)
 
 
+def print_header(header: str) -> None:
+    """A Markdown table's header row and the separator under it, one dash per character of each cell."""
+    print(header)
+    print("|" + "|".join("-" * len(cell) for cell in header.split("|")[1:-1]) + "|")
+
+
 def fmt(seconds: float) -> str:
     if seconds >= 1:
         return f"{seconds:.2f} s"

@@ -20,7 +20,7 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import median_time, print_machine  # noqa: E402
+from common import median_time, print_header, print_machine  # noqa: E402
 
 LATENCY = """
 import time
@@ -84,8 +84,7 @@ def main() -> None:
           f"{np.median(cold) * 1e3:.0f} ms (target < 2000), from the cache {np.median(warm) * 1e3:.1f} ms "
           f"(target < 50); medians of {len(cold)} and {len(warm)}\n")
     print("single-operation kernels, 10**6 pairs, medians of 5 runs; ratio = cgalab / hand-written C\n")
-    print(f"| {'operation':<40} | {'cgalab ns':>10} | {'hand C ns':>10} | {'ratio':>6} |")
-    print(f"|{'-' * 42}|{'-' * 12}|{'-' * 12}|{'-' * 8}|")
+    print_header(f"| {'operation':<40} | {'cgalab ns':>10} | {'hand C ns':>10} | {'ratio':>6} |")
     for label, ours, theirs in (("geometric product, two full multivectors", ours_gp, theirs_gp),
                                 ("outer product of two points", ours_op, theirs_op)):
         print(f"| {label:<40} | {ours * 1e9:>10.2f} | {theirs * 1e9:>10.2f} | {ours / theirs:>6.2f} |")

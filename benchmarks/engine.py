@@ -21,7 +21,7 @@ import timeit
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import fmt, print_machine  # noqa: E402
+from common import fmt, print_header, print_machine  # noqa: E402
 
 RNG = np.random.default_rng(0)
 BATCH = 10**6
@@ -287,8 +287,7 @@ def main() -> None:
     print_machine("numpy", "cgalab", "clifford", "kingdon", "numba")
     print(f"medians of {runs} runs; ratio = cgalab / peer (below 1: cgalab is faster)\n")
     header = f"| {'operation':<34} | {'cgalab':>10} | {'clifford':>10} | {'kingdon':>10} | {'/clifford':>9} | {'/kingdon':>8} |"
-    print(header)
-    print("|" + "|".join("-" * (len(c) ) for c in header.split("|")[1:-1]) + "|")
+    print_header(header)
     for name, t in rows:
         print(f"| {name:<34} | {fmt(t['cgalab']):>10} | {fmt(t['clifford']):>10} | {fmt(t['kingdon']):>10} | "
               f"{t['cgalab'] / t['clifford']:>9.3f} | {t['cgalab'] / t['kingdon']:>8.3f} |")

@@ -18,7 +18,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import fmt, median_time, print_machine  # noqa: E402
+from common import fmt, median_time, print_header, print_machine  # noqa: E402
 
 RNG = np.random.default_rng(11)
 
@@ -90,8 +90,7 @@ def main() -> None:
     print(f"medians of {runs} runs; ratios are cgalab / peer (below 1: cgalab is faster)\n")
     header = (f"| {'fit':<30} | {'pratt':>9} | {'geometric':>9} | {'skspatial':>9} | {'scipy':>9} |"
               f" {'pratt/sk':>8} | {'geom/scipy':>10} |")
-    print(header)
-    print("|" + "|".join("-" * len(c) for c in header.split("|")[1:-1]) + "|")
+    print_header(header)
     for label, t in rows:
         print(f"| {label:<30} | {fmt(t['pratt']):>9} | {fmt(t['geometric']):>9} | {fmt(t['scikit-spatial']):>9} |"
               f" {fmt(t['scipy']):>9} | {t['pratt'] / t['scikit-spatial']:>8.3f} |"
