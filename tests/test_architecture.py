@@ -10,16 +10,19 @@ import sys
 import pytest
 
 SRC = pathlib.Path(__file__).resolve().parents[1] / "src" / "cgalab"
-# Each layer may import only the layers listed for it (and itself). errors is shared by all.
+# Each layer may import only the layers listed for it (and itself). errors and files (atomic writes) are shared
+# by all.
+SHARED = {"errors", "files"}
 ALLOWED = {
     "errors": set(),
-    "algebra": {"errors"},
-    "cga": {"errors", "algebra", "compiler"},
-    "fit": {"errors", "algebra", "cga", "compiler"},
-    "kinematics": {"errors", "algebra", "cga", "compiler"},
-    "compiler": {"errors", "algebra"},
-    "clu": {"errors", "algebra", "cga", "compiler"},
-    "viewer": {"errors", "algebra", "cga", "compiler", "clu"},
+    "files": set(),
+    "algebra": SHARED,
+    "cga": SHARED | {"algebra", "compiler"},
+    "fit": SHARED | {"algebra", "cga", "compiler"},
+    "kinematics": SHARED | {"algebra", "cga", "compiler"},
+    "compiler": SHARED | {"algebra"},
+    "clu": SHARED | {"algebra", "cga", "compiler"},
+    "viewer": SHARED | {"algebra", "cga", "compiler", "clu"},
 }
 
 
