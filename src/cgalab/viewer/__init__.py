@@ -2,7 +2,9 @@
 
 ``cgalab view FILE`` starts :class:`~cgalab.viewer.server.ViewerServer` on 127.0.0.1 and serves the page built
 from ``web/`` (CodeMirror 6, three.js, lil-gui; bundled by esbuild into ``static/`` by the Makefile's set-up).
-The page runs the script on the server on every edit, animation frame, slider move and point drag.
+The page runs the script on the server on every edit, animation frame, slider move and point drag, and saves it
+back to FILE atomically (:meth:`~cgalab.viewer.server.ViewerServer.save`: the old file stays whole until the new
+one is written).
 """
 
 from __future__ import annotations

@@ -1,14 +1,15 @@
 """The local server of ``cgalab view``: the page, its bundle, and the script runs, on 127.0.0.1 only.
 
-Every API request must carry the session's token (``X-Cgalab-Token``, given in the page's URL) and, when the
-browser sends an ``Origin``, come from the page's own origin, so another web page cannot drive the server.
-Each run is a fresh interpreter (``cgalab.clu.run``) under a step and time limit: clients share nothing, and a
-script that loops forever is stopped and reported as an error.
+Every request must name the server itself in its ``Host`` header (``127.0.0.1:PORT`` or ``localhost:PORT``, so
+that a DNS-rebound name cannot reach it); every API request must also carry the session's token
+(``X-Cgalab-Token``, given in the page's URL) and, when the browser sends an ``Origin``, come from the page's own
+origin, so another web page cannot drive the server. Each run is a fresh interpreter (``cgalab.clu.run``) under a
+step and time limit: clients share nothing, and a script that loops forever is stopped and reported as an error.
 
 API (JSON in, JSON out):
 
-* ``GET /api/script`` -> ``{"source", "path", "inputs"}``: the script the server was started on and the inputs
-  given with ``--set``;
+* ``GET /api/script`` -> ``{"source", "path", "inputs"}``: the script the server was started on (or last saved)
+  and the inputs given with ``--set``;
 * ``POST /api/run`` ``{"source", "inputs", "time"}`` -> ``{"prints", "scene", "animate", "free", "handles",
   "error"}``: ``error`` is null or ``{"message", "line", "column"}``; ``free`` lists the free variables;
   ``handles`` the points that can be dragged (see :func:`handles`);
@@ -16,17 +17,37 @@ API (JSON in, JSON out):
   or ``{"kernel": null, "why"}``: the script's scene compiled to JavaScript
   (:func:`cgalab.clu.compile.compile_scene`), so that the page animates it and follows its sliders without a
   run on the server per frame;
-* ``POST /api/save`` ``{"source"}`` writes the script back to its file.
+* ``POST /api/save`` ``{"source"}`` -> ``{"saved": path}``: writes the script back to its file (below).
+
+A POST body is one JSON object of at most :data:`MAX_BODY` bytes, sent with a ``Content-Length`` (no chunked
+bodies): ``source`` a string (required; valid Unicode, it is stored as UTF-8), ``inputs`` an object of finite
+numbers and ``time`` a finite number (both optional). Every failure, of the request or of the server, is
+answered, never a dropped connection: a 4xx or 500 status with ``{"error": {"message"}}``, and the connection
+then closes (:class:`RequestError`). A connection that stays idle, or sends half a request, for
+``request_timeout`` seconds is closed (408 where a body was on its way), so that it holds no thread.
+
+The save checks the whole body first, then replaces the file atomically with :func:`cgalab.files.write_atomic`
+(a temporary file in the same folder, fsync, ``os.replace``): a reader, or a crash at any instant, sees the old
+file or the new one, never an empty or partial one. The path is resolved once, when the server starts: a symlink
+that was there then is written through (its target is replaced, the link stays). A target that has since become
+a directory answers 409, one that cannot be written (permissions, a removed folder) 500, each with a message
+naming the path; the file is then left as it was. The server's ``source`` changes only once the file is written.
 """
 
 from __future__ import annotations
 
 import functools
 import json
+import math
 import pathlib
 import secrets
+import socket
+import sys
 import threading
 import time
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any
@@ -37,11 +58,14 @@ from cgalab.clu import syntax
 from cgalab.clu.compile import free_variables
 from cgalab.clu.lexer import tokenize
 from cgalab.clu.parser import parse
+from cgalab.files import write_atomic
 
 STATIC = pathlib.Path(__file__).resolve().parent / "static"
 PAGE = pathlib.Path(__file__).resolve().parent / "web" / "index.html"
 MAX_BODY = 1 << 20
 RUN_TIME_LIMIT = 2.0  # seconds per run: the page re-runs on every edit
+REQUEST_TIMEOUT = 5.0  # seconds a connection may stay idle or take to send a request
+LOCAL_NAMES = ("127.0.0.1", "localhost")  # the names the server answers to, with its port
 TYPES = {".js": "text/javascript", ".css": "text/css", ".map": "application/json", ".html": "text/html"}
 DEFAULT_SOURCE = """// cgalab view: edit the script, the view follows (CLUScript, docs/clu.md)
 DefVarsN3();
@@ -127,23 +151,95 @@ def scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: floa
                        "inputs": [leaf.name for leaf in kernel.graph.inputs]}}
 
 
-class _TooLarge(Exception):
-    pass
+class RequestError(Exception):
+    """A request the server refuses or cannot serve: answered with ``status`` and ``{"error": {"message"}}``.
+
+    Raised anywhere in a route; :meth:`_Handler._answer` turns it into the response.
+    """
+
+    def __init__(self, status: int, message: str):
+        super().__init__(message)
+        self.status = HTTPStatus(status)
+        self.message = message
+
+
+@dataclass(frozen=True)
+class ScriptRequest:
+    """The body of every POST, checked: the script's text, its inputs and the animation time."""
+
+    source: str
+    inputs: dict[str, float]
+    time: float
+
+
+def parse_request(body: bytes) -> ScriptRequest:
+    """Check a POST body's shape in one place: a JSON object with a ``source`` string that encodes as UTF-8,
+    ``inputs`` an object of finite numbers and ``time`` a finite number; :class:`RequestError` (400) otherwise."""
+    try:
+        value = json.loads(body)
+    except ValueError as error:  # not JSON, not UTF-8, or an integer of thousands of digits
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"the body is not JSON: {error}") from None
+    if not isinstance(value, dict):
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"the body must be a JSON object, not {_kind(value)}")
+    source = value.get("source")
+    if not isinstance(source, str):
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"'source' must be a string, not {_kind(source)}")
+    try:
+        source.encode("utf-8")
+    except UnicodeEncodeError as error:  # a lone surrogate such as "\ud800"
+        raise RequestError(HTTPStatus.BAD_REQUEST,
+                           f"'source' is not valid Unicode text ({error.reason} at character {error.start})") from None
+    inputs = value.get("inputs", {})
+    if not isinstance(inputs, dict):
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"'inputs' must be an object, not {_kind(inputs)}")
+    return ScriptRequest(source, {name: _finite(f"inputs[{name!r}]", v) for name, v in inputs.items()},
+                         _finite("'time'", value.get("time", 0.0)))
+
+
+def _finite(name: str, value: Any) -> float:
+    """``value`` as a float, or a :class:`RequestError` if it is not a number or not finite as a float."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"{name} must be a number, not {_kind(value)}")
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond the floats
+        number = math.inf
+    if not math.isfinite(number):
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"{name} must be a finite number")
+    return number
+
+
+def _kind(value: Any) -> str:
+    """The JSON name of a value's type, for messages."""
+    names = {dict: "an object", list: "an array", str: "a string", bool: "a boolean", type(None): "null"}
+    return names.get(type(value), "a number")
+
+
+def _shown(text: str, limit: int = 80) -> str:
+    """A client's text quoted for a message, cut to ``limit`` characters."""
+    return repr(text if len(text) <= limit else text[:limit] + "...")
 
 
 class ViewerServer(ThreadingHTTPServer):
-    """The server of one ``cgalab view`` session (bound to 127.0.0.1; ``port=0`` picks a free port)."""
+    """The server of one ``cgalab view`` session (bound to 127.0.0.1; ``port=0`` picks a free port).
+
+    ``script`` is resolved once, here: saves go to that file (through a symlink present now). ``request_timeout``
+    is the seconds a connection may stay idle or take to send a request before it is closed.
+    """
 
     daemon_threads = True
     allow_reuse_address = True
 
     def __init__(self, script: str | pathlib.Path | None = None, port: int = 0, inputs: dict[str, Any] | None = None,
-                 token: str | None = None, time_limit: float = RUN_TIME_LIMIT):
+                 token: str | None = None, time_limit: float = RUN_TIME_LIMIT,
+                 request_timeout: float = REQUEST_TIMEOUT):
         self.script = pathlib.Path(script) if script else None
-        self.source = self.script.read_text() if self.script else DEFAULT_SOURCE
+        self.target = self.script.resolve() if self.script else None
+        self.source = self.target.read_text(encoding="utf-8") if self.target else DEFAULT_SOURCE
         self.inputs = dict(inputs or {})
         self.token = token or secrets.token_urlsafe(24)
         self.time_limit = time_limit
+        self.request_timeout = request_timeout
         self.save_lock = threading.Lock()
         super().__init__(("127.0.0.1", port), _Handler)
 
@@ -156,8 +252,55 @@ class ViewerServer(ThreadingHTTPServer):
         return f"http://127.0.0.1:{self.port}"
 
     @property
+    def hosts(self) -> tuple[str, ...]:
+        """The ``Host`` headers the server answers: its names with its port (or without, when that is 80)."""
+        bare = LOCAL_NAMES if self.port == 80 else ()
+        return tuple(f"{name}:{self.port}" for name in LOCAL_NAMES) + bare
+
+    @property
     def url(self) -> str:
         return f"{self.origin}/?token={self.token}"
+
+    def handle_error(self, request: Any, client_address: Any) -> None:
+        """A client that resets its connection is no error of the server's; print the rest (socketserver's way)."""
+        if not isinstance(sys.exception(), ConnectionError):
+            super().handle_error(request, client_address)
+
+    def save(self, source: str) -> pathlib.Path:
+        """Replace the script's file by ``source`` (UTF-8) atomically, then make it the server's source.
+
+        :class:`RequestError` where there is no file (409), the target is now a directory (409) or cannot be
+        written (500); the file is then left as it was.
+        """
+        if self.target is None:
+            raise RequestError(HTTPStatus.CONFLICT, "started without a file: nothing to save to")
+        data = source.encode("utf-8")
+        with self.save_lock:
+            try:
+                write_atomic(self.target, data)
+            except IsADirectoryError:
+                raise RequestError(HTTPStatus.CONFLICT, f"cannot save: {self.target} is a directory") from None
+            except OSError as error:
+                raise RequestError(HTTPStatus.INTERNAL_SERVER_ERROR,
+                                   f"cannot save {self.target}: {error.strerror or error}") from None
+            self.source = source
+        return self.target
+
+
+def _run(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:
+    return evaluate(request.source, request.inputs, request.time, server.time_limit)
+
+
+def _kernel(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:
+    return scene_kernel(request.source, tuple(sorted(request.inputs.items())), request.time)
+
+
+def _save(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:
+    return {"saved": str(server.save(request.source))}
+
+
+POST_ROUTES: dict[str, Callable[[ViewerServer, ScriptRequest], dict[str, Any]]] = {
+    "/api/run": _run, "/api/kernel": _kernel, "/api/save": _save}
 
 
 class _Handler(BaseHTTPRequestHandler):
@@ -167,96 +310,166 @@ class _Handler(BaseHTTPRequestHandler):
     def log_message(self, format: str, *args: Any) -> None:  # quiet: the terminal shows the URL only
         pass
 
-    # -------------------------------------------------------------------------------------------- plumbing
+    def setup(self) -> None:
+        self.timeout = self.server.request_timeout  # the socket's timeout: idle and half-sent requests end
+        self._responded = False  # per request: whether its answer has begun
+        self._failed = False  # per connection: whether it ends in an error answer
+        super().setup()
+
+    def finish(self) -> None:
+        super().finish()
+        if self._failed:
+            self._close_gently()
+
+    def _close_gently(self) -> None:
+        """After an error answer, stop sending and drop what the client still sends (at most 16 MB, for at most
+        ``request_timeout``): a socket closed with unread data resets the connection, and the client could lose
+        the answer before it reads it (a too large body, a body after a refused header)."""
+        try:
+            self.connection.shutdown(socket.SHUT_WR)
+            deadline = time.monotonic() + self.timeout
+            left = 16 * MAX_BODY
+            while left > 0 and (remaining := deadline - time.monotonic()) > 0:
+                self.connection.settimeout(remaining)
+                chunk = self.connection.recv(1 << 16)
+                if not chunk:
+                    break
+                left -= len(chunk)
+        except OSError:  # the client has gone, or is too slow: close anyway
+            pass
+
+    # -------------------------------------------------------------------------------------------- responses
     def _send(self, status: int, body: bytes, content_type: str = "application/json") -> None:
+        self._responded = True
         self.send_response(status)
         self.send_header("Content-Type", content_type)
         self.send_header("Content-Length", str(len(body)))
         self.send_header("Cache-Control", "no-store")
         self.send_header("X-Content-Type-Options", "nosniff")
+        if self.close_connection:
+            self.send_header("Connection", "close")
         self.end_headers()
         self.wfile.write(body)
 
     def _json(self, status: int, value: Any) -> None:
         self._send(status, json.dumps(value, allow_nan=False).encode())
 
-    def _refuse(self, why: str) -> None:
-        self._json(HTTPStatus.FORBIDDEN, {"error": {"message": why}})
+    def send_error(self, code: int, message: str | None = None, explain: str | None = None) -> None:
+        """Every error response, ours and http.server's (a bad request line, an unknown method), as
+        ``{"error": {"message"}}``; the connection then closes, since the rest of the request is unread."""
+        status = HTTPStatus(code)
+        self.close_connection = self._failed = True
+        self._json(status, {"error": {"message": message or f"{status.phrase}: {status.description}"}})
 
-    def _allowed(self, token: str | None) -> bool:
-        origin = self.headers.get("Origin")
-        if origin is not None and origin != self.server.origin:
-            self._refuse(f"foreign origin {origin!r}")
-            return False
-        if not token or not secrets.compare_digest(token, self.server.token):
-            self._refuse("missing or wrong session token")
-            return False
-        return True
-
-    def _body(self) -> Any:
-        length = int(self.headers.get("Content-Length") or 0)
-        if length > MAX_BODY:
-            while 0 < length <= 16 * MAX_BODY:  # drain it, so that the client reads the answer
-                chunk = self.rfile.read(min(length, 1 << 16))
-                if not chunk:
-                    break
-                length -= len(chunk)
+    def _answer(self, route: Callable[[], None]) -> None:
+        """Run one route; answer every failure with a JSON error, so that no request ends in a dropped connection."""
+        self._responded = False
+        try:
+            self._check_host()
+            route()
+        except RequestError as error:
+            self._fail(error.status, error.message)
+        except TimeoutError:
+            self._fail(HTTPStatus.REQUEST_TIMEOUT, f"the request took longer than {self.timeout} s to arrive")
+        except ConnectionError:  # the client has gone: nobody to answer
             self.close_connection = True
-            raise _TooLarge(f"request too large (over {MAX_BODY} bytes)")
-        return json.loads(self.rfile.read(length) or b"{}")
+        except Exception as error:  # a bug: report it here, answer it there
+            traceback.print_exc(file=sys.stderr)
+            self._fail(HTTPStatus.INTERNAL_SERVER_ERROR, f"internal error: {type(error).__name__}: {error}")
+
+    def _fail(self, status: int, message: str) -> None:
+        """Send an error response, unless one has already begun (then only close the connection)."""
+        if self._responded:
+            self.close_connection = True
+            return
+        try:
+            self.send_error(status, message)
+        except OSError:  # the client does not read (a timeout) or has gone
+            self.close_connection = True
+
+    # -------------------------------------------------------------------------------------------- checks
+    def _check_host(self) -> None:
+        """The ``Host`` must be the server itself (``127.0.0.1:PORT`` or ``localhost:PORT``): a page of another
+        name that a DNS server rebinds to 127.0.0.1 sends its own name and is refused."""
+        hosts = self.headers.get_all("Host") or []
+        if len(hosts) != 1:
+            raise RequestError(HTTPStatus.BAD_REQUEST, "a request needs one Host header")
+        if hosts[0].strip().lower() not in self.server.hosts:
+            raise RequestError(HTTPStatus.FORBIDDEN, f"wrong host {_shown(hosts[0])}: this server answers to "
+                                                     f"{' and '.join(self.server.hosts)} only")
+
+    def _authorize(self, token: str | None) -> None:
+        """The session's token, and the page's own origin where the browser names one; 403 otherwise."""
+        origin = self.headers.get("Origin")
+        if origin is not None and origin not in [f"http://{host}" for host in self.server.hosts]:
+            raise RequestError(HTTPStatus.FORBIDDEN, f"foreign origin {_shown(origin)}")
+        given = (token or "").encode("utf-8", "surrogatepass")  # bytes: any text compares, none crashes
+        if not given or not secrets.compare_digest(given, self.server.token.encode()):
+            raise RequestError(HTTPStatus.FORBIDDEN, "missing or wrong session token")
+
+    def _body(self) -> bytes:
+        """The request's body, read only when it is framed plainly: one ``Content-Length`` of at most MAX_BODY."""
+        if "Transfer-Encoding" in self.headers:
+            raise RequestError(HTTPStatus.LENGTH_REQUIRED, "chunked bodies are not accepted: send a Content-Length")
+        lengths = set(self.headers.get_all("Content-Length") or [])
+        if not lengths:
+            raise RequestError(HTTPStatus.LENGTH_REQUIRED, "a POST needs a Content-Length")
+        text = lengths.pop().strip()
+        if lengths or not (text.isascii() and text.isdigit()):
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"bad Content-Length {_shown(text)}")
+        if len(text) > 18 or int(text) > MAX_BODY:  # read by _close_gently, after the answer
+            raise RequestError(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"request too large (over {MAX_BODY} bytes)")
+        return self._read(int(text))
+
+    def _read(self, length: int) -> bytes:
+        """``length`` bytes of body, within ``request_timeout`` in all (TimeoutError otherwise)."""
+        deadline = time.monotonic() + self.timeout
+        chunks, left = [], length
+        while left:
+            if time.monotonic() > deadline:
+                raise TimeoutError("the body is too slow")
+            chunk = self.rfile.read1(min(left, 1 << 16))
+            if not chunk:
+                raise RequestError(HTTPStatus.BAD_REQUEST, f"the body ended after {length - left} of {length} bytes")
+            chunks.append(chunk)
+            left -= len(chunk)
+        return b"".join(chunks)
 
     # -------------------------------------------------------------------------------------------- routes
     def do_GET(self) -> None:  # noqa: N802 - the http.server protocol
+        self._answer(self._get)
+
+    def do_POST(self) -> None:  # noqa: N802
+        self._answer(self._post)
+
+    def _get(self) -> None:
+        if "Transfer-Encoding" in self.headers or self.headers.get("Content-Length", "0").strip() != "0":
+            self.close_connection = True  # a body that is never read must not be taken for the next request
         url = urlparse(self.path)
         if url.path == "/":
-            if not self._allowed(parse_qs(url.query).get("token", [None])[0]):
-                return
-            page = PAGE.read_text().replace("{{TOKEN}}", self.server.token)
+            self._authorize(parse_qs(url.query).get("token", [None])[0])
+            page = PAGE.read_text(encoding="utf-8").replace("{{TOKEN}}", self.server.token)
             self._send(HTTPStatus.OK, page.encode(), "text/html; charset=utf-8")
         elif url.path.startswith("/static/"):
             name = url.path.removeprefix("/static/")
             path = (STATIC / name).resolve()
             if STATIC.resolve() not in path.parents or not path.is_file():
                 hint = " (the bundle is built by `make demo` / `make test`)" if name.startswith("app.") else ""
-                self._json(HTTPStatus.NOT_FOUND, {"error": {"message": f"no file {name}{hint}"}})
-                return
+                raise RequestError(HTTPStatus.NOT_FOUND, f"no file {name}{hint}")
             self._send(HTTPStatus.OK, path.read_bytes(), TYPES.get(path.suffix, "application/octet-stream"))
         elif url.path == "/favicon.ico":
             self._send(HTTPStatus.NO_CONTENT, b"", "image/x-icon")
         elif url.path == "/api/script":
-            if self._allowed(self.headers.get("X-Cgalab-Token")):
-                self._json(HTTPStatus.OK, {"source": self.server.source, "inputs": self.server.inputs,
-                                           "path": str(self.server.script) if self.server.script else None})
+            self._authorize(self.headers.get("X-Cgalab-Token"))
+            self._json(HTTPStatus.OK, {"source": self.server.source, "inputs": self.server.inputs,
+                                       "path": str(self.server.script) if self.server.script else None})
         else:
-            self._json(HTTPStatus.NOT_FOUND, {"error": {"message": f"no page {url.path}"}})
+            raise RequestError(HTTPStatus.NOT_FOUND, f"no page {url.path}")
 
-    def do_POST(self) -> None:  # noqa: N802
+    def _post(self) -> None:
         url = urlparse(self.path)
-        if not self._allowed(self.headers.get("X-Cgalab-Token")):
-            return
-        try:
-            request = self._body()
-            if url.path == "/api/run":
-                source = str(request.get("source", ""))
-                inputs = {str(k): float(v) for k, v in dict(request.get("inputs") or {}).items()}
-                self._json(HTTPStatus.OK, evaluate(source, inputs, float(request.get("time") or 0.0),
-                                                   self.server.time_limit))
-            elif url.path == "/api/kernel":
-                source = str(request.get("source", ""))
-                inputs = tuple(sorted((str(k), float(v)) for k, v in dict(request.get("inputs") or {}).items()))
-                self._json(HTTPStatus.OK, scene_kernel(source, inputs, float(request.get("time") or 0.0)))
-            elif url.path == "/api/save":
-                if self.server.script is None:
-                    self._json(HTTPStatus.CONFLICT,
-                               {"error": {"message": "started without a file: nothing to save to"}})
-                    return
-                with self.server.save_lock:
-                    self.server.script.write_text(str(request.get("source", "")))
-                    self.server.source = str(request.get("source", ""))
-                self._json(HTTPStatus.OK, {"saved": str(self.server.script)})
-            else:
-                self._json(HTTPStatus.NOT_FOUND, {"error": {"message": f"no API {url.path}"}})
-        except _TooLarge as error:
-            self._json(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, {"error": {"message": str(error)}})
-        except (ValueError, TypeError) as error:
-            self._json(HTTPStatus.BAD_REQUEST, {"error": {"message": f"bad request: {error}"}})
+        self._authorize(self.headers.get("X-Cgalab-Token"))
+        route = POST_ROUTES.get(url.path)
+        if route is None:
+            raise RequestError(HTTPStatus.NOT_FOUND, f"no API {url.path}")
+        self._json(HTTPStatus.OK, route(self.server, parse_request(self._body())))

@@ -410,9 +410,16 @@ document.getElementById("png").onclick = () => {
   link.href = renderer.domElement.toDataURL("image/png");
   link.click();
 };
+// A failed save says why in the status line (the server answers every failure with {"error": {"message"}}).
 document.getElementById("save").onclick = async () => {
-  const result = await api("/api/save", { source: editor.state.doc.toString() });
-  status.textContent = result.saved ? `saved ${result.saved}` : result.error.message;
+  let result;
+  try {
+    result = await api("/api/save", { source: editor.state.doc.toString() });
+  } catch (error) {
+    result = { error: { message: `server unreachable: ${error}` } };
+  }
+  status.textContent = result.saved ? `saved ${result.saved}` : `not saved: ${result.error?.message ?? "no answer"}`;
+  status.className = result.saved ? "" : "error";
 };
 
 // ------------------------------------------------------------------------------------------------ start
