@@ -244,7 +244,8 @@ def test_jit_caches_by_content_and_is_thread_safe():
 
 
 def test_fallback_to_numpy_without_a_compiler(monkeypatch):
-    monkeypatch.setattr(jit, "find_compiler", lambda: None)
+    monkeypatch.delenv("CC", raising=False)
+    monkeypatch.setenv("PATH", "")  # neither gcc, cc nor clang
     with pytest.warns(UserWarning, match="no C compiler"):
         f = compile(lambda x: np.sqrt(x), inputs={"x": "scalar"})
     assert f.backend == "numpy"

@@ -8,10 +8,10 @@ system compiler, cached on disk (:mod:`~cgalab.compiler.jit`).
 """
 
 from cgalab.compiler.compiled import CompiledFunction, compile
-from cgalab.compiler.graph import Graph, TracingError
+from cgalab.compiler.graph import Graph, InvalidNameError, TracingError
 from cgalab.compiler.jit import CompilerError
 from cgalab.compiler.passes import count_operations, optimize
 from cgalab.compiler.trace import multivector, trace
 
-__all__ = ["CompiledFunction", "CompilerError", "Graph", "TracingError", "compile", "count_operations",
-           "multivector", "optimize", "trace"]
+__all__ = ["CompiledFunction", "CompilerError", "Graph", "InvalidNameError", "TracingError", "compile",
+           "count_operations", "multivector", "optimize", "trace"]

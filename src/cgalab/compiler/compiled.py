@@ -20,7 +20,7 @@ import numpy as np
 
 from cgalab.algebra.multivector import MultiVector
 from cgalab.compiler import emit_c, emit_js, emit_numpy, jit
-from cgalab.compiler.graph import Graph, Leaf
+from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
 from cgalab.compiler.passes import count_operations, optimize
 from cgalab.compiler.trace import trace
 from cgalab.errors import BatchShapeError, CGAError
@@ -43,9 +43,7 @@ class CompiledFunction:
         self.fn = fn
         self.traced = trace(fn, inputs, name)
         self.graph: Graph = optimize(self.traced) if optimise else self.traced
-        self.name = self.graph.name
-        if not self.name.isidentifier():
-            raise CGAError(f"kernel name must be an identifier, got {self.name!r}")
+        self.name = check_kernel_name(self.graph.name)  # now, not at the first call: "class" fails at def time
         self.reduce = (reduce,) if isinstance(reduce, str) else tuple(reduce)
         unknown = set(self.reduce) - {leaf.name for leaf in self.graph.inputs}
         if unknown:
@@ -160,8 +158,7 @@ class CompiledFunction:
         if key not in self._c:
             import ctypes
 
-            library = jit.load(self.source("c", tuple(sorted(uniform))))
-            function = getattr(library, f"{self.name}_{variant}")
+            function = jit.function(self.source("c", tuple(sorted(uniform))), f"{self.name}_{variant}")
             pointer = ctypes.POINTER(ctypes.c_double)
             function.argtypes = ([ctypes.c_size_t] * (2 if variant == "reduce" else 1)
                                  + [pointer] * (len(self.graph.inputs) + len(self.graph.outputs)))

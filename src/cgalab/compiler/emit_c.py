@@ -2,11 +2,11 @@
 
 The output is one file a user can copy into a project (the Maple route of the thesis, automated)::
 
-    static inline void NAME_kernel(const double *restrict wrist, const double *restrict swivel, ...,
-                                   double *restrict shoulder, ...);   /* one entry */
-    void NAME_batch(size_t n, const double *restrict wrist, ..., double *restrict shoulder, ...);
+    static inline void NAME_kernel(const double *restrict in_wrist, const double *restrict in_swivel, ...,
+                                   double *restrict out_shoulder, ...);   /* one entry */
+    void NAME_batch(size_t n, const double *restrict in_wrist, ..., double *restrict out_shoulder, ...);
 
-Every argument is an array of doubles, entries batch-first and contiguous (``wrist[3*i + k]``, the layout of a
+Every argument is an array of doubles, entries batch-first and contiguous (``in_wrist[3*i + k]``, the layout of a
 C-contiguous NumPy array of shape (n, 3)); an input named in ``uniform`` is one entry shared by the whole batch
 (the link lengths of an arm, say). A kernel with multivector inputs or outputs also has ``NAME_rows``, the
 batch loop with those stored blade-first (:func:`rows`), and one compiled with ``reduce`` has ``NAME_reduce``,
@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
-from cgalab.compiler.graph import Graph
+from cgalab.compiler.graph import Graph, check_kernel_name
 from cgalab.errors import CGAError
 
 #: math functions with vector variants in glibc's libmvec (declared for ``omp simd`` when CGALAB_LIBMVEC)
@@ -186,9 +186,7 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = (), red
     With multivector inputs or outputs, also ``NAME_rows`` (:func:`rows`); with ``reduce`` (the inputs that vary
     over the items of a sum), also ``NAME_reduce`` (:func:`reduction`).
     """
-    name = name or graph.name
-    if not name.isidentifier():
-        raise CGAError(f"kernel name must be a C identifier, got {name!r}")
+    name = check_kernel_name(name or graph.name)
     uniform, items = set(uniform), set(reduce)
     _check_inputs(graph, uniform, "uniform", name)
     _check_inputs(graph, items, "reduced", name)

@@ -18,6 +18,7 @@ engine's generic kernels and the library's NumPy code run on it unchanged.
 
 from __future__ import annotations
 
+import keyword
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -30,6 +31,42 @@ from cgalab.errors import CGAError
 
 class TracingError(CGAError):
     """An algorithm did something that cannot be compiled (a Python branch on a traced value)."""
+
+
+class InvalidNameError(CGAError, ValueError):
+    """A name the emitted code cannot carry: a kernel ``"class"`` or ``"Math"``, an input ``"a b"`` or ``"_x"``."""
+
+
+# The emitters keep the user's names apart from their own: inputs and outputs appear only with a prefix
+# (``in_x``, ``out_x``), which no keyword, global (``np``, ``Math``) or temporary (``t0``) starts with. The kernel's
+# name is the one name written bare (``def NAME``, ``function NAME``), so it must not be a keyword of Python or
+# JavaScript, nor a global that the emitted JavaScript reads (a function named Math would hide Math).
+_JAVASCRIPT_WORDS = frozenset(
+    "await break case catch class const continue debugger default delete do else enum export extends false finally "
+    "for function if implements import in instanceof interface let new null package private protected public "
+    "return static super switch this throw true try typeof var void while with yield "
+    "arguments eval globalThis undefined Infinity NaN Math Number".split())
+RESERVED_KERNEL_NAMES = frozenset(keyword.kwlist) | _JAVASCRIPT_WORDS
+
+
+def is_kernel_name(name: object) -> bool:
+    """Whether ``name`` can name a kernel in every target: an identifier that no language reserves."""
+    return isinstance(name, str) and name.isidentifier() and name not in RESERVED_KERNEL_NAMES
+
+
+def check_kernel_name(name: object) -> str:
+    """``name``, or an :class:`InvalidNameError` naming it (raised when compiling, not when first called)."""
+    if not is_kernel_name(name):
+        raise InvalidNameError(f"kernel name must be an identifier that is no keyword of Python or JavaScript "
+                               f"(nor Math, Number, NaN, Infinity, undefined), got {name!r}")
+    return name  # type: ignore[return-value]
+
+
+def check_leaf_name(name: object) -> str:
+    """An input or output name: an identifier not starting with ``_`` (keywords are fine: always prefixed)."""
+    if not isinstance(name, str) or not name.isidentifier() or name.startswith("_"):
+        raise InvalidNameError(f"input and output names must be plain identifiers, got {name!r}")
+    return name
 
 
 #: op -> (arity, dtype of the result, dtypes of the arguments)

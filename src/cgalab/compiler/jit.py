@@ -1,60 +1,100 @@
-"""Build emitted C with the system compiler into a shared library, cached on disk by content hash.
+"""Build emitted C with the system compiler into a shared library, cached on disk, verified before it is loaded.
 
-The cache folder is ``$CGALAB_CACHE``, else ``$XDG_CACHE_HOME/cgalab``, else ``~/.cache/cgalab``. A library's
-file name is the hash of its source, the compiler, the flags and the machine, so a cached build is reused
-only where it is valid, and a second process finds it without compiling. The compiler is ``$CC`` (a
-program name or path, never run through a shell) or the first of gcc, cc, clang on the PATH. Builds write
-to a temporary file and rename it into place, so concurrent builds of the same kernel cannot see half a file.
+Cache. The folder is ``$CGALAB_CACHE``, else ``$XDG_CACHE_HOME/cgalab``, else ``~/.cache/cgalab``. A library's
+file name is the hash of its source, the compiler command, the flags and the machine, so a cached build is
+reused only where it is valid, and a second process finds it without compiling.
+
+Verification. Beside each library ``cgalab_KEY.so`` lies ``cgalab_KEY.so.sha256``, the SHA-256 of its bytes,
+and both are written with :func:`cgalab.files.write_atomic`: a reader sees the old file or the new one, never
+half of one, and a library that a running process has mapped is replaced, never truncated under it. Before
+``dlopen`` the library is read and hashed: a truncated file (dlopen maps it, and the first call would kill the
+process with SIGBUS), an empty or garbled one (an OSError from dlopen), one from another build (no such
+symbol), or a missing hash are all a mismatch, and the library is built again, so a damaged cache heals
+itself. The check costs one read and hash per library and process, not per call: :func:`load` keeps what it
+loaded. A library that passes its hash but lacks a kernel's function is a :class:`CompilerError`.
+
+Fallback. Where the cache folder cannot be created or written (it lies under a regular file, in /proc, on a
+read-only disk), the process warns once, naming that folder, the reason and the folder used instead: a private
+temporary folder, for the rest of the process (removed at exit). Verified libraries already in an unwritable
+folder are still used.
+
+Compiler. ``$CC`` is a compiler command, as make treats it: ``CC="gcc -O0"`` or ``CC="ccache gcc"`` is split
+with :func:`shlex.split`, its first word looked up on the PATH and the build's flags put after its own words;
+it is never run through a shell. Without ``$CC``: the first of gcc, cc, clang on the PATH.
 """
 
 from __future__ import annotations
 
+import atexit
 import functools
 import hashlib
 import os
 import platform
+import shlex
 import shutil
 import subprocess
+import sys
 import tempfile
 import threading
+import warnings
 from pathlib import Path
+from typing import Any
 
 from cgalab.errors import CGAError
+from cgalab.files import write_atomic
 
 
 class CompilerError(CGAError):
-    """The system C compiler is missing or rejected the emitted source."""
+    """The system C compiler is missing or rejected the emitted source, or a built library cannot be used."""
 
 
 FLAGS = ("-std=c99", "-O3", "-march=native", "-fopenmp-simd", "-fno-math-errno", "-fPIC", "-shared")
 
 _LOCK = threading.Lock()
-_LOADED: dict[Path, object] = {}  # cache: library path -> ctypes.CDLL
+_LOADED: dict[str, Any] = {}  # cache: build key -> ctypes.CDLL, verified and loaded once per process
+_REPLACED: dict[Path, Path] = {}  # cache folders that could not be written -> the private folder used instead
 
 
-def cache_dir() -> Path:
-    root = os.environ.get("CGALAB_CACHE")
-    if root:
-        return Path(root)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "cgalab"
+# ------------------------------------------------------------------ the compiler
+def compiler_command(requested: str | None = None) -> tuple[str, ...] | None:
+    """The C compiler command (``requested``, else ``$CC``, else gcc, cc or clang), or None where there is none.
+
+    A command's first word is resolved on the PATH; a command naming no program (``CC="gcc; touch x"``: the
+    program ``gcc;``), or with an unclosed quote, is no compiler rather than something to hand to a shell.
+    """
+    return _locate(requested or os.environ.get("CC"), os.environ.get("PATH"))
 
 
 def find_compiler() -> str | None:
-    """The C compiler to use ($CC, else gcc, cc or clang on the PATH), or None where there is none."""
-    return _locate(os.environ.get("CC"), os.environ.get("PATH"))
+    """The C compiler's program (the first word of :func:`compiler_command`), or None where there is none."""
+    command = compiler_command()
+    return command[0] if command else None
 
 
 @functools.lru_cache(maxsize=64)
-def _locate(requested: str | None, path: str | None) -> str | None:
+def _locate(requested: str | None, path: str | None) -> tuple[str, ...] | None:
     """A cache (the library asks on every batched call): which() reads the file system."""
     if requested:
-        return shutil.which(requested, path=path)
+        try:
+            words = shlex.split(requested)
+        except ValueError:
+            return None
+        program = shutil.which(words[0], path=path) if words else None
+        return (program, *words[1:]) if program else None
     for candidate in ("gcc", "cc", "clang"):
         found = shutil.which(candidate, path=path)
         if found:
-            return found
+            return (found,)
     return None
+
+
+def _command(compiler: str | None) -> tuple[str, ...]:
+    command = compiler_command(compiler)
+    if command is None:
+        requested = compiler or os.environ.get("CC")
+        raise CompilerError(f"the C compiler command {requested!r} names no program on the PATH" if requested else
+                            "no C compiler found (set CC, or install gcc or clang)")
+    return command
 
 
 @functools.lru_cache(maxsize=None)
@@ -91,35 +131,158 @@ def build_flags() -> tuple[tuple[str, ...], tuple[str, ...]]:
     return flags, ("-lm",)
 
 
-def build(source: str, compiler: str | None = None) -> Path:
-    """The path of the shared library built from ``source`` (built now unless already cached)."""
-    cc = compiler or find_compiler()
-    if cc is None:
-        raise CompilerError("no C compiler found (set CC, or install gcc or clang)")
+def _key(source: str, command: tuple[str, ...]) -> str:
+    """What a library's name promises: the same source, compiler command, flags and machine."""
     flags, libs = build_flags()
-    key = hashlib.sha256("\0".join((source, cc, *flags, *libs, _cpu()[0], *sorted(_cpu()[1]))).encode()).hexdigest()[:24]
-    folder = cache_dir()
-    library = folder / f"cgalab_{key}.so"
-    if library.exists():
-        return library
-    folder.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=folder) as work:
-        c_file = Path(work) / "kernel.c"
-        c_file.write_text(source)
-        partial = Path(work) / "kernel.so"
-        done = subprocess.run([cc, *flags, str(c_file), "-o", str(partial), *libs], capture_output=True, text=True)
+    text = "\0".join((source, *command, *flags, *libs, _cpu()[0], *sorted(_cpu()[1])))
+    return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+def _compile(source: str, command: tuple[str, ...]) -> bytes:
+    """The shared library's bytes, built in a private temporary folder.
+
+    The compiler runs there on relative names, so its output does not depend on that folder's (random) name:
+    two processes that build the same kernel at once write the same bytes.
+    """
+    flags, libs = build_flags()
+    with tempfile.TemporaryDirectory(prefix="cgalab-build-") as work:
+        Path(work, "kernel.c").write_text(source, encoding="utf-8")
+        try:
+            done = subprocess.run([*command, *flags, "kernel.c", "-o", "kernel.so", *libs], cwd=work,
+                                  capture_output=True, text=True, errors="replace")
+        except OSError as error:
+            raise CompilerError(f"could not run the C compiler {shlex.join(command)}: {error}") from None
         if done.returncode != 0:
-            raise CompilerError(f"{cc} could not build the emitted C (exit {done.returncode}):\n{done.stderr[-4000:]}")
-        os.replace(partial, library)
+            raise CompilerError(f"{shlex.join(command)} could not build the emitted C (exit {done.returncode}):\n"
+                                f"{done.stderr[-4000:]}")
+        return Path(work, "kernel.so").read_bytes()
+
+
+# ------------------------------------------------------------------ the cache
+def configured_cache_dir() -> Path:
+    """The cache folder the environment asks for (``$CGALAB_CACHE``, ``$XDG_CACHE_HOME/cgalab``, ~/.cache)."""
+    root = os.environ.get("CGALAB_CACHE")
+    if root:
+        return Path(root)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "cgalab"
+
+
+def cache_dir() -> Path:
+    """The folder builds go to: the configured one, or the private folder that replaced it in this process."""
+    folder = configured_cache_dir()
+    return _REPLACED.get(folder, folder)
+
+
+def _digest(data: bytes) -> bytes:
+    return hashlib.sha256(data).hexdigest().encode()
+
+
+def _hash_file(library: Path) -> Path:
+    return library.with_name(library.name + ".sha256")
+
+
+def _verified(library: Path) -> bool:
+    """Whether ``library`` holds exactly the bytes its hash file names (so that dlopen neither fails nor crashes)."""
+    try:
+        expected = _hash_file(library).read_bytes().strip()
+        data = library.read_bytes()
+    except OSError:  # missing, or the folder is unreadable or not a folder
+        return False
+    return _digest(data) == expected
+
+
+def _store(library: Path, data: bytes) -> Path:
+    """Write a library and then its hash, each atomically (a crash between them leaves a mismatch: a rebuild)."""
+    library.parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(library, data)
+    write_atomic(_hash_file(library), _digest(data) + b"\n")
     return library
 
 
-def load(source: str, compiler: str | None = None):
-    """The ``ctypes.CDLL`` of ``source``, built and loaded once per process (thread-safe)."""
+@functools.lru_cache(maxsize=1)
+def _private_folder() -> Path:
+    """A temporary cache folder of this process alone, removed at exit (made on first need)."""
+    folder = Path(tempfile.mkdtemp(prefix="cgalab-cache-"))
+    atexit.register(shutil.rmtree, folder, ignore_errors=True)
+    return folder
+
+
+def _replace_folder(folder: Path, error: OSError) -> Path:
+    """The private folder that replaces the unwritable ``folder`` from now on, with one warning."""
+    configured = configured_cache_dir()
+    if folder != configured:  # the private folder that replaced it failed too
+        raise CompilerError(f"cannot write compiled kernels to {folder} ({error}), which replaced {configured}")
+    try:
+        private = _private_folder()
+    except OSError as second:
+        raise CompilerError(f"no folder can hold compiled kernels: {configured} ({error}), "
+                            f"and a temporary folder ({second})") from None
+    _REPLACED[configured] = private
+    warnings.warn(f"cgalab: the kernel cache {configured} cannot be written ({error.strerror or error}); compiled "
+                  f"kernels go to the temporary folder {private} for this process (set CGALAB_CACHE to a writable "
+                  "folder)", stacklevel=_first_caller_outside_cgalab())
+    return private
+
+
+def _first_caller_outside_cgalab() -> int:
+    """The ``stacklevel`` that points a warning at the user's line (``arm7.solve(...)``), not at this module."""
+    package = os.path.dirname(os.path.dirname(__file__)) + os.sep
+    frame, level = sys._getframe(1), 1
+    while frame is not None and frame.f_code.co_filename.startswith(package):
+        frame, level = frame.f_back, level + 1
+    return level
+
+
+def _library(source: str, command: tuple[str, ...], key: str) -> Path:
+    """The path of a verified library for ``key``: the cached one, else built now (in a private folder where
+    the cache cannot be written)."""
+    folder = cache_dir()
+    name = f"cgalab_{key}.so"
+    if _verified(folder / name):
+        return folder / name
+    data = _compile(source, command)
+    try:
+        return _store(folder / name, data)
+    except OSError as error:
+        private = _replace_folder(folder, error)
+    try:
+        return _store(private / name, data)
+    except OSError as error:
+        raise CompilerError(f"cannot write the compiled kernel to {private}: {error}") from None
+
+
+def build(source: str, compiler: str | None = None) -> Path:
+    """The path of the verified shared library built from ``source`` (built now unless already cached)."""
+    command = _command(compiler)
+    return _library(source, command, _key(source, command))
+
+
+def load(source: str, compiler: str | None = None) -> Any:
+    """The ``ctypes.CDLL`` of ``source``, built, verified and loaded once per process (thread-safe)."""
+    command = _command(compiler)
+    key = _key(source, command)
+    with _LOCK:
+        library = _LOADED.get(key)
+        if library is None:
+            library = _LOADED[key] = _open(_library(source, command, key))
+        return library
+
+
+def _open(path: Path) -> Any:
     import ctypes
 
-    with _LOCK:
-        library = build(source, compiler)
-        if library not in _LOADED:
-            _LOADED[library] = ctypes.CDLL(str(library))
-        return _LOADED[library]
+    try:
+        return ctypes.CDLL(str(path))
+    except OSError as error:  # whole and as built, yet refused: a library it links is missing, say
+        raise CompilerError(f"the compiled kernel {path} cannot be loaded: {error}") from None
+
+
+def function(source: str, symbol: str, compiler: str | None = None) -> Any:
+    """The C function ``symbol`` of the library built from ``source`` (a CompilerError where it lacks it)."""
+    library = load(source, compiler)
+    try:
+        return getattr(library, symbol)
+    except AttributeError:  # it passed its hash, so both files were replaced together: not by cgalab
+        raise CompilerError(f"the cached library {library._name} has no function {symbol}; delete it and its "
+                            ".sha256 file to rebuild it") from None

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from cgalab.algebra.multivector import TYPE_OBSERVER, MultiVector
-from cgalab.compiler.graph import Builder, Graph, Leaf, Traced, TracingError
+from cgalab.compiler.graph import Builder, Graph, Leaf, Traced, TracingError, check_leaf_name, is_kernel_name
 from cgalab.errors import CGAError
 
 
@@ -55,13 +55,8 @@ def input_shape(spec: Any, name: str) -> tuple[int, ...]:
                    "or cgalab.compiler.multivector(algebra, blades)")
 
 
-def _check_name(name: str) -> None:
-    if not name.isidentifier() or name.startswith("_"):
-        raise CGAError(f"input and output names must be plain identifiers, got {name!r}")
-
-
 def _traced_input(builder: Builder, name: str, spec: Any) -> tuple[Any, Leaf]:
-    _check_name(name)
+    check_leaf_name(name)
     if isinstance(spec, MultivectorInput):
         nodes = [builder.input(name, (k,)) for k in range(len(spec.blades))]
         values = np.array([Traced(builder, n) for n in nodes], dtype=object)
@@ -111,6 +106,21 @@ def _flatten(builder: Builder, value: Any, name: str, leaves: list[Leaf]) -> Any
     return len(leaves) - 1
 
 
+def _distinct(outputs: list[Leaf]) -> list[Leaf]:
+    """The output leaves with distinct names: two dicts of a tuple may share a key, but the emitted code names
+    each output once (``out_a``), so a later one becomes ``a_2`` (``a_3`` ...)."""
+    seen: set[str] = set()
+    distinct = []
+    for leaf in outputs:
+        name, k = leaf.name, 1
+        while name in seen:
+            k += 1
+            name = f"{leaf.name}_{k}"
+        seen.add(name)
+        distinct.append(leaf if name == leaf.name else replace(leaf, name=name))
+    return distinct
+
+
 def trace(fn: Callable[..., Any], inputs: Mapping[str, Any], name: str | None = None) -> Graph:
     """The expression graph of ``fn`` called with symbolic ``inputs`` (argument name -> spec)."""
     if not inputs:
@@ -139,11 +149,11 @@ def trace(fn: Callable[..., Any], inputs: Mapping[str, Any], name: str | None = 
         TYPE_OBSERVER.reset(token)
     outputs: list[Leaf] = []
     structure = _flatten(builder, result, "out", outputs)
-    names = [o.name for o in outputs]
-    for o in names:
-        _check_name(o)
+    for o in outputs:
+        check_leaf_name(o.name)
+    outputs = _distinct(outputs)
     types = [(f"{len(blades)} blades", blades) for blades in seen]
     if name is None:
         name = getattr(fn, "__name__", "kernel")
-        name = name if name.isidentifier() else "kernel"  # a lambda
+        name = name if is_kernel_name(name) else "kernel"  # a lambda
     return Graph(builder.nodes, leaves, outputs, structure, types, name)
