@@ -53,6 +53,24 @@ def _clean(values) -> list[float]:
 BUILTIN_KERNELS = ("arm7",)
 
 
+def read_script(file: str) -> str:
+    """The text of a script file (an OSError where it is missing or a folder, UnicodeDecodeError if not UTF-8)."""
+    with open(file, encoding="utf-8") as f:
+        return f.read()
+
+
+def write_output(file: str, text: str) -> None:
+    """Write ``text`` to ``file`` atomically: a failed write (a missing folder, a full disk) leaves no half file."""
+    from cgalab.files import write_atomic
+
+    try:
+        write_atomic(file, text.encode("utf-8"))
+    except OSError as error:
+        if error.strerror:
+            error.filename = file  # not the temporary file beside it
+        raise
+
+
 def compile_command(file: str, target: str, output: str | None, function: str | None) -> int:
     """``cgalab compile FILE``: emit the C, NumPy or JavaScript of a compiled algorithm.
 
@@ -60,46 +78,12 @@ def compile_command(file: str, target: str, output: str | None, function: str | 
     several), a CLUScript (``.clu``: its free variables become inputs and its ``?`` values outputs, see
     :mod:`cgalab.clu.compile`), or the name of a library algorithm (``arm7``: the 7-DOF arm IK of sec. 7.2).
     """
-    import runpy
     import sys
 
-    from cgalab.compiler import CompiledFunction
-    from cgalab.errors import CGAError
-
-    try:
-        if file in BUILTIN_KERNELS:
-            from cgalab.kinematics import arm7
-
-            kernel = arm7._compiled(False, "numpy")
-        elif file.endswith(".clu"):
-            import pathlib
-            import re
-
-            from cgalab.clu.compile import compile_script
-
-            stem = re.sub(r"\W", "_", pathlib.Path(file).stem)
-            kernel = compile_script(pathlib.Path(file).read_text(), name=stem if stem.isidentifier() else "script",
-                                    backend="numpy")
-        else:
-            namespace = runpy.run_path(file)
-            kernels = {k: v for k, v in namespace.items() if isinstance(v, CompiledFunction)}
-            if function is not None:
-                if function not in kernels:
-                    raise CGAError(f"{file} has no compiled function {function!r} (it has: {sorted(kernels)})")
-                kernel = kernels[function]
-            elif len(kernels) == 1:
-                kernel = next(iter(kernels.values()))
-            else:
-                raise CGAError(f"{file} defines {len(kernels)} compiled functions {sorted(kernels)}: "
-                               "choose one with --function" if kernels else
-                               f"{file} defines no function made with cgalab.compile")
-        text = kernel.source(target)
-    except (CGAError, OSError) as error:
-        print(f"cgalab compile: {error}", file=sys.stderr)
-        return 2
+    kernel = _kernel_of(file, function)
+    text = kernel.source(target)
     if output:
-        with open(output, "w") as f:
-            f.write(text)
+        write_output(output, text)
         counts = ", ".join(f"{v} {k}" for k, v in kernel.operations().items())
         print(f"wrote {output}: {kernel.name}, {len(kernel.graph.nodes)} nodes ({counts})")
     else:
@@ -107,27 +91,46 @@ def compile_command(file: str, target: str, output: str | None, function: str | 
     return 0
 
 
-def run_command(file: str, settings: Sequence[str], time: float, as_json: bool) -> int:
+def _kernel_of(file: str, function: str | None):
+    """The compiled function that ``cgalab compile FILE`` emits."""
+    import pathlib
+    import re
+    import runpy
+
+    from cgalab.compiler import CompiledFunction
+    from cgalab.compiler.graph import is_kernel_name
+    from cgalab.errors import CGAError
+
+    if file in BUILTIN_KERNELS:
+        from cgalab.kinematics import arm7
+
+        return arm7._compiled(False, "numpy")
+    source = read_script(file)  # a missing, folder or non-UTF-8 file fails here, for .py files too
+    if file.endswith(".clu"):
+        from cgalab.clu.compile import compile_script
+
+        stem = re.sub(r"\W", "_", pathlib.Path(file).stem)
+        return compile_script(source, name=stem if is_kernel_name(stem) else "script", backend="numpy")
+    namespace = runpy.run_path(file)
+    kernels = {k: v for k, v in namespace.items() if isinstance(v, CompiledFunction)}
+    if function is not None:
+        if function not in kernels:
+            raise CGAError(f"{file} has no compiled function {function!r} (it has: {sorted(kernels)})")
+        return kernels[function]
+    if len(kernels) == 1:
+        return next(iter(kernels.values()))
+    raise CGAError(f"{file} defines {len(kernels)} compiled functions {sorted(kernels)}: choose one with "
+                   "--function" if kernels else f"{file} defines no function made with cgalab.compile")
+
+
+def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool) -> int:
     """``cgalab run FILE``: run a CLUScript; print its ``?`` values and its scene (or both as JSON)."""
     import json
     import sys
 
     from cgalab import clu
 
-    inputs = {}
-    for setting in settings:
-        name, equals, text = setting.partition("=")
-        if not equals or not name.strip().isidentifier():
-            print(f"cgalab run: --set takes NAME=VALUE (a number or an expression), got {setting!r}",
-                  file=sys.stderr)
-            return 2
-        inputs[name.strip()] = text
-    try:
-        with open(file) as f:
-            source = f.read()
-    except OSError as error:
-        print(f"cgalab run: {error}", file=sys.stderr)
-        return 2
+    source = read_script(file)
     try:
         result = clu.run(source, inputs=inputs, time=time)
     except clu.ScriptError as error:
@@ -145,7 +148,37 @@ def run_command(file: str, settings: Sequence[str], time: float, as_json: bool) 
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def view_command(file: str | None, port: int, open_browser: bool, inputs: dict[str, float]) -> int:
+    """``cgalab view [FILE]``: serve the editor, 3D view and output pane until interrupted."""
+    from cgalab.viewer import serve
+
+    try:
+        serve(file, port, open_browser, inputs)
+    except OSError as error:
+        if error.filename is None:  # not the script: the address (a port in use, or one below 1024)
+            error.filename = f"127.0.0.1:{port}"
+        raise
+    return 0
+
+
+def _setting(text: str) -> tuple[str, str]:
+    """``--set NAME=VALUE`` of ``cgalab run`` (checked by argparse: a bad one is a usage error)."""
+    name, equals, value = text.partition("=")
+    if not equals or not name.strip().isidentifier():
+        raise argparse.ArgumentTypeError(f"takes NAME=VALUE (a number or an expression), got {text!r}")
+    return name.strip(), value
+
+
+def _number_setting(text: str) -> tuple[str, float]:
+    """``--set NAME=NUMBER`` of ``cgalab view``: the starting value of a slider."""
+    name, value = _setting(text)
+    try:
+        return name, float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"takes NAME=NUMBER, got {text!r}") from None
+
+
+def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cgalab", description="Conformal Geometric Algebra toolkit")
     commands = parser.add_subparsers(dest="command", required=True)
     commands.add_parser("demo", help="print the thesis's worked examples")
@@ -153,11 +186,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     compiler.add_argument("file", help="a Python file with cgalab.compile-d functions, a CLUScript (.clu), or one of "
                           f"{BUILTIN_KERNELS}")
     compiler.add_argument("--target", choices=("c", "numpy", "js"), default="c")
-    compiler.add_argument("-o", "--output", help="write here instead of standard output")
+    compiler.add_argument("-o", "--output", help="write here instead of standard output (replaced atomically)")
     compiler.add_argument("--function", help="which compiled function of FILE")
     runner = commands.add_parser("run", help="run a CLUScript: its printed values and its scene")
     runner.add_argument("file", help="a CLUScript (.clu)")
-    runner.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+    runner.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", type=_setting,
                         help="a free variable of the script: a number or an expression such as "
                              "'VecN3(1,0,0)' (repeatable)")
     runner.add_argument("--time", type=float, default=0.0, help="the value of Time, for animated scripts")
@@ -166,22 +199,41 @@ def main(argv: Sequence[str] | None = None) -> int:
     viewer.add_argument("file", nargs="?", help="a CLUScript to open (default: a small example)")
     viewer.add_argument("--port", type=int, default=0, help="the port on 127.0.0.1 (default: a free one)")
     viewer.add_argument("--no-browser", action="store_true", help="only print the URL")
-    viewer.add_argument("--set", action="append", default=[], metavar="NAME=NUMBER",
+    viewer.add_argument("--set", action="append", default=[], metavar="NAME=NUMBER", type=_number_setting,
                         help="the starting value of a free variable (a slider in the page)")
-    args = parser.parse_args(argv)
-    if args.command == "view":
-        from cgalab.viewer import serve
+    return parser
 
-        try:
-            inputs = {name.strip(): float(value) for name, _, value in (s.partition("=") for s in args.set)}
-        except ValueError:
-            parser.error("--set takes NAME=NUMBER")
-        serve(args.file, args.port, not args.no_browser, inputs)
-        return 0
-    if args.command == "demo":
-        demo()
-    elif args.command == "run":
-        return run_command(args.file, args.set, args.time, args.json)
-    elif args.command == "compile":
-        return compile_command(args.file, args.target, args.output, args.function)
-    return 0
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """The ``cgalab`` command: its exit status (0; 1 for an error in a script it ran; 2 for a usage error).
+
+    Every error of the library (:class:`~cgalab.errors.CGAError`) and of the files and ports a command uses
+    (OSError, UnicodeDecodeError) is one line ``cgalab: error: ...`` and status 2, as argparse reports bad
+    arguments, here in one place rather than in each command.
+    """
+    import sys
+
+    from cgalab.errors import CGAError
+
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "demo":
+            demo()
+            return 0
+        if args.command == "run":
+            return run_command(args.file, dict(args.set), args.time, args.json)
+        if args.command == "compile":
+            return compile_command(args.file, args.target, args.output, args.function)
+        return view_command(args.file, args.port, not args.no_browser, dict(args.set))
+    except (CGAError, OSError, UnicodeDecodeError) as error:
+        print(f"cgalab: error: {_describe(error, getattr(args, 'file', None))}", file=sys.stderr)
+        return 2
+
+
+def _describe(error: Exception, file: str | None) -> str:
+    """One line for an error: ``FILE: No such file or directory`` rather than ``[Errno 2] ...: 'FILE'``."""
+    if isinstance(error, UnicodeDecodeError):
+        return f"{file}: not UTF-8 text ({error.reason} at byte {error.start})"
+    if isinstance(error, OSError) and error.strerror:
+        return f"{error.filename}: {error.strerror}" if error.filename is not None else error.strerror
+    return str(error) or type(error).__name__  # a compiler's diagnostics follow on the next lines
