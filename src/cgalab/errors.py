@@ -48,3 +48,8 @@ class DegenerateError(CGAError, ValueError):
 
 class ImaginaryError(CGAError, ValueError):
     """A real result was asked for where the geometry is imaginary (e.g. the points of a non-meeting point pair)."""
+
+
+class ParameterError(CGAError, ValueError):
+    """An argument is not a value the function accepts: complex or non-numeric where real numbers are needed, or a
+    parameter outside its range (a negative threshold, a non-positive number of iterations)."""

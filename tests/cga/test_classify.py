@@ -7,7 +7,7 @@ import pytest
 
 from cgalab import cga
 from cgalab.algebra import CGA
-from cgalab.errors import CGAError
+from cgalab.errors import CGAError, DegenerateError, ParameterError
 
 
 def test_flat_points_directions_and_tangents():
@@ -85,3 +85,35 @@ def test_parameters_of_a_known_kind_agree_with_classify_and_compile():
             np.testing.assert_allclose(value, params[name], rtol=1e-10, atol=1e-12, err_msg=f"{kind} {name}")
     with pytest.raises(CGAError, match="unknown kind"):
         parameters(cga.e1, "cube", 1)
+
+
+def test_a_round_centred_at_infinity_is_none():
+    """einf ^ e0 (the meet of concentric spheres) was a 'circle' with NaN centre and infinite radius."""
+    for blade, representation in ((cga.E, "standard"), (cga.I3, "direct")):
+        c = cga.classify(blade, representation)
+        assert (c.kind, c.real, c.center, c.radius) == ("none", False, None, None)
+    batch = cga.classify(cga.E * np.array([1.0, 2.0]) + cga.circle(cga.sphere([0, 0, 0], 1.0),
+                                                                    cga.plane([0, 0, 1], 0.0)) * np.array([0.0, 1.0]))
+    assert batch.kind.tolist() == ["none", "circle"]
+    assert np.isnan(batch.center[0]).all() and np.isfinite(batch.center[1]).all()
+
+
+def test_dissect_of_a_flat_point_raises_or_gives_nan():
+    """A flat point's second point is at infinity: it was returned as infinite or NaN coordinates."""
+    flat = cga.point([1.0, 2.0, 3.0]) ^ cga.einf
+    with pytest.raises(DegenerateError, match="flat point"):
+        cga.dissect(flat, "direct")
+    first, second = cga.dissect(flat, "direct", strict=False)
+    assert np.isnan(first.values).all() and np.isnan(second.values).all()
+    second_points = CGA.vector(np.array([[0.0, 0, 1, 0.5, 1], [0, 0, 0, 1, 0]]))  # a point, then einf
+    mixed = cga.point([1.0, 0, 0]) ^ second_points
+    a, b = cga.dissect(mixed, "direct", strict=False)
+    assert np.isfinite(a.values[:, 0]).all() and np.isnan(a.values[:, 1]).all()
+
+
+@pytest.mark.parametrize("tolerance", [-1e-9, np.nan, np.inf, 1j, "0.1", [1e-9, 1e-9]])
+def test_tolerances_are_checked(tolerance):
+    with pytest.raises(ParameterError, match="tolerance"):
+        cga.classify(cga.e0, tolerance=tolerance)
+    with pytest.raises(ParameterError, match="tolerance"):
+        cga.side([0, 0, 0], cga.sphere([0, 0, 0], 1.0), tolerance)

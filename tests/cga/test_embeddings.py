@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from cgalab import cga
 from cgalab.algebra import CGA
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError
 
 RNG = np.random.default_rng(3)
 I, J, K = (CGA.blade(b) for b in ("e3^e2", "e1^e3", "e2^e1"))
@@ -123,3 +123,39 @@ def test_dual_quaternion_conversions():
         cga.from_dual_quaternion(np.zeros(7))
     with pytest.raises(CGAError, match="not a motor"):
         cga.to_dual_quaternion(cga.rotor(cga.line_through([1, 0, 0], [1, 0, 1]), 0.3) + cga.e1)
+
+
+def test_rotation_matrices_of_any_scale_and_none_of_zero():
+    """to_matrix of 2 Q was 4 R, of 0 a zero matrix, both returned as rotations."""
+    q = cga.quaternion(RNG.standard_normal(4))
+    np.testing.assert_allclose(cga.to_matrix(q * 2.0), cga.to_matrix(q), atol=1e-14)
+    np.testing.assert_allclose(np.linalg.det(cga.to_matrix(q)), 1.0)
+    with pytest.raises(DegenerateError, match="zero quaternion"):
+        cga.to_matrix(cga.quaternion([0, 0, 0, 0]))
+    with pytest.raises(DegenerateError, match="zero quaternion"):
+        cga.to_matrix4(cga.from_dual_quaternion(np.zeros(8)))
+    motor = cga.translator([1.0, 2.0, 3.0]) * q
+    np.testing.assert_allclose(cga.to_matrix4(motor * 3.0), cga.to_matrix4(motor), atol=1e-12)
+    np.testing.assert_allclose(cga.to_matrix4(motor)[:3, 3], [1, 2, 3], atol=1e-12)
+
+
+def test_half_angle_quaternion_takes_cosines_only():
+    """A cosine of 2 was clipped to 1: the identity, returned as the answer."""
+    with pytest.raises(ParameterError, match="cos_angle"):
+        cga.half_angle_quaternion(2.0, I)
+    assert cga.half_angle_quaternion(1.0 + 1e-12, I) == 1.0 + 0 * I  # round-off is clipped
+
+
+@pytest.mark.parametrize("make, operand", [
+    (lambda: cga.quaternion([1j, 0, 0, 0]), "wxyz"),
+    (lambda: cga.from_matrix(np.eye(3) * (1 + 0j)), "matrix"),
+    (lambda: cga.from_matrix4(np.eye(4).astype(complex)), "h"),
+    (lambda: cga.from_dual_quaternion(np.r_[1, 0, 0, 0, 0, 1j, 0, 0]), "dq"),
+    (lambda: cga.dual_number(1.0, 2j), "dual"),
+    (lambda: cga.line_from_plucker([0, 0, 1, 1j, 0, 0]), "coordinates6"),
+    (lambda: cga.slerp(cga.quaternion([1, 0, 0, 0]), cga.quaternion([0, 1, 0, 0]), 0.5j), "t"),
+    (lambda: cga.complex_number("1+2j"), "z"),
+])
+def test_complex_input_is_rejected_naming_the_operand(make, operand):
+    with pytest.raises(ParameterError, match=f"^{operand} "):
+        make()

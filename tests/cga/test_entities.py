@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from cgalab import cga
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+from cgalab.algebra import CGA
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError
 
 RNG = np.random.default_rng(20061213)
 
@@ -218,3 +219,51 @@ def test_plane_broadcasts_normal_and_distance():
     np.testing.assert_allclose(cga.classify(planes).distance, [0.0, 1.0, 2.5])
     with pytest.raises(BatchShapeError, match="do not broadcast"):
         cga.plane(np.ones((2, 3)), np.ones(3))
+
+
+@pytest.mark.parametrize("make, operand", [
+    (lambda: cga.point([1 + 5j, 0, 0]), "x"),
+    (lambda: cga.point(["1", "2", "3"]), "x"),  # NumPy would parse the strings
+    (lambda: cga.sphere([0, 0, 0], 2j), "radius"),
+    (lambda: cga.sphere([0, 0, 0], radius_squared=[1, 1j]), "radius_squared"),
+    (lambda: cga.sphere([0, 1j, 0], 1.0), "center"),
+    (lambda: cga.plane([0, 0, 1j], 1.0), "normal"),
+    (lambda: cga.plane([0, 0, 1], 1 + 0j), "distance"),
+    (lambda: cga.line_through([0, 0, 0], [1j, 0, 0]), "p2"),
+    (lambda: cga.sphere_through([0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, "1"]), "p4"),
+    (lambda: cga.point_pair_of(np.zeros((2, 3)), np.ones((2, 3)) * 1j), "p2"),
+    (lambda: cga.circle(CGA.vector(np.array([1j, 0, 0, 0, 1])), cga.sphere([0, 0, 0], 1.0)), "s1"),
+    (lambda: cga.down(CGA.vector(np.array([1j, 0, 0, 0, 1]))), "down's argument"),
+    (lambda: cga.translator([0, 2j, 0]), "t"),
+    (lambda: cga.rotor([0, 0, 1], 1j), "angle"),
+    (lambda: cga.distance([0, 0, 0], [1j, 0, 0]), "b"),
+])
+def test_complex_and_non_numeric_input_is_rejected_naming_the_operand(make, operand):
+    """Complex values were truncated to their real part (a ComplexWarning at most), strings parsed."""
+    with pytest.raises(ParameterError, match=f"^{operand} "):
+        make()
+
+
+def _spheres(centers, radius):
+    return cga.sphere(np.asarray(centers, float), radius)
+
+
+def test_meets_at_infinity_raise_instead_of_nan_centres():
+    """Concentric spheres gave a 'circle' with NaN centre and infinite radius; one check, einf ^ X != 0."""
+    with pytest.raises(DegenerateError, match="concentric"):
+        cga.circle(cga.sphere([1, 2, 3], 1.0), cga.sphere([1, 2, 3], 2.0))
+    with pytest.raises(DegenerateError, match=r"concentric .* \(1 of 2 batch entries\)"):  # compiled (c backend)
+        cga.circle(_spheres([[0, 0, 0], [0, 0, 0]], 1.0), _spheres([[0, 0, 0], [1, 0, 0]], 2.0))
+    with pytest.raises(DegenerateError, match="parallel"):
+        cga.circle(cga.plane([0, 0, 1], 0.0), cga.plane([0, 0, 1], 1.0))
+    with pytest.raises(DegenerateError, match="collinear"):  # coaxial spheres: no point pair
+        cga.point_pair(cga.sphere([0, 0, 0], 1.0), cga.sphere([1, 0, 0], 1.5), cga.sphere([3, 0, 0], 1.0))
+    with pytest.raises(DegenerateError, match="coplanar"):  # the three faces of a prism
+        cga.point_pair(*(cga.plane(n, 0.5) for n in ([1, 0, 0], [0, 1, 0], [1, 1, 0])))
+    with pytest.raises(DegenerateError, match="collinear"):  # a plane parallel to the two spheres' circle
+        cga.point_pair(cga.sphere([0, 0, 0], 1.0), cga.sphere([0, 0, 1], 1.0), cga.plane([0, 0, 1], 3.0))
+    # what still meets: a sphere and a plane, two planes (a line), three spheres in general position
+    assert cga.classify(cga.circle(cga.sphere([0, 0, 0], 1.0), cga.plane([0, 0, 1], 0.5))).kind == "circle"
+    assert cga.classify(cga.circle(cga.plane([1, 0, 0], 0.0), cga.plane([0, 0, 1], 0.5))).kind == "line"
+    pair = cga.point_pair(cga.sphere([0, 0, 0], 1.0), cga.sphere([1, 0, 0], 1.0), cga.sphere([0, 1, 0], 1.0))
+    assert cga.classify(pair).kind == "point_pair"

@@ -21,6 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.errors import ParameterError
+
 
 def is_traced(x: Any) -> bool:
     """Whether ``x`` holds traced values: an object array (or element) of the compiler's expression nodes."""
@@ -125,6 +127,24 @@ def mask_nan(value: Any, keep: Any) -> Any:
     return where(np.reshape(keep, np.shape(keep) + (1,) * extra), value, np.nan)
 
 
+def finite_entries(outputs: dict[str, Any], valid: Any, scalars: tuple[str, ...] = ()) -> dict[str, Any]:
+    """A batched solver's outputs and validity made consistent: ``valid`` True exactly where it held (the
+    solver's own conditions, e.g. a reachable target) and every output of the entry is finite; the outputs of
+    the other entries NaN. Returned as ``outputs`` with the key ``"valid"`` added.
+
+    ``scalars`` names the outputs with one number per entry; the others have theirs on the last axis. An entry
+    is finite exactly when the sum of its outputs is (a NaN or an infinity propagates), for outputs far from
+    overflow (unit quaternions, angles, points in the solver's units): one test per entry. The checks are
+    selects, so a compiled solver computes them in its kernel and an interpreted one with NumPy, from the same
+    source.
+    """
+    total = 0.0
+    for name, value in outputs.items():
+        total = total + (value if name in scalars else np.sum(value, axis=-1))
+    valid = valid & isfinite(total)
+    return {name: mask_nan(value, valid) for name, value in outputs.items()} | {"valid": valid}
+
+
 def norm(v: Any) -> Any:
     """The Euclidean norm along the last axis (``np.linalg.norm(v, axis=-1)``)."""
     if not _object(v):
@@ -148,10 +168,58 @@ def needs(mask: Any) -> bool:
     return bool(np.any(mask))
 
 
-def as_float(x: Any) -> np.ndarray:
-    """``np.asarray(x, dtype=float)``, except that traced values stay nodes (an object array, or one node)."""
-    array = np.asarray(x)
-    if array.dtype == object and is_traced(array):
-        return array[()] if array.ndim == 0 else array
-    return np.asarray(array, dtype=float)
+def as_float(x: Any, name: str = "value") -> Any:
+    """Real numbers as a float array (``np.asarray(x, dtype=float)``), except that traced values stay nodes.
 
+    The one conversion of numeric arguments: complex values, strings and other objects that are not real
+    numbers raise a :class:`~cgalab.errors.ParameterError` naming the operand ``name``, where NumPy would drop
+    an imaginary part with a warning or read the string ``"1.5"`` as 1.5. Booleans and integers become floats.
+    The check is on the array's type (no pass over float data), except for object arrays, whose entries are
+    looked at one by one: numbers such as ``Fraction`` are converted, traced values (an object array, or one
+    node) are kept.
+
+    Examples
+    --------
+    >>> as_float([1, 2.5]).tolist()
+    [1.0, 2.5]
+    >>> as_float(2j, "radius")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cgalab.errors.ParameterError: radius has complex values; ...
+    """
+    try:
+        array = np.asarray(x)
+    except (TypeError, ValueError) as error:  # ragged nesting, objects NumPy cannot hold
+        raise ParameterError(f"{name} must be real numbers: {error}") from None
+    kind = array.dtype.kind
+    if kind in "biuf":
+        return array if array.dtype == np.float64 else array.astype(np.float64)
+    if kind == "c":
+        raise ParameterError(f"{name} has complex values; cgalab computes with real numbers (pass {name}.real if "
+                             "the imaginary parts are meant to be dropped)")
+    if kind == "O":
+        if is_traced(array):
+            return array[()] if array.ndim == 0 else array
+        return _object_floats(array, name)
+    raise ParameterError(f"{name} must be real numbers, got {_describe(array)}")
+
+
+def _object_floats(array: np.ndarray, name: str) -> np.ndarray:
+    """An object array of real numbers (int, float, Fraction, ...) as floats; anything else names ``name``."""
+    for value in array.flat:
+        if isinstance(value, (str, bytes, complex, np.complexfloating)):
+            break
+    else:
+        try:
+            return np.asarray(array, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError) as error:
+            raise ParameterError(f"{name} must be real numbers: {error}") from None
+    raise ParameterError(f"{name} must be real numbers, got {type(value).__name__} {value!r}")
+
+
+def _describe(array: np.ndarray) -> str:
+    """What a non-numeric array holds, for an error message: its first entry and dtype."""
+    if not array.size:
+        return f"an empty array of dtype {array.dtype}"
+    first = array.flat[0]
+    return f"values of dtype {array.dtype} such as {getattr(first, 'item', lambda: first)()!r}"

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import operator
 from typing import Any
 
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.numeric import as_float
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError, batch_entries
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
 
 e1, e2, e3, einf, e0 = CGA.e1, CGA.e2, CGA.e3, CGA.einf, CGA.e0
 #: The pseudoscalar e1^e2^e3^einf^e0, I^2 = -1.
@@ -28,10 +29,14 @@ TOLERANCE = 1e-9
 
 
 def coordinates(x: Any, name: str = "x", check_finite: bool = True) -> np.ndarray:
-    """Euclidean coordinates as a float array of shape (..., 3), checked: last axis 3, and finite."""
+    """Euclidean coordinates as a float array of shape (..., 3), checked: real numbers, last axis 3, and finite.
+
+    Complex or non-numeric values raise a :class:`~cgalab.errors.ParameterError` naming ``name``
+    (:func:`~cgalab.algebra.numeric.as_float`); traced values pass unchecked.
+    """
     if isinstance(x, MultiVector):
         raise CGAError(f"{name} must be Euclidean coordinates of shape (..., 3), not a multivector; use down()")
-    array = as_float(x)
+    array = as_float(x, name)
     if array.ndim == 0 or array.shape[-1] != 3:
         raise BatchShapeError(f"{name} must have shape (..., 3) (Euclidean coordinates), got {array.shape}")
     if check_finite and array.dtype != object and not np.all(np.isfinite(array)):
@@ -40,13 +45,53 @@ def coordinates(x: Any, name: str = "x", check_finite: bool = True) -> np.ndarra
 
 
 def scalars(x: Any, name: str) -> np.ndarray:
-    """A finite float array (any batch shape) for a scalar parameter such as a radius or an angle."""
+    """A finite float array (any batch shape) for a scalar parameter such as a radius or an angle.
+
+    Real numbers only, as :func:`coordinates`; traced values pass unchecked.
+    """
     if isinstance(x, MultiVector):
         raise CGAError(f"{name} must be a number or an array of numbers, not a multivector")
-    array = as_float(x)
+    array = as_float(x, name)
     if array.dtype != object and not np.all(np.isfinite(array)):  # (object: traced by the compiler)
         raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
     return array
+
+
+def parameter(x: Any, name: str, low: float = -np.inf, high: float = np.inf, *, closed: bool = True) -> float:
+    """One finite real number in [low, high] (``closed``) or (low, high), for a setting such as a tolerance.
+
+    Anything else raises a :class:`~cgalab.errors.ParameterError` (a :class:`CGAError` and a ``ValueError``)
+    naming the parameter and its range.
+    """
+    value = as_float(x, name)
+    if value.ndim != 0:
+        raise ParameterError(f"{name} must be one number, got an array of shape {value.shape}")
+    value = float(value)
+    inside = (low <= value <= high) if closed else (low < value < high)
+    if not (np.isfinite(value) and inside):
+        raise ParameterError(f"{name} must be {_range(low, high, closed)}, got {value!r}")
+    return value
+
+
+def _range(low: float, high: float, closed: bool) -> str:
+    """The words for a range of :func:`parameter`: "a finite positive number", "a number in (0, 1)"..."""
+    if low == 0 and high == np.inf:
+        return "a finite non-negative number" if closed else "a finite positive number"
+    brackets = "[]" if closed else "()"
+    return f"a finite number in {brackets[0]}{low:g}, {high:g}{brackets[1]}"
+
+
+def count(x: Any, name: str, minimum: int = 1) -> int:
+    """An integer of at least ``minimum`` (a number of iterations, samples or steps), or a ParameterError."""
+    try:
+        if isinstance(x, (bool, np.bool_)):
+            raise TypeError
+        value = operator.index(x)
+    except TypeError:
+        raise ParameterError(f"{name} must be an integer, got {type(x).__name__} {x!r}") from None
+    if value < minimum:
+        raise ParameterError(f"{name} must be an integer with {name} >= {minimum}, got {value}")
+    return value
 
 
 def euclidean(x: Any, name: str = "x") -> MultiVector:
@@ -86,16 +131,23 @@ def undual(x: MultiVector) -> MultiVector:
 
 
 def require_cga(x: Any, name: str) -> MultiVector:
-    """Check that ``x`` is a multivector of the conformal algebra."""
+    """Check that ``x`` is a multivector of the conformal algebra with real (or traced) coefficients."""
     if not isinstance(x, MultiVector):
         raise CGAError(f"{name} must be a CGA multivector, got {type(x).__name__}")
     if x.algebra is not CGA:
         raise CGAError(f"{name} belongs to {x.algebra.name}; cgalab.cga works in the conformal algebra CGA")
+    if x.values.dtype.kind == "c":
+        raise ParameterError(f"{name} has complex coefficients; cgalab.cga works with real multivectors")
     return x
 
 
 def check_nonzero(x: MultiVector, scale: Any, what: str) -> None:
     """Raise :class:`~cgalab.errors.DegenerateError` where ``x`` vanishes relative to ``scale``."""
-    bad = x.coefficient_norm() <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
+    check_positive(x.coefficient_norm(), scale, what)
+
+
+def check_positive(size: Any, scale: Any, what: str) -> None:
+    """Raise :class:`~cgalab.errors.DegenerateError` where ``size`` is at most TOLERANCE times ``scale``."""
+    bad = np.asarray(size) <= TOLERANCE * np.maximum(np.asarray(scale, dtype=float), 1e-300)
     if np.any(bad):
         raise DegenerateError(f"{what}{batch_entries(bad)}")

@@ -6,8 +6,9 @@ Every blade is analysed in its direct (OPNS) form X of grade k (a standard form 
 
 * flats contain einf: X ^ einf = 0 and einf . X != 0 -- flat point (k = 2), line (3), plane (4);
 * directions: X ^ einf = 0 and einf . X = 0 -- free vectors and bivectors times einf;
-* rounds: X ^ einf != 0, with squared radius rho^2 = <X Xhat>_0 / <(einf . X)^2>_0 -- point pair (2),
-  circle (3), sphere (4); imaginary when rho^2 < 0;
+* rounds: X ^ einf != 0 and einf . X != 0, with squared radius rho^2 = <X Xhat>_0 / <(einf . X)^2>_0 -- point
+  pair (2), circle (3), sphere (4); imaginary when rho^2 < 0 (a blade with X ^ einf != 0 but einf . X = 0 would
+  be a round of infinite radius centred at infinity, e.g. the meet einf ^ e0 of concentric spheres: "none");
 * tangents: rounds of zero radius -- a point (k = 1 or 4) or a tangent (k = 2, 3).
 
 The centre of a round is the point X einf X (the thesis's P = Z einf Z of sec. 6.3.4); the two points of a point
@@ -24,10 +25,10 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import MultiVector
-from cgalab.algebra.numeric import as_float, divide, is_traced, mask_nan, norm, where
+from cgalab.algebra.numeric import as_float, divide, is_traced, isfinite, mask_nan, norm, where
 from cgalab.cga import batch
-from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, require_cga
-from cgalab.errors import CGAError, ImaginaryError, batch_entries
+from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, parameter, require_cga
+from cgalab.errors import CGAError, DegenerateError, ImaginaryError, batch_entries
 
 KINDS = ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point", "tangent", "direction", "none")
 
@@ -132,8 +133,15 @@ def _pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
     return first, second, real
 
 
-def _standard_pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
-    return _pair_points(x.undual())
+def _dissected(x: MultiVector) -> tuple[MultiVector, MultiVector, Any, Any]:
+    """The kernel of :func:`dissect`: :func:`_pair_points`, and whether both points are finite (a flat point's
+    second point is at infinity), one test per entry on the sum of their coefficients (a NaN or inf propagates)."""
+    first, second, real = _pair_points(x)
+    return first, second, real, isfinite(np.sum(first.values, axis=0) + np.sum(second.values, axis=0))
+
+
+def _standard_dissected(x: MultiVector) -> tuple[MultiVector, MultiVector, Any, Any]:
+    return _dissected(x.undual())
 
 
 def _measures(x: MultiVector, k: int, standard: bool) -> dict[str, Any]:
@@ -262,6 +270,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
     x = require_cga(x, "classify's argument")
     if representation not in ("standard", "direct"):
         raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
+    tolerance = parameter(tolerance, "tolerance", 0.0)
     batch_shape = x.batch_shape
     size = _size(x)
     present = sorted(x.grades) if len(x.grades) == 1 and np.any(size > 0) else [
@@ -281,9 +290,10 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
     is_blade = (np.ones(batch_shape, dtype=bool) if k in (1, 4) else
                 m["wedge"] <= tolerance * np.maximum(m["two"] ** 2, 1e-300))
     flatlike = m["with_inf"] <= tolerance * size
-    is_direction = flatlike & (m["contraction"] <= tolerance * size)
+    no_contraction = m["contraction"] <= tolerance * size
+    is_direction = flatlike & no_contraction
     is_flat = flatlike & ~is_direction
-    roundlike = ~flatlike
+    roundlike = ~flatlike & ~no_contraction  # the rest ("none") would have its centre at infinity
 
     params: dict[str, Any] = {}
     kind = np.full(batch_shape, _CODE["none"], dtype=np.int8)  # codes into KINDS; strings only at the end
@@ -352,8 +362,10 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
 
     ``Pp*`` is the direct form (``direct(point_pair)`` for a standard one). Returns normalised conformal points
     (e0 coefficient 1), the first with the minus sign: for ``point_pair_of(a, b)`` that is ``(a, b)``.
-    An imaginary pair (spheres that do not meet) raises :class:`~cgalab.errors.ImaginaryError`; with
-    ``strict=False`` its entries are NaN instead (check ``classify(pp).real``).
+    An imaginary pair (spheres that do not meet) raises :class:`~cgalab.errors.ImaginaryError`, and a blade
+    whose points are not both finite (a flat point, whose second point is at infinity, or a zero blade) a
+    :class:`~cgalab.errors.DegenerateError`; with ``strict=False`` those entries are NaN instead (check
+    ``classify(pp).real``).
     """
 
     pp = require_cga(point_pair, "point_pair")
@@ -365,9 +377,19 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
     if is_traced(pp.values):
         first, second, real = _pair_points(pp.undual() if representation == "standard" else pp)
     else:
-        kernel = _standard_pair_points if representation == "standard" else _pair_points
-        first, second, real = batch.run(kernel, "dissect", {"x": pp}, backend)
+        kernel = _standard_dissected if representation == "standard" else _dissected
+        first, second, real, finite = batch.run(kernel, "dissect", {"x": pp}, backend)
+        if strict and np.all(real) and not np.all(finite):
+            raise DegenerateError(f"dissect: the blade has no two finite points{batch_entries(~finite)} (a flat "
+                                  "point, whose second point is at infinity, or zero)")
+        if not strict and not np.all(finite):
+            first, second = (_nan_where(p, ~finite) for p in (first, second))
     if strict and not np.all(real):
         raise ImaginaryError(f"dissect: the point pair is imaginary{batch_entries(~real)}; its spheres do not meet "
                              "(pass strict=False for NaN entries instead)")
     return first, second
+
+
+def _nan_where(p: MultiVector, bad: np.ndarray) -> MultiVector:
+    """``p`` with NaN coefficients in the batch entries ``bad``."""
+    return MultiVector(p.algebra, p.type, np.where(bad, np.nan, p.values))

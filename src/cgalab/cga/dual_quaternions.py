@@ -14,8 +14,9 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.cga.basis import LINE, coefficients, coordinates, einf, require_cga, restrict
-from cgalab.cga.quaternions import _QUATERNION, from_matrix, quaternion, to_matrix
+from cgalab.algebra.numeric import as_float
+from cgalab.cga.basis import LINE, coefficients, coordinates, einf, require_cga, restrict, scalars
+from cgalab.cga.quaternions import _QUATERNION, from_matrix, quaternion, rotation_norm2, to_matrix
 from cgalab.cga.versors import translator
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError
 
@@ -27,7 +28,7 @@ _MOTOR = _QUATERNION + _DUAL_PART
 
 def dual_number(real: Any, dual: Any) -> MultiVector:
     """The dual number a + b eps (sec. 3.4)."""
-    a, b = np.broadcast_arrays(np.asarray(real, dtype=float), np.asarray(dual, dtype=float))
+    a, b = np.broadcast_arrays(scalars(real, "real"), scalars(dual, "dual"))
     return CGA.multivector(np.stack([a, b], axis=-1), blades=("1", "e1^e2^e3^einf"))
 
 
@@ -39,7 +40,7 @@ def to_dual_quaternion(m: MultiVector) -> np.ndarray:
 
 def from_dual_quaternion(dq: Any) -> MultiVector:
     """The CGA motor q_r - eps q_d of dual quaternions (..., 8) in (q_r, q_d) order (eq. 3.37)."""
-    dq = np.asarray(dq, dtype=float)
+    dq = as_float(dq, "dq")
     if dq.ndim == 0 or dq.shape[-1] != 8:
         raise BatchShapeError(f"dual quaternions have shape (..., 8) as (q_r, q_d), got {dq.shape}")
     if not np.all(np.isfinite(dq)):
@@ -48,11 +49,12 @@ def from_dual_quaternion(dq: Any) -> MultiVector:
 
 
 def to_matrix4(m: MultiVector) -> np.ndarray:
-    """The 4x4 homogeneous matrix [[R, t], [0, 1]] of a motor T R."""
+    """The 4x4 homogeneous matrix [[R, t], [0, 1]] of a motor T R (any non-zero scale; zero: DegenerateError)."""
     m = restrict(require_cga(m, "motor"), _MOTOR, "not a motor (a rotor about the origin times a translator)")
-    rotation = quaternion(coefficients(m, _QUATERNION))
-    # T = M ~R, and t = -2 (T - 1) / einf: read t from the e_i ^ einf coefficients of M ~R
-    t = -2.0 * coefficients(m * ~rotation, ("e1^einf", "e2^einf", "e3^einf"))
+    wxyz = coefficients(m, _QUATERNION)
+    rotation = quaternion(wxyz)
+    # T = M ~R / (R ~R), and t = -2 (T - 1) / einf: read t from the e_i ^ einf coefficients of M ~R
+    t = -2.0 * coefficients(m * ~rotation, ("e1^einf", "e2^einf", "e3^einf")) / rotation_norm2(wxyz)[..., None]
     out = np.zeros(m.batch_shape + (4, 4))
     out[..., :3, :3] = to_matrix(rotation)
     out[..., :3, 3] = t
@@ -62,7 +64,7 @@ def to_matrix4(m: MultiVector) -> np.ndarray:
 
 def from_matrix4(h: Any) -> MultiVector:
     """The motor T R of homogeneous rigid-motion matrices (..., 4, 4)."""
-    h = np.asarray(h, dtype=float)
+    h = as_float(h, "h")
     if h.shape[-2:] != (4, 4):
         raise BatchShapeError(f"homogeneous matrices have shape (..., 4, 4), got {h.shape}")
     if not np.allclose(h[..., 3, :], [0, 0, 0, 1]):
@@ -89,7 +91,7 @@ def plucker(line: MultiVector, representation: str = "direct") -> np.ndarray:
 
 def line_from_plucker(coordinates6: Any) -> MultiVector:
     """The standard form u e123 + m ^ einf of Pluecker coordinates (u : m) with u != 0 and u . m = 0 (eq. 3.27)."""
-    c = np.asarray(coordinates6, dtype=float)
+    c = as_float(coordinates6, "coordinates6")
     if c.ndim == 0 or c.shape[-1] != 6:
         raise BatchShapeError(f"Pluecker coordinates have shape (..., 6) as (u, m), got {c.shape}")
     u, m = coordinates(c[..., :3], "u"), coordinates(c[..., 3:], "m")

@@ -35,7 +35,7 @@ from cgalab.cga.basis import (
     TOLERANCE,
     VECTOR,
     check_nonzero,
-    coefficients,
+    check_positive,
     coordinates,
     einf,
     euclidean_part,
@@ -56,14 +56,19 @@ def point(x: Any) -> MultiVector:
     >>> point([0, 1, 0])   # eq. 2.23
     e2 + 0.5einf + e0
     """
-    x = coordinates(x, check_finite=False)
+    return _conformal_point(x, "x")
+
+
+def _conformal_point(x: Any, name: str) -> MultiVector:
+    """:func:`point` of the coordinates ``x``, which an error calls ``name``."""
+    x = coordinates(x, name, check_finite=False)
     rows = np.empty((5,) + x.shape[:-1], dtype=x.dtype)  # (object: traced by the compiler)
     to_rows(x, rows[:3])
     np.einsum("i...,i...->...", rows[:3], rows[:3], out=rows[3:4].reshape(rows.shape[1:]))  # a view, even 0-d
     rows[3] *= 0.5
     rows[4] = 1.0
     if x.dtype != object and not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
-        raise CGAError("x contains non-finite values (NaN or infinity) or coordinates too large to square")
+        raise CGAError(f"{name} contains non-finite values (NaN or infinity) or coordinates too large to square")
     return CGA.from_rows(rows, VECTOR)
 
 
@@ -98,7 +103,7 @@ def as_point(p: PointLike, name: str = "point") -> MultiVector:
         if not p.grades <= {1}:
             raise CGAError(f"{name} must be a point (a CGA vector) or coordinates, got grades {sorted(p.grades)}")
         return p
-    return point(p)
+    return _conformal_point(p, name)
 
 
 def _scale(*parts: MultiVector) -> np.ndarray:
@@ -153,13 +158,27 @@ def plane(normal: Any, distance: Any) -> MultiVector:
     return CGA.multivector(np.concatenate([n, d[..., None]], axis=-1), blades=(*EUCLIDEAN, "einf"))
 
 
-def _checked(fn: Any, arguments: dict[str, Any], backend: str, message: str) -> MultiVector:
-    """Run a constructor (``fn`` returns the blade and the scale of its parts) and check the blade is not 0."""
-    result, scale = batch.run(fn, fn.__name__.strip("_"), arguments, backend)
+def _checked(fn: Any, arguments: dict[str, Any], backend: str, message: str, at_infinity: str = "") -> MultiVector:
+    """Run a constructor and check its blade: ``fn`` returns the blade X and the scale of its parts, and for a
+    meet of spheres and planes (``at_infinity``, the message) also the size of einf ^ X (:func:`_finite_size`)."""
+    result, scale, *finite = batch.run(fn, fn.__name__.strip("_"), arguments, backend)
     if not np.all(np.isfinite(scale)):
-        result, scale = fn(**arguments)  # interpreted, point() names the non-finite coordinates
+        result, scale, *finite = fn(**arguments)  # interpreted, point() names the non-finite coordinates
     check_nonzero(result, scale, message)
+    if finite:
+        check_positive(finite[0], scale, at_infinity)
     return result
+
+
+def _finite_size(x: MultiVector) -> Any:
+    """The size of einf ^ X for a meet X of spheres and planes: zero exactly where the meet lies at infinity.
+
+    With normalised spheres S_i = c_i + e0 + (...) einf and planes n_i + d_i einf, einf ^ S_1 ^ ... keeps only
+    their centres c_i + e0 and normals n_i: it vanishes where those are dependent (concentric spheres, parallel
+    planes, spheres with collinear centres for a point pair), so that the meet is a blade at infinity, not a
+    circle, line or point pair (its centre or point would be at infinity: classify reports it as "none").
+    """
+    return (x ^ einf).coefficient_norm()
 
 
 def _points(*ps: PointLike) -> list[MultiVector]:
@@ -194,17 +213,21 @@ def plane_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str =
                     "plane_through: the three points are collinear or coincide")
 
 
-def _circle(s1: MultiVector, s2: MultiVector) -> tuple[MultiVector, Any]:
+def _circle(s1: MultiVector, s2: MultiVector) -> tuple[MultiVector, Any, Any]:
     s1, s2 = require_cga(s1, "s1"), require_cga(s2, "s2")
-    return s1 ^ s2, _scale(s1, s2)
+    z = s1 ^ s2
+    return z, _scale(s1, s2), _finite_size(z)
 
 
 def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto") -> MultiVector:
     """The circle Z = S1 ^ S2 where two spheres (or a sphere and a plane) meet, standard form (eq. 2.28).
 
-    Spheres that do not meet give an imaginary circle (see :func:`~cgalab.cga.classify`).
+    Spheres that do not meet give an imaginary circle (see :func:`~cgalab.cga.classify`). Two planes give
+    their line. The same sphere twice, concentric spheres or parallel planes (which meet only at infinity)
+    raise :class:`~cgalab.errors.DegenerateError`.
     """
-    return _checked(_circle, {"s1": s1, "s2": s2}, backend, "circle: the two spheres are the same sphere")
+    return _checked(_circle, {"s1": s1, "s2": s2}, backend, "circle: the two spheres are the same sphere",
+                    "circle: the two spheres are concentric (or the planes parallel): they meet only at infinity")
 
 
 def _circle_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVector, Any]:
@@ -228,10 +251,9 @@ def line(pi1: MultiVector, pi2: MultiVector) -> MultiVector:
     """
     pi1, pi2 = require_cga(pi1, "pi1"), require_cga(pi2, "pi2")
     result = pi1 ^ pi2
-    # the Euclidean bivector part n1 ^ n2 carries the direction; it vanishes for parallel planes
-    size = np.max(np.abs(coefficients(result, ("e1^e2", "e1^e3", "e2^e3"))), axis=-1)
-    if np.any(size <= TOLERANCE * _scale(pi1, pi2)):
-        raise DegenerateError("line: the two planes are parallel (or the same); they do not meet in a line")
+    # einf ^ L = einf ^ n1 ^ n2 carries the direction; it vanishes for parallel planes
+    check_positive(_finite_size(result), _scale(pi1, pi2),
+                   "line: the two planes are parallel (or the same); they do not meet in a line")
     return result
 
 
@@ -245,15 +267,22 @@ def line_through(p1: PointLike, p2: PointLike, *, backend: str = "auto") -> Mult
     return _checked(_line_through, {"p1": p1, "p2": p2}, backend, "line_through: the two points coincide")
 
 
-def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[MultiVector, Any]:
+def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[MultiVector, Any, Any]:
     s1, s2, s3 = (require_cga(s, f"s{i + 1}") for i, s in enumerate((s1, s2, s3)))
-    return s1 ^ s2 ^ s3, _scale(s1, s2, s3)
+    pair = s1 ^ s2 ^ s3
+    return pair, _scale(s1, s2, s3), _finite_size(pair)
 
 
 def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: str = "auto") -> MultiVector:
-    """The point pair Pp = S1 ^ S2 ^ S3 where three spheres or planes meet, standard form (eq. 2.33)."""
+    """The point pair Pp = S1 ^ S2 ^ S3 where three spheres or planes meet, standard form (eq. 2.33).
+
+    Dependent spheres or planes (sharing a circle or a line) and those that meet only at infinity (spheres with
+    collinear centres, planes whose normals are coplanar) raise :class:`~cgalab.errors.DegenerateError`.
+    """
     return _checked(_point_pair, {"s1": s1, "s2": s2, "s3": s3}, backend,
-                    "point_pair: the three spheres or planes are dependent (they share a circle or a line)")
+                    "point_pair: the three spheres or planes are dependent (they share a circle or a line)",
+                    "point_pair: the spheres' centres are collinear (or the planes' normals coplanar): they meet "
+                    "in no point pair but at infinity")
 
 
 def _point_pair_of(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:

@@ -15,7 +15,7 @@ import numpy as np
 
 from cgalab.algebra import MultiVector
 from cgalab.algebra.multivector import unwrap
-from cgalab.cga.basis import TOLERANCE, VECTOR, einf, euclidean_part, require_cga, restrict
+from cgalab.cga.basis import TOLERANCE, VECTOR, einf, euclidean_part, parameter, require_cga, restrict
 from cgalab.cga.entities import as_point
 from cgalab.errors import CGAError
 
@@ -66,8 +66,9 @@ def sphere_product(s1: MultiVector, s2: MultiVector) -> Any:
 def side(x: Any, sphere: MultiVector, tolerance: float = TOLERANCE) -> Any:
     """+1 inside, 0 on, -1 outside the sphere: the sign of 2 P . S = r^2 - |s - x|^2 (eq. 5.15).
 
-    "On" means within ``tolerance`` times (1 + r^2) of zero.
+    "On" means within ``tolerance`` (>= 0) times (1 + r^2) of zero.
     """
+    tolerance = parameter(tolerance, "tolerance", 0.0)
     s = normalize_round(sphere)
     value = 2.0 * _inner(normalize_round(as_point(x, "x"), "x"), s)
     r2 = np.asarray((s * s).scalar(), dtype=float)

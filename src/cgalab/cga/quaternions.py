@@ -14,8 +14,8 @@ import numpy as np
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
 from cgalab.algebra.numeric import as_float
-from cgalab.cga.basis import coefficients, euclidean_part, require_cga, restrict, scalars
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+from cgalab.cga.basis import TOLERANCE, coefficients, euclidean_part, require_cga, restrict, scalars
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
 
 #: Quaternion units (eq. 3.12): i = e3^e2, j = e1^e3, k = e2^e1.
 QUATERNION_UNITS = ("e3^e2", "e1^e3", "e2^e1")
@@ -26,7 +26,10 @@ COMPLEX_UNIT = "e3^e2"
 
 def complex_number(z: Any) -> MultiVector:
     """The complex number a + b i as a + b (e3^e2) (sec. 3.1); z may be a complex array."""
-    z = np.asarray(z, dtype=complex)
+    z = np.asarray(z)
+    if z.dtype.kind not in "biufc":
+        raise ParameterError(f"z must be complex or real numbers, got an array of dtype {z.dtype}")
+    z = z.astype(complex)
     return CGA.multivector(np.stack([z.real, z.imag], axis=-1), blades=("1", COMPLEX_UNIT))
 
 
@@ -47,7 +50,7 @@ def quaternion(wxyz: Any) -> MultiVector:
     >>> q
     0.707107 - 0.707107e1^e2
     """
-    q = as_float(wxyz)
+    q = as_float(wxyz, "wxyz")
     if q.ndim == 0 or q.shape[-1] != 4:
         raise BatchShapeError(f"quaternions have shape (..., 4) in (w, x, y, z) order, got {q.shape}")
     if q.dtype != object and not np.all(np.isfinite(q)):  # (object: traced by the compiler)
@@ -63,15 +66,27 @@ def to_quaternion(q: MultiVector) -> np.ndarray:
 
 
 def to_matrix(q: MultiVector) -> np.ndarray:
-    """The rotation matrix (..., 3, 3) of a unit quaternion versor: column i is Q e_i ~Q."""
-    q = quaternion(to_quaternion(q))
+    """The rotation matrix (..., 3, 3) of a quaternion versor: column i is Q e_i ~Q / (Q ~Q).
+
+    Any non-zero scale of Q is the same rotation; a zero quaternion is none: :class:`DegenerateError`.
+    """
+    wxyz = to_quaternion(q)
+    q = quaternion(wxyz)
     columns = [euclidean_part(q.sandwich(CGA.blade(name))) for name in ("e1", "e2", "e3")]
-    return np.stack(columns, axis=-1)
+    return np.stack(columns, axis=-1) / rotation_norm2(wxyz)[..., None, None]
+
+
+def rotation_norm2(wxyz: np.ndarray) -> np.ndarray:
+    """Q ~Q = w^2 + x^2 + y^2 + z^2 of quaternions (..., 4), checked: zero ones raise :class:`DegenerateError`."""
+    norm2 = np.sum(wxyz * wxyz, axis=-1)
+    if np.any(norm2 == 0):
+        raise DegenerateError(f"a zero quaternion is no rotation{batch_entries(norm2 == 0)}")
+    return norm2
 
 
 def from_matrix(matrix: Any) -> MultiVector:
     """The unit quaternion versor (w >= 0) of rotation matrices (..., 3, 3), by Shepperd's stable method."""
-    m = np.asarray(matrix, dtype=float)
+    m = as_float(matrix, "matrix")
     if m.shape[-2:] != (3, 3):
         raise BatchShapeError(f"rotation matrices have shape (..., 3, 3), got {m.shape}")
     if not np.allclose(m @ np.swapaxes(m, -1, -2), np.eye(3), atol=1e-6) or np.any(np.linalg.det(m) <= 0):
@@ -122,9 +137,14 @@ def half_angle_quaternion(cos_angle: Any, axis: MultiVector, sign: Any = 1.0) ->
     """The trig-free quaternion of eq. 7.6-7.9: sqrt((1 + c)/2) + s sqrt((1 - c)/2) L for cos(phi) = c.
 
     ``axis`` is the unit rotation bivector L (e.g. a quaternion unit), ``sign`` the sign s of the sine, which
-    the thesis leaves to the application. c is clipped to [-1, 1] against round-off.
+    the thesis leaves to the application. c is clipped to [-1, 1] against round-off; a c further outside
+    (by more than TOLERANCE) is no cosine: :class:`~cgalab.errors.ParameterError`.
     """
-    c = np.clip(scalars(cos_angle, "cos_angle"), -1.0, 1.0)
+    c = scalars(cos_angle, "cos_angle")
+    outside = np.abs(c) > 1 + TOLERANCE
+    if np.any(outside):
+        raise ParameterError(f"cos_angle must lie in [-1, 1] (a cosine), got {np.ravel(c[outside])[0]}")
+    c = np.clip(c, -1.0, 1.0)
     s = np.sign(scalars(sign, "sign"))
     return require_cga(axis, "axis") * (s * np.sqrt((1 - c) / 2)) + np.sqrt((1 + c) / 2)
 
