@@ -122,3 +122,14 @@ def test_the_backend_switch_is_checked(monkeypatch):
     monkeypatch.setenv("CGALAB_BACKEND", "interpreted")
     assert dispatch.choose("auto", 10**9) == "interpreted"
     assert dispatch.choose("c", 1) == "c"
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_the_accumulator_maps_back_from_the_local_frame_exactly(dimension):
+    """thesis-eigen accumulates in the local frame too (the degeneracy check reads it), then maps B back."""
+    x = RNG.standard_normal((2, 40, dimension)) * 3 + 5
+    w = RNG.uniform(0.5, 1.5, (2, 40))
+    local, mean, spread = normalise(x, w)
+    expected = accumulator(x, w)
+    np.testing.assert_allclose(acc.original_accumulator(accumulator(local, w), mean, spread), expected,
+                               rtol=1e-12, atol=1e-13 * np.abs(expected).max())

@@ -7,7 +7,7 @@ import pytest
 
 from cgalab import fit
 from cgalab.cga import e0, e1, e2, e3, einf
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError
 from cgalab.fit import solvers
 from cgalab.fit.accumulate import accumulator
 
@@ -200,3 +200,93 @@ def test_bad_input_raises_clear_errors():
         fit.sphere(THESIS_POINTS, weights=[1, 1, 1, 1, -1])
     with pytest.raises(CGAError, match="model"):
         fit.ransac(THESIS_POINTS, "cylinder")
+
+
+_T = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+#: point sets that span too little for some model, with the words of the error and how many directions they span
+DEGENERATE = {
+    "coincident": (np.ones((10, 3)), "coincide", 0),
+    "two distinct points": (np.array([[0, 0, 0], [1, 2, 3]] * 5, float), "collinear", 1),
+    "collinear": (np.outer(np.arange(10.0), [1, 2, 3]) + [5, -1, 2], "collinear", 1),
+    "three distinct points": (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]] * 4, float) + [1, 2, 3], "coplanar", 2),
+    "concyclic": (np.stack([np.cos(_T), np.sin(_T), np.zeros(12)], 1) * 2 + [1, 2, 3], "coplanar", 2),
+}
+
+
+@pytest.mark.parametrize("method", fit.METHODS)
+@pytest.mark.parametrize("name", DEGENERATE)
+def test_every_method_raises_on_point_sets_that_span_too_little(name, method):
+    """thesis-eigen fitted a sphere of radius 2.57 with rms 0 to ten coincident points; concyclic points gave
+    one of the infinitely many spheres through their circle. One check, on the points' spread, for all."""
+    points, words, rank = DEGENERATE[name]
+    with pytest.raises(DegenerateError, match=words):
+        fit.sphere(points, method=method)
+    if rank < 2 or method == "thesis-linear":  # Kasa fixes the e0 coefficient: no plane
+        with pytest.raises(DegenerateError, match=words):
+            fit.sphere_or_plane(points, method=method)
+    else:
+        plane = fit.sphere_or_plane(points, method=method)  # coplanar points: their plane, for every method
+        assert plane.kind == "plane" and abs(plane.normal[2]) == pytest.approx(1.0)
+        assert plane.distance * np.sign(plane.normal[2]) == pytest.approx(3.0) and plane.rms < 1e-12
+    if rank < 2:
+        with pytest.raises(DegenerateError, match=words):
+            fit.circle(points, method=method)
+    else:
+        circle = fit.circle(points, method=method)
+        assert np.isfinite(circle.radius) and circle.rms < 1e-6
+    with pytest.raises(DegenerateError, match=words):
+        fit.ransac(points, "sphere", method=method, rng=0)
+    if rank < 2:
+        with pytest.raises(DegenerateError, match=words):
+            fit.ransac(points, "plane", method=method, rng=0)
+
+
+def test_degenerate_sets_are_found_in_batches_and_by_their_weights():
+    good = on_sphere(np.zeros(3), 1.0, 12)
+    with pytest.raises(DegenerateError, match=r"coplanar \(1 of 2 batch entries\)"):
+        fit.sphere(np.stack([good, DEGENERATE["concyclic"][0]]))
+    weights = np.r_[np.ones(4), np.zeros(8)]  # only four points count, and they lie in one plane
+    flat = good.copy()
+    flat[:4, 2] = 0.25
+    with pytest.raises(DegenerateError, match="coplanar"):
+        fit.sphere(flat, weights=weights)
+    far = DEGENERATE["concyclic"][0] + 1e6  # exactly concyclic data far away stay concyclic
+    with pytest.raises(DegenerateError, match="coplanar"):
+        fit.sphere(far)
+    assert fit.sphere_or_plane(far).kind == "plane"
+    cap = on_sphere(np.zeros(3), 1.0, 50, cap_degrees=1.0)  # a thin cap is no plane
+    assert fit.sphere(cap).radius == pytest.approx(1.0)
+
+
+def test_ransac_checks_its_parameters():
+    points = on_sphere(np.zeros(3), 1.0, 50)
+    for bad in ({"iterations": 0}, {"iterations": -5}, {"iterations": 2.5}, {"threshold": -0.1},
+                {"threshold": 0.0}, {"threshold": np.nan}, {"confidence": 1.0}, {"confidence": 0.0},
+                {"confidence": np.nan}):
+        name = next(iter(bad))
+        with pytest.raises(ParameterError, match=name) as raised:
+            fit.ransac(points, **bad)
+        assert isinstance(raised.value, ValueError)
+    with pytest.raises(CGAError, match="unknown method"):
+        fit.ransac(points, method="least-squares")
+    few = fit.ransac(points, iterations=3, rng=0)  # never more samples than asked for
+    assert few.kind == "sphere"
+
+
+def test_ransac_plane_model_gives_a_plane():
+    rng = np.random.default_rng(3)
+    flat = np.c_[rng.uniform(-1, 1, (200, 2)), 0.001 * rng.standard_normal(200)]
+    points = np.vstack([flat, rng.uniform(-1, 1, (50, 3))])
+    for method in fit.METHODS:
+        plane = fit.ransac(points, "plane", threshold=0.005, method=method, rng=1)
+        assert plane.kind == "plane" and abs(plane.normal[2]) == pytest.approx(1.0, abs=1e-3)
+
+
+@pytest.mark.parametrize("fitter", [fit.sphere, fit.sphere_or_plane, fit.circle, fit.ransac])
+def test_complex_points_and_weights_are_rejected(fitter):
+    """Complex points were truncated to their real parts with a ComplexWarning."""
+    with pytest.raises(ParameterError, match="^points .*complex"):
+        fitter(THESIS_POINTS + 1j)
+    if fitter is not fit.ransac:
+        with pytest.raises(ParameterError, match="^weights .*complex"):
+            fitter(THESIS_POINTS, weights=np.ones(5) * (1 + 1j))

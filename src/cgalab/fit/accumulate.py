@@ -26,10 +26,11 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import Algebra
+from cgalab.algebra.numeric import as_float
 from cgalab.cga import point
 from cgalab.cga.basis import VECTOR, coefficients
 from cgalab.compiler import dispatch
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, batch_entries
 
 #: the points whose mean is the first origin (a strided sample)
 FRAME_SAMPLE = 64
@@ -53,7 +54,7 @@ def check_points(points: Any, weights: Any, minimum: int, dimension: int = 3, ch
     ``check_finite=False`` leaves the check of the points for later (:func:`check_finite`): the accumulator is
     finite exactly when they are, so the fast fits check it instead of reading the points once more.
     """
-    x = np.asarray(points, dtype=float)
+    x = as_float(points, "points")
     if x.ndim < 2 or x.shape[-1] != dimension:
         raise BatchShapeError(f"points must have shape (..., N, {dimension}), got {x.shape}")
     if x.shape[-2] < minimum:
@@ -63,7 +64,7 @@ def check_points(points: Any, weights: Any, minimum: int, dimension: int = 3, ch
     if weights is None:
         w = None
     else:
-        w = np.asarray(weights, dtype=float)
+        w = as_float(weights, "weights")
         try:
             w = np.broadcast_to(w, x.shape[:-1])
         except ValueError:
@@ -92,8 +93,9 @@ def frame(x: np.ndarray, w: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
     mean = np.einsum("...n,...ni->...i", w, x) / total[..., None]
     local = x - mean[..., None, :]
     spread = np.sqrt(np.einsum("...n,...ni,...ni->...", w, local, local) / total)
-    if np.any(spread == 0):
-        raise DegenerateError("all points coincide: no sphere, plane or circle is determined")
+    if np.any(spread == 0):  # (the rank 0 of :mod:`cgalab.fit.span`, found here where it would divide by 0)
+        raise DegenerateError(f"the points coincide{batch_entries(spread == 0)}: they determine no sphere, plane "
+                              "or circle")
     return mean, spread
 
 
@@ -205,8 +207,28 @@ def _in_exact_frame(x: np.ndarray, w: np.ndarray | None, backend: str) -> tuple[
     return accumulate(x, w, origin, 1.0 / spread, backend), origin, spread
 
 
+def original_accumulator(b: np.ndarray, origin: np.ndarray, scale: Any) -> np.ndarray:
+    """B of the points x = origin + scale y from B of y (the local frame's): exact, without a pass over them.
+
+    The dilation first (:func:`_dilate`), then the translation by t = origin, which acts on G P linearly:
+    G P(y + t) = C G P(y) with C = [[I, -t, 0], [0, 1, 0], [-t^T, t^2/2, 1]] on (e1 .. e_d, einf, e0), the
+    translator's matrix (eq. 2.42-2.45), so that B = C B_y C^T.
+    """
+    b = _dilate(b, scale)
+    t = np.asarray(origin, dtype=float)
+    d = t.shape[-1]
+    c = np.zeros(t.shape[:-1] + (d + 2, d + 2))
+    c[..., :d, :d] = np.eye(d)
+    c[..., :d, d] = -t
+    c[..., d, d] = 1.0
+    c[..., d + 1, :d] = -t
+    c[..., d + 1, d] = 0.5 * np.sum(t * t, axis=-1)
+    c[..., d + 1, d + 1] = 1.0
+    return c @ b @ np.swapaxes(c, -1, -2)
+
+
 def _dilate(b: np.ndarray, scale: Any) -> np.ndarray:
-    """B of the points scaled by ``scale`` about the origin: G P(s y) = diag(s, s, s, 1, s^2) G P(y)."""
+    """B of the points scaled by ``scale`` about the origin: G P(s y) = diag(s, .., s, 1, s^2) G P(y)."""
     s = np.asarray(scale, dtype=float)[..., None]
-    d = np.concatenate([np.broadcast_to(s, s.shape[:-1] + (3,)), np.ones_like(s), s * s], axis=-1)
+    d = np.concatenate([np.broadcast_to(s, s.shape[:-1] + (b.shape[-1] - 2,)), np.ones_like(s), s * s], axis=-1)
     return b * d[..., :, None] * d[..., None, :]

@@ -20,7 +20,8 @@ def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
     The carrier plane is the orthogonal-regression plane; within it the circle is fitted by ``method`` (the
     sphere methods of :func:`~cgalab.fit.sphere` in the plane's 2D conformal model), and the result is the
     standard form Z = S ^ pi of the sphere with that centre and radius and the plane (eq. 2.28). Residuals are
-    the distances of the points from the circle.
+    the distances of the points from the circle. Collinear or coincident points raise
+    :class:`~cgalab.errors.DegenerateError` (:mod:`cgalab.fit.span`).
     """
     check_method(method)
     x, w = check_points(points, weights, minimum=3)
@@ -31,7 +32,7 @@ def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
     u /= np.linalg.norm(u, axis=-1, keepdims=True)
     v = np.cross(normal, u)
     local = np.stack([np.einsum("...ni,...i->...n", x, u), np.einsum("...ni,...i->...n", x, v)], axis=-1)
-    p = fit_vector(local, w, method, allow_plane=False)
+    p = fit_vector(local, w, method, "circle")
     center = (p["center"][..., :1] * u + p["center"][..., 1:] * v) + distance[..., None] * normal
     radius = p["radius"]
     def residuals() -> np.ndarray:

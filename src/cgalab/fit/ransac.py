@@ -8,9 +8,11 @@ import numpy as np
 
 from cgalab import cga
 from cgalab.errors import CGAError, DegenerateError
-from cgalab.fit.accumulate import check_points
+from cgalab.cga.basis import count, parameter
+from cgalab.fit.accumulate import check_points, local_accumulator
 from cgalab.fit.result import FitResult
-from cgalab.fit.spheres import sphere, sphere_or_plane
+from cgalab.fit.span import require, span
+from cgalab.fit.spheres import best_plane, check_method, sphere, sphere_or_plane
 
 MODELS = {"sphere": 4, "plane": 3, "sphere_or_plane": 4}
 
@@ -47,27 +49,54 @@ def _distances(x: np.ndarray, flat, center, radius, normal, distance) -> np.ndar
 def ransac(points: Any, model: str = "sphere", threshold: float | None = None, iterations: int = 1000,
            confidence: float = 0.999, method: str = "pratt", rng: Any = None) -> FitResult:
     """Robust fit: minimal samples give candidate spheres/planes, the one explaining most points wins, and the
-    model is refitted on its inliers with ``method``. Returns a :class:`FitResult` with ``.inliers``.
+    model is refitted on its inliers with ``method`` (a plane: the orthogonal-regression plane). Returns a
+    :class:`FitResult` with ``.inliers``.
 
-    ``threshold`` is the largest distance of an inlier (default: 1% of the data's RMS radius); sampling stops
-    early once ``confidence`` says a clean sample was drawn, and never exceeds ``iterations`` samples.
+    ``threshold`` (> 0) is the largest distance of an inlier (default: 1% of the data's RMS radius); sampling
+    stops early once ``confidence`` (in (0, 1)) says a clean sample was drawn, and never exceeds ``iterations``
+    (>= 1) samples. Bad settings raise :class:`~cgalab.errors.ParameterError`; points that span no model at all
+    (coincident, collinear, or coplanar for a sphere) raise :class:`~cgalab.errors.DegenerateError`, as the fits do.
     """
     if model not in MODELS:
         raise CGAError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    check_method(method)
+    iterations = count(iterations, "iterations", 1)
+    confidence = parameter(confidence, "confidence", 0.0, 1.0, closed=False)
     x, _ = check_points(points, None, minimum=MODELS[model])
     if x.ndim != 2:
         raise CGAError("ransac fits one point set at a time: points of shape (N, 3)")
-    rng = np.random.default_rng(rng)
+    b, origin, spread = local_accumulator(x, None, "interpreted")
+    require(span(b, origin, spread), 3 if model == "sphere" else 2, f"fit.ransac ({model})", model.replace("_", " "),
+            " (the best sphere has infinite radius: use model='sphere_or_plane')" if model == "sphere" else "")
+    threshold = 0.01 * float(spread) if threshold is None else parameter(threshold, "threshold", 0.0, closed=False)
+    best, drawn = _best_sample(x, model, threshold, iterations, confidence, np.random.default_rng(rng))
+    if best is None:
+        raise DegenerateError(f"fit.ransac: none of the {drawn} samples of {MODELS[model]} points spans a "
+                              f"{model.replace('_', ' ')} (most points lie on one line or circle?); raise iterations")
+    valid, *shape = _candidates(x, best[None], model)
+    inliers = _distances(x, *shape)[0] < threshold
+    refit = _refit(x[inliers], model, method)
+    final = np.abs(_residuals(x, refit)) < threshold
+    result = _refit(x[final], model, method)
+    return FitResult(result.kind, result.center, result.radius, result.normal, result.distance, result.vector,
+                     lambda: _residuals(x, result), np.where(final, 1.0, 0.0), f"ransac+{method}", final)
+
+
+def _best_sample(x: np.ndarray, model: str, threshold: float, iterations: int, confidence: float,
+                 rng: np.random.Generator) -> tuple[np.ndarray | None, int]:
+    """The minimal sample whose candidate has most points within ``threshold``, and how many were drawn.
+
+    Samples are drawn in chunks, at most ``iterations`` in all, and no more once ``confidence`` says that one
+    of them was all inliers: 1 - (1 - ratio^size)^k >= confidence for the best inlier ratio so far.
+    """
     n, size = len(x), MODELS[model]
-    if threshold is None:
-        threshold = 0.01 * np.sqrt(np.mean(np.sum((x - x.mean(axis=0)) ** 2, axis=-1)))
-    best_count, best = -1, None
-    drawn, needed, chunk = 0, iterations, 256
+    best_count, best = size - 1, None  # a candidate must explain at least its own sample
+    drawn, needed = 0, iterations
     while drawn < min(needed, iterations):
+        chunk = min(256, iterations - drawn)
         samples = rng.integers(0, n, (chunk, size))
-        distinct = np.all(np.diff(np.sort(samples, axis=1), axis=1) > 0, axis=1)
-        samples = samples[distinct]
         drawn += chunk
+        samples = samples[np.all(np.diff(np.sort(samples, axis=1), axis=1) > 0, axis=1)]
         if not len(samples):
             continue
         valid, *shape = _candidates(x, samples, model)
@@ -76,21 +105,15 @@ def ransac(points: Any, model: str = "sphere", threshold: float | None = None, i
         if counts[k] > best_count:
             best_count, best = int(counts[k]), samples[k]
             ratio = best_count / n
-            if 0 < ratio < 1:
-                needed = int(np.ceil(np.log(1 - confidence) / np.log(1 - ratio**size)))
-            elif ratio == 1:
-                needed = 0
-    if best is None or best_count < size:
-        raise DegenerateError("ransac found no sample that spans the model (all points coincident or collinear?)")
-    valid, *shape = _candidates(x, best[None], model)
-    inliers = _distances(x, *shape)[0] < threshold
-    refit = (sphere if model == "sphere" else sphere_or_plane)(x[inliers], method=method)
-    if model == "plane" and refit.kind != "plane":
-        refit = sphere_or_plane(x[inliers], method="geometric")
-    final = np.abs(_residuals(x, refit)) < threshold
-    result = (sphere if model == "sphere" else sphere_or_plane)(x[final], method=method)
-    return FitResult(result.kind, result.center, result.radius, result.normal, result.distance, result.vector,
-                     lambda: _residuals(x, result), np.where(final, 1.0, 0.0), f"ransac+{method}", final)
+            needed = 0 if ratio == 1 else int(np.ceil(np.log1p(-confidence) / np.log1p(-ratio**size)))
+    return best, drawn
+
+
+def _refit(x: np.ndarray, model: str, method: str) -> FitResult:
+    """The model fitted to the inliers: a sphere, a plane (orthogonal regression) or either."""
+    if model == "plane":
+        return best_plane(x)
+    return (sphere if model == "sphere" else sphere_or_plane)(x, method=method)
 
 
 def _residuals(x: np.ndarray, fit: FitResult) -> np.ndarray:

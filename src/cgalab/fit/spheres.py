@@ -10,17 +10,18 @@ from cgalab.algebra import CGA
 from cgalab.errors import CGAError, DegenerateError
 from cgalab.fit import solvers
 from cgalab.fit.accumulate import (
-    accumulate,
     accumulator,
     check_finite_points,
     check_points,
     local_accumulator,
     normalise,
     ones,
+    original_accumulator,
 )
 from cgalab.fit.geometric import plane_pca, refine_sphere
 from cgalab.algebra.multivector import unwrap
 from cgalab.fit.result import FitResult
+from cgalab.fit.span import Span, require, span
 
 METHODS = ("thesis-linear", "thesis-eigen", "pratt", "geometric")
 # In normalised units (unit RMS radius), a solution whose e0 coefficient is below this fraction of its normal is a
@@ -49,32 +50,34 @@ def check_method(method: str) -> None:
         raise CGAError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
-def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, allow_plane: bool, backend: str = "auto"
+def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, model: str, backend: str = "auto"
                ) -> dict[str, np.ndarray]:
     """Fit spheres (and planes) to (..., N, d) points; parameters in the original coordinates.
 
-    Points in 3D are accumulated by :func:`~cgalab.fit.accumulate.accumulate` (compiled or interpreted, by
-    ``backend``) and have not been checked for finite values yet; other dimensions (the circle fit's planes)
-    have been, and use the BLAS accumulator.
+    ``model`` is "sphere" (the points must span all d directions), "sphere_or_plane" (d - 1 suffice: points in
+    one plane give that plane), "plane" (the orthogonal-regression plane, for every method) or "circle" (the
+    circle fit's in-plane sphere, d = 2): :mod:`cgalab.fit.span` checks it for every method before its solver
+    runs. Points in 3D are accumulated by :func:`~cgalab.fit.accumulate.accumulate` (compiled or interpreted,
+    by ``backend``) and have not been checked for finite values yet; other dimensions (the circle fit's
+    planes) have been, and use the BLAS accumulator. Every method accumulates in a local frame, which the
+    check reads; "thesis-eigen" then maps B back to the original coordinates, where sec. 5.3 solves.
     """
     check_method(method)
     solve = _SOLVERS["pratt" if method == "geometric" else method]
-    space = x.shape[-1] == 3
-    local = None
-    if method == "thesis-eigen":  # faithful: no normalisation
-        mean, spread = np.zeros(x.shape[:-2] + (x.shape[-1],)), np.ones(x.shape[:-2])
-        b = accumulate(x, w, mean, spread, backend) if space else accumulator(x, w)
-        if not np.all(np.isfinite(b)):
-            check_finite_points(x)
-    elif method == "geometric" or not space:
-        if space:
-            check_finite_points(x)
-        local, mean, spread = normalise(x, w)
-        b = accumulator(local, w)
-    else:
-        b, mean, spread = local_accumulator(x, w, backend)
+    d = x.shape[-1]
+    allow_plane = model == "plane" or model == "sphere_or_plane" and method != "thesis-linear"
+    local, b, mean, spread = _local_frame(x, w, method, backend)
+    found = span(b, mean, spread)
+    require(found, d - 1 if allow_plane else d, f"fit.{model} ({method})", model.replace("_", " "),
+            _FLAT_HINTS.get("thesis-linear" if method == "thesis-linear" else model, ""))
+    if model == "plane":
+        return _plane_parameters(found)
+    if method == "thesis-eigen":  # faithful: s^T s = 1 on the raw data, so B in the original coordinates
+        b = original_accumulator(b, mean, spread)
+        mean, spread = np.zeros(mean.shape), np.ones(spread.shape)
     params = _parameters(solve(b))
-    flat = params["flat"]
+    in_plane = found.rank < d  # (only where allowed) points in one plane: their plane, whatever the solver found
+    flat = params["flat"] | in_plane
     if not allow_plane and np.any(flat):
         raise DegenerateError("the points are coplanar: the best sphere has infinite radius (use sphere_or_plane)")
     with np.errstate(all="ignore"):
@@ -88,12 +91,14 @@ def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, allow_plane: bo
             c, r = refine_sphere(local, w, np.where(flat[..., None], 0.0, center), np.where(flat, 1.0, radius))
             center, radius = np.where(flat[..., None], center, c), np.where(flat, radius, r)
         if np.any(flat):
-            n, d = plane_pca(local, w)
-            normal, distance = np.where(flat[..., None], n, normal), np.where(flat, d, distance)
+            n, dist = plane_pca(local, w)
+            normal, distance = np.where(flat[..., None], n, normal), np.where(flat, dist, distance)
     # map back: x = mean + spread x'
     center = mean + spread[..., None] * center
     radius = spread * radius
     distance = spread * distance + np.einsum("...i,...i->...", normal, mean)
+    normal = np.where(in_plane[..., None], found.normal, normal)
+    distance = np.where(in_plane, found.distance, distance)
     nan3 = np.full(center.shape, np.nan)
     return {
         "flat": flat,
@@ -102,6 +107,28 @@ def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, allow_plane: bo
         "normal": np.where(flat[..., None], normal, nan3),
         "distance": np.where(flat, distance, np.nan),
     }
+
+
+_FLAT_HINTS = {"sphere": " (the best sphere has infinite radius: use sphere_or_plane)",
+               "thesis-linear": " (thesis-linear fixes the e0 coefficient to 1: it cannot give a plane)"}
+
+
+def _plane_parameters(found: Span) -> dict[str, np.ndarray]:
+    """The parameters of the best plane through points: the span's plane through the centroid (least spread)."""
+    flat = np.ones(found.rank.shape, bool)
+    return {"flat": flat, "center": np.full(found.normal.shape, np.nan), "radius": np.full(flat.shape, np.nan),
+            "normal": found.normal, "distance": found.distance}
+
+
+def _local_frame(x: np.ndarray, w: np.ndarray | None, method: str, backend: str
+                 ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
+    """The points in a local frame x = mean + spread y (only for the geometric fit and in 2D, else None), the
+    accumulator B of y, the frame's origin and scale: compiled in one pass for 3D points, else exact."""
+    if method == "geometric" or x.shape[-1] != 3:
+        check_finite_points(x)
+        local, mean, spread = normalise(x, w)
+        return local, accumulator(local, w), mean, spread
+    return None, *local_accumulator(x, w, backend)
 
 
 def _result(x: np.ndarray, w: np.ndarray, p: dict[str, np.ndarray], method: str) -> FitResult:
@@ -134,7 +161,8 @@ def sphere(points: Any, method: str = "pratt", weights: Any = None, backend: str
     Methods: "thesis-linear" (eq. 5.22, Kasa's fit), "thesis-eigen" (sec. 5.3, s^T s = 1 on the raw data),
     "pratt" (the default: the conformal norm S . S = 1, invariant and unbiased on small arcs), "geometric"
     (orthogonal distances, Levenberg-Marquardt from Pratt). ``weights`` (..., N) weight each point.
-    Coplanar points raise :class:`~cgalab.errors.DegenerateError`: use :func:`sphere_or_plane`.
+    Points that span no sphere raise :class:`~cgalab.errors.DegenerateError` for every method: coincident,
+    collinear or coplanar ones (for a plane use :func:`sphere_or_plane`); :mod:`cgalab.fit.span` decides.
     ``backend`` runs the accumulation compiled or interpreted (:mod:`cgalab.compiler.dispatch`).
 
     Examples
@@ -145,19 +173,26 @@ def sphere(points: Any, method: str = "pratt", weights: Any = None, backend: str
     ('sphere', [0.0, 0.0, 0.0], 1.0)
     """
     x, w = check_points(points, weights, minimum=4, check_finite=False)
-    return _result(x, w, fit_vector(x, w, method, allow_plane=False, backend=backend), method)
+    return _result(x, w, fit_vector(x, w, method, "sphere", backend=backend), method)
 
 
 def sphere_or_plane(points: Any, method: str = "pratt", weights: Any = None, backend: str = "auto") -> FitResult:
     """The best sphere or plane through points (..., N, 3): a plane where the data are flat (sec. 5.3).
 
-    "thesis-linear" fixes the e0 coefficient and so cannot give a plane; the other methods can.
+    "thesis-linear" fixes the e0 coefficient and so cannot give a plane; the other methods can. Points in one
+    plane give that plane, for every method (concyclic ones too: of the exact fits it is the flattest, and a
+    solver would pick any sphere through their circle); collinear or coincident points raise
+    :class:`~cgalab.errors.DegenerateError`.
     """
     x, w = check_points(points, weights, minimum=3 if method != "thesis-linear" else 4, check_finite=False)
-    if x.shape[-2] == 3 and method != "thesis-linear":  # three points: their plane
-        check_finite_points(x)
-        n, d = plane_pca(x, ones(x, w))
-        p = {"flat": np.ones(x.shape[:-2], bool), "center": np.full(x.shape[:-2] + (3,), np.nan),
-             "radius": np.full(x.shape[:-2], np.nan), "normal": n, "distance": d}
-        return _result(x, w, p, method)
-    return _result(x, w, fit_vector(x, w, method, allow_plane=method != "thesis-linear", backend=backend), method)
+    return _result(x, w, fit_vector(x, w, method, "sphere_or_plane", backend=backend), method)
+
+
+def best_plane(points: Any, weights: Any = None, backend: str = "auto") -> FitResult:
+    """The orthogonal-regression plane through points (..., N, 3): least squared distances, through the centroid.
+
+    Points on one line (or coincident) raise :class:`~cgalab.errors.DegenerateError`. This is the plane that
+    Pratt's and the geometric fit give for flat data; :func:`~cgalab.fit.ransac` refits planes with it.
+    """
+    x, w = check_points(points, weights, minimum=3, check_finite=False)
+    return _result(x, w, fit_vector(x, w, "pratt", "plane", backend=backend), "plane")
