@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cgalab.errors import CGAError
+from cgalab.errors import CGAError, ParameterError
 from cgalab.kinematics import arm7
 
 RNG = np.random.default_rng(7)
@@ -174,3 +174,80 @@ def test_unknown_backend_names_the_setting(monkeypatch):
     monkeypatch.setenv("CGALAB_BACKEND", "fast")
     with pytest.raises(CGAError, match="CGALAB_BACKEND"):
         arm7.solve([0.3, 0.4, 0.5], 0.0, 1.0, 0.8)
+
+
+BACKENDS = ["c", "numpy", "interpreted"]
+
+
+@pytest.mark.parametrize("kind", BACKENDS)
+def test_the_wrist_at_the_shoulder(kind):
+    """arm7.solve([0, 0, 0], 0.7, 0.5, 0.5): the compiled path said valid=True with NaN quaternions, the
+    interpreted one raised an error about an internal 'x' (the fix-up for this target put the wrist back at the
+    shoulder, and u = 0 / 0). With d1 = d2 the target is reachable, the arm folded."""
+    solution = arm7.solve([0, 0, 0], 0.7, 0.5, 0.5, backend=kind)
+    assert solution.valid and np.isfinite(solution.shoulder).all() and np.isfinite(solution.elbow).all()
+    assert solution.elbow_angle == pytest.approx(np.pi)
+    np.testing.assert_allclose(solution.elbow_point, 0.5 * np.array([np.cos(0.7), np.sin(0.7), 0]), atol=1e-12)
+    elbow, reached = arm7.forward(solution.shoulder, solution.elbow, 0.5, 0.5)
+    np.testing.assert_allclose(reached, 0, atol=1e-12)
+    np.testing.assert_allclose(elbow, solution.elbow_point, atol=1e-12)
+    batch = arm7.solve([[0, 0, 0], [0.3, 0.2, 0.1]], 0.7, 0.5, 0.5, backend=kind)  # one entry at the shoulder
+    assert batch.valid.tolist() == [True, True]
+    np.testing.assert_allclose(batch.shoulder[0], solution.shoulder, atol=1e-12)
+
+
+#: targets, lengths: reachable, out of reach, and the extremes of floating point
+EDGE_CASES = [([0, 0, 0], 0.5, 0.5), ([0, 0, 0], 0.5, 0.5 + 1e-14), ([1e-13, 0, 0], 0.5, 0.5 + 1e-14),
+              ([3e199, 2e199, 5e199], 1e200, 8e199), ([3e-201, 2e-201, 5e-201], 1e-200, 8e-201),
+              ([1e300, 0, 0], 1.0, 1.0), ([1, 0, 0], 1e-300, 1e-300), ([0, 0, 1e-310], 1.0, 1.0),
+              ([1, 2, 3], 1e-5, 4.0), ([0, 0, 2], 1.0, 1.0), ([0, 0, -2], 1.0, 1.0), ([0.2, 0, 0], 1.0, 0.8)]
+
+
+@pytest.mark.parametrize("clamp", [False, True])
+@pytest.mark.parametrize("kind", BACKENDS)
+def test_valid_is_true_exactly_where_every_output_is_finite(kind, clamp):
+    """One check in the kernel, shared by every backend; internal errors never reach the user."""
+    for wrist, d1, d2 in EDGE_CASES:
+        solution = arm7.solve(wrist, 0.3, d1, d2, clamp=clamp, backend=kind)
+        finite = all(np.isfinite(v).all() for v in (solution.shoulder, solution.elbow, solution.elbow_point,
+                                                      solution.elbow_angle))
+        assert solution.valid == finite, (wrist, d1, d2)
+        if solution.valid and not clamp:  # valid means right: the arm reaches the target
+            _, reached = arm7.forward(solution.shoulder, solution.elbow, d1, d2)
+            np.testing.assert_allclose(reached, wrist, rtol=0, atol=1e-7 * (d1 + d2))
+    far = arm7.solve([1e300, 0, 0], 0.3, 1.0, 1.0, backend=kind)
+    assert not far.valid and np.isnan(far.shoulder).all()
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-5, 1e5, 1e200])
+def test_the_solution_does_not_depend_on_the_unit_of_length(scale):
+    wrist, phi, d1, d2 = random_reachable(20)
+    reference = arm7.solve(wrist, phi, d1, d2)
+    scaled = arm7.solve(wrist * scale, phi, d1 * scale, d2 * scale)
+    assert scaled.valid.all()
+    np.testing.assert_allclose(scaled.shoulder, reference.shoulder, atol=1e-12)
+    np.testing.assert_allclose(scaled.elbow_point / scale, reference.elbow_point, atol=1e-12)
+
+
+@pytest.mark.parametrize("arguments, operand", [
+    (([0.3 + 1j, 0, 0.5], 0.7, 0.5, 0.5), "wrist"), (([0.3, 0, 0.5], 0.7j, 0.5, 0.5), "swivel"),
+    (([0.3, 0, 0.5], 0.7, 0.5 + 0j, 0.5), "d1"), (([0.3, 0, 0.5], 0.7, 0.5, "0.5"), "d2")])
+def test_complex_input_is_rejected_naming_the_operand(arguments, operand):
+    with pytest.raises(ParameterError, match=f"^{operand} "):
+        arm7.solve(*arguments)
+
+
+def test_the_hand_orientation_is_a_non_zero_quaternion():
+    wrist, phi, d1, d2 = random_reachable(3)
+    hand = np.array([0.5, 0.5, 0.5, 0.5])
+    _, wrist_q = arm7.solve_pose(wrist, hand, phi, d1, d2)
+    _, scaled = arm7.solve_pose(wrist, 3 * hand, phi, d1, d2)  # any scale is the same orientation
+    np.testing.assert_allclose(scaled, wrist_q, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(wrist_q, axis=-1), 1, atol=1e-12)
+    with pytest.raises(ParameterError, match="hand"):  # a zero hand gave a zero wrist quaternion, valid
+        arm7.solve_pose(wrist, np.zeros(4), phi, d1, d2)
+    with pytest.raises(ParameterError, match="^hand .*complex"):
+        arm7.solve_pose(wrist, hand * 1j, phi, d1, d2)
+    with pytest.raises(ParameterError, match="^q .*complex"):
+        arm7.euler_zyx(hand * 1j)
+    assert np.isnan(arm7.euler_zyx([[np.nan] * 4, [0, 0, 0, 0]])).all()  # unsolved entries stay NaN

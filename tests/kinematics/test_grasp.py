@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cgalab import cga
-from cgalab.errors import CGAError, DegenerateError
+from cgalab.errors import CGAError, DegenerateError, ParameterError
 from cgalab.kinematics import grasp
 
 
@@ -53,3 +53,29 @@ def test_bad_input():
         grasp.plan([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 3.0]], [0, 0, 5], [1, 0, 5], [0, 1, 5], -1.0)
     with pytest.raises(CGAError, match="n >= 2"):
         grasp.plan([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 3.0]], [0, 0, 5], [1, 0, 5], [0, 1, 5], 1.0).steps(1)
+
+
+OBJECT = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.2, 0.2, 3.0]])
+
+
+def test_degenerate_input_is_named_in_the_users_words():
+    """Collinear gripper points raised 'plane_through: the three points are collinear' (an internal step)."""
+    with pytest.raises(DegenerateError, match="gripper_center, gripper_a and gripper_b are collinear"):
+        grasp.plan(OBJECT, [0, 0, 5], [1, 0, 5], [2, 0, 5], 1.0)
+    with pytest.raises(DegenerateError, match="gripper_center, gripper_a and gripper_b"):
+        grasp.plan(OBJECT, [0, 0, 5], [0, 0, 5], [0, 1, 5], 1.0)
+    with pytest.raises(DegenerateError, match="object points"):  # two coincide
+        grasp.plan(np.array([[0, 0, 0], [0, 0, 0], [0, 1, 0], [0.2, 0.2, 3.0]]), [0, 0, 5], [1, 0, 5], [0, 1, 5], 1.0)
+    with pytest.raises(DegenerateError, match="object points"):  # three collinear
+        grasp.plan(np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [0.2, 0.2, 3.0]]), [0, 0, 5], [1, 0, 5], [0, 1, 5], 1.0)
+
+
+def test_parameters_are_checked():
+    with pytest.raises(ParameterError, match="^gripper_a .*complex"):
+        grasp.plan(OBJECT, [0, 0, 5], [1j, 0, 5], [0, 1, 5], 1.0)
+    with pytest.raises(ParameterError, match="radius"):
+        grasp.plan(OBJECT, [0, 0, 5], [1, 0, 5], [0, 1, 5], np.nan)
+    with pytest.raises(ParameterError, match="radius must be one number"):
+        grasp.plan(OBJECT, [0, 0, 5], [1, 0, 5], [0, 1, 5], [1.0, 2.0])
+    with pytest.raises(ParameterError, match="integer"):
+        grasp.plan(OBJECT, [0, 0, 5], [1, 0, 5], [0, 1, 5], 1.0).steps(2.5)

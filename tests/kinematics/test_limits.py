@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cgalab.errors import CGAError
+from cgalab.errors import CGAError, ParameterError
 from cgalab.kinematics.limits import JointLimits, feasible_swivel, within_limits
 
 
@@ -41,3 +41,18 @@ def test_no_limits_whole_circle_and_impossible_limits():
     assert feasible_swivel([0.5, 0.3, 0.9], 1.0, 0.8, JointLimits(elbow=(3.0, 3.1))) == []
     with pytest.raises(CGAError, match="hand orientation"):
         feasible_swivel([0.5, 0.3, 0.9], 1.0, 0.8, JointLimits(wrist=[[-1, 1]] * 3))
+
+
+def test_limits_and_inputs_are_checked():
+    """NaN limits made every swivel angle infeasible without a word; complex angles were truncated."""
+    with pytest.raises(ParameterError, match="limits.shoulder"):
+        within_limits([0.5, 0.3, 0.9], 0.0, 1.0, 0.8, JointLimits(shoulder=[[np.nan, 1.0]] * 3))
+    with pytest.raises(ParameterError, match="low <= high"):
+        within_limits([0.5, 0.3, 0.9], 0.0, 1.0, 0.8, JointLimits(elbow=(2.0, 1.0)))
+    with pytest.raises(ParameterError, match="shape"):
+        within_limits([0.5, 0.3, 0.9], 0.0, 1.0, 0.8, JointLimits(shoulder=[-1.0, 1.0]))
+    with pytest.raises(ParameterError, match="^swivel .*complex"):
+        within_limits([0.5, 0.3, 0.9], 1j, 1.0, 0.8, JointLimits(elbow=(0.0, 3.0)))
+    with pytest.raises(ParameterError, match="samples"):
+        feasible_swivel([0.5, 0.3, 0.9], 1.0, 0.8, JointLimits(elbow=(0.0, 3.0)), samples=0)
+    assert within_limits([0.5, 0.3, 0.9], 0.0, 1.0, 0.8, JointLimits(elbow=(0.0, np.inf)))  # no upper limit

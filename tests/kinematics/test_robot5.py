@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cgalab.errors import CGAError
+from cgalab.errors import CGAError, ParameterError
 from cgalab.kinematics import robot5
 
 LENGTHS = np.array([1.0, 0.8, 0.7, 0.2])
@@ -62,3 +62,27 @@ def test_unreachable_targets_and_bad_input():
         robot5.solve([1.0, 1.0, 0.0], [1.0, 0.8, 0.7])
     with pytest.raises(CGAError, match="'up' or 'down'"):
         robot5.solve([1.0, 1.0, 0.0], LENGTHS, elbow="left")
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e200])
+def test_the_solution_does_not_depend_on_the_unit_of_length(scale):
+    """Coordinates of 1e200 made the interpreted CGA code raise about an internal 'x' (their squares overflow)."""
+    target = np.array([1.0, 0.5, 0.3])
+    reference = robot5.solve(target, LENGTHS)
+    scaled = robot5.solve(target * scale, LENGTHS * scale)
+    assert scaled.valid
+    np.testing.assert_allclose(scaled.angles, reference.angles, atol=1e-12)
+    np.testing.assert_allclose(scaled.p1 / scale, reference.p1, atol=1e-12)
+
+
+def test_valid_is_true_exactly_where_every_output_is_finite():
+    solution = robot5.solve([[1.0, 0.5, 0.3], [10.0, 0, 0], [1e300, 0, 1.0]], LENGTHS)
+    assert solution.valid.tolist() == [True, False, False]
+    for field in (solution.angles, solution.p0, solution.p1, solution.p2):
+        assert np.isfinite(field[0]).all() and np.isnan(field[1:]).all()
+    with pytest.raises(CGAError, match="out of reach"):
+        robot5.solve([1e300, 0, 1.0], LENGTHS, strict=True)
+    with pytest.raises(ParameterError, match="^target .*complex"):
+        robot5.solve([1.0, 0.5j, 0.3], LENGTHS)
+    with pytest.raises(ParameterError, match="^lengths .*complex"):
+        robot5.solve([1.0, 0.5, 0.3], LENGTHS * 1j)

@@ -15,7 +15,14 @@ shoulder-wrist direction and a the unit projection of e3 orthogonal to u.
 Documented fallbacks, each without NaN:
 * wrist on the e3 axis (a undefined): the swivel reference is e1 instead of e3;
 * elbow at its rest position (P_e = d1 e3): Q12 = 1; elbow opposite it (P_e = -d1 e3): Q12 = i (pi about e1);
-* fully stretched or folded arm: the elbow circle has radius 0 and the elbow is its centre.
+* fully stretched or folded arm: the elbow circle has radius 0 and the elbow is its centre, the elbow angle
+  0 or pi exactly;
+* wrist at the shoulder (reachable when d1 = d2, the arm folded): the shoulder-wrist direction is e3, so the
+  elbow circle is the circle of radius d1 about the shoulder in the plane x3 = 0.
+
+The solution does not depend on the unit of length: it is computed in units of the longer link, so that no
+square over- or underflows. ``valid`` is True exactly where the target is reachable and every output is finite,
+on every backend (one check, :func:`~cgalab.algebra.numeric.finite_entries`, inside the kernel).
 
 Accuracy: the trig-free half angles sqrt((1 -+ c)/2) of eq. 7.8-7.9 lose half the digits when an angle is
 near 0 or pi (the square root of a rounding error is about 1e-8), so forward(solve(x)) is exact to about 1e-15
@@ -32,13 +39,13 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.algebra.numeric import all_finite, as_float, clip, mask_nan, needs, norm, sign, where
+from cgalab.algebra.numeric import all_finite, as_float, clip, finite_entries, maximum, needs, norm, sign, where
 from cgalab.compiler import compile as compile_
 from cgalab.compiler import dispatch
 from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.algebra.multivector import unwrap
-from cgalab.cga.basis import coordinates, euclidean_part, scalars
-from cgalab.errors import BatchShapeError, CGAError
+from cgalab.cga.basis import coordinates, euclidean, euclidean_part, scalars
+from cgalab.errors import BatchShapeError, CGAError, ParameterError, batch_entries
 
 I_UNIT = CGA.blade("e3^e2")  # quaternion i: rotation about x (eq. 3.12)
 K_UNIT = CGA.blade("e2^e1")  # quaternion k: rotation about z
@@ -75,9 +82,11 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
 
     Out of reach (|wrist| > d1 + d2 or < |d1 - d2|): with ``strict=True`` a :class:`CGAError` giving the
     distance; with ``clamp=True`` the wrist is moved radially onto the reachable shell; otherwise those entries
-    are NaN and ``valid`` is False. With ``previous`` (the solution of the last frame of a motion) the signs of
-    the quaternions are chosen closest to it (q and -q are the same rotation), so that SLERP between frames
-    takes the short way.
+    are NaN and ``valid`` is False. ``valid`` is True exactly where every output of the entry is finite, on
+    every backend (with ``strict=True`` an entry without a finite solution raises instead). Inputs must be real
+    and finite, the lengths positive: else a :class:`CGAError` naming the argument. With ``previous`` (the
+    solution of the last frame of a motion) the signs of the quaternions are chosen closest to it (q and -q are
+    the same rotation), so that SLERP between frames takes the short way.
 
     ``backend``: ``"interpreted"`` runs the CGA code below through the engine; ``"c"`` and ``"numpy"`` run the
     same code compiled by :func:`cgalab.compile` (traced once per process, the C build cached on disk);
@@ -108,6 +117,9 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
             result = solve_kernel(target, phi, d1, d2, clamp)
     else:
         result = _compiled(clamp, backend)(target, phi, d1, d2)
+    if strict and not np.all(result["valid"]):
+        raise CGAError(f"no finite solution{batch_entries(~np.asarray(result['valid']))}: the lengths and the "
+                       "target are too far apart in size for floating point")
     shoulder, elbow = result["shoulder"], result["elbow"]
     if previous is not None:
         shoulder = shoulder * np.where(np.sum(shoulder * previous.shoulder, axis=-1) < 0, -1.0, 1.0)[..., None]
@@ -144,45 +156,56 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     Returns ``shoulder`` (4), ``elbow`` (4), ``elbow_point`` (3), ``elbow_angle`` and ``valid``.
     """
     ez = np.array([0.0, 0.0, 1.0])
-    reach = norm(target)
-    if clamp:
-        direction = where((reach > 0)[..., None], target / where(reach > 0, reach, 1.0)[..., None], ez)
+    unit = maximum(d1, d2)  # the solution does not depend on the unit of length: the longer link's is used, so
+    scaled = target / unit[..., None]  # that no square over- or underflows (elbow_point is scaled back at the end)
+    d1, d2 = d1 / unit, d2 / unit
+    reach = norm(scaled)
+    if clamp:  # (the direction of the target itself: |target / unit| may overflow)
         reach = clip(reach, np.abs(d1 - d2), d1 + d2)
-        target = direction * reach[..., None]
+        target = _direction(target) * reach[..., None]
         valid = np.ones(np.shape(reach), bool)
     else:
+        target = scaled
         valid = ~_out_of_reach(reach, d1, d2)
         if needs(~valid):  # placeholders keep the arithmetic finite; those entries become NaN at the end
             target = where(valid[..., None], target, ez * (0.5 * (d1 + d2))[..., None])
             reach = where(valid, reach, 0.5 * (d1 + d2))
-    if needs(reach == 0):  # the shoulder itself (d1 = d2): any direction will do
-        target = where((reach == 0)[..., None], ez * np.abs(d1 - d2)[..., None], target)
-        reach = where(reach == 0, np.abs(d1 - d2), reach)
+    at_shoulder = reach == 0  # (reachable when d1 = d2: the arm folded, the elbow anywhere at distance d1)
 
     p_w = point(target)
-    # 7.2.1 the swivel plane through e0, P_z and P_w, turned by phi about the shoulder-wrist line
-    u = target / reach[..., None]
+    # 7.2.1 the swivel plane through e0, P_z and P_w, turned by phi about the shoulder-wrist line. e0 ^ P ^ einf
+    # depends only on the direction of P, so P_u, the point of the unit direction u, stands for P_w: the same
+    # line and plane, also defined for the wrist at the shoulder, where e3 serves as u
+    u = where(at_shoulder[..., None], ez, target / where(at_shoulder, 1.0, reach)[..., None])
+    p_u = point(u)
     off_axis = np.cross(u, ez)
     on_axis = np.sum(off_axis * off_axis, axis=-1) < 1e-18  # |u x e3| < 1e-9
     p_z = point(where(on_axis[..., None], np.array([1.0, 0, 0]), ez))  # eq. 7.12 (e1 instead of e3 on the axis)
-    shoulder_wrist = (e0 ^ p_w ^ einf).dual()  # eq. 7.10
+    shoulder_wrist = (e0 ^ p_u ^ einf).dual()  # eq. 7.10
     q_swivel = shoulder_wrist * (np.sin(phi / 2) / abs(shoulder_wrist)) + np.cos(phi / 2)  # eq. 7.11
-    swivel_plane = apply(q_swivel, (e0 ^ p_z ^ p_w ^ einf).dual())  # eq. 7.13-7.14
-    # 7.2.2 the elbow: spheres about wrist and shoulder, their circle, its point pair with the swivel plane
-    s1 = p_w - einf * (0.5 * d2 * d2)  # eq. 7.15
-    s2 = e0 - einf * (0.5 * d1 * d1)
-    pair = (s1 ^ s2) ^ swivel_plane  # eq. 7.16-7.17
+    swivel_plane = apply(q_swivel, (e0 ^ p_z ^ p_u ^ einf).dual())  # eq. 7.13-7.14
+    # 7.2.2 the elbow: the circle of the spheres S1 about the wrist and S2 about the shoulder (eq. 7.15-7.16),
+    # S1 ^ S2 = (S1 - S2) ^ S2 = |w| (u + c einf) ^ S2, on the plane x . u = c = (d1^2 - d2^2 + |w|^2) / (2 |w|)
+    # (c = 0 at the shoulder, the limit for d1 = d2; |c| <= d1 against round-off, where the plane touches S2),
+    # then its point pair with the swivel plane (eq. 7.17)
+    c = where(at_shoulder, 0.0, (d1 * d1 - d2 * d2 + reach * reach) / (2 * where(at_shoulder, 1.0, reach)))
+    c = clip(c, -d1, d1)
+    s2 = e0 - einf * (0.5 * d1 * d1)  # eq. 7.15
+    pair = ((euclidean(u) + einf * c) ^ s2) ^ swivel_plane  # eq. 7.16-7.17
     _, p_e = dissect(pair, strict=False)  # eq. 6.11: the point whose swivel angle is phi
     elbow_point = down(p_e)
-    degenerate = ~all_finite(elbow_point)  # stretched/folded: a circle of radius 0
+    # stretched/folded: a circle of radius 0, or one whose radius^2 = d1^2 - c^2 is below the rounding of c^2
+    degenerate = ~all_finite(elbow_point) | (d1 * d1 - c * c <= 1e-15 * d1 * d1)
     if needs(degenerate):
-        center = u * ((d1 * d1 - d2 * d2 + reach * reach) / (2 * reach))[..., None]
-        elbow_point = where(degenerate[..., None], center, elbow_point)
+        elbow_point = where(degenerate[..., None], u * c[..., None], elbow_point)
         p_e = point(elbow_point)
     # 7.2.3 the elbow quaternion from the angle between upper arm and forearm
     upper = (e0 ^ p_e ^ einf).dual()  # eq. 7.18
     fore = (p_e ^ p_w ^ einf).dual()  # eq. 7.19
     c4 = clip(-as_float((upper | fore).scalar()) / (d1 * d2), -1.0, 1.0)  # eq. 7.20 (erratum sign)
+    along = degenerate | at_shoulder
+    if needs(along):  # the arm along the shoulder-wrist line: stretched (c4 = 1) or folded (-1), exactly
+        c4 = where(along, where((c > 0) & (reach > c), 1.0, -1.0), c4)
     q_e = I_UNIT * -np.sqrt((1 - c4) / 2) + np.sqrt((1 + c4) / 2)  # eq. 7.22
     # 7.2.4 rotate the arm at rest to the elbow: pi about the middle line of P_ze and P_e
     rest = ez * as_float(d1)[..., None]  # the elbow of the arm at rest
@@ -205,9 +228,20 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     q3 = K_UNIT * (side * np.sqrt((1 - c3) / 2)) + np.sqrt((1 + c3) / 2)
     q_s = q12 * q3  # eq. 7.33
 
-    return {"shoulder": mask_nan(to_quaternion(q_s), valid), "elbow": mask_nan(to_quaternion(q_e), valid),
-            "elbow_point": mask_nan(elbow_point, valid), "elbow_angle": mask_nan(np.arccos(c4), valid),
-            "valid": valid}
+    outputs = {"shoulder": to_quaternion(q_s), "elbow": to_quaternion(q_e), "elbow_point": elbow_point,
+               "elbow_angle": np.arccos(c4)}
+    result = finite_entries(outputs, valid, scalars=("elbow_angle",))  # valid: reachable, every output finite
+    result["elbow_point"] = result["elbow_point"] * unit[..., None]  # back from units of the longer link
+    return result
+
+
+def _direction(v: Any) -> Any:
+    """The unit vectors (..., 3) of v, e3 for v = 0: v / |v| computed on v / max|v_i|, so that |v| cannot
+    overflow (a target 1e200 arm lengths away still has its direction)."""
+    size = maximum(maximum(np.abs(v[..., 0]), np.abs(v[..., 1])), np.abs(v[..., 2]))
+    nonzero = size > 0
+    scaled = v / where(nonzero, size, 1.0)[..., None]
+    return where(nonzero[..., None], scaled / norm(scaled)[..., None], np.array([0.0, 0.0, 1.0]))
 
 
 def solve_pose(wrist: Any, hand: Any, swivel: Any, d1: Any, d2: Any, **options: Any) -> tuple[ArmSolution, np.ndarray]:
@@ -215,14 +249,27 @@ def solve_pose(wrist: Any, hand: Any, swivel: Any, d1: Any, d2: Any, **options: 
 
     ``hand`` is the hand's orientation in the shoulder frame, (w, x, y, z) (..., 4). The spherical wrist joint
     turns the forearm frame Qs Qe onto it: Qw = ~(Qs Qe) Qh, so that Qs Qe Qw = Qh (the thesis leaves the hand's
-    orientation out, sec. 7.2; this is the wrist's 3 DOF as IKAN solves them).
+    orientation out, sec. 7.2; this is the wrist's 3 DOF as IKAN solves them). ``hand`` is normalised; a zero
+    quaternion has no orientation: :class:`~cgalab.errors.ParameterError`.
     """
     arm = solve(wrist, swivel, d1, d2, **options)
-    goal = quaternion(hand)
+    goal = quaternion(_unit_quaternion(hand, "hand"))
     forearm = quaternion(np.nan_to_num(arm.shoulder)) * quaternion(np.nan_to_num(arm.elbow))
     wrist_q = to_quaternion(~forearm * goal)
     wrist_q = wrist_q * np.where(wrist_q[..., :1] < 0, -1.0, 1.0)
     return arm, wrist_q * np.where(np.asarray(arm.valid)[..., None], 1.0, np.nan)
+
+
+def _unit_quaternion(q: Any, name: str) -> np.ndarray:
+    """Real, finite quaternions (..., 4) scaled to unit length; zero ones raise a ParameterError naming ``name``."""
+    q = as_float(q, name)
+    if q.ndim == 0 or q.shape[-1] != 4:
+        raise BatchShapeError(f"{name} must be quaternions (w, x, y, z) of shape (..., 4), got {q.shape}")
+    size = np.max(np.abs(q), axis=-1, keepdims=True)  # first, so that |q| cannot overflow
+    if not np.all(np.isfinite(q)) or np.any(size == 0):
+        raise ParameterError(f"{name} must be finite, non-zero quaternions (a zero quaternion is no orientation)")
+    q = q / size
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
 def euler_zyx(q: Any) -> np.ndarray:
@@ -230,8 +277,13 @@ def euler_zyx(q: Any) -> np.ndarray:
 
     The documented joint-angle convention for the shoulder and wrist: R = Rz(yaw) Ry(pitch) Rx(roll), as
     ``scipy.spatial.transform.Rotation.as_euler("ZYX")``. The elbow is one angle, ``ArmSolution.elbow_angle``.
+    Quaternions are normalised first; NaN entries (unsolved targets) and zero quaternions give NaN angles.
     """
-    q = np.asarray(q, dtype=float)
+    q = as_float(q, "q")
+    if q.ndim == 0 or q.shape[-1] != 4:
+        raise BatchShapeError(f"q must be quaternions (w, x, y, z) of shape (..., 4), got {q.shape}")
+    with np.errstate(invalid="ignore", divide="ignore"):  # NaN entries (invalid solutions) and zeros stay NaN
+        q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     w, x, y, z = (q[..., k] for k in range(4))
     yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
     pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))

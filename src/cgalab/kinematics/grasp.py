@@ -36,7 +36,7 @@ from cgalab.cga import (
     standard,
     translator,
 )
-from cgalab.cga.basis import coordinates, scalars
+from cgalab.cga.basis import TOLERANCE, coordinates, count, parameter, scalars
 from cgalab.errors import CGAError, DegenerateError
 
 
@@ -60,9 +60,21 @@ class GraspPlan:
 
     def steps(self, n: int) -> MultiVector:
         """The gripper circle at n evenly spaced stages of the motion, from Z_h to the grasping circle (eq. 6.38)."""
-        if n < 2:
-            raise CGAError("steps needs n >= 2 (the start and the end)")
+        n = count(n, "n", 2)  # (the start and the end)
         return apply(self.motor(np.linspace(0.0, 1.0, n)), self.gripper_circle)
+
+
+def _check_spans(points: np.ndarray, message: str) -> None:
+    """DegenerateError(message) unless the k + 1 points (k = 2: a plane, k = 3: a solid) span k dimensions.
+
+    The k x k Gram determinant of their edges from the first point is the squared k-volume; it must exceed
+    TOLERANCE times the k-th power of the squared size of the points (the largest squared edge).
+    """
+    edges = points[1:] - points[0]
+    gram = edges @ edges.T
+    size2 = float(np.max(np.diag(gram)))
+    if not np.linalg.det(gram) > TOLERANCE * size2 ** len(edges):
+        raise DegenerateError(message)
 
 
 def plan(object_points: Any, gripper_center: Any, gripper_a: Any, gripper_b: Any, radius: float) -> GraspPlan:
@@ -71,9 +83,13 @@ def plan(object_points: Any, gripper_center: Any, gripper_a: Any, gripper_b: Any
     pts = coordinates(object_points, "object_points")
     if pts.shape != (4, 3):
         raise CGAError(f"the object is given by four points of shape (4, 3), got {pts.shape}")
-    r = float(scalars(radius, "radius"))
-    if r <= 0:
-        raise CGAError("the gripper radius must be positive")
+    _check_spans(pts, "the four object points are coplanar (or three are collinear, or two coincide): there is "
+                 "no apex")
+    r = parameter(radius, "radius", 0.0, closed=False)  # the gripper radius
+    p_h = coordinates(gripper_center, "gripper_center")
+    a, b = coordinates(gripper_a, "gripper_a"), coordinates(gripper_b, "gripper_b")
+    _check_spans(np.stack([p_h, a, b]), "gripper_center, gripper_a and gripper_b are collinear (or two coincide): "
+                 "they span no gripper plane")
     # 6.3.1 apex: the point with the greatest distance from the plane of the other three
     distances = []
     for k in range(4):
@@ -83,16 +99,13 @@ def plan(object_points: Any, gripper_center: Any, gripper_a: Any, gripper_b: Any
     k = int(np.argmax(np.abs(distances)))
     apex, base = pts[k], np.delete(pts, k, axis=0)
     d_a = abs(distances[k])
-    if d_a < 1e-12 * max(1.0, float(np.max(np.abs(pts)))):
-        raise DegenerateError("the four object points are coplanar: there is no apex")
     # 6.3.2 the grasping circle: the base circle moved by d_a / 2 towards the apex
     base_circle = circle_through(*base)  # eq. 6.24
     normal = classify(base_circle, "direct").normal
     normal = normal * np.sign(np.dot(apex - base[0], normal))
     grasping = standard(apply(translator(0.5 * d_a * normal), base_circle))  # eq. 6.25-6.26
     # 6.3.3 the gripper circle
-    p_h = coordinates(gripper_center, "gripper_center")
-    gripper_plane = standard(plane_through(p_h, gripper_a, gripper_b))  # eq. 6.28
+    gripper_plane = standard(plane_through(p_h, a, b))  # eq. 6.28
     gripper = sphere(p_h, r) ^ gripper_plane  # eq. 6.27, 6.29
     # 6.3.4 translation and rotation
     target = classify(grasping)

@@ -15,7 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.errors import CGAError
+from cgalab.algebra.numeric import as_float
+from cgalab.cga.basis import coordinates, count, scalars
+from cgalab.errors import CGAError, ParameterError
 from cgalab.kinematics import arm7
 
 
@@ -33,22 +35,34 @@ def within_limits(wrist: Any, swivel: Any, d1: float, d2: float, limits: JointLi
     """Whether the solution for each swivel angle respects the limits (False where the target is unreachable)."""
     if limits.wrist is not None and hand is None:
         raise CGAError("wrist limits need the hand orientation (hand=...)")
-    phi = np.asarray(swivel, dtype=float)
-    target = np.broadcast_to(np.asarray(wrist, dtype=float), phi.shape + (3,))
+    phi = scalars(swivel, "swivel")
+    target = np.broadcast_to(coordinates(wrist, "wrist"), phi.shape + (3,))
     if hand is not None:
         arm, wrist_q = arm7.solve_pose(target, np.broadcast_to(hand, phi.shape + (4,)), phi, d1, d2)
     else:
         arm, wrist_q = arm7.solve(target, phi, d1, d2), None
     ok = np.asarray(arm.valid, dtype=bool).copy()
-    for angles, bounds in ((arm7.euler_zyx(arm.shoulder), limits.shoulder),
-                           (None if wrist_q is None else arm7.euler_zyx(wrist_q), limits.wrist)):
+    for angles, bounds, name in ((arm7.euler_zyx(arm.shoulder), limits.shoulder, "shoulder"),
+                                 (None if wrist_q is None else arm7.euler_zyx(wrist_q), limits.wrist, "wrist")):
         if bounds is not None:
-            b = np.asarray(bounds, dtype=float)
+            b = _bounds(bounds, f"limits.{name}", (3, 2))
             ok &= np.all((angles >= b[:, 0]) & (angles <= b[:, 1]), axis=-1)
     if limits.elbow is not None:
-        low, high = limits.elbow
+        low, high = _bounds(limits.elbow, "limits.elbow", (2,))
         ok &= (np.asarray(arm.elbow_angle) >= low) & (np.asarray(arm.elbow_angle) <= high)
     return ok
+
+
+def _bounds(bounds: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    """(low, high) limits as a float array of ``shape``: real, not NaN (infinite: no limit on that side),
+    low <= high; else a :class:`~cgalab.errors.ParameterError` naming them."""
+    b = as_float(bounds, name)
+    if b.shape != shape:
+        raise ParameterError(f"{name} must have shape {shape} (low, high pairs), got {b.shape}")
+    if np.any(np.isnan(b)) or np.any(b[..., 0] > b[..., 1]):
+        raise ParameterError(f"{name} must be (low, high) pairs with low <= high (infinite for no limit), got "
+                             f"{b.tolist()}")
+    return b
 
 
 def feasible_swivel(wrist: Any, d1: float, d2: float, limits: JointLimits, hand: Any = None,
@@ -58,7 +72,7 @@ def feasible_swivel(wrist: Any, d1: float, d2: float, limits: JointLimits, hand:
     An interval that runs through 0 is reported as one interval with start > end (e.g. (5.9, 0.4)); the whole
     circle is [(0, 2 pi)], none is [].
     """
-    phi = np.linspace(0.0, 2 * np.pi, samples, endpoint=False)
+    phi = np.linspace(0.0, 2 * np.pi, count(samples, "samples", 1), endpoint=False)
     ok = within_limits(wrist, phi, d1, d2, limits, hand)
     if ok.all():
         return [(0.0, 2 * np.pi)]

@@ -22,7 +22,8 @@ import numpy as np
 from cgalab.cga import angle, dissect, down, e0, einf, line_through, plane, point
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, scalars
-from cgalab.errors import CGAError
+from cgalab.algebra.numeric import finite_entries
+from cgalab.errors import CGAError, batch_entries
 
 
 @dataclass(frozen=True)
@@ -65,12 +66,22 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
 
     ``elbow`` picks the configuration of the point pair of eq. 6.14: "up" (the elbow above the line from P0 to
     P2) or "down". Unreachable targets raise a :class:`CGAError` with ``strict=True``, else give NaN and
-    ``valid=False``.
+    ``valid=False``: ``valid`` is True exactly where every output of the entry is finite.
     """
     if elbow not in ("up", "down"):
         raise CGAError(f"elbow must be 'up' or 'down', got {elbow!r}")
     t = coordinates(target, "target")
     d1, d2, d3, d4 = _lengths(lengths)
+    # the angles do not depend on the unit of length: solve in units of the longest link (no square over- or
+    # underflows), with a placeholder for targets beyond the links' total length (they are out of reach)
+    unit = np.maximum(np.maximum(d1, d2), np.maximum(d3, d4))
+    d1, d2, d3, d4 = d1 / unit, d2 / unit, d3 / unit, d4 / unit
+    with np.errstate(over="ignore"):  # (an infinity is out of reach)
+        t = t / unit[..., None]
+        within = np.linalg.norm(t, axis=-1) <= d1 + d2 + d3 + d4
+    if strict and not np.all(within):
+        raise CGAError("target out of reach: it is further from the base than the links' total length")
+    t = np.where(within[..., None], t, np.array([1.0, 0.0, 0.0]))
     horizontal = np.hypot(t[..., 0], t[..., 2])
     if np.any(horizontal < 1e-12):
         raise CGAError("the target lies on the robot's vertical axis: the arm plane (eq. 6.5) is undefined")
@@ -88,8 +99,8 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
     pair1 = (p0 - einf * (0.5 * d2 * d2)) ^ (point(p2) - einf * (0.5 * d3 * d3)) ^ arm_plane
     first, second = dissect(pair1, strict=False)
     first, second = down(first), down(second)
-    valid = np.isfinite(first).all(axis=-1)
-    if strict and not np.all(valid):
+    reachable = within & np.isfinite(first).all(axis=-1)
+    if strict and not np.all(reachable):
         raise CGAError("target out of reach: the spheres about P0 and P2 (radii d2, d3) do not meet (eq. 6.14)")
     # "up": the elbow on the side of the line P0 -> P2 that the vertical points to (within the arm plane)
     reach = p2 - base
@@ -97,10 +108,16 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
     side = np.sum((first - base) * upward, axis=-1)
     pick_first = (side >= 0) if elbow == "up" else (side < 0)
     p1 = np.where(pick_first[..., None], first, second)
-    safe = np.where(valid[..., None], p1, base + np.array([0.0, 1.0, 0.0]) * d2[..., None])
+    safe = np.where(reachable[..., None], p1, base + np.array([0.0, 1.0, 0.0]) * d2[..., None])
     angles = _joint_angles(base, safe, p2, t, h)
-    nan = np.where(valid[..., None], 1.0, np.nan)
-    return RobotSolution(angles * nan, np.array(base), p1 * nan, p2, unwrap(valid))
+    # valid: reachable and every output finite, the contract that arm7.solve shares
+    result = finite_entries({"angles": angles, "p0": base, "p1": p1, "p2": p2}, reachable)
+    if strict and not np.all(result["valid"]):
+        raise CGAError(f"no finite solution{batch_entries(~result['valid'])}: the lengths and the target are too "
+                       "far apart in size for floating point")
+    scale = unit[..., None]  # back from units of the longest link
+    return RobotSolution(result["angles"], result["p0"] * scale, result["p1"] * scale, result["p2"] * scale,
+                         unwrap(result["valid"]))
 
 
 def _joint_angles(p0, p1, p2, t, h):
