@@ -24,12 +24,13 @@ from __future__ import annotations
 from typing import Any
 
 from cgalab.clu.errors import ScriptError
-from cgalab.clu.interpreter import MAX_STEPS, TIME_LIMIT, Interpreter, Result
+from cgalab.clu.interpreter import Interpreter, Result
+from cgalab.clu.limits import MAX_BYTES, MAX_STEPS, TIME_LIMIT, Budget
 from cgalab.clu.parser import parse
 
 
 def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, max_steps: int = MAX_STEPS,
-        time_limit: float = TIME_LIMIT) -> Result:
+        time_limit: float = TIME_LIMIT, max_bytes: int = MAX_BYTES) -> Result:
     """Parse and run a CLUScript.
 
     Parameters
@@ -40,21 +41,31 @@ def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, ma
         Values of its free variables (numbers or multivectors), as ``cgalab run --set name=value`` gives them.
     time : float
         The value of ``Time`` (seconds), for animated scripts.
-    max_steps, time_limit : int, float
-        Bounds on the work a script may do; beyond them a :class:`ScriptError`.
+    max_steps, time_limit, max_bytes : int, float, int
+        Bounds on the work of the whole run (reading, running, printing and classifying what it draws) and on
+        the size of the values it builds (:mod:`cgalab.clu.limits`); beyond them a :class:`ScriptError`.
+
+    Every failure, of the script or of its limits, is a :class:`ScriptError` with a line and column.
     """
-    return execute(parse(source), source, inputs, time, max_steps, time_limit)
+    budget = Budget(time_limit, max_steps, max_bytes)
+    return execute(parse(source, budget), source, inputs, time, budget=budget)
 
 
 def execute(program: tuple[Any, ...], source: str, inputs: dict[str, Any] | None = None, time: float = 0.0,
-            max_steps: int = MAX_STEPS, time_limit: float = TIME_LIMIT) -> Result:
-    """Run an already parsed script (``parse(source)``): a script re-run on every frame is parsed once."""
+            max_steps: int = MAX_STEPS, time_limit: float = TIME_LIMIT, budget: Budget | None = None) -> Result:
+    """Run an already parsed script (``parse(source)``): a script re-run on every frame is parsed once.
+    ``budget`` is the request's :class:`~cgalab.clu.limits.Budget` where parsing already spent part of it (else
+    a new one of ``max_steps`` and ``time_limit``)."""
+    interpreter = None
     try:
-        return Interpreter(inputs, time, max_steps, time_limit).run(program)
+        interpreter = Interpreter(inputs, time, budget=budget or Budget(time_limit, max_steps))
+        return interpreter.run(program)
     except ScriptError as error:
         raise error.located(source) from None
-    except RecursionError:
-        raise ScriptError("the script nests too deeply").located(source) from None
+    except RecursionError:  # macros calling macros, each deep in expressions: where it was when the stack ran out
+        where = interpreter.last if interpreter is not None else None
+        raise ScriptError("the script nests too deeply (macros within macros within expressions)",
+                          getattr(where, "line", 0), getattr(where, "column", 0)).located(source) from None
 
 
 __all__ = ["Result", "ScriptError", "execute", "parse", "run"]

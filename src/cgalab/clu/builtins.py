@@ -32,6 +32,7 @@ from cgalab.clu.values import (
     Mode,
     OperandError,
     describe,
+    integer,
     is_traced_number,
     multivector,
     scalar,
@@ -173,10 +174,7 @@ def _colour(*args: Any) -> Colour:
 
 
 def _grade(a: Any, k: Any) -> Any:
-    grade = scalar(k, "Grade's grade")
-    if grade != int(grade) or not 0 <= grade <= 5:
-        raise OperandError(f"Grade needs a grade 0 .. 5, got {grade:g}")
-    return simplify(multivector(a, "Grade").grade(int(grade)))
+    return simplify(multivector(a, "Grade").grade(integer(k, "Grade's grade", 0, 5)))
 
 
 def _normalize(a: Any) -> Any:

@@ -14,6 +14,7 @@ from cgalab.algebra import MultiVector
 from cgalab.clu import builtins, syntax as s
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.interpreter import Interpreter
+from cgalab.clu.limits import TIME_LIMIT, Budget
 from cgalab.clu.parser import parse
 
 
@@ -107,7 +108,7 @@ def reads_time(program: tuple[Any, ...]) -> bool:
 
 
 def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, backend: str = "numpy",
-                  max_steps: int = 20_000) -> tuple[Any, list[dict[str, Any]]]:
+                  max_steps: int = 20_000, budget: Budget | None = None) -> tuple[Any, list[dict[str, Any]]]:
     """The scene of a script as a kernel of its free variables and ``Time``, for the viewer's page.
 
     The script runs once as given (``inputs``, ``time``): that fixes what it draws and each drawable's kind. It
@@ -115,19 +116,24 @@ def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float
     (:func:`cgalab.cga.classify.parameters`, branch-free): output ``d{k}_{name}`` for the k-th draw. Returns the
     kernel and the layout: for each scene entry of the run, its draw ``k`` and parameter names. Scripts that run
     more than ``max_steps`` steps (a loop drawing thousands of objects) are refused: their trace would be huge.
+    ``budget`` (:class:`~cgalab.clu.limits.Budget`) is a deadline for all of it: both runs, the classification
+    and the optimisation passes (the viewer's request limit).
     """
     from cgalab.cga.classify import classify, parameters
     from cgalab.compiler import CompiledFunction
 
-    program = parse(source)
+    budget = budget or Budget(TIME_LIMIT)
+    program = parse(source, budget)
     free = free_variables(program)
-    plain = Interpreter(inputs, time, max_steps=max_steps)
+    budget.allow_steps(max_steps)
+    plain = Interpreter(inputs, time, budget=budget)
     try:
         plain.run(program)
     except ScriptError as error:
         raise error.located(source) from None
     layout, kinds = [], {}
     for k, draw in enumerate(plain.draws):
+        budget.pace(draw.line, 1)
         if not isinstance(draw.value, MultiVector) or draw.value.batch_shape != ():
             continue
         reading = "standard" if draw.representation == "IPNS" else "direct"
@@ -140,7 +146,9 @@ def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float
     animated = reads_time(program)
 
     def scene_kernel(**values: Any) -> dict[str, Any]:
-        traced = Interpreter({n: values[n] for n in free}, values["Time"] if animated else time, tracing=True)
+        budget.allow_steps(max_steps)
+        traced = Interpreter({n: values[n] for n in free}, values["Time"] if animated else time, tracing=True,
+                             budget=budget)
         try:
             traced.run(program)
         except ScriptError as error:
@@ -158,4 +166,8 @@ def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float
         return outputs
 
     specs = {n: "scalar" for n in free} | ({"Time": "scalar"} if animated else {})
-    return CompiledFunction(scene_kernel, specs, backend=backend, name="scene"), layout
+    try:
+        kernel = CompiledFunction(scene_kernel, specs, backend=backend, name="scene", check=budget.check)
+    except ScriptError as error:
+        raise error.located(source) from None
+    return kernel, layout

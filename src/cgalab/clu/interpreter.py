@@ -6,13 +6,14 @@ locals, then the script's variables, then the inputs (the free variables, given 
 then the predefined names of :mod:`cgalab.clu.builtins`. A macro ``Name = { ... }`` is called as ``Name(a, b)``,
 sees its arguments as ``_P(1)``, ``_P(2)``, and returns the value of its last statement.
 
-Every step (statement or expression) counts against a step limit and the run against a time limit, so a
-script cannot hang; it reaches nothing outside the interpreter (no files, no network, no Python).
+Every step (statement or expression) counts against the run's :class:`~cgalab.clu.limits.Budget`: a step
+limit, a deadline and a size budget for the lists, strings and batches it builds, so a script can neither hang
+nor exhaust the host; it reaches nothing outside the interpreter (no files, no network, no Python). Whatever
+goes wrong comes out as a :class:`ScriptError` with the position of the step that failed.
 """
 
 from __future__ import annotations
 
-import time as clock
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,11 +21,10 @@ import numpy as np
 
 from cgalab.clu import builtins, syntax as s, values
 from cgalab.clu.errors import ScriptError
+from cgalab.clu.limits import MAX_STEPS, TIME_LIMIT, Budget, HeldList, flat_size
 from cgalab.clu.scene import Draw, drawables
 from cgalab.errors import CGAError
 
-MAX_STEPS = 1_000_000
-TIME_LIMIT = 5.0  # seconds
 MAX_CALL_DEPTH = 30
 DEFAULT_COLOUR = values.Colour(0.6, 0.6, 0.6)
 
@@ -76,11 +76,12 @@ def unparse(node: Any) -> str:
 
 class Interpreter:
     def __init__(self, inputs: dict[str, Any] | None = None, time: float = 0.0, max_steps: int = MAX_STEPS,
-                 time_limit: float = TIME_LIMIT, tracing: bool = False):
+                 time_limit: float = TIME_LIMIT, tracing: bool = False, budget: Budget | None = None):
         self.tracing = tracing  # compiling (cgalab.clu.compile): no drawing
+        self.budget = budget or Budget(time_limit, max_steps)
+        self.last: Any = None  # the node being run: where a RecursionError is reported
         self.inputs = {name: _input_value(name, value) for name, value in (inputs or {}).items()}
-        self.time = time if values.is_traced_number(time) else float(time)  # symbolic when a scene is compiled
-        self.max_steps, self.time_limit = max_steps, time_limit
+        self.time = time if values.is_traced_number(time) else values.number(time, "Time")  # symbolic: compiling
         self.variables: dict[str, Any] = {}
         self.macros: dict[str, tuple[Any, ...]] = {}
         self.frames: list[_Frame] = []
@@ -88,8 +89,6 @@ class Interpreter:
         self.colour = DEFAULT_COLOUR
         self.representation, self.style, self.imaginary = "IPNS", "SOLID", "SHOW"
         self.draws: list[Draw] = []
-        self.steps = 0
-        self.started = clock.perf_counter()
         self.loops = 0
 
     # ------------------------------------------------------------------------------------------------ running
@@ -100,18 +99,18 @@ class Interpreter:
         self.result.variables = dict(self.variables)
         if not self.tracing:
             with np.errstate(all="ignore"):
-                self.result.scene = drawables(self.draws)
+                self.result.scene = drawables(self.draws, self.budget)
         animate = self.variables.get("_DoAnimate", 0.0)
         self.result.animate = isinstance(animate, float) and animate != 0
         return self.result
 
     def _tick(self, node: Any) -> None:
-        self.steps += 1
-        if self.steps > self.max_steps:
-            raise ScriptError(f"the script ran more than {self.max_steps} steps (an endless loop?)", node.line,
-                              node.column)
-        if self.steps % 1024 == 0 and clock.perf_counter() - self.started > self.time_limit:
-            raise ScriptError(f"the script ran longer than {self.time_limit:g} s", node.line, node.column)
+        self.last = node
+        self.budget.step(node.line, node.column)
+
+    def _built(self, value: Any, node: Any) -> Any:
+        """``value``, just built by ``node``, counted against the size budget while the script holds it."""
+        return self.budget.track(value, node.line, node.column)
 
     def block(self, statements: tuple[Any, ...]) -> Any:
         value = None
@@ -206,7 +205,8 @@ class Interpreter:
             expression = inner.expression
             name = expression.name if isinstance(expression, s.Name) else unparse(expression)
         if node.mode == "?":
-            self.result.prints.append((name, values.as_text(value) if value is not None else "(no value)"))
+            text = values.as_text(value, self.budget) if value is not None else "(no value)"
+            self.result.prints.append((name, text))
             if value is not None:
                 self.result.values.append((name, value))
             return value
@@ -253,22 +253,26 @@ class Interpreter:
         if isinstance(node, s.Name):
             return self.lookup(node)
         if isinstance(node, s.ListLiteral):
-            return [self._operand(item) for item in node.items]
+            self.budget.reserve(8 * len(node.items), node.line, node.column)
+            return self._built(HeldList([self._operand(item) for item in node.items]), node)
         if isinstance(node, s.Call):
             return self._call(node)
         try:
             if isinstance(node, s.Unary):
-                return values.unary(node.op, self._operand(node.operand))
+                return self._built(values.unary(node.op, self._operand(node.operand)), node)
             if isinstance(node, s.Binary):
                 if node.op == "&&":
                     return float(self._truth(node.left) and self._truth(node.right))
                 if node.op == "||":
                     return float(self._truth(node.left) or self._truth(node.right))
-                return values.binary(node.op, self._operand(node.left), self._operand(node.right))
+                left, right = self._operand(node.left), self._operand(node.right)
+                if node.op == "+":
+                    self.budget.reserve(flat_size(left) + flat_size(right), node.line, node.column)
+                return self._built(values.binary(node.op, left, right), node)
         except ScriptError:
             raise
-        except CGAError as error:
-            raise ScriptError(str(error), node.line, node.column) from None
+        except (CGAError, ArithmeticError) as error:  # ArithmeticError: a number out of Python's range
+            raise ScriptError(_message(error), node.line, node.column) from None
         raise ScriptError(f"cannot evaluate {type(node).__name__}", node.line, node.column)
 
     def _operand(self, node: Any) -> Any:
@@ -321,14 +325,14 @@ class Interpreter:
             result = builtin.function(*evaluated)
         except values.OperandError as error:  # names the function already
             raise ScriptError(str(error), node.line, node.column) from None
-        except CGAError as error:  # from the library: say which function it came from
-            raise ScriptError(f"{name}: {error}", node.line, node.column) from None
-        return result
+        except (CGAError, ArithmeticError) as error:  # from the library: say which function it came from
+            raise ScriptError(f"{name}: {_message(error)}", node.line, node.column) from None
+        return self._built(result, node)
 
     def _nth(self, node: s.Call, items: list[Any], problem: Any) -> Any:
         """The k-th of ``items`` (k from 1) for the call's one argument, or the error ``problem(k)`` describes."""
         index = self._operand(node.arguments[0])
-        if not isinstance(index, float) or index != int(index) or not 1 <= index <= len(items):
+        if not isinstance(index, float) or not index.is_integer() or not 1 <= index <= len(items):
             raise ScriptError(problem(values.as_text(index)), node.line, node.column)
         return items[int(index) - 1]
 
@@ -336,6 +340,15 @@ class Interpreter:
         if len(node.arguments) not in arities:
             wanted = text or " or ".join(map(str, arities)) + " arguments"
             raise ScriptError(f"{node.name} takes {wanted}, got {len(node.arguments)}", node.line, node.column)
+
+
+def _message(error: Exception) -> str:
+    """The text of a library or arithmetic error for a script's user (Python's own words where they are clear)."""
+    if isinstance(error, CGAError):
+        return str(error)
+    if isinstance(error, ZeroDivisionError):
+        return "division by zero"
+    return f"the result is out of range ({error})"
 
 
 def _choose(condition: Any, a: Any, b: Any) -> Any:
@@ -368,8 +381,11 @@ def _input_value(name: str, value: Any) -> Any:
             return Interpreter().execute(program[0])
         except ScriptError as error:
             raise ScriptError(f"input {name} = {value!r}: {error.message}") from None
-    if isinstance(value, (int, float, np.floating)) and not isinstance(value, bool):
-        return float(value)
+    if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
+        try:
+            return values.number(value, f"input {name!r}")
+        except values.OperandError as error:
+            raise ScriptError(str(error)) from None
     if isinstance(value, values.Colour) or hasattr(value, "algebra") or values.is_traced_number(value):
         return value
     raise ScriptError(f"input {name!r} must be a number, a multivector or an expression, got {type(value).__name__}")

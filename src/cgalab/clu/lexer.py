@@ -5,6 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from cgalab.clu.errors import ScriptError
+from cgalab.clu.limits import Budget
+
+#: characters read between two looks at the request's deadline
+PACE = 4096
 
 #: operators, longest first so that ``^^`` is not read as two ``^``
 OPERATORS = ("::", "^^", "==", "!=", "<=", ">=", "&&", "||", "+", "-", "*", "/", "^", ".", "~", "!", "%", "<",
@@ -28,13 +32,18 @@ def _value_end(token: Token | None) -> bool:
     return token is not None and (token.kind in ("number", "name", "string") or token.text in (")", "]"))
 
 
-def tokenize(source: str) -> list[Token]:
-    """The tokens of ``source``, ending with an ``end`` token; a character that starts no token is an error."""
+def tokenize(source: str, budget: Budget | None = None) -> list[Token]:
+    """The tokens of ``source``, ending with an ``end`` token; a character that starts no token is an error.
+    ``budget`` (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading a long script may take."""
     tokens: list[Token] = []
     i, line, start_of_line, n = 0, 1, 0, len(source)
+    look = PACE if budget is not None else n + 1  # where to look at the clock next
     while i < n:
         c = source[i]
         column = i - start_of_line + 1
+        if i >= look:
+            budget.check(line, column)
+            look = i + PACE
         if c == "\n":
             i, line, start_of_line = i + 1, line + 1, i + 1
         elif c in " \t\r\f":

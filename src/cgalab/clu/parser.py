@@ -29,20 +29,26 @@ from typing import Any
 from cgalab.clu import syntax as s
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.lexer import Token, tokenize
+from cgalab.clu.limits import PACE, Budget
 
 BINARY = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 3, ">": 3, "<=": 3, ">=": 3, "+": 4, "-": 4, "*": 5, "/": 5,
           "%": 5, ".": 6, "^": 7}
 UNARY = ("-", "+", "*", "~", "!")
 UNARY_LEVEL = 8
 POWER = "^^"
-#: nesting depth of expressions and blocks beyond which a script is refused (no recursion overflow in Python)
-MAX_DEPTH = 100
+#: the depth of the syntax tree beyond which a script is refused, so that no walk over the tree (running,
+#: compiling, printing names) overflows Python's stack. Every level of the tree counts: blocks, unary operators,
+#: each operand of a chain ``a + b + c`` (a left-deep tree) and each ``else if``; a parenthesis counts twice (the
+#: parser needs twice the stack for it), so 100 nested parentheses are the most.
+MAX_DEPTH = 200
 
 
 class Parser:
-    def __init__(self, source: str):
-        self.tokens = tokenize(source)
+    def __init__(self, source: str, budget: Budget | None = None):
+        self.budget = budget
+        self.tokens = tokenize(source, budget)
         self.position = 0
+        self.look = PACE if budget is not None else len(self.tokens) + 1
         self.depth = 0
 
     # -------------------------------------------------------------------------------------------- plumbing
@@ -54,6 +60,9 @@ class Parser:
         token = self.tokens[self.position]
         if token.kind != "end":
             self.position += 1
+        if self.position >= self.look:  # now and then: is the request's deadline past?
+            self.budget.check(token.line, token.column)
+            self.look = self.position + PACE
         return token
 
     def _at(self, text: str) -> bool:
@@ -69,10 +78,12 @@ class Parser:
         token = token or self.token
         return ScriptError(message, token.line, token.column)
 
-    def _nested(self) -> None:
+    def _nested(self, token: Token | None = None) -> None:
+        """One level deeper in the tree (at ``token``, else the current one); refused beyond MAX_DEPTH."""
         self.depth += 1
         if self.depth > MAX_DEPTH:
-            raise self._error(f"the script nests deeper than {MAX_DEPTH} levels")
+            raise self._error(f"the script nests deeper than {MAX_DEPTH} levels (split the expression or the "
+                              "chain of else-ifs)", token)
 
     # -------------------------------------------------------------------------------------------- statements
     def program(self) -> tuple[Any, ...]:
@@ -130,6 +141,7 @@ class Parser:
 
     def _if(self) -> s.If:
         token = self._advance()
+        self._nested(token)  # an else-if is an if inside the else: one level per link of the chain
         self._expect("(", " after 'if'")
         condition = self.expression()
         self._expect(")", " after the condition")
@@ -138,6 +150,7 @@ class Parser:
         if self._at("else"):
             self._advance()
             otherwise = (self._if(),) if self._at("if") else self.block()
+        self.depth -= 1
         return s.If(token.line, token.column, condition, then, otherwise)
 
     def _simple(self) -> Any:
@@ -162,12 +175,14 @@ class Parser:
     # -------------------------------------------------------------------------------------------- expressions
     def expression(self, level: int = 1) -> Any:
         self._nested()
+        entered = self.depth
         left = self._unary() if level <= UNARY_LEVEL else self._power()
         while self.token.kind == "op" and BINARY.get(self.token.text, 0) >= level:
             op = self._advance()
+            self._nested(op)  # left-associative: each operator puts the chain so far one level deeper
             right = self.expression(BINARY[op.text] + 1)
             left = s.Binary(op.line, op.column, op.text, left, right)
-        self.depth -= 1
+        self.depth = entered - 1
         return left
 
     def _unary(self) -> Any:
@@ -183,7 +198,9 @@ class Parser:
         base = self._postfix()
         if self._at(POWER):
             op = self._advance()
+            self._nested(op)
             exponent = self._unary()  # right-associative: a^^b^^c = a^^(b^^c); a^^-1 allowed
+            self.depth -= 1
             return s.Binary(op.line, op.column, POWER, base, exponent)
         return base
 
@@ -211,7 +228,7 @@ class Parser:
         token = self.token
         if token.kind == "number":
             self._advance()
-            return s.Number(token.line, token.column, float(token.text))
+            return s.Number(token.line, token.column, float(token.text), len(token.text))
         if token.kind == "string":
             self._advance()
             return s.String(token.line, token.column, token.text)
@@ -226,8 +243,10 @@ class Parser:
             return s.Name(token.line, token.column, name.text, is_global=True)
         if self._at("("):
             self._advance()
+            self._nested(token)
             inner = self.expression()
             self._expect(")", " to close the parenthesis")
+            self.depth -= 1
             return inner
         if self._at("["):
             self._advance()
@@ -237,9 +256,16 @@ class Parser:
         raise self._error(f"expected an expression, found {token.text!r}")
 
 
-def parse(source: str) -> tuple[Any, ...]:
-    """The statements of a script, or a :class:`ScriptError` with the line and column of the problem."""
+def parse(source: str, budget: Budget | None = None) -> tuple[Any, ...]:
+    """The statements of a script, or a :class:`ScriptError` with the line and column of the problem; ``budget``
+    (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading it may take."""
+    parser = None
     try:
-        return Parser(source).program()
+        parser = Parser(source, budget)
+        return parser.program()
     except ScriptError as error:
         raise error.located(source) from None
+    except RecursionError:  # parentheses in parentheses ... a few hundred deep: Python's stack is the limit
+        token = parser.token if parser is not None else None
+        raise ScriptError("the script nests too deeply (parentheses within parentheses?)",
+                          getattr(token, "line", 0), getattr(token, "column", 0)).located(source) from None

@@ -25,6 +25,7 @@ import numpy as np
 
 from cgalab import cga
 from cgalab.algebra import MultiVector
+from cgalab.clu.limits import Budget
 from cgalab.errors import CGAError
 
 PARAMETERS = ("center", "radius", "radius_squared", "normal", "distance", "direction", "moment", "support", "points")
@@ -62,15 +63,18 @@ def drawable(draw: Draw) -> dict[str, Any] | None:
     return _entry(draw, cga.classify(draw.value, _reading(draw)), None)
 
 
-def drawables(draws: list[Draw]) -> list[dict[str, Any]]:
+def drawables(draws: list[Draw], budget: Budget | None = None) -> list[dict[str, Any]]:
     """The scene entries of a run's draws, in order; draws of one blade set and representation are classified
-    together, in one batched call, where there are many."""
+    together, in one batched call, where there are many. ``budget`` (the run's
+    :class:`~cgalab.clu.limits.Budget`) is paced per draw: classifying is part of the run's time."""
+    pace = budget.pace if budget is not None else (lambda line=0, column=0, amount=1: None)
     entries: list[dict[str, Any] | None] = [None] * len(draws)
     groups: dict[tuple[Any, str], list[int]] = {}
     for k, draw in enumerate(draws):
         if isinstance(draw.value, MultiVector) and draw.value.batch_shape == ():
             groups.setdefault((draw.value.type, _reading(draw)), []).append(k)
     for (blades, reading), members in groups.items():
+        pace(draws[members[0]].line, 1, len(members))
         found = None
         if len(members) >= BATCH_FROM:
             batch = draws[members[0]].value.algebra.from_rows(
@@ -80,6 +84,7 @@ def drawables(draws: list[Draw]) -> list[dict[str, Any]]:
             except CGAError:  # entries whose grades differ beyond rounding: one at a time
                 found = None
         for position, k in enumerate(members):
+            pace(draws[k].line, 1)
             entries[k] = (_entry(draws[k], found, position) if found is not None else drawable(draws[k]))
     return [entry for entry in entries if entry is not None]
 

@@ -16,6 +16,7 @@ class Node:
 @dataclass(frozen=True)
 class Number(Node):
     value: float
+    length: int = 0  # characters of its text in the source (the viewer rewrites a dragged number in place)
 
 
 @dataclass(frozen=True)

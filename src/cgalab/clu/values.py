@@ -17,6 +17,7 @@ import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.numeric import as_float
+from cgalab.clu.limits import HeldList, HeldStr
 from cgalab.compiler.graph import Traced
 from cgalab.errors import CGAError
 
@@ -80,6 +81,28 @@ def describe(value: Any) -> str:
     return type(value).__name__
 
 
+def number(value: Any, what: str) -> float:
+    """A real number from Python or NumPy (int, float, their NumPy kinds), or an :class:`OperandError` saying
+    what ``what`` got: an int beyond the float range, a complex number, a string ...; the one conversion of
+    numbers that come from outside a script (inputs, Time)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise OperandError(f"{what} must be a real number, got {describe(value)}")
+    try:
+        return float(value)
+    except OverflowError:
+        digits = int(int(value).bit_length() * math.log10(2))
+        raise OperandError(f"{what} is too large for a number (about 10^{digits})") from None
+
+
+def integer(value: Any, what: str, low: int, high: int) -> int:
+    """A whole number in ``low .. high`` (a grade, a list index) from a script value, or an :class:`OperandError`
+    naming ``what`` and the value (also for inf and NaN)."""
+    x = scalar(value, what)
+    if isinstance(x, Traced) or not (math.isfinite(x) and x.is_integer() and low <= x <= high):
+        raise OperandError(f"{what} must be a whole number {low} .. {high}, got {as_text(x)}")
+    return int(x)
+
+
 def scalar(value: Any, what: str = "this operation") -> float:
     """A number, or a multivector that is a scalar (its scalar part), else an :class:`OperandError`."""
     if isinstance(value, bool):
@@ -133,6 +156,8 @@ def binary(op: str, a: Any, b: Any) -> Any:
             raise OperandError("% by a value that depends on the inputs cannot be compiled")
         if y == 0:
             raise OperandError("modulo by zero")
+        if not math.isfinite(y) or not (isinstance(x, Traced) or math.isfinite(x)):
+            raise OperandError(f"the modulo % needs finite numbers, got {as_text(x)} % {as_text(y)}")
         if isinstance(x, Traced):
             return x - y * np.floor(x / y)  # the same as below for either sign of x
         return math.fmod(x, y) if x >= 0 else x - y * math.floor(x / y)
@@ -149,8 +174,8 @@ def binary(op: str, a: Any, b: Any) -> Any:
         return float(result)
     if op == "+" or op == "-":
         if isinstance(a, (str, list)) or isinstance(b, (str, list)):
-            if op == "+" and type(a) is type(b):
-                return a + b
+            if op == "+" and (isinstance(a, str) and isinstance(b, str) or isinstance(a, list) and isinstance(b, list)):
+                return _concatenate(a, b)
             raise OperandError(f"cannot {'add' if op == '+' else 'subtract'} {describe(a)} and {describe(b)}")
         if _numbers(a, b):
             return a + b if op == "+" else a - b
@@ -179,6 +204,16 @@ def binary(op: str, a: Any, b: Any) -> Any:
             return 0.0  # the Hestenes inner product is zero when either side is a scalar
         return simplify(multivector(a, "the inner product .").hestenes_inner(multivector(b, "the inner product .")))
     raise OperandError(f"unknown operator {op!r}")
+
+
+def _concatenate(a: Any, b: Any) -> Any:
+    """``a + b`` of two lists or two strings, built as the kind a :class:`~cgalab.clu.limits.Budget` can count
+    (without a second copy: a list of 10^7 entries is made once)."""
+    if isinstance(a, str):
+        return HeldStr(str.__add__(a, b))
+    joined = HeldList(a)
+    joined.extend(b)
+    return joined
 
 
 def unary(op: str, a: Any) -> Any:
@@ -210,8 +245,56 @@ def truth(value: Any) -> bool:
     return scalar(value, "a condition") != 0
 
 
-def as_text(value: Any) -> str:
-    """A value as the output pane prints it (multivectors in cgalab's notation, ``4e1 + 7einf + e0``)."""
+#: the characters of one printed value; a longer text ends in " ..."
+MAX_TEXT = 100_000
+#: lists nested deeper than this print as "[...]"
+MAX_TEXT_DEPTH = 32
+
+
+class _Full(Exception):
+    pass
+
+
+def as_text(value: Any, budget: Any = None) -> str:
+    """A value as the output pane prints it (multivectors in cgalab's notation, ``4e1 + 7einf + e0``).
+
+    Lists print their entries, up to :data:`MAX_TEXT` characters in all and :data:`MAX_TEXT_DEPTH` levels of
+    nesting; ``budget`` (a :class:`cgalab.clu.limits.Budget`) is paced for every entry, so that printing a
+    large value keeps to the run's deadline.
+    """
+    parts: list[str] = []
+    length = 0
+
+    def write(text: str) -> None:
+        nonlocal length
+        parts.append(text)
+        length += len(text)
+        if length > MAX_TEXT:
+            raise _Full
+
+    def walk(item: Any, depth: int) -> None:
+        if budget is not None:
+            budget.pace()
+        if not isinstance(item, list):
+            write(_atom_text(item))
+        elif depth >= MAX_TEXT_DEPTH:
+            write("[...]")
+        else:
+            write("[")
+            for k, entry in enumerate(item):
+                if k:
+                    write(", ")
+                walk(entry, depth + 1)
+            write("]")
+
+    try:
+        walk(value, 0)
+    except _Full:
+        return "".join(parts)[:MAX_TEXT] + " ..."
+    return "".join(parts)
+
+
+def _atom_text(value: Any) -> str:
     if isinstance(value, bool):
         return str(int(value))
     if isinstance(value, Traced) or (isinstance(value, MultiVector) and traced(value)):
@@ -225,8 +308,6 @@ def as_text(value: Any) -> str:
         return f"Color({value.red:g}, {value.green:g}, {value.blue:g}, {value.alpha:g})"
     if isinstance(value, Mode):
         return value.name
-    if isinstance(value, list):
-        return "[" + ", ".join(as_text(v) for v in value) + "]"
     if isinstance(value, str):
         return value
     return repr(value)

@@ -33,16 +33,20 @@ class CompiledFunction:
 
     Attributes: ``graph`` (optimised), ``traced`` (as recorded), ``types`` (the multivector types the
     algorithm used: the Gaigen 2 specialisation), ``backend`` (``"c"`` or ``"numpy"``). ``source(target)``
-    gives the C, NumPy or JavaScript text; ``operations()`` the operation counts per entry.
+    gives the C, NumPy or JavaScript text; ``operations()`` the operation counts per entry. ``check``, where
+    given, is called after tracing and after each optimisation pass: a caller's deadline (it raises to stop).
     """
 
     def __init__(self, fn: Callable[..., Any], inputs: Mapping[str, Any], backend: str = "auto",
-                 name: str | None = None, optimise: bool = True, reduce: tuple[str, ...] = ()):
+                 name: str | None = None, optimise: bool = True, reduce: tuple[str, ...] = (),
+                 check: Callable[[], None] | None = None):
         if backend not in BACKENDS:
             raise CGAError(f"backend must be one of {BACKENDS}, got {backend!r}")
         self.fn = fn
         self.traced = trace(fn, inputs, name)
-        self.graph: Graph = optimize(self.traced) if optimise else self.traced
+        if check is not None:
+            check()
+        self.graph: Graph = optimize(self.traced, check) if optimise else self.traced
         self.name = check_kernel_name(self.graph.name)  # now, not at the first call: "class" fails at def time
         self.reduce = (reduce,) if isinstance(reduce, str) else tuple(reduce)
         unknown = set(self.reduce) - {leaf.name for leaf in self.graph.inputs}

@@ -266,13 +266,21 @@ def reduce_strength(graph: Graph) -> Graph:
     return rebuild(graph, Builder(share=True), rewrite)
 
 
-def optimize(graph: Graph) -> Graph:
-    """All passes, in order: fold, zeros, common subexpressions, polynomials, strength, dead code."""
-    graph = eliminate_common(eliminate_zeros(fold_constants(graph)))
-    graph = eliminate_dead(graph)
-    graph = simplify_polynomials(graph)
-    graph = reduce_strength(graph)
-    return eliminate_dead(eliminate_common(graph))
+#: the passes :func:`optimize` runs, in order
+PIPELINE: tuple[Callable[[Graph], Graph], ...] = (
+    fold_constants, eliminate_zeros, eliminate_common, eliminate_dead, simplify_polynomials, reduce_strength,
+    eliminate_common, eliminate_dead)
+
+
+def optimize(graph: Graph, check: Callable[[], None] | None = None) -> Graph:
+    """All passes of :data:`PIPELINE`, in order: fold, zeros, common subexpressions, dead code, polynomials,
+    strength, then common subexpressions and dead code again. ``check`` is called after each pass (a caller's
+    deadline: it raises to stop; each pass is about linear in the graph)."""
+    for compiler_pass in PIPELINE:
+        graph = compiler_pass(graph)
+        if check is not None:
+            check()
+    return graph
 
 
 #: how :func:`count_operations` files each op

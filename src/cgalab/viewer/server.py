@@ -56,7 +56,7 @@ from urllib.parse import parse_qs, urlparse
 from cgalab import clu
 from cgalab.clu import syntax
 from cgalab.clu.compile import free_variables
-from cgalab.clu.lexer import tokenize
+from cgalab.clu.limits import Budget
 from cgalab.clu.parser import parse
 from cgalab.files import write_atomic
 
@@ -79,22 +79,25 @@ DefVarsN3();
 """
 
 
-def handles(source: str, program: tuple[Any, ...] | None = None) -> list[dict[str, Any]]:
+def handles(source: str, program: tuple[Any, ...] | None = None, budget: Budget | None = None
+            ) -> list[dict[str, Any]]:
     """The drawn points a user can drag: ``:P = VecN3(a, b, c);`` with each of a, b, c a number or a free variable.
 
     Each handle gives the point's ``name``, ``line`` and, per coordinate, either the free variable that sets it
     (``{"input": "px"}``, the page moves the input) or the position of the number in the source
-    (``{"line", "column", "length"}``, the page rewrites the number).
+    (``{"line", "column", "length"}``, the page rewrites the number). One pass over the statements (linear in
+    the script), paced by the request's ``budget``.
     """
     if program is None:
         try:
-            program = parse(source)
+            program = parse(source, budget)
         except clu.ScriptError:
             return []
     free = set(free_variables(program))
-    lines = source.splitlines()
     found = []
     for node in program:
+        if budget is not None:
+            budget.pace(node.line, node.column)
         if not (isinstance(node, syntax.Show) and node.mode == ":" and isinstance(node.statement, syntax.Assign)):
             continue
         value = node.statement.value
@@ -108,7 +111,7 @@ def handles(source: str, program: tuple[Any, ...] | None = None) -> list[dict[st
                     isinstance(argument, syntax.Unary) and argument.op == "-"
                     and isinstance(argument.operand, syntax.Number)):
                 number = argument if isinstance(argument, syntax.Number) else argument.operand
-                end = number.column + len(tokenize(lines[number.line - 1][number.column - 1:])[0].text)
+                end = number.column + number.length
                 coordinates.append({"line": argument.line, "column": argument.column, "length": end - argument.column})
             else:
                 break
@@ -123,12 +126,13 @@ def evaluate(source: str, inputs: dict[str, Any], time_: float, time_limit: floa
     started = time.perf_counter()
     response: dict[str, Any] = {"prints": [], "scene": [], "animate": False, "error": None, "free": [],
                                 "handles": []}
+    budget = Budget(time_limit)  # one deadline for all the work of the request
     try:
-        program = parse(source)
+        program = parse(source, budget)
         response["free"] = free_variables(program)
-        response["handles"] = handles(source, program)
+        response["handles"] = handles(source, program, budget)
         result = clu.execute(program, source, inputs={k: v for k, v in inputs.items() if k in response["free"]},
-                             time=time_, time_limit=time_limit)
+                             time=time_, budget=budget)
         response.update(result.to_json())
     except clu.ScriptError as error:
         response["error"] = {"message": error.message, "line": error.line, "column": error.column,
@@ -137,17 +141,35 @@ def evaluate(source: str, inputs: dict[str, Any], time_: float, time_limit: floa
     return response
 
 
-@functools.lru_cache(maxsize=16)
-def scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: float) -> dict[str, Any]:
-    """The JavaScript of a script's compiled scene (a cache: a script is compiled once per edit)."""
-    from cgalab.clu.compile import compile_scene
+def scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: float,
+                 time_limit: float = RUN_TIME_LIMIT) -> dict[str, Any]:
+    """The JavaScript of a script's compiled scene, or why there is none; all of the work (both runs of the
+    script, the optimisation passes) within ``time_limit`` seconds."""
     from cgalab.errors import CGAError
 
     try:
-        kernel, layout = compile_scene(source, dict(inputs), time_)
+        return _scene_kernel(source, inputs, time_, time_limit)
     except CGAError as error:  # ScriptError and TracingError among them: the page keeps asking the server
         return {"kernel": None, "why": str(error).splitlines()[0]}
-    return {"kernel": {"name": kernel.name, "js": kernel.source("js"), "layout": layout,
+
+
+@functools.lru_cache(maxsize=16)
+def _scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: float, time_limit: float
+                  ) -> dict[str, Any]:
+    """A cache: a script is compiled once per edit. A compile stopped by the deadline raises, so that it is not
+    cached (the next request, on a less busy machine, may finish)."""
+    from cgalab.clu.compile import compile_scene
+    from cgalab.errors import CGAError
+
+    budget = Budget(time_limit)
+    try:
+        kernel, layout = compile_scene(source, dict(inputs), time_, budget=budget)
+        js = kernel.source("js")
+    except CGAError as error:
+        if budget.expired():
+            raise
+        return {"kernel": None, "why": str(error).splitlines()[0]}
+    return {"kernel": {"name": kernel.name, "js": js, "layout": layout,
                        "inputs": [leaf.name for leaf in kernel.graph.inputs]}}
 
 
@@ -292,7 +314,7 @@ def _run(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:
 
 
 def _kernel(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:
-    return scene_kernel(request.source, tuple(sorted(request.inputs.items())), request.time)
+    return scene_kernel(request.source, tuple(sorted(request.inputs.items())), request.time, server.time_limit)
 
 
 def _save(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:
