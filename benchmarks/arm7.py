@@ -111,7 +111,7 @@ def compiled_report(wrist, phi, d1, d2, runs, kg_batch) -> None:
             best = t if best is None else min(best, t)
         baselines[variant] = best
     flags, libs = jit.build_flags()
-    print(f"\ncompiled CGA kernel ({jit.find_compiler()} {' '.join(flags)} {' '.join(libs)}; the baselines "
+    print(f"\ncompiled CGA kernel ({' '.join(jit.compiler_command())} {' '.join(flags)} {' '.join(libs)}; the baselines "
           "with these flags and with plain -O3 -march=native, the faster counted), 10**6 targets, "
           f"medians of {runs} runs; ratio = baseline time / compiled time (above 1: compiled is faster)\n")
     print_header(f"| {'version':<52} | {'ns per solve':>12} | {'solves/s':>14} | {'ratio':>6} |")

@@ -44,7 +44,7 @@ def hand_written():
     source = os.path.join(os.path.dirname(__file__), "baselines", "products.c")
     flags, libs = jit.build_flags()
     library = os.path.join(tempfile.mkdtemp(), "products.so")
-    subprocess.run([jit.find_compiler(), *[f for f in flags if f != "-std=c99"], source, "-o", library, *libs],
+    subprocess.run([*jit.compiler_command(), *[f for f in flags if f != "-std=c99"], source, "-o", library, *libs],
                    check=True)
     return ctypes.CDLL(library)
 

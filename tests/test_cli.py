@@ -101,3 +101,17 @@ def test_python_m_cgalab_reports_a_missing_file_without_a_traceback(tmp_path):
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2
     assert done.stderr == f"cgalab: error: {tmp_path / 'missing.clu'}: No such file or directory\n"
+
+
+def test_a_reader_that_stops_early_gets_no_error_report(monkeypatch, capsys):
+    # `cgalab compile arm7 | head -1`: writing to a pipe whose reader has gone is no error to report
+    class ClosedPipe:
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+        def flush(self):
+            pass
+
+    monkeypatch.setattr(sys, "stdout", ClosedPipe())
+    assert main(["compile", "arm7", "--target", "js"]) == 141
+    assert capsys.readouterr().err == ""

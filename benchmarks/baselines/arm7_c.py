@@ -9,7 +9,6 @@ from __future__ import annotations
 import ctypes
 import hashlib
 import os
-import shutil
 import subprocess
 import tempfile
 
@@ -19,10 +18,11 @@ HERE = os.path.dirname(__file__)
 SOURCES = {"matrix": ("arm7.c", "arm7_solve"), "direct": ("arm7_direct.c", "arm7_solve_direct")}
 
 
-def compiler() -> str | None:
+def compiler() -> tuple[str, ...] | None:
+    """The C compiler command the library builds with ($CC with its flags, else gcc, cc or clang)."""
     from cgalab.compiler import jit
 
-    return jit.find_compiler()
+    return jit.compiler_command()
 
 
 def build_command(flags: str) -> tuple[list[str], list[str]]:
@@ -43,11 +43,11 @@ def load(variant: str = "matrix", flags: str = "cgalab"):
     source = os.path.join(HERE, name)
     options, libs = build_command(flags)
     with open(source, "rb") as f:
-        digest = hashlib.sha256(f.read() + " ".join([cc, *options, *libs]).encode()).hexdigest()[:16]
+        digest = hashlib.sha256(f.read() + " ".join([*cc, *options, *libs]).encode()).hexdigest()[:16]
     library = os.path.join(tempfile.gettempdir(), f"cgalab_baseline_{variant}_{digest}.so")
     if not os.path.exists(library):
         partial = library + f".{os.getpid()}"
-        subprocess.run([shutil.which(cc) or cc, *options, source, "-o", partial, *libs], check=True)
+        subprocess.run([*cc, *options, source, "-o", partial, *libs], check=True)
         os.replace(partial, library)
     function = getattr(ctypes.CDLL(library), symbol)
     pointer = ctypes.POINTER(ctypes.c_double)

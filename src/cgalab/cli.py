@@ -225,6 +225,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "compile":
             return compile_command(args.file, args.target, args.output, args.function)
         return view_command(args.file, args.port, not args.no_browser, dict(args.set))
+    except BrokenPipeError:  # `cgalab compile ... | head`: the reader has what it wanted; say nothing, as cat does
+        import os
+
+        try:  # no second error when Python flushes standard output at exit
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):  # standard output is no file (a capture)
+            pass
+        return 141  # 128 + SIGPIPE, the shell's status for a writer whose reader went away
     except (CGAError, OSError, UnicodeDecodeError) as error:
         print(f"cgalab: error: {_describe(error, getattr(args, 'file', None))}", file=sys.stderr)
         return 2

@@ -16,6 +16,7 @@ from cgalab.clu.errors import ScriptError
 from cgalab.clu.interpreter import Interpreter
 from cgalab.clu.limits import TIME_LIMIT, Budget
 from cgalab.clu.parser import parse
+from cgalab.compiler.graph import is_leaf_name
 
 
 def free_variables(program: tuple[Any, ...]) -> list[str]:
@@ -84,7 +85,7 @@ def compile_script(source: str, name: str = "script", backend: str = "auto", tim
             raise error.located(source) from None
         outputs = {}
         for printed, value in interpreter.result.values:
-            outputs[printed if printed.isidentifier() else f"out{len(outputs)}"] = value
+            outputs[printed if is_leaf_name(printed) else f"out{len(outputs)}"] = value
         if not outputs:
             raise ScriptError("the script prints nothing (?x = ...;): a compiled script returns what it prints")
         return outputs

@@ -62,11 +62,17 @@ def check_kernel_name(name: object) -> str:
     return name  # type: ignore[return-value]
 
 
+def is_leaf_name(name: object) -> bool:
+    """Whether ``name`` can name an input or output: an identifier not starting with ``_`` (keywords are fine:
+    the emitted code always prefixes them)."""
+    return isinstance(name, str) and name.isidentifier() and not name.startswith("_")
+
+
 def check_leaf_name(name: object) -> str:
-    """An input or output name: an identifier not starting with ``_`` (keywords are fine: always prefixed)."""
-    if not isinstance(name, str) or not name.isidentifier() or name.startswith("_"):
+    """``name``, or an :class:`InvalidNameError` naming it (see :func:`is_leaf_name`)."""
+    if not is_leaf_name(name):
         raise InvalidNameError(f"input and output names must be plain identifiers, got {name!r}")
-    return name
+    return name  # type: ignore[return-value]
 
 
 #: op -> (arity, dtype of the result, dtypes of the arguments)
