@@ -3,13 +3,16 @@
 :func:`write_atomic` writes the new content to a temporary file in the target's own folder, flushes and fsyncs
 it, then renames it over the target with :func:`os.replace` (atomic on POSIX and Windows within one file system)
 and fsyncs the folder, so that the rename itself survives a power cut. The viewer's save and the compiler's
-kernel cache share it.
+kernel cache share it. A process killed mid-write leaves its temporary file (``.NAME.*.partial``) beside the
+target, never in its place; :func:`remove_stale_partials` clears old ones.
 """
 
 from __future__ import annotations
 
+import glob
 import os
 import tempfile
+import time
 from pathlib import Path
 
 
@@ -75,3 +78,20 @@ def _sync_folder(folder: Path) -> None:
         pass
     finally:
         os.close(descriptor)
+
+
+def remove_stale_partials(path: str | os.PathLike[str], older_than: float = 600.0) -> int:
+    """Remove the temporary files that :func:`write_atomic` left beside ``path`` when its process was killed
+    mid-write (``.NAME.*.partial``); only those older than ``older_than`` seconds, since a younger one may be a
+    write in progress in another process. Returns how many were removed."""
+    path = Path(path)
+    removed = 0
+    for partial in path.parent.glob(f".{glob.escape(path.name)}.*.partial"):
+        try:
+            if time.time() - partial.stat().st_mtime > older_than:
+                partial.unlink()
+                removed += 1
+        except OSError:  # gone already, or not ours to remove
+            pass
+    return removed
+

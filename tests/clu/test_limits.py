@@ -167,3 +167,8 @@ def test_handles_measure_numbers_from_the_syntax_tree():
     assert found[0]["coordinates"] == [{"line": 1, "column": 12, "length": 4}, {"line": 1, "column": 18,
                                                                                   "length": 2}, {"input": "x"}]
     assert [c["length"] for c in found[1]["coordinates"]] == [4, 2, 1]
+
+
+def test_a_viewer_run_of_a_value_that_doubles_is_an_error_in_the_page():
+    response = evaluate("a = [1];\nloop { a = a + a; }", {}, 0.0, time_limit=5.0)
+    assert "exceed 256 MB" in response["error"]["message"] and response["error"]["line"] == 2

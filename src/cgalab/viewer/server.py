@@ -58,7 +58,7 @@ from cgalab.clu import syntax
 from cgalab.clu.compile import free_variables
 from cgalab.clu.limits import Budget
 from cgalab.clu.parser import parse
-from cgalab.files import write_atomic
+from cgalab.files import remove_stale_partials, write_atomic
 
 STATIC = pathlib.Path(__file__).resolve().parent / "static"
 PAGE = pathlib.Path(__file__).resolve().parent / "web" / "index.html"
@@ -258,6 +258,8 @@ class ViewerServer(ThreadingHTTPServer):
         self.script = pathlib.Path(script) if script else None
         self.target = self.script.resolve() if self.script else None
         self.source = self.target.read_text(encoding="utf-8") if self.target else DEFAULT_SOURCE
+        if self.target:
+            remove_stale_partials(self.target)  # what saves of a server that was killed left beside the file
         self.inputs = dict(inputs or {})
         self.token = token or secrets.token_urlsafe(24)
         self.time_limit = time_limit
