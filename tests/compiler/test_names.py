@@ -52,19 +52,12 @@ def _values(n=None):
             **{name: RNG.standard_normal(batch) for name in SCALARS}}
 
 
-def test_inputs_named_like_globals_builtins_and_keywords_work_in_numpy(kernel):
-    values = _values(7)
-    got, expected = kernel(**values), _reference(values)
-    for key in expected:
-        np.testing.assert_allclose(got[key], expected[key], rtol=1e-13)
-
-
-@needs_cc
-def test_inputs_named_like_globals_builtins_and_keywords_work_in_c(tmp_path, monkeypatch):
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("c", marks=needs_cc)])
+def test_inputs_named_like_globals_builtins_and_keywords_work(backend, tmp_path, monkeypatch):
     monkeypatch.setenv("CGALAB_CACHE", str(tmp_path))
     inputs = {**{name: "vector" for name in VECTORS}, **{name: "scalar" for name in SCALARS}}
-    f = compile(_shadowing, inputs=inputs, backend="c", name="shadowing")
-    values = _values(5)
+    f = compile(_shadowing, inputs=inputs, backend=backend, name="shadowing")
+    values = _values(7)
     got, expected = f(**values), _reference(values)
     for key in expected:
         np.testing.assert_allclose(got[key], expected[key], rtol=1e-13)

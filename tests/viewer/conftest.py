@@ -1,4 +1,5 @@
-"""Browser fixtures: Debian's Chromium, headless, driven by Playwright, on a fresh viewer server per test."""
+"""Viewer fixtures: a server for raw HTTP tests; Debian's Chromium, headless, driven by Playwright, on a fresh
+viewer server per test."""
 
 from __future__ import annotations
 
@@ -13,6 +14,22 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 # software WebGL (SwiftShader): the same pixels on every machine, no GPU needed
 CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
                  "--disable-dev-shm-usage"]  # small /dev/shm in containers
+
+
+SCRIPT = ":Red;\n:s = VecN3(x, 0, 0) - 0.5*einf;\n?s;\n"
+
+
+@pytest.fixture
+def raw_server(tmp_path):
+    """A server on ``s.clu`` (a sphere at x) with short limits (0.5 s a run, 0.5 s to send a request), for tests
+    that speak HTTP to it over raw sockets."""
+    script = tmp_path / "s.clu"
+    script.write_text(SCRIPT)
+    server = ViewerServer(script, inputs={"x": 2.0}, time_limit=0.5, request_timeout=0.5)
+    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+    yield server
+    server.shutdown()
+    server.server_close()
 
 
 @pytest.fixture(scope="session")

@@ -9,26 +9,15 @@ from __future__ import annotations
 
 import json
 import random
-import threading
 import time
 
 import pytest
 
 import fuzzing
-from cgalab.viewer.server import ViewerServer
-
-ORIGINAL = ":Red;\n:s = VecN3(x, 0, 0) - 0.5*einf;\n?s;\n"
-
 
 @pytest.fixture
-def server(tmp_path):
-    script = tmp_path / "s.clu"
-    script.write_text(ORIGINAL)
-    server = ViewerServer(script, inputs={"x": 2.0}, time_limit=0.3, request_timeout=0.3)
-    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
-    yield server
-    server.shutdown()
-    server.server_close()
+def server(raw_server):
+    return raw_server
 
 
 def check_answers(answers: list[tuple[int, str, bytes]], request: bytes) -> None:

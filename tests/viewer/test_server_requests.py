@@ -14,38 +14,17 @@ import time
 
 import pytest
 
+import fuzzing
 from cgalab.viewer import server as server_module
-from cgalab.viewer.server import ViewerServer
-
-SCRIPT = ":Red;\n:s = VecN3(x, 0, 0) - 0.5*einf;\n?s;\n"
-
 
 @pytest.fixture
-def server(tmp_path):
-    script = tmp_path / "s.clu"
-    script.write_text(SCRIPT)
-    server = ViewerServer(script, inputs={"x": 2.0}, time_limit=0.5, request_timeout=0.5)
-    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
-    yield server
-    server.shutdown()
-    server.server_close()
+def server(raw_server):
+    return raw_server
 
 
 def exchange(server, data: bytes, wait: float = 5.0) -> list[tuple[int, dict]]:
     """Send raw bytes, then read answers until the server closes: a list of (status, JSON body)."""
-    answers = []
-    with socket.create_connection(("127.0.0.1", server.port), timeout=wait) as connection:
-        connection.sendall(data)
-        connection.shutdown(socket.SHUT_WR)
-        stream = connection.makefile("rb")
-        while status_line := stream.readline():
-            headers = {}
-            while (line := stream.readline()) not in (b"\r\n", b""):
-                name, _, value = line.decode("latin-1").partition(":")
-                headers[name.strip().lower()] = value.strip()
-            body = stream.read(int(headers["content-length"]))
-            answers.append((int(status_line.split()[1]), json.loads(body)))
-    return answers
+    return [(status, json.loads(body)) for status, _, body in fuzzing.exchange(server.port, data, wait)]
 
 
 def request(server, method: str = "POST", path: str = "/api/run", body: bytes = b"", headers: dict | None = None,
@@ -84,10 +63,11 @@ BAD_BODIES = [b"[1,2]", b'"abc"', b"12", b"null", b"{", b"\xff\xfe", b"", b"{}",
 
 @pytest.mark.parametrize("route", ["/api/run", "/api/kernel", "/api/save"])
 def test_every_bad_body_shape_is_a_400_with_a_message(server, route):
+    original = server.script.read_text()
     for body in BAD_BODIES:
         status, answer = one(server, request(server, path=route, body=body))
         assert status == 400 and answer["error"]["message"], body
-    assert server.script.read_text() == SCRIPT
+    assert server.script.read_text() == original
     still_answers(server)
 
 
