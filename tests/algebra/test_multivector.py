@@ -190,3 +190,10 @@ def test_integer_powers():
     assert a**-2 == (a * a).inverse()
     with pytest.raises(CGAError, match="integer exponent"):
         a**0.5
+
+
+def test_complex_coefficients_print_whole():
+    # a complex coefficient carries its sign inside its parentheses; the terms are joined with +
+    x = CGA.vector(np.array([1 + 2j, -1j, 0, 0, 0]))
+    assert str(x) == "(1+2j)e1 + (-0-1j)e2"
+    assert str(CGA.vector(np.array([1j, 0, 0, 0, 0]))) == "(0+1j)e1"

@@ -573,7 +573,7 @@ def format_terms(names: tuple[str, ...], values: np.ndarray, spec: str = ".6g") 
             continue
         if np.iscomplexobj(value):
             text = f"({value:{spec}})"
-            parts.append(text if name == "1" else text + name)
+            parts.append("+ " + (text if name == "1" else text + name))  # the sign is inside the parentheses
             continue
         magnitude = format(abs(float(value)), spec)
         sign = "-" if value < 0 else "+"
