@@ -119,13 +119,13 @@ def main() -> None:
         escaped.update(part["escaped"])
         for key, seed in part["seeds"].items():
             seeds.setdefault(key, seed)
-    started = time.perf_counter()
-    requests = run_requests(args.requests, args.seed)
-    request_seconds = time.perf_counter() - started
     print()
     print_header("| run | tried | escaped / broken | seconds | slowest run (limit) |")
     print(f"| scripts through clu.run | {args.scripts} | {sum(escaped.values())} | {script_seconds:.0f} | "
-          f"{max(p['slowest'] for p in parts):.2f} s ({TIME_LIMIT} s) |")
+          f"{max(p['slowest'] for p in parts):.2f} s ({TIME_LIMIT} s) |", flush=True)
+    started = time.perf_counter()
+    requests = run_requests(args.requests, args.seed)
+    request_seconds = time.perf_counter() - started
     print(f"| requests to a live server | {requests['count']} | {len(requests['broken'])} | {request_seconds:.0f} | "
           f"statuses {dict(sorted(requests['statuses'].items()))} |")
     for (kind, file, line), n in escaped.most_common():
