@@ -11,7 +11,6 @@ import os
 import shutil
 import subprocess
 import sys
-import timeit
 from pathlib import Path
 
 import numpy as np
@@ -187,10 +186,10 @@ def test_cc_that_names_no_program_is_a_clear_error(monkeypatch):
 
 @needs_gcc
 def test_loading_a_cached_kernel_stays_cheap(tmp_path, monkeypatch):
-    """The hash is checked once per library and process: later loads are a dictionary look-up after the key."""
+    """The hash is checked once per library and process: later loads are a dictionary look-up after the key,
+    they touch no file (here: the cache folder is gone, and the loaded library is still the one returned)."""
     monkeypatch.setenv("CGALAB_CACHE", str(tmp_path / "cache"))
     source = compile(lambda x: x + 1.0, inputs={"x": "scalar"}, name="cheap_load").source("c")
     library = jit.load(source)
-    assert jit.load(source) is library
-    seconds = min(timeit.repeat(lambda: jit.load(source), number=200, repeat=5)) / 200
-    assert seconds < 2e-4  # about 15 microseconds: the key's hash of the source, no file read
+    shutil.rmtree(tmp_path / "cache")
+    assert jit.load(source) is library and not (tmp_path / "cache").exists()
