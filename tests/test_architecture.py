@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -67,3 +68,20 @@ def test_import_is_cheap_and_builds_nothing():
     seconds = float(subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
                                    text=True).stdout)
     assert seconds < 1.0  # numpy dominates; cgalab itself adds a few milliseconds
+
+
+# The idioms that answered "is this value symbolic?" before cgalab.algebra.numeric.is_symbolic (issue 14); the
+# compiler may still test for its own node class where it reads a node's fields.
+SYMBOLIC_IDIOMS = re.compile(r"dtype\s*[!=]=\s*object|hasattr\([^)]*[\"']select[\"']\)")
+COMPILER_CLASS = re.compile(r"isinstance\([^)]*\bTraced\b")
+
+
+def test_one_predicate_says_whether_a_value_is_symbolic():
+    found = []
+    for path in sorted(SRC.rglob("*.py")):
+        if path == SRC / "algebra" / "numeric.py":
+            continue  # where is_symbolic is defined
+        for number, line in enumerate(path.read_text().splitlines(), 1):
+            if SYMBOLIC_IDIOMS.search(line) or (layer_of(path) != "compiler" and COMPILER_CLASS.search(line)):
+                found.append(f"{path.relative_to(SRC)}:{number}: {line.strip()}")
+    assert not found, "use cgalab.algebra.numeric.is_symbolic or checks_apply:\n" + "\n".join(found)

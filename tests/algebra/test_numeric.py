@@ -7,8 +7,9 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from cgalab.algebra.numeric import as_float, finite_entries
-from cgalab.errors import CGAError, ParameterError
+from cgalab.algebra import CGA
+from cgalab.algebra.numeric import Symbolic, as_float, checks_apply, finite_entries, is_symbolic, unchecked
+from cgalab.errors import CGAError, NotInvertibleError, ParameterError
 
 
 @pytest.mark.parametrize("value, expected", [([1, 2], [1.0, 2.0]), (True, 1.0), (np.float32(0.5), 0.5),
@@ -31,7 +32,7 @@ def test_as_float_rejects_what_is_not_real_naming_the_operand(value, words):
 
 
 def test_as_float_keeps_traced_values():
-    class Node:  # stands for the compiler's expression nodes: anything with a select method
+    class Node(Symbolic):  # stands for the compiler's expression nodes, which are Symbolic
         def select(self, if_true, if_false):
             return if_true
 
@@ -39,6 +40,34 @@ def test_as_float_keeps_traced_values():
     assert as_float(node) is node
     nodes = np.array([node, node], dtype=object)
     assert as_float(nodes) is nodes
+
+
+def test_is_symbolic_is_the_one_test_of_traced_values():
+    class Node(Symbolic):
+        pass
+
+    node = Node()
+    assert is_symbolic(node) and is_symbolic(np.array([node, 1.0], dtype=object))
+    assert is_symbolic(np.array([1.0], dtype=object))  # object coefficients (SymPy's, ...) are symbolic too
+    for number in (1.0, 2, np.float64(3.0), True, np.array([1.0, 2.0]), np.array(1.0), [node], "text"):
+        assert not is_symbolic(number)
+
+
+def test_unchecked_turns_the_value_checks_off_until_the_block_ends():
+    numbers = np.array([1.0, np.inf])
+    assert checks_apply(numbers) and checks_apply(numbers, 2.0)
+    assert not checks_apply(numbers, np.array([1.0], dtype=object))  # symbolic values are never checked
+    with pytest.raises(NotInvertibleError):
+        CGA.einf.normalized()
+    with unchecked(), np.errstate(all="ignore"):
+        assert not checks_apply(numbers)
+        assert not np.all(np.isfinite(CGA.einf.normalized().values))  # the check on the norm is skipped
+        with unchecked():
+            pass
+        assert not checks_apply(numbers)  # nested blocks restore the state they found
+    assert checks_apply(numbers)
+    with pytest.raises(NotInvertibleError):
+        CGA.einf.normalized()
 
 
 def test_finite_entries_makes_valid_mean_every_output_finite():

@@ -9,7 +9,7 @@ import pytest
 
 from cgalab import clu, cga
 from cgalab.algebra import CGA
-from cgalab.clu import ScriptError
+from cgalab.clu import ScriptError, parser, values
 from cgalab.clu.interpreter import unparse
 from cgalab.clu.parser import parse
 
@@ -44,6 +44,13 @@ def tree(expression: str) -> str:
 ])
 def test_precedence_and_associativity(expression, grouped):
     assert tree(expression) == grouped
+
+
+def test_each_operator_of_the_grammar_has_one_entry_in_the_operator_tables():
+    assert set(values.BINARY) == set(parser.BINARY) | {parser.POWER}
+    assert set(values.UNARY) == set(parser.UNARY)
+    with pytest.raises(values.OperandError, match="unknown operator '@'"):
+        values.binary("@", 1.0, 2.0)
 
 
 def test_operators_on_multivectors():

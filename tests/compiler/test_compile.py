@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 import cgalab
 from cgalab import CGA, cga
 from cgalab.compiler import TracingError, compile, jit, multivector, trace
+from cgalab.algebra.numeric import checks_apply, is_symbolic
 from cgalab.compiler.passes import count_operations
 from cgalab.errors import BatchShapeError, CGAError
 
@@ -293,6 +294,18 @@ def test_python_branches_on_traced_values_are_refused():
 
     with pytest.raises(TracingError, match="where"):
         trace(branchy, {"x": "scalar"})
+
+
+def test_tracing_turns_the_value_checks_off_and_inputs_are_symbolic():
+    seen = []
+
+    def kernel(x, p):
+        seen.append((checks_apply(np.ones(3)), is_symbolic(x), is_symbolic(p.values)))
+        return p * x
+
+    trace(kernel, {"x": "scalar", "p": multivector(CGA, "e1 e2")})
+    assert seen == [(False, True, True)]
+    assert checks_apply(np.ones(3))  # on again after the trace
 
 
 def test_batches_and_uniform_inputs_broadcast_like_numpy():

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from cgalab.algebra.numeric import as_float, where
+from cgalab.algebra.numeric import as_float, is_symbolic, where
 from cgalab.errors import CGAError, GradeError, NotInvertibleError
 
 if TYPE_CHECKING:
@@ -35,7 +35,7 @@ if TYPE_CHECKING:
 
 
 def _require_numeric(a: MultiVector, what: str) -> None:
-    if a.values.dtype == object:
+    if is_symbolic(a.values):
         raise CGAError(f"{what} needs numeric coefficients; symbolic exp/log are handled by the compiler")
 
 
@@ -81,7 +81,7 @@ def exp(a: MultiVector) -> MultiVector:
     if not a.grades <= {0, 2}:
         raise GradeError(
             f"exp is defined here for bivectors (plus a scalar), got {a._describe()} with grades {sorted(a.grades)}")
-    if a.values.dtype == object:  # traced by the compiler
+    if is_symbolic(a.values):  # traced by the compiler
         scale = np.exp(as_float(a.scalar())) if 0 in a.grades else None
         result = _exp_simple(a.grade(2))
         return result if scale is None else result * scale

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cgalab.algebra.multivector import per_blade
+from cgalab.algebra.numeric import checks_apply, is_symbolic
 from cgalab.errors import NotInvertibleError, batch_entries
 
 if TYPE_CHECKING:
@@ -34,14 +35,14 @@ _SINGULAR = 1e-12
 
 def _scale(a: MultiVector) -> np.ndarray | float:
     """The sum of |coefficients|: a bound on the size of every product of A with itself, for tolerances."""
-    if a.values.dtype == object:
+    if is_symbolic(a.values):
         return 1.0
     return np.sum(np.abs(a.values), axis=0) if len(a.type) else np.zeros(a.batch_shape)
 
 
 def _check_denominator(a: MultiVector, denominator, degree: int, why: str) -> None:
-    if np.asarray(denominator).dtype == object:
-        return  # symbolic: nothing to test
+    if not checks_apply(np.asarray(denominator)):
+        return  # symbolic or tracing: nothing to test
     scale = _scale(a)
     singular = np.abs(denominator) <= _SINGULAR * np.maximum(scale, 1e-300) ** degree
     if np.any(singular):
@@ -65,7 +66,7 @@ def _is_scalar(x: MultiVector, reference: MultiVector) -> bool:
     others = [p for p, i in enumerate(x.type.indices) if i != 0]
     if not others:
         return True
-    if x.values.dtype == object:
+    if is_symbolic(x.values):
         return False
     scale = np.maximum(_scale(reference), 1e-300) ** 2
     return bool(np.all(np.abs(x.values[others]) <= 1e-12 * np.asarray(scale)))
@@ -102,7 +103,7 @@ def inverse(a: MultiVector) -> MultiVector:
 
 def _check_result(a: MultiVector, result: MultiVector) -> None:
     """A posteriori: A A^-1 must be 1. A nearly singular A passes the determinant test but fails this one."""
-    if a.values.dtype == object:
+    if not checks_apply(a.values):
         return
     residual = (a * result - 1.0).max_abs()
     if np.any(~(residual <= 1e-6)):

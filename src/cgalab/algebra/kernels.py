@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from cgalab.algebra.numeric import is_symbolic
 from cgalab.algebra.tables import snap
 from cgalab.errors import BatchShapeError
 
@@ -197,7 +198,7 @@ class Evaluator:
 
     def __call__(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Evaluate on coefficient arrays of shapes (nA, *batch) and (nB, *batch); returns (nO, *batch)."""
-        if a.dtype == object or b.dtype == object:
+        if is_symbolic(a) or is_symbolic(b):
             return self.run_generic(a, b)
         if self.n_out == 0:
             return np.zeros((0,) + broadcast_batch(a.shape[1:], b.shape[1:]), dtype=np.result_type(a, b))
@@ -213,7 +214,7 @@ class Evaluator:
 
     def run_generic(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Evaluate with the straight-line code over coefficient rows (object arrays, sparse batched kernels)."""
-        if a.dtype == object or b.dtype == object:
+        if is_symbolic(a) or is_symbolic(b):
             return run_rows(self.generic, self.n_out, a, b)
         return run_rows_in_place(self.source.rows_function(self.tensor), self.n_out, a, b)
 
@@ -246,7 +247,7 @@ def run_rows(generic, n_out: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Run straight-line code on coefficient rows and collect the (n_out, *batch) result."""
     shape = broadcast_batch(a.shape[1:], b.shape[1:])
     ndim = len(shape)
-    dtype = object if a.dtype == object or b.dtype == object else np.result_type(a, b)
+    dtype = object if is_symbolic(a) or is_symbolic(b) else np.result_type(a, b)
     result = np.empty((n_out,) + shape, dtype=dtype)
     if n_out:
         for k, value in enumerate(generic(lift(a, ndim), lift(b, ndim))):
@@ -323,7 +324,7 @@ class SandwichKernel:
         return self._source.function(self.evaluate.tensor)
 
     def __call__(self, v: np.ndarray, x: np.ndarray) -> np.ndarray:
-        if v.dtype == object or x.dtype == object:
+        if is_symbolic(v) or is_symbolic(x):
             return run_rows(self.generic, len(self.out), v, x)
         if v.ndim == 1 and x.ndim == 1 and self.evaluate.small and len(self.out):
             return np.array(self.generic(v.tolist(), x.tolist()))

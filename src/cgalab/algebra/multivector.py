@@ -24,6 +24,7 @@ import numpy as np
 from cgalab.algebra.algebra import Algebra
 from cgalab.algebra.bladeset import BladeSet
 from cgalab.algebra.kernels import broadcast_batch, lift
+from cgalab.algebra.numeric import checks_apply, is_symbolic
 from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotInvertibleError
 
 #: While the compiler traces an algorithm, a callback told of every multivector made (its types report).
@@ -211,7 +212,7 @@ class MultiVector:
         """The Euclidean norm of each batch entry's coefficients (a size for tolerances, not the GA norm)."""
         if not len(self.type):
             return np.zeros(self.batch_shape)
-        if self.values.dtype == object:
+        if is_symbolic(self.values):
             return np.sqrt(np.sum(np.abs(self.values) ** 2, axis=0))
         if np.iscomplexobj(self.values):
             return np.sqrt(np.einsum("i...,i...->...", self.values, np.conj(self.values)).real)
@@ -418,7 +419,7 @@ class MultiVector:
         operand = self._operand(other, "divide")
         if operand is None:
             divisor = as_coefficients(other)
-            if divisor.dtype != object and np.any(divisor == 0):
+            if checks_apply(divisor) and np.any(divisor == 0):
                 raise NotInvertibleError("division of a multivector by zero")
             return self._new(self.type, lift(self.values, divisor.ndim) / divisor)
         return self * operand.inverse()
@@ -480,7 +481,7 @@ class MultiVector:
     def normalized(self) -> MultiVector:
         """A copy scaled to norm 1; a :class:`NotInvertibleError` for null elements (norm 0)."""
         norm = self.norm()
-        if np.asarray(norm).dtype != object and np.any(norm == 0):
+        if checks_apply(np.asarray(norm)) and np.any(norm == 0):
             raise NotInvertibleError(f"cannot normalise {self._describe()}: its norm <A ~A>_0 is zero (a null element)")
         return self / norm
 
@@ -566,7 +567,7 @@ def format_terms(names: tuple[str, ...], values: np.ndarray, spec: str = ".6g") 
     """``4e1 + 7einf + e0`` (thesis notation): unit coefficients are left out, zeros skipped."""
     parts: list[str] = []
     for name, value in zip(names, values):
-        if values.dtype == object:
+        if is_symbolic(values):
             parts.append(f"({value})" + ("" if name == "1" else f"*{name}"))
             continue
         if value == 0:
@@ -582,6 +583,6 @@ def format_terms(names: tuple[str, ...], values: np.ndarray, spec: str = ".6g") 
     if not parts:
         return "0"
     text = " ".join(parts)
-    if values.dtype == object:
+    if is_symbolic(values):
         return " + ".join(parts)
     return text[2:] if text.startswith("+ ") else "-" + text[2:]

@@ -4,8 +4,13 @@ The library's algorithms are written once, with NumPy. Most NumPy operations alr
 of the compiler's expression nodes (``+ - * /``, ``np.sqrt``, ``np.sin`` ... call the element's method), but
 data-dependent choices do not: ``np.where`` needs a real boolean, ``if np.any(mask):`` needs a real answer.
 These helpers are the traceable forms. On numeric arrays they are the NumPy functions; on object arrays whose
-elements are traced values (anything with a ``select`` method) they become expression nodes the compiler
-keeps (``select``, ``sign``, ``isfinite``, ``minimum``, ``maximum``).
+elements are traced values (:class:`Symbolic`) they become expression nodes the compiler keeps (``select``,
+``sign``, ``isfinite``, ``minimum``, ``maximum``).
+
+One question, one answer: :func:`is_symbolic` says whether a value is traced (symbolic) rather than numbers,
+and :func:`checks_apply` whether the checks on a value's numbers (finite, non-zero, only the expected blades)
+are made: not on symbolic values, and not while the compiler traces an algorithm (:func:`unchecked`, which the
+tracer sets; the interpreted run of the same source makes the checks).
 
 NumPy compares object arrays to Python booleans, so compare single traced values before indexing them:
 ``where((reach > 0)[..., None], ...)``, not ``where(reach[..., None] > 0, ...)``.
@@ -17,6 +22,9 @@ entry needs it), ``True`` when traced (the compiled code always computes the fix
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from typing import Any
 
 import numpy as np
@@ -24,33 +32,91 @@ import numpy as np
 from cgalab.errors import ParameterError
 
 
-def is_traced(x: Any) -> bool:
-    """Whether ``x`` holds traced values: an object array (or element) of the compiler's expression nodes."""
+class Symbolic:
+    """A traced value: the base class of the compiler's expression nodes (:class:`cgalab.compiler.graph.Traced`),
+    so that the engine knows them without importing the compiler.
+
+    A subclass records operations instead of computing them: besides arithmetic it has the methods the helpers
+    of this module call, ``select(if_true, if_false)``, ``sign()``, ``isfinite()``, ``minimum(other)`` and
+    ``maximum(other)``.
+    """
+
+    __slots__ = ()
+
+
+def is_symbolic(x: Any) -> bool:
+    """Whether ``x`` is symbolic rather than numbers: the one test of "is this value traced?".
+
+    True for a traced value (a :class:`Symbolic`) and for an object array (of traced values, or of other
+    symbolic coefficients such as SymPy's); False for numbers and numeric arrays. Symbolic values take the
+    branch-free forms of this module and skip the checks on numbers (:func:`checks_apply`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> is_symbolic(np.array([1.0, 2.0])), is_symbolic(np.array([1.0, 2.0], dtype=object)), is_symbolic(0.5)
+    (False, True, False)
+    """
     if isinstance(x, np.ndarray):
-        return x.dtype == object and x.size > 0 and any(hasattr(v, "select") for v in x.flat)
-    return hasattr(x, "select")
+        return x.dtype == object
+    return isinstance(x, Symbolic)
+
+
+#: False while the compiler traces an algorithm (set by :func:`unchecked`): the checks on values are off.
+_VALUE_CHECKS: ContextVar[bool] = ContextVar("cgalab_value_checks", default=True)
+
+
+@contextmanager
+def unchecked() -> Iterator[None]:
+    """Turn the checks on values off for the ``with`` block: the compiler's tracer runs an algorithm in it.
+
+    A traced algorithm computes on symbolic inputs, so a check such as "the coordinates are finite" or "the
+    divisor is not zero" has no answer; the interpreted run of the same source makes it. Constants inside the
+    traced algorithm are not checked either: the compiled code is the same formula for every input.
+    """
+    token = _VALUE_CHECKS.set(False)
+    try:
+        yield
+    finally:
+        _VALUE_CHECKS.reset(token)
+
+
+def checks_apply(*values: Any) -> bool:
+    """Whether the checks on the numbers of ``values`` are made: not while tracing (:func:`unchecked`), and not
+    on symbolic values (:func:`is_symbolic`), which have no numbers to test.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> checks_apply(np.array([1.0, np.inf]))
+    True
+    >>> with unchecked():
+    ...     checks_apply(np.array([1.0, np.inf]))
+    False
+    """
+    return _VALUE_CHECKS.get() and not any(is_symbolic(v) for v in values)
 
 
 def _select(condition: Any, if_true: Any, if_false: Any) -> Any:
-    if hasattr(condition, "select"):
+    if is_symbolic(condition):
         return condition.select(if_true, if_false)
     return if_true if condition else if_false
 
 
 def _sign(x: Any) -> Any:
-    return x.sign() if hasattr(x, "sign") else float(np.sign(x))
+    return x.sign() if is_symbolic(x) else float(np.sign(x))
 
 
 def _isfinite(x: Any) -> Any:
-    return x.isfinite() if hasattr(x, "isfinite") else math.isfinite(x)
+    return x.isfinite() if is_symbolic(x) else math.isfinite(x)
 
 
 def _extremum(method: str, plain: Any) -> Any:
     """The entry-wise minimum or maximum: a node where either side is traced, else ``plain``."""
     def pick(a: Any, b: Any) -> Any:
-        if hasattr(a, method):
+        if is_symbolic(a):
             return getattr(a, method)(b)
-        if hasattr(b, method):
+        if is_symbolic(b):
             return getattr(b, method)(a)
         return plain(a, b)
     return pick
@@ -63,10 +129,6 @@ _minimum_u = np.frompyfunc(_extremum("minimum", min), 2, 1)
 _maximum_u = np.frompyfunc(_extremum("maximum", max), 2, 1)
 
 
-def _object(x: Any) -> bool:
-    return isinstance(x, np.ndarray) and x.dtype == object or hasattr(x, "select")
-
-
 def _array(result: Any) -> Any:
     """Object results as arrays, except a single traced value, which stays a node (as ``as_float``)."""
     if isinstance(result, np.ndarray):
@@ -76,39 +138,39 @@ def _array(result: Any) -> Any:
 
 def where(condition: Any, if_true: Any, if_false: Any) -> Any:
     """``np.where``; a per-entry ``select`` node where the condition is traced."""
-    if _object(condition):
+    if is_symbolic(condition):
         return _array(_select_u(condition, if_true, if_false))
     return np.where(condition, if_true, if_false)
 
 
 def sign(x: Any) -> Any:
     """``np.sign`` (-1, 0 or 1)."""
-    return _array(_sign_u(x)) if _object(x) else np.sign(x)
+    return _array(_sign_u(x)) if is_symbolic(x) else np.sign(x)
 
 
 def isfinite(x: Any) -> Any:
     """``np.isfinite``."""
-    return _array(_isfinite_u(x)) if _object(x) else np.isfinite(x)
+    return _array(_isfinite_u(x)) if is_symbolic(x) else np.isfinite(x)
 
 
 def minimum(a: Any, b: Any) -> Any:
     """``np.minimum``."""
-    return _array(_minimum_u(a, b)) if _object(a) or _object(b) else np.minimum(a, b)
+    return _array(_minimum_u(a, b)) if is_symbolic(a) or is_symbolic(b) else np.minimum(a, b)
 
 
 def maximum(a: Any, b: Any) -> Any:
     """``np.maximum``."""
-    return _array(_maximum_u(a, b)) if _object(a) or _object(b) else np.maximum(a, b)
+    return _array(_maximum_u(a, b)) if is_symbolic(a) or is_symbolic(b) else np.maximum(a, b)
 
 
 def clip(x: Any, low: Any, high: Any) -> Any:
     """``np.clip``."""
-    return minimum(maximum(x, low), high) if _object(x) else np.clip(x, low, high)
+    return minimum(maximum(x, low), high) if is_symbolic(x) else np.clip(x, low, high)
 
 
 def all_finite(x: Any, axis: int = -1) -> Any:
     """Whether all entries along ``axis`` are finite (``np.isfinite(x).all(axis)``)."""
-    if not _object(x):
+    if not is_symbolic(x):
         return np.isfinite(x).all(axis=axis)
     flags = isfinite(x)
     flags = np.moveaxis(flags, axis, 0)
@@ -147,7 +209,7 @@ def finite_entries(outputs: dict[str, Any], valid: Any, scalars: tuple[str, ...]
 
 def norm(v: Any) -> Any:
     """The Euclidean norm along the last axis (``np.linalg.norm(v, axis=-1)``)."""
-    if not _object(v):
+    if not is_symbolic(v):
         return np.linalg.norm(v, axis=-1)
     return np.sqrt(np.sum(v * v, axis=-1))
 
@@ -155,7 +217,7 @@ def norm(v: Any) -> Any:
 def divide(a: Any, b: Any) -> Any:
     """a / b with NumPy's semantics (a zero divisor gives inf or NaN), also where the values are traced or object
     arrays, whose Python-float entries would raise ZeroDivisionError (a blade that is structurally absent)."""
-    if _object(a) or _object(b):
+    if is_symbolic(a) or is_symbolic(b):
         nonzero = np.not_equal(b, 0, dtype=object) if isinstance(b, np.ndarray) else b != 0  # entries stay nodes
         b = where(nonzero, b, np.nan)
     return a / b
@@ -163,7 +225,7 @@ def divide(a: Any, b: Any) -> Any:
 
 def needs(mask: Any) -> bool:
     """Whether an optional fix-up pass must run: ``np.any(mask)``, or always when the mask is traced."""
-    if _object(mask):
+    if is_symbolic(mask):
         return True
     return bool(np.any(mask))
 
@@ -198,7 +260,7 @@ def as_float(x: Any, name: str = "value") -> Any:
         raise ParameterError(f"{name} has complex values; cgalab computes with real numbers (pass {name}.real if "
                              "the imaginary parts are meant to be dropped)")
     if kind == "O":
-        if is_traced(array):
+        if any(is_symbolic(v) for v in array.flat):  # traced entries: kept
             return array[()] if array.ndim == 0 else array
         return _object_floats(array, name)
     raise ParameterError(f"{name} must be real numbers, got {_describe(array)}")

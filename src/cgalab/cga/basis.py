@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.algebra.numeric import as_float
+from cgalab.algebra.numeric import as_float, checks_apply
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
 
 e1, e2, e3, einf, e0 = CGA.e1, CGA.e2, CGA.e3, CGA.einf, CGA.e0
@@ -39,7 +39,7 @@ def coordinates(x: Any, name: str = "x", check_finite: bool = True) -> np.ndarra
     array = as_float(x, name)
     if array.ndim == 0 or array.shape[-1] != 3:
         raise BatchShapeError(f"{name} must have shape (..., 3) (Euclidean coordinates), got {array.shape}")
-    if check_finite and array.dtype != object and not np.all(np.isfinite(array)):
+    if check_finite and checks_apply(array) and not np.all(np.isfinite(array)):
         raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
     return array
 
@@ -52,7 +52,7 @@ def scalars(x: Any, name: str) -> np.ndarray:
     if isinstance(x, MultiVector):
         raise CGAError(f"{name} must be a number or an array of numbers, not a multivector")
     array = as_float(x, name)
-    if array.dtype != object and not np.all(np.isfinite(array)):  # (object: traced by the compiler)
+    if checks_apply(array) and not np.all(np.isfinite(array)):
         raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
     return array
 
@@ -112,7 +112,7 @@ def coefficients(x: MultiVector, blades: tuple[str, ...]) -> np.ndarray:
 def restrict(x: MultiVector, blades: tuple[str, ...], what: str, tolerance: float = TOLERANCE) -> MultiVector:
     """x on exactly ``blades``, after checking that its other coefficients vanish (relative to its size)."""
     kept = CGA.multivector(coefficients(x, blades), blades=blades)
-    if x.values.dtype == object:  # traced by the compiler: a check on values, made by the caller instead
+    if not checks_apply(x.values):  # a check on values, made by the interpreted run instead
         return kept
     rest = x - kept
     if np.any(rest.coefficient_norm() > tolerance * np.maximum(x.coefficient_norm(), 1e-300)):

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import MultiVector
-from cgalab.algebra.numeric import as_float, divide, is_traced, isfinite, mask_nan, norm, where
+from cgalab.algebra.numeric import as_float, divide, is_symbolic, isfinite, mask_nan, norm, where
 from cgalab.cga import batch
 from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, parameter, require_cga
 from cgalab.errors import CGAError, DegenerateError, ImaginaryError, batch_entries
@@ -374,7 +374,7 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
     wanted = 3 if representation == "standard" else 2
     if not pp.grades <= {wanted}:
         raise CGAError(f"a {representation} point pair has grade {wanted}, got grades {sorted(pp.grades)}")
-    if is_traced(pp.values):
+    if is_symbolic(pp.values):
         first, second, real = _pair_points(pp.undual() if representation == "standard" else pp)
     else:
         kernel = _standard_dissected if representation == "standard" else _dissected

@@ -28,7 +28,7 @@ import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
-from cgalab.algebra.numeric import as_float, is_traced
+from cgalab.algebra.numeric import as_float, checks_apply, is_symbolic
 from cgalab.cga import batch
 from cgalab.cga.basis import (
     EUCLIDEAN,
@@ -67,7 +67,7 @@ def _conformal_point(x: Any, name: str) -> MultiVector:
     np.einsum("i...,i...->...", rows[:3], rows[:3], out=rows[3:4].reshape(rows.shape[1:]))  # a view, even 0-d
     rows[3] *= 0.5
     rows[4] = 1.0
-    if x.dtype != object and not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
+    if checks_apply(x) and not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
         raise CGAError(f"{name} contains non-finite values (NaN or infinity) or coordinates too large to square")
     return CGA.from_rows(rows, VECTOR)
 
@@ -81,7 +81,7 @@ def down(p: MultiVector, *, backend: str = "auto") -> np.ndarray:
     p = require_cga(p, "down's argument")
     if not p.grades <= {1}:
         p = restrict(p, VECTOR, "down() takes a conformal point (a vector); use classify() for other entities")
-    if is_traced(p.values):
+    if is_symbolic(p.values):
         return _located(p)[0]
     x, weight, size = batch.run(_located, "down", {"p": p}, backend)
     if np.any(np.abs(weight) <= TOLERANCE * size):

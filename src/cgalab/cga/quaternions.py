@@ -13,7 +13,7 @@ import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
-from cgalab.algebra.numeric import as_float
+from cgalab.algebra.numeric import as_float, checks_apply
 from cgalab.cga.basis import TOLERANCE, coefficients, euclidean_part, require_cga, restrict, scalars
 from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
 
@@ -53,7 +53,7 @@ def quaternion(wxyz: Any) -> MultiVector:
     q = as_float(wxyz, "wxyz")
     if q.ndim == 0 or q.shape[-1] != 4:
         raise BatchShapeError(f"quaternions have shape (..., 4) in (w, x, y, z) order, got {q.shape}")
-    if q.dtype != object and not np.all(np.isfinite(q)):  # (object: traced by the compiler)
+    if checks_apply(q) and not np.all(np.isfinite(q)):
         raise CGAError("quaternion contains non-finite values")
     w, x, y, z = to_rows(q)  # i = e3^e2 = -e2^e3, j = e1^e3, k = e2^e1 = -e1^e2 on the canonical blades
     return CGA.from_rows(np.stack([w, -z, y, -x]), ("1", "e1^e2", "e1^e3", "e2^e3"))

@@ -27,17 +27,16 @@ import numpy as np
 from cgalab import cga
 from cgalab.algebra import MultiVector
 from cgalab.algebra.exponential import exp as mv_exp
+from cgalab.algebra.numeric import is_symbolic
 from cgalab.clu.values import (
     Colour,
     Mode,
     OperandError,
     describe,
     integer,
-    is_traced_number,
     multivector,
     scalar,
     simplify,
-    traced,
 )
 
 COLOURS = {
@@ -87,7 +86,7 @@ def _numbers(args: tuple[Any, ...], name: str) -> list[float]:
 
 def _vec(*args: Any) -> MultiVector:
     values = _numbers(args, "VecN3")
-    return cga.point(np.array(values, dtype=object if any(is_traced_number(v) for v in values) else float))
+    return cga.point(np.array(values, dtype=object if any(is_symbolic(v) for v in values) else float))
 
 
 def _sphere(*args: Any) -> MultiVector:
@@ -96,11 +95,11 @@ def _sphere(*args: Any) -> MultiVector:
         center = multivector(args[0], "SphereN3's centre")
         if not center.grades <= {1}:
             raise OperandError(f"SphereN3's centre must be a point, got {describe(center)}")
-        center = center if traced(center) else center / center["e0"]
+        center = center if is_symbolic(center.values) else center / center["e0"]
         r = scalar(args[1], "SphereN3's radius")
     else:
         x, y, z, r = _numbers(args, "SphereN3")
-        center = cga.point(np.array([x, y, z], dtype=object if any(is_traced_number(v) for v in (x, y, z)) else float))
+        center = cga.point(np.array([x, y, z], dtype=object if any(is_symbolic(v) for v in (x, y, z)) else float))
     return center - 0.5 * r * r * cga.einf
 
 
@@ -113,7 +112,7 @@ def _rotor(*args: Any) -> MultiVector:
 
 def _translator(*args: Any) -> MultiVector:
     values = _numbers(args, "TranslatorN3")
-    return cga.translator(np.array(values, dtype=object if any(is_traced_number(v) for v in values) else float))
+    return cga.translator(np.array(values, dtype=object if any(is_symbolic(v) for v in values) else float))
 
 
 def _dissect(which: int) -> Callable[[Any], MultiVector]:
@@ -122,7 +121,7 @@ def _dissect(which: int) -> Callable[[Any], MultiVector]:
     """
     def dissect(pair: Any) -> MultiVector:
         pair = _blade(multivector(pair, "the point pair"), 2, "Dissect takes the dual *Pp of a point pair")
-        return cga.dissect(-pair, "direct", strict=not traced(pair))[which]  # *Pp = -direct(Pp)
+        return cga.dissect(-pair, "direct", strict=not is_symbolic(pair.values))[which]  # *Pp = -direct(Pp)
 
     return dissect
 
@@ -130,7 +129,7 @@ def _dissect(which: int) -> Callable[[Any], MultiVector]:
 def _blade(x: MultiVector, grade: int, what: str) -> MultiVector:
     """The grade-``grade`` part of ``x``, where its other grades are rounding noise (a product V X ~V leaves some);
     else an :class:`OperandError`."""
-    if x.grades <= {grade} or traced(x):
+    if x.grades <= {grade} or is_symbolic(x.values):
         return x.grade(grade)
     part = x.grade(grade)
     rest = float((x - part).coefficient_norm())
@@ -140,7 +139,7 @@ def _blade(x: MultiVector, grade: int, what: str) -> MultiVector:
 
 
 def _abs(a: Any) -> Any:
-    if isinstance(a, float) or is_traced_number(a):
+    if isinstance(a, float) or is_symbolic(a):
         return abs(a)
     return simplify(abs(multivector(a, "abs")))
 
@@ -149,7 +148,7 @@ def _math(name: str, function: Callable[..., float], ufunc: Any) -> Callable[...
     """A function of numbers; on numbers that depend on the inputs (compiling), the NumPy ufunc (a graph node)."""
     def apply(*args: Any) -> Any:
         values = _numbers(args, name)
-        if any(is_traced_number(v) for v in values):
+        if any(is_symbolic(v) for v in values):
             return ufunc(*values)
         try:
             result = function(*values)
@@ -161,7 +160,7 @@ def _math(name: str, function: Callable[..., float], ufunc: Any) -> Callable[...
 
 
 def _exp(a: Any) -> Any:
-    if isinstance(a, float) or is_traced_number(a):
+    if isinstance(a, float) or is_symbolic(a):
         return _math("exp", math.exp, np.exp)(a)
     return simplify(mv_exp(multivector(a, "exp")))
 
@@ -202,7 +201,7 @@ FUNCTIONS: dict[str, Builtin] = {
     "acos": Builtin(_math("acos", math.acos, np.arccos), (1,)),
     "atan": Builtin(_math("atan", math.atan, np.arctan), (1,)),
     "atan2": Builtin(_math("atan2", math.atan2, np.arctan2), (2,)),
-    "Scalar": Builtin(lambda a: simplify(multivector(a, "Scalar").grade(0)) if not is_traced_number(a) else a, (1,)),
+    "Scalar": Builtin(lambda a: simplify(multivector(a, "Scalar").grade(0)) if not is_symbolic(a) else a, (1,)),
     "Grade": Builtin(_grade, (2,)),
     "Normalize": Builtin(_normalize, (1,)),
     "Color": Builtin(_colour, (3, 4)),

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.numeric import is_symbolic
 from cgalab.clu import builtins, syntax as s, values
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.limits import MAX_STEPS, TIME_LIMIT, Budget, HeldList, flat_size
@@ -81,7 +82,7 @@ class Interpreter:
         self.budget = budget or Budget(time_limit, max_steps)
         self.last: Any = None  # the node being run: where a RecursionError is reported
         self.inputs = {name: _input_value(name, value) for name, value in (inputs or {}).items()}
-        self.time = time if values.is_traced_number(time) else values.number(time, "Time")  # symbolic: compiling
+        self.time = time if is_symbolic(time) else values.number(time, "Time")  # symbolic: compiling
         self.variables: dict[str, Any] = {}
         self.macros: dict[str, tuple[Any, ...]] = {}
         self.frames: list[_Frame] = []
@@ -136,7 +137,7 @@ class Interpreter:
         if isinstance(node, s.If):
             if self.tracing:
                 condition = values.simplify(self._operand(node.condition))
-                if values.is_traced_number(condition):
+                if is_symbolic(condition):
                     return self._select(node, condition != 0)
                 return self.block(node.then if values.truth(condition) else node.otherwise)
             if self._truth(node.condition):
@@ -386,6 +387,6 @@ def _input_value(name: str, value: Any) -> Any:
             return values.number(value, f"input {name!r}")
         except values.OperandError as error:
             raise ScriptError(str(error)) from None
-    if isinstance(value, values.Colour) or hasattr(value, "algebra") or values.is_traced_number(value):
+    if isinstance(value, values.Colour) or hasattr(value, "algebra") or is_symbolic(value):
         return value
     raise ScriptError(f"input {name!r} must be a number, a multivector or an expression, got {type(value).__name__}")

@@ -9,16 +9,16 @@ side is a scalar), ``/`` division by a scalar or by an invertible multivector, u
 from __future__ import annotations
 
 import math
+import operator
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
-
 
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.algebra.numeric import as_float
+from cgalab.algebra.numeric import as_float, is_symbolic
 from cgalab.clu.limits import HeldList, HeldStr
-from cgalab.compiler.graph import Traced
 from cgalab.errors import CGAError
 
 
@@ -46,22 +46,13 @@ class OperandError(CGAError):
     """An operator met values it is not defined on (the interpreter adds the position)."""
 
 
-def is_traced_number(value: Any) -> bool:
-    """A number that depends on the inputs of a script being compiled (:func:`cgalab.clu.compile_script`)."""
-    return isinstance(value, Traced)
-
-
 def is_number(value: Any) -> bool:
-    return isinstance(value, float) or isinstance(value, Traced)
-
-
-def traced(value: MultiVector) -> bool:
-    """A multivector whose coefficients depend on the inputs of a script being compiled."""
-    return value.values.dtype == object
+    """A number: a float, or (compiling, :func:`cgalab.clu.compile_script`) one that depends on the inputs."""
+    return isinstance(value, float) or is_symbolic(value)
 
 
 def describe(value: Any) -> str:
-    if isinstance(value, Traced):
+    if is_symbolic(value):
         return "a number that depends on the inputs"
     if isinstance(value, bool):
         return "a boolean"
@@ -98,7 +89,7 @@ def integer(value: Any, what: str, low: int, high: int) -> int:
     """A whole number in ``low .. high`` (a grade, a list index) from a script value, or an :class:`OperandError`
     naming ``what`` and the value (also for inf and NaN)."""
     x = scalar(value, what)
-    if isinstance(x, Traced) or not (math.isfinite(x) and x.is_integer() and low <= x <= high):
+    if is_symbolic(x) or not (math.isfinite(x) and x.is_integer() and low <= x <= high):
         raise OperandError(f"{what} must be a whole number {low} .. {high}, got {as_text(x)}")
     return int(x)
 
@@ -107,13 +98,13 @@ def scalar(value: Any, what: str = "this operation") -> float:
     """A number, or a multivector that is a scalar (its scalar part), else an :class:`OperandError`."""
     if isinstance(value, bool):
         return float(value)
-    if isinstance(value, (float, Traced)):
+    if is_number(value):
         return value
-    if isinstance(value, MultiVector) and value.batch_shape == () and traced(value):
+    if isinstance(value, MultiVector) and value.batch_shape == () and is_symbolic(value.values):
         # compiling: the other grades cannot be checked for zero (the interpreted run checks them, and a sandwich
         # V X ~V leaves structurally present, numerically zero grades): the scalar part
         return as_float(value.scalar())
-    if isinstance(value, MultiVector) and value.batch_shape == () and not traced(value):
+    if isinstance(value, MultiVector) and value.batch_shape == () and not is_symbolic(value.values):
         rest = value - value.scalar()
         if rest.coefficient_norm() <= 1e-12 * max(1.0, float(value.coefficient_norm())):
             return float(value.scalar())
@@ -125,7 +116,7 @@ def multivector(value: Any, what: str) -> MultiVector:
         return value
     if isinstance(value, (float, bool)):
         return CGA.scalar(float(value))
-    if isinstance(value, Traced):
+    if is_symbolic(value):
         return CGA.scalar(value)
     raise OperandError(f"{what} needs a number or a multivector, got {describe(value)}")
 
@@ -133,7 +124,7 @@ def multivector(value: Any, what: str) -> MultiVector:
 def simplify(value: Any) -> Any:
     """A multivector that is a plain scalar becomes a float again (so that comparisons and printing are simple)."""
     if isinstance(value, MultiVector) and value.batch_shape == () and value.grades <= {0}:
-        return as_float(value.scalar()) if traced(value) else float(value.scalar())
+        return as_float(value.scalar()) if is_symbolic(value.values) else float(value.scalar())
     return value
 
 
@@ -141,69 +132,108 @@ def _numbers(a: Any, b: Any) -> bool:
     return is_number(a) and is_number(b)
 
 
+def _short_circuit(op: str, a: Any, b: Any) -> Any:
+    raise AssertionError("short-circuit operators are evaluated by the interpreter")
+
+
+_COMPARISONS = {"==": operator.eq, "!=": operator.ne, "<": operator.lt, ">": operator.gt, "<=": operator.le,
+                ">=": operator.ge}
+
+
+def _compare(op: str, a: Any, b: Any) -> Any:
+    """1.0 or 0.0; compiling, a comparison node (for an if's select)."""
+    x, y = scalar(a, f"the comparison {op}"), scalar(b, f"the comparison {op}")
+    result = _COMPARISONS[op](x, y)
+    return result if is_symbolic(x) or is_symbolic(y) else float(result)
+
+
+def _modulo(op: str, a: Any, b: Any) -> Any:
+    x, y = scalar(a, "the modulo %"), scalar(b, "the modulo %")
+    if is_symbolic(y):
+        raise OperandError("% by a value that depends on the inputs cannot be compiled")
+    if y == 0:
+        raise OperandError("modulo by zero")
+    if not math.isfinite(y) or not (is_symbolic(x) or math.isfinite(x)):
+        raise OperandError(f"the modulo % needs finite numbers, got {as_text(x)} % {as_text(y)}")
+    if is_symbolic(x):
+        return x - y * np.floor(x / y)  # the same as below for either sign of x
+    return math.fmod(x, y) if x >= 0 else x - y * math.floor(x / y)
+
+
+def _power(op: str, a: Any, b: Any) -> Any:
+    x, y = scalar(a, "the power ^^"), scalar(b, "the power ^^")
+    if is_symbolic(x) or is_symbolic(y):
+        return x**y
+    try:
+        result = x**y
+    except (OverflowError, ZeroDivisionError):
+        raise OperandError(f"{x:g} ^^ {y:g} is not a finite number") from None
+    if isinstance(result, complex) or not math.isfinite(result):
+        raise OperandError(f"{x:g} ^^ {y:g} is not a finite real number")
+    return float(result)
+
+
+_ADDITIVE = {"+": operator.add, "-": operator.sub}
+
+
+def _add(op: str, a: Any, b: Any) -> Any:
+    """``+`` and ``-``: of numbers, of multivectors; ``+`` also joins two strings or two lists."""
+    if isinstance(a, (str, list)) or isinstance(b, (str, list)):
+        if op == "+" and (isinstance(a, str) and isinstance(b, str) or isinstance(a, list) and isinstance(b, list)):
+            return _concatenate(a, b)
+        raise OperandError(f"cannot {'add' if op == '+' else 'subtract'} {describe(a)} and {describe(b)}")
+    combine = _ADDITIVE[op]
+    if _numbers(a, b):
+        return combine(a, b)
+    x, y = multivector(a, f"the {op}"), multivector(b, f"the {op}")
+    return simplify(combine(x, y))
+
+
+#: the products: what an error calls each, and the multivector operator
+_PRODUCTS = {"*": ("the geometric product *", operator.mul), "^": ("the outer product ^", operator.xor)}
+
+
+def _product(op: str, a: Any, b: Any) -> Any:
+    """The geometric and the outer product; of two numbers, both are their product."""
+    if _numbers(a, b):
+        return a * b
+    what, product = _PRODUCTS[op]
+    return simplify(product(multivector(a, what), multivector(b, what)))
+
+
+def _divide(op: str, a: Any, b: Any) -> Any:
+    """Division by a number (a scalar multivector counts as one) or by an invertible multivector."""
+    if is_number(b) or (isinstance(b, MultiVector) and b.grades <= {0}):
+        divisor = scalar(b, "the division /")
+        if is_symbolic(divisor):
+            return a / divisor if is_number(a) else simplify(multivector(a, "the division /") * (1.0 / divisor))
+        if divisor == 0:
+            raise OperandError("division by zero")
+        return a / divisor if is_number(a) else simplify(multivector(a, "the division /") / divisor)
+    return simplify(multivector(a, "the division /") / multivector(b, "the division /"))
+
+
+def _inner(op: str, a: Any, b: Any) -> Any:
+    if is_number(a) or is_number(b):
+        multivector(a, "the inner product ."), multivector(b, "the inner product .")
+        return 0.0  # the Hestenes inner product is zero when either side is a scalar
+    return simplify(multivector(a, "the inner product .").hestenes_inner(multivector(b, "the inner product .")))
+
+
+#: the binary operators of CLUScript: operator -> function(op, a, b)
+BINARY: dict[str, Callable[[str, Any, Any], Any]] = {
+    "&&": _short_circuit, "||": _short_circuit,
+    "==": _compare, "!=": _compare, "<": _compare, ">": _compare, "<=": _compare, ">=": _compare,
+    "%": _modulo, "^^": _power, "+": _add, "-": _add, "*": _product, "^": _product, "/": _divide, ".": _inner,
+}
+
+
 def binary(op: str, a: Any, b: Any) -> Any:
-    """``a op b`` for the binary operators of CLUScript."""
-    if op in ("&&", "||"):
-        raise AssertionError("short-circuit operators are evaluated by the interpreter")
-    if op in ("==", "!=", "<", ">", "<=", ">="):
-        x, y = scalar(a, f"the comparison {op}"), scalar(b, f"the comparison {op}")
-        if isinstance(x, Traced) or isinstance(y, Traced):  # compiling: a comparison node, for an if's select
-            return {"==": x == y, "!=": x != y, "<": x < y, ">": x > y, "<=": x <= y, ">=": x >= y}[op]
-        return float({"==": x == y, "!=": x != y, "<": x < y, ">": x > y, "<=": x <= y, ">=": x >= y}[op])
-    if op == "%":
-        x, y = scalar(a, "the modulo %"), scalar(b, "the modulo %")
-        if isinstance(y, Traced):
-            raise OperandError("% by a value that depends on the inputs cannot be compiled")
-        if y == 0:
-            raise OperandError("modulo by zero")
-        if not math.isfinite(y) or not (isinstance(x, Traced) or math.isfinite(x)):
-            raise OperandError(f"the modulo % needs finite numbers, got {as_text(x)} % {as_text(y)}")
-        if isinstance(x, Traced):
-            return x - y * np.floor(x / y)  # the same as below for either sign of x
-        return math.fmod(x, y) if x >= 0 else x - y * math.floor(x / y)
-    if op == "^^":
-        x, y = scalar(a, "the power ^^"), scalar(b, "the power ^^")
-        if isinstance(x, Traced) or isinstance(y, Traced):
-            return x**y
-        try:
-            result = x**y
-        except (OverflowError, ZeroDivisionError):
-            raise OperandError(f"{x:g} ^^ {y:g} is not a finite number") from None
-        if isinstance(result, complex) or not math.isfinite(result):
-            raise OperandError(f"{x:g} ^^ {y:g} is not a finite real number")
-        return float(result)
-    if op == "+" or op == "-":
-        if isinstance(a, (str, list)) or isinstance(b, (str, list)):
-            if op == "+" and (isinstance(a, str) and isinstance(b, str) or isinstance(a, list) and isinstance(b, list)):
-                return _concatenate(a, b)
-            raise OperandError(f"cannot {'add' if op == '+' else 'subtract'} {describe(a)} and {describe(b)}")
-        if _numbers(a, b):
-            return a + b if op == "+" else a - b
-        x, y = multivector(a, f"the {op}"), multivector(b, f"the {op}")
-        return simplify(x + y if op == "+" else x - y)
-    if op == "*":
-        if _numbers(a, b):
-            return a * b
-        return simplify(multivector(a, "the geometric product *") * multivector(b, "the geometric product *"))
-    if op == "/":
-        if is_number(b) or (isinstance(b, MultiVector) and b.grades <= {0}):
-            divisor = scalar(b, "the division /")
-            if isinstance(divisor, Traced):
-                return a / divisor if is_number(a) else simplify(multivector(a, "the division /") * (1.0 / divisor))
-            if divisor == 0:
-                raise OperandError("division by zero")
-            return a / divisor if is_number(a) else simplify(multivector(a, "the division /") / divisor)
-        return simplify(multivector(a, "the division /") / multivector(b, "the division /"))
-    if op == "^":
-        if _numbers(a, b):
-            return a * b  # the outer product of scalars is their product
-        return simplify(multivector(a, "the outer product ^") ^ multivector(b, "the outer product ^"))
-    if op == ".":
-        if is_number(a) or is_number(b):
-            multivector(a, "the inner product ."), multivector(b, "the inner product .")
-            return 0.0  # the Hestenes inner product is zero when either side is a scalar
-        return simplify(multivector(a, "the inner product .").hestenes_inner(multivector(b, "the inner product .")))
-    raise OperandError(f"unknown operator {op!r}")
+    """``a op b`` for the binary operators of CLUScript (:data:`BINARY`)."""
+    function = BINARY.get(op)
+    if function is None:
+        raise OperandError(f"unknown operator {op!r}")
+    return function(op, a, b)
 
 
 def _concatenate(a: Any, b: Any) -> Any:
@@ -216,28 +246,43 @@ def _concatenate(a: Any, b: Any) -> Any:
     return joined
 
 
+def _negate(a: Any) -> Any:
+    return -a if is_number(a) else -multivector(a, "the negation -")
+
+
+def _plus(a: Any) -> Any:
+    multivector(a, "the sign +")
+    return a
+
+
+def _dual(a: Any) -> Any:
+    return simplify(multivector(a, "the dual *").dual())
+
+
+def _reverse(a: Any) -> Any:
+    return a if is_number(a) else multivector(a, "the reverse ~").reverse()
+
+
+def _invert(a: Any) -> Any:
+    if is_symbolic(a):
+        return 1.0 / a
+    if isinstance(a, float):
+        if a == 0:
+            raise OperandError("the inverse of zero")
+        return 1.0 / a
+    return simplify(multivector(a, "the inverse !").inverse())
+
+
+#: the prefix operators: operator -> function(a)
+UNARY: dict[str, Callable[[Any], Any]] = {"-": _negate, "+": _plus, "*": _dual, "~": _reverse, "!": _invert}
+
+
 def unary(op: str, a: Any) -> Any:
-    """``op a`` for the prefix operators."""
-    if op == "-":
-        if is_number(a):
-            return -a
-        return -multivector(a, "the negation -")
-    if op == "+":
-        multivector(a, "the sign +")
-        return a
-    if op == "*":
-        return simplify(multivector(a, "the dual *").dual())
-    if op == "~":
-        return a if is_number(a) else multivector(a, "the reverse ~").reverse()
-    if op == "!":
-        if isinstance(a, Traced):
-            return 1.0 / a
-        if isinstance(a, float):
-            if a == 0:
-                raise OperandError("the inverse of zero")
-            return 1.0 / a
-        return simplify(multivector(a, "the inverse !").inverse())
-    raise OperandError(f"unknown operator {op!r}")
+    """``op a`` for the prefix operators (:data:`UNARY`)."""
+    function = UNARY.get(op)
+    if function is None:
+        raise OperandError(f"unknown operator {op!r}")
+    return function(a)
 
 
 def truth(value: Any) -> bool:
@@ -297,7 +342,7 @@ def as_text(value: Any, budget: Any = None) -> str:
 def _atom_text(value: Any) -> str:
     if isinstance(value, bool):
         return str(int(value))
-    if isinstance(value, Traced) or (isinstance(value, MultiVector) and traced(value)):
+    if is_symbolic(value) or (isinstance(value, MultiVector) and is_symbolic(value.values)):
         return "(depends on the inputs)"
     if isinstance(value, float):
         return f"{value:.6g}" if value != 0 else "0"

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.numeric import Symbolic
 from cgalab.errors import CGAError
 
 
@@ -289,8 +290,9 @@ class Builder:
         return None
 
 
-class Traced:
-    """A scalar node of a graph being traced; arithmetic and NumPy functions on it record new nodes."""
+class Traced(Symbolic):
+    """A scalar node of a graph being traced; arithmetic and NumPy functions on it record new nodes (a
+    :class:`~cgalab.algebra.numeric.Symbolic`, which is how the engine knows a traced value)."""
 
     __slots__ = ("builder", "index")
 

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra.multivector import TYPE_OBSERVER, MultiVector
+from cgalab.algebra.numeric import is_symbolic, unchecked
 from cgalab.compiler.graph import Builder, Graph, Leaf, Traced, TracingError, check_leaf_name, is_kernel_name
 from cgalab.errors import CGAError
 
@@ -138,12 +139,12 @@ def trace(fn: Callable[..., Any], inputs: Mapping[str, Any], name: str | None = 
     seen: dict[tuple[str, ...], MultiVector] = {}
 
     def observe(mv: MultiVector) -> None:
-        if mv.values.dtype == object:
+        if is_symbolic(mv.values):
             seen.setdefault(mv.type.names, mv)
 
     token = TYPE_OBSERVER.set(observe)
     try:
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), unchecked():  # the checks on values are the interpreted run's
             result = fn(**arguments)
     finally:
         TYPE_OBSERVER.reset(token)
