@@ -195,3 +195,27 @@ def test_idle_and_half_sent_connections_time_out_and_free_their_thread(server, s
         time.sleep(0.02)
     assert handler_threads() <= before
     still_answers(server)
+
+
+def test_a_request_sent_a_byte_at_a_time_is_cut_at_its_deadline(server):
+    # slowloris: every byte comes well within the socket timeout, the whole request never does (0.5 s)
+    before = handler_threads()
+    data = request(server, body=b'{"source": "?a = 1;"}')
+    with socket.create_connection(("127.0.0.1", server.port)) as connection:
+        started = time.perf_counter()
+        try:
+            for k in range(len(data)):
+                connection.sendall(data[k:k + 1])
+                time.sleep(0.05)
+                if time.perf_counter() - started > 3:
+                    break
+        except OSError:  # the server has closed it
+            pass
+        received, _ = closed_within(connection, 3.0)
+    assert time.perf_counter() - started < 3.0
+    assert received == b"" or received.startswith(b"HTTP/1.1 408")
+    deadline = time.perf_counter() + 2
+    while handler_threads() > before and time.perf_counter() < deadline:
+        time.sleep(0.02)
+    assert handler_threads() <= before
+    still_answers(server)

@@ -24,7 +24,8 @@ bodies): ``source`` a string (required; valid Unicode, it is stored as UTF-8), `
 numbers and ``time`` a finite number (both optional). Every failure, of the request or of the server, is
 answered, never a dropped connection: a 4xx or 500 status with ``{"error": {"message"}}``, and the connection
 then closes (:class:`RequestError`). A connection that stays idle, or sends half a request, for
-``request_timeout`` seconds is closed (408 where a body was on its way), so that it holds no thread.
+``request_timeout`` seconds is closed (408 where a body was on its way), so that it holds no thread; the time
+counts for the whole request, so a client that sends a byte now and then is cut off too.
 
 The save checks the whole body first, then replaces the file atomically with :func:`cgalab.files.write_atomic`
 (a temporary file in the same folder, fsync, ``os.replace``): a reader, or a crash at any instant, sees the old
@@ -37,6 +38,7 @@ naming the path; the file is then left as it was. The server's ``source`` change
 from __future__ import annotations
 
 import functools
+import io
 import json
 import math
 import pathlib
@@ -327,6 +329,24 @@ POST_ROUTES: dict[str, Callable[[ViewerServer, ScriptRequest], dict[str, Any]]] 
     "/api/run": _run, "/api/kernel": _kernel, "/api/save": _save}
 
 
+class _DeadlineReader(io.RawIOBase):
+    """The socket as the handler reads it: each receive waits at most until the handler's ``deadline``, and
+    past it raises TimeoutError (which http.server answers by closing the connection, and a body read by 408)."""
+
+    def __init__(self, connection: socket.socket, handler: _Handler):
+        self.connection, self.handler = connection, handler
+
+    def readable(self) -> bool:
+        return True
+
+    def readinto(self, buffer: Any) -> int:
+        remaining = self.handler.deadline - time.monotonic()
+        if remaining <= 0:
+            raise TimeoutError("the request took too long to arrive")
+        self.connection.settimeout(remaining)
+        return self.connection.recv_into(buffer)
+
+
 class _Handler(BaseHTTPRequestHandler):
     server: ViewerServer
     protocol_version = "HTTP/1.1"
@@ -338,7 +358,15 @@ class _Handler(BaseHTTPRequestHandler):
         self.timeout = self.server.request_timeout  # the socket's timeout: idle and half-sent requests end
         self._responded = False  # per request: whether its answer has begun
         self._failed = False  # per connection: whether it ends in an error answer
+        self.deadline = time.monotonic() + self.timeout
         super().setup()
+        self.rfile = io.BufferedReader(_DeadlineReader(self.connection, self), 1 << 16)
+
+    def handle_one_request(self) -> None:
+        """One request, which must arrive whole (request line, headers, body) within ``request_timeout`` of
+        when the server began to wait for it: a client sending a byte now and then cannot hold the thread."""
+        self.deadline = time.monotonic() + self.timeout
+        super().handle_one_request()
 
     def finish(self) -> None:
         super().finish()
@@ -446,12 +474,9 @@ class _Handler(BaseHTTPRequestHandler):
         return self._read(int(text))
 
     def _read(self, length: int) -> bytes:
-        """``length`` bytes of body, within ``request_timeout`` in all (TimeoutError otherwise)."""
-        deadline = time.monotonic() + self.timeout
+        """``length`` bytes of body, by the request's deadline (TimeoutError otherwise: :class:`_DeadlineReader`)."""
         chunks, left = [], length
         while left:
-            if time.monotonic() > deadline:
-                raise TimeoutError("the body is too slow")
             chunk = self.rfile.read1(min(left, 1 << 16))
             if not chunk:
                 raise RequestError(HTTPStatus.BAD_REQUEST, f"the body ended after {length - left} of {length} bytes")
