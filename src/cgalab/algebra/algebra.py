@@ -15,17 +15,15 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable, Mapping, Sequence
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from cgalab.algebra import tables
 from cgalab.algebra.bladeset import BladeSet
 from cgalab.algebra.kernels import BilinearKernel, SandwichKernel, build_bilinear, build_sandwich
+from cgalab.algebra.multivector import MultiVector
 from cgalab.errors import CGAError, NotInvertibleError, UnknownBladeError
-
-if TYPE_CHECKING:
-    from cgalab.algebra.multivector import MultiVector
 
 PRODUCTS = (
     "geometric",
@@ -278,8 +276,6 @@ class Algebra:
         or ``alg.multivector(e1=2, e0=1)``. Coefficients may be NumPy arrays (a batch; the last axis of
         ``values`` runs over ``blades``).
         """
-        from cgalab.algebra.multivector import MultiVector
-
         if isinstance(values, Mapping) or values is None:
             mapping = dict(values or {})
             mapping.update(coefficients)
@@ -292,14 +288,10 @@ class Algebra:
 
     def from_rows(self, rows: Any, blades: Iterable[str] | BladeSet) -> MultiVector:
         """A multivector from blade-first coefficient rows (see :meth:`MultiVector.from_rows`)."""
-        from cgalab.algebra.multivector import MultiVector
-
         return MultiVector.from_rows(self, rows, blades)
 
     def from_dense(self, array: Any) -> MultiVector:
         """A multivector from an array of shape (..., 2**n) in the dense blade order (CONVENTIONS.md)."""
-        from cgalab.algebra.multivector import MultiVector
-
         return MultiVector.from_dense(self, array)
 
     def scalar(self, value: Any) -> MultiVector:

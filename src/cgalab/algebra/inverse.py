@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from cgalab.algebra.multivector import per_blade
+from cgalab.algebra.kernels import per_blade
 from cgalab.algebra.numeric import checks_apply, is_symbolic
 from cgalab.errors import NotInvertibleError, batch_entries
 

@@ -219,6 +219,11 @@ class Evaluator:
         return run_rows_in_place(self.source.rows_function(self.tensor), self.n_out, a, b)
 
 
+def per_blade(vector: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """A per-blade vector (k,) shaped to broadcast against (k, *batch) coefficients."""
+    return vector.reshape(vector.shape + (1,) * (values.ndim - 1))
+
+
 def lift(values: np.ndarray, batch_ndim: int) -> np.ndarray:
     """(k, *batch) padded on the left of the batch to ``batch_ndim`` axes, for NumPy broadcasting."""
     extra = batch_ndim - (values.ndim - 1)

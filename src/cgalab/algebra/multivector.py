@@ -17,15 +17,19 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
 from contextvars import ContextVar
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cgalab.algebra.algebra import Algebra
 from cgalab.algebra.bladeset import BladeSet
-from cgalab.algebra.kernels import broadcast_batch, lift
+from cgalab.algebra.exponential import exp as _exp, log as _log
+from cgalab.algebra.inverse import inverse as _inverse, versor_inverse as _versor_inverse
+from cgalab.algebra.kernels import broadcast_batch, lift, per_blade
 from cgalab.algebra.numeric import checks_apply, is_symbolic
 from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotInvertibleError
+
+if TYPE_CHECKING:
+    from cgalab.algebra.algebra import Algebra
 
 #: While the compiler traces an algorithm, a callback told of every multivector made (its types report).
 TYPE_OBSERVER: ContextVar[Callable[[MultiVector], None] | None] = ContextVar("cgalab_type_observer", default=None)
@@ -47,11 +51,6 @@ def to_rows(array: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     for start in range(0, len(flat), _BLOCK):
         target[:, start:start + _BLOCK] = flat[start:start + _BLOCK].T
     return out
-
-
-def per_blade(vector: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """A per-blade vector (k,) shaped to broadcast against (k, *batch) coefficients."""
-    return vector.reshape(vector.shape + (1,) * (values.ndim - 1))
 
 
 def as_coefficients(values: Any, copy: bool = False) -> np.ndarray:
@@ -487,27 +486,19 @@ class MultiVector:
 
     def inverse(self) -> MultiVector:
         """The inverse A^-1 with A A^-1 = 1, for every invertible element (see :mod:`cgalab.algebra.inverse`)."""
-        from cgalab.algebra.inverse import inverse
-
-        return inverse(self)
+        return _inverse(self)
 
     def versor_inverse(self) -> MultiVector:
         """~A / <A ~A>_0: the inverse of a versor (a product of invertible vectors), keeping the type."""
-        from cgalab.algebra.inverse import versor_inverse
-
-        return versor_inverse(self)
+        return _versor_inverse(self)
 
     def exp(self) -> MultiVector:
         """exp of a bivector (plus scalar), in closed form (see :mod:`cgalab.algebra.exponential`)."""
-        from cgalab.algebra.exponential import exp
-
-        return exp(self)
+        return _exp(self)
 
     def log(self) -> MultiVector:
         """Bivector B with exp(B) = A, for a rotor or motor A (see :mod:`cgalab.algebra.exponential`)."""
-        from cgalab.algebra.exponential import log
-
-        return log(self)
+        return _log(self)
 
     # ------------------------------------------------------------------ comparison and printing
     def isclose(self, other: Any, rtol: float = 1e-9, atol: float = 1e-12) -> Any:
