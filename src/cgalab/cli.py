@@ -99,7 +99,7 @@ def _kernel_of(file: str, function: str | None):
 
     from cgalab.compiler import CompiledFunction
     from cgalab.compiler.graph import is_kernel_name
-    from cgalab.errors import CGAError
+    from cgalab.errors import ParameterError
 
     if file in BUILTIN_KERNELS:
         from cgalab.kinematics import arm7
@@ -115,12 +115,12 @@ def _kernel_of(file: str, function: str | None):
     kernels = {k: v for k, v in namespace.items() if isinstance(v, CompiledFunction)}
     if function is not None:
         if function not in kernels:
-            raise CGAError(f"{file} has no compiled function {function!r} (it has: {sorted(kernels)})")
+            raise ParameterError(f"{file} has no compiled function {function!r} (it has: {sorted(kernels)})")
         return kernels[function]
     if len(kernels) == 1:
         return next(iter(kernels.values()))
-    raise CGAError(f"{file} defines {len(kernels)} compiled functions {sorted(kernels)}: choose one with "
-                   "--function" if kernels else f"{file} defines no function made with cgalab.compile")
+    raise ParameterError(f"{file} defines {len(kernels)} compiled functions {sorted(kernels)}: choose one with "
+                         "--function" if kernels else f"{file} defines no function made with cgalab.compile")
 
 
 def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool) -> int:

@@ -23,7 +23,7 @@ from cgalab.algebra import tables
 from cgalab.algebra.bladeset import BladeSet
 from cgalab.algebra.kernels import BilinearKernel, SandwichKernel, build_bilinear, build_sandwich
 from cgalab.algebra.multivector import MultiVector
-from cgalab.errors import CGAError, NotInvertibleError, UnknownBladeError
+from cgalab.errors import BatchShapeError, NotInvertibleError, OperandTypeError, ParameterError, UnknownBladeError
 
 PRODUCTS = (
     "geometric",
@@ -72,23 +72,23 @@ class Algebra:
         name: str | None = None,
     ):
         if min(p, q, r) < 0 or p + q + r == 0:
-            raise CGAError(f"signature ({p}, {q}, {r}) must be non-negative with at least one vector")
+            raise ParameterError(f"signature ({p}, {q}, {r}) must be non-negative with at least one vector")
         n = p + q + r
         if n > 8:
-            raise CGAError(f"an algebra of {n} dimensions has {2**n} blades; cgalab supports up to 8 dimensions")
+            raise ParameterError(f"an algebra of {n} dimensions has {2**n} blades; cgalab supports up to 8 dimensions")
         self.signature = (p, q, r)
         self.dimension = n
         self.name = name or f"Cl({p},{q},{r})"
         self.vector_names: tuple[str, ...] = tuple(names) if names is not None else tuple(f"e{i + 1}" for i in range(n))
         if len(self.vector_names) != n or len(set(self.vector_names)) != n:
-            raise CGAError(f"need {n} distinct vector names, got {self.vector_names}")
+            raise ParameterError(f"need {n} distinct vector names, got {self.vector_names}")
         for vname in self.vector_names:
             if not vname.isidentifier() or "^" in vname:
-                raise CGAError(f"vector name {vname!r} must be a Python identifier")
+                raise ParameterError(f"vector name {vname!r} must be a Python identifier")
         self.squares = (1.0,) * p + (-1.0,) * q + (0.0,) * r
         self.basis = np.eye(n) if basis is None else np.array(basis, dtype=float)
         if self.basis.shape != (n, n) or abs(np.linalg.det(self.basis)) < 1e-12:
-            raise CGAError(f"basis must be an invertible {n}x{n} matrix, got shape {self.basis.shape}")
+            raise BatchShapeError(f"basis must be an invertible {n}x{n} matrix, got shape {self.basis.shape}")
         self.masks: tuple[int, ...] = tuple(
             sum(1 << i for i in combo) for grade in range(n + 1) for combo in itertools.combinations(range(n), grade)
         )
@@ -111,7 +111,7 @@ class Algebra:
         einf . e0 = -1 (eq. 2.16). ``Algebra.conformal(3)`` is :data:`cgalab.algebra.CGA`.
         """
         if base < 1:
-            raise CGAError(f"the conformal model needs a base space of dimension >= 1, got {base}")
+            raise ParameterError(f"the conformal model needs a base space of dimension >= 1, got {base}")
         n = base + 2
         basis = np.eye(n)
         basis[base, base:] = (1.0, 1.0)  # einf = e+ + e-
@@ -205,7 +205,7 @@ class Algebra:
         if found is not None:
             return found
         if product not in PRODUCTS:
-            raise CGAError(f"unknown product {product!r}; known: {', '.join(PRODUCTS)}")
+            raise ParameterError(f"unknown product {product!r}; known: {', '.join(PRODUCTS)}")
         if product == "geometric":
             found = tables.geometric_product(self.squares, self.basis, self.masks)
         elif product == "outer":
@@ -281,9 +281,9 @@ class Algebra:
             mapping.update(coefficients)
             return MultiVector.from_mapping(self, mapping)
         if coefficients:
-            raise CGAError("pass coefficients either as values with blades, or by name, not both")
+            raise OperandTypeError("pass coefficients either as values with blades, or by name, not both")
         if blades is None:
-            raise CGAError("multivector(values) needs the blades the values belong to (or use from_dense)")
+            raise OperandTypeError("multivector(values) needs the blades the values belong to (or use from_dense)")
         return MultiVector.from_blades(self, values, blades)
 
     def from_rows(self, rows: Any, blades: Iterable[str] | BladeSet) -> MultiVector:

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cgalab.algebra.numeric import as_float, is_symbolic, where
-from cgalab.errors import CGAError, GradeError, NotInvertibleError
+from cgalab.errors import CGAError, DegenerateError, GradeError, ImaginaryError, NotInvertibleError, NotSupportedError
 
 if TYPE_CHECKING:
     from cgalab.algebra.multivector import MultiVector
@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 
 def _require_numeric(a: MultiVector, what: str) -> None:
     if is_symbolic(a.values):
-        raise CGAError(f"{what} needs numeric coefficients; symbolic exp/log are handled by the compiler")
+        raise NotSupportedError(f"{what} needs numeric coefficients; symbolic exp/log are handled by the compiler")
 
 
 def _scalar(x: MultiVector):
@@ -221,10 +221,10 @@ def _split_unit_bivector(b: MultiVector) -> tuple[MultiVector, MultiVector]:
     # a translation with a tiny rotation has tiny lambdas that are still well apart.
     spread = 1e-12 * np.maximum(s * s, np.abs(w2))
     if np.any(~simple & (disc < -spread)):
-        raise CGAError("this bivector has no real decomposition into commuting blades; log is not defined here")
+        raise ImaginaryError("this bivector has no real decomposition into commuting blades; log is not defined here")
     if np.any(~simple & (np.abs(disc) <= spread)):
-        raise CGAError("the bivector part has two commuting blades of equal square (e.g. an isoclinic double "
-                       "rotation); its logarithm is not unique")
+        raise DegenerateError("the bivector part has two commuting blades of equal square (e.g. an isoclinic double "
+                              "rotation); its logarithm is not unique")
     root = np.sqrt(np.maximum(disc, 0.0))
     lam1, lam2 = (s + root) / 2, (s - root) / 2
     with np.errstate(all="ignore"):

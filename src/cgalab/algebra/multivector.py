@@ -26,7 +26,16 @@ from cgalab.algebra.exponential import exp as _exp, log as _log
 from cgalab.algebra.inverse import inverse as _inverse, versor_inverse as _versor_inverse
 from cgalab.algebra.kernels import broadcast_batch, lift, per_blade
 from cgalab.algebra.numeric import checks_apply, is_symbolic
-from cgalab.errors import AlgebraMismatchError, BatchShapeError, CGAError, NotInvertibleError
+from cgalab.errors import (
+    AlgebraMismatchError,
+    BatchShapeError,
+    CGAError,
+    GradeError,
+    NotInvertibleError,
+    OperandTypeError,
+    ParameterError,
+    UnknownBladeError,
+)
 
 if TYPE_CHECKING:
     from cgalab.algebra.algebra import Algebra
@@ -61,7 +70,7 @@ def as_coefficients(values: Any, copy: bool = False) -> np.ndarray:
     if array.dtype.kind == "f" and array.dtype != np.float64:
         return array.astype(np.float64)
     if array.dtype.kind not in "fcO":
-        raise CGAError(f"coefficients must be numbers or objects with + - *, got dtype {array.dtype}")
+        raise OperandTypeError(f"coefficients must be numbers or objects with + - *, got dtype {array.dtype}")
     return array
 
 
@@ -103,7 +112,7 @@ class MultiVector:
             indices = [i for i, _ in parsed]
             signs = [s for _, s in parsed]
             if any(not 0 <= i < algebra.size for i in indices):
-                raise CGAError(f"blade indices must lie in 0..{algebra.size - 1}, got {indices}")
+                raise UnknownBladeError(f"blade indices must lie in 0..{algebra.size - 1}, got {indices}")
         if array.ndim == 0 or array.shape[-1] != len(indices):
             raise BatchShapeError(
                 f"coefficients of shape {array.shape} do not match {len(indices)} blades "
@@ -134,8 +143,8 @@ class MultiVector:
         array = as_coefficients(np.stack(np.broadcast_arrays(*rows)) if isinstance(rows, (list, tuple)) else rows)
         names = blades.names if isinstance(blades, BladeSet) else tuple(blades)
         if names != target.names or array.shape[:1] != (len(target),):
-            raise CGAError(f"from_rows needs {len(target)} rows on canonical blades in order {target.names}, "
-                           f"got {array.shape[0] if array.ndim else 0} rows on {names}")
+            raise ParameterError(f"from_rows needs {len(target)} rows on canonical blades in order {target.names}, "
+                                 f"got {array.shape[0] if array.ndim else 0} rows on {names}")
         return cls(algebra, target, array)
 
     @classmethod
@@ -187,11 +196,11 @@ class MultiVector:
         """
         if not isinstance(blade, str):
             if not self.batch_shape:
-                raise CGAError(
+                raise OperandTypeError(
                     f"index a single multivector by blade name (e.g. A['e1^einf']), not {blade!r}")
             key = blade if isinstance(blade, tuple) else (blade,)
             if any(k is Ellipsis for k in key) or len(key) > len(self.batch_shape):
-                raise CGAError(f"batch index {blade!r} must address the {len(self.batch_shape)} batch axes only")
+                raise BatchShapeError(f"batch index {blade!r} must address the {len(self.batch_shape)} batch axes only")
             return self._new(self.type, self.values[(slice(None),) + key])
         index, sign = self.algebra.parse_blade(blade)
         position = self.type.position(index)
@@ -238,7 +247,7 @@ class MultiVector:
         missing = [i for i in self.type.indices if i not in type]
         if missing:
             names = ", ".join(self.algebra.blade_names[i] for i in missing)
-            raise CGAError(f"cannot embed into {type}: it lacks the blades {names}")
+            raise GradeError(f"cannot embed into {type}: it lacks the blades {names}")
         values = np.zeros((len(type),) + self.batch_shape, dtype=self.values.dtype)
         values[[type.position(i) for i in self.type.indices]] = self.values
         return self._new(type, values)
@@ -260,7 +269,7 @@ class MultiVector:
             return None
         if hasattr(other, "__add__") and hasattr(other, "__mul__") and not isinstance(other, (str, bytes, list, tuple)):
             return None  # a symbolic scalar
-        raise CGAError(f"cannot {what} a multivector and a {type(other).__name__}")
+        raise OperandTypeError(f"cannot {what} a multivector and a {type(other).__name__}")
 
     def _as_multivector(self, scalar: Any) -> MultiVector:
         values = as_coefficients(scalar)
@@ -355,7 +364,8 @@ class MultiVector:
     def __pow__(self, exponent: int) -> MultiVector:
         """A**n by repeated squaring for integer n >= 0; A**-n is the inverse to the power n."""
         if not isinstance(exponent, (int, np.integer)) or isinstance(exponent, bool):
-            raise CGAError(f"multivector powers need an integer exponent, got {exponent!r}; use exp/log otherwise")
+            raise OperandTypeError(f"multivector powers need an integer exponent, got {exponent!r}; "
+                                   "use exp/log otherwise")
         base = self.inverse() if exponent < 0 else self
         exponent = abs(int(exponent))
         result = self._as_multivector(np.ones(self.batch_shape) if self.batch_shape else 1.0)
@@ -525,11 +535,11 @@ class MultiVector:
 
     def __float__(self) -> float:
         if self.batch_shape or any(i != 0 for i in self.type.indices):
-            raise CGAError(f"only an unbatched scalar converts to float, not {self._describe()}")
+            raise OperandTypeError(f"only an unbatched scalar converts to float, not {self._describe()}")
         return float(self.scalar())
 
     def __bool__(self) -> bool:
-        raise CGAError("the truth value of a multivector is ambiguous; compare with == or use isclose()")
+        raise OperandTypeError("the truth value of a multivector is ambiguous; compare with == or use isclose()")
 
     def _describe(self) -> str:
         batch = f" of batch shape {self.batch_shape}" if self.batch_shape else ""

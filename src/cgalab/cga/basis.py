@@ -9,7 +9,16 @@ import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.numeric import as_float, checks_apply
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
+from cgalab.errors import (
+    AlgebraMismatchError,
+    BatchShapeError,
+    CGAError,
+    DegenerateError,
+    GradeError,
+    OperandTypeError,
+    ParameterError,
+    batch_entries,
+)
 
 e1, e2, e3, einf, e0 = CGA.e1, CGA.e2, CGA.e3, CGA.einf, CGA.e0
 #: The pseudoscalar e1^e2^e3^einf^e0, I^2 = -1.
@@ -35,12 +44,12 @@ def coordinates(x: Any, name: str = "x", check_finite: bool = True) -> np.ndarra
     (:func:`~cgalab.algebra.numeric.as_float`); traced values pass unchecked.
     """
     if isinstance(x, MultiVector):
-        raise CGAError(f"{name} must be Euclidean coordinates of shape (..., 3), not a multivector; use down()")
+        raise OperandTypeError(f"{name} must be Euclidean coordinates of shape (..., 3), not a multivector; use down()")
     array = as_float(x, name)
     if array.ndim == 0 or array.shape[-1] != 3:
         raise BatchShapeError(f"{name} must have shape (..., 3) (Euclidean coordinates), got {array.shape}")
     if check_finite and checks_apply(array) and not np.all(np.isfinite(array)):
-        raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
+        raise ParameterError(f"{name} contains non-finite values (NaN or infinity)")
     return array
 
 
@@ -50,10 +59,10 @@ def scalars(x: Any, name: str) -> np.ndarray:
     Real numbers only, as :func:`coordinates`; traced values pass unchecked.
     """
     if isinstance(x, MultiVector):
-        raise CGAError(f"{name} must be a number or an array of numbers, not a multivector")
+        raise OperandTypeError(f"{name} must be a number or an array of numbers, not a multivector")
     array = as_float(x, name)
     if checks_apply(array) and not np.all(np.isfinite(array)):
-        raise CGAError(f"{name} contains non-finite values (NaN or infinity)")
+        raise ParameterError(f"{name} contains non-finite values (NaN or infinity)")
     return array
 
 
@@ -116,7 +125,7 @@ def restrict(x: MultiVector, blades: tuple[str, ...], what: str, tolerance: floa
         return kept
     rest = x - kept
     if np.any(rest.coefficient_norm() > tolerance * np.maximum(x.coefficient_norm(), 1e-300)):
-        raise CGAError(f"{what}: expected only the blades {', '.join(blades)}")
+        raise GradeError(f"{what}: expected only the blades {', '.join(blades)}")
     return kept
 
 
@@ -133,9 +142,9 @@ def undual(x: MultiVector) -> MultiVector:
 def require_cga(x: Any, name: str) -> MultiVector:
     """Check that ``x`` is a multivector of the conformal algebra with real (or traced) coefficients."""
     if not isinstance(x, MultiVector):
-        raise CGAError(f"{name} must be a CGA multivector, got {type(x).__name__}")
+        raise OperandTypeError(f"{name} must be a CGA multivector, got {type(x).__name__}")
     if x.algebra is not CGA:
-        raise CGAError(f"{name} belongs to {x.algebra.name}; cgalab.cga works in the conformal algebra CGA")
+        raise AlgebraMismatchError(f"{name} belongs to {x.algebra.name}; cgalab.cga works in the conformal algebra CGA")
     if x.values.dtype.kind == "c":
         raise ParameterError(f"{name} has complex coefficients; cgalab.cga works with real multivectors")
     return x

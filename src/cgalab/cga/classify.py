@@ -28,7 +28,7 @@ from cgalab.algebra import MultiVector
 from cgalab.algebra.numeric import as_float, divide, is_symbolic, isfinite, mask_nan, norm, where
 from cgalab.cga import batch
 from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, parameter, require_cga
-from cgalab.errors import CGAError, DegenerateError, ImaginaryError, batch_entries
+from cgalab.errors import DegenerateError, GradeError, ImaginaryError, ParameterError, batch_entries
 
 KINDS = ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point", "tangent", "direction", "none")
 
@@ -230,7 +230,7 @@ def parameters(x: MultiVector, kind: str, grade: int, representation: str = "sta
     The parameters are those of ``classify(x, representation)`` for blades of that kind (up to rounding).
     """
     if kind not in _FAMILY or representation not in ("standard", "direct"):
-        raise CGAError(f"parameters: unknown kind {kind!r} or representation {representation!r}")
+        raise ParameterError(f"parameters: unknown kind {kind!r} or representation {representation!r}")
     k = 5 - grade if representation == "standard" else grade
     m = _measures(x.grade(grade), k, representation == "standard")
     family = _FAMILY[kind]
@@ -269,7 +269,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
     """
     x = require_cga(x, "classify's argument")
     if representation not in ("standard", "direct"):
-        raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
+        raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
     tolerance = parameter(tolerance, "tolerance", 0.0)
     batch_shape = x.batch_shape
     size = _size(x)
@@ -277,7 +277,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
         g for g in sorted(x.grades) if np.any(_size(x.grade(g)) > tolerance * size)]
     if len(present) != 1:
         if batch_shape and len(present) > 1:
-            raise CGAError(f"classify a batch of one grade at a time; this one mixes grades {present}")
+            raise GradeError(f"classify a batch of one grade at a time; this one mixes grades {present}")
         return _nothing(batch_shape, representation, present[0] if present else 0)
     grade = present[0]
     k = 5 - grade if representation == "standard" else grade
@@ -370,10 +370,10 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
 
     pp = require_cga(point_pair, "point_pair")
     if representation not in ("standard", "direct"):
-        raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
+        raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
     wanted = 3 if representation == "standard" else 2
     if not pp.grades <= {wanted}:
-        raise CGAError(f"a {representation} point pair has grade {wanted}, got grades {sorted(pp.grades)}")
+        raise GradeError(f"a {representation} point pair has grade {wanted}, got grades {sorted(pp.grades)}")
     if is_symbolic(pp.values):
         first, second, real = _pair_points(pp.undual() if representation == "standard" else pp)
     else:

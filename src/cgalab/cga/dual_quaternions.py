@@ -18,7 +18,7 @@ from cgalab.algebra.numeric import as_float
 from cgalab.cga.basis import LINE, coefficients, coordinates, einf, require_cga, restrict, scalars
 from cgalab.cga.quaternions import _QUATERNION, from_matrix, quaternion, rotation_norm2, to_matrix
 from cgalab.cga.versors import translator
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, DegenerateError, ParameterError
 
 #: The dual unit eps = e1^e2^e3^einf, eps^2 = 0 (Table 3.4).
 EPSILON = CGA.blade("e1^e2^e3^einf")
@@ -44,7 +44,7 @@ def from_dual_quaternion(dq: Any) -> MultiVector:
     if dq.ndim == 0 or dq.shape[-1] != 8:
         raise BatchShapeError(f"dual quaternions have shape (..., 8) as (q_r, q_d), got {dq.shape}")
     if not np.all(np.isfinite(dq)):
-        raise CGAError("dual quaternion contains non-finite values")
+        raise ParameterError("dual quaternion contains non-finite values")
     return CGA.multivector(np.concatenate([dq[..., :4], -dq[..., 4:]], axis=-1), blades=_MOTOR)
 
 
@@ -68,7 +68,7 @@ def from_matrix4(h: Any) -> MultiVector:
     if h.shape[-2:] != (4, 4):
         raise BatchShapeError(f"homogeneous matrices have shape (..., 4, 4), got {h.shape}")
     if not np.allclose(h[..., 3, :], [0, 0, 0, 1]):
-        raise CGAError("from_matrix4 needs rigid-motion matrices with last row (0, 0, 0, 1)")
+        raise ParameterError("from_matrix4 needs rigid-motion matrices with last row (0, 0, 0, 1)")
     return translator(h[..., :3, 3]) * from_matrix(h[..., :3, :3])
 
 
@@ -80,7 +80,7 @@ def plucker(line: MultiVector, representation: str = "direct") -> np.ndarray:
     """
     line = require_cga(line, "line")
     if representation not in ("standard", "direct"):
-        raise CGAError(f"representation must be 'standard' or 'direct', got {representation!r}")
+        raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
     standard = line.dual() if representation == "direct" else line
     standard = restrict(standard, LINE, "not a line")
     b = coefficients(standard, ("e1^e2", "e1^e3", "e2^e3"))
@@ -99,6 +99,6 @@ def line_from_plucker(coordinates6: Any) -> MultiVector:
     if np.any(length == 0):
         raise DegenerateError("Pluecker coordinates need a non-zero direction u")
     if np.any(np.abs(np.einsum("...i,...i->...", u, m)) > 1e-9 * length * np.maximum(np.linalg.norm(m, axis=-1), 1)):
-        raise CGAError("Pluecker coordinates must satisfy u . m = 0 (the Klein quadric)")
+        raise ParameterError("Pluecker coordinates must satisfy u . m = 0 (the Klein quadric)")
     euclidean = CGA.multivector(np.stack([u[..., 2], -u[..., 1], u[..., 0]], axis=-1), blades=LINE[:3])
     return euclidean + (CGA.multivector(m, blades=("e1", "e2", "e3")) ^ einf)

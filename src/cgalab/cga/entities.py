@@ -43,7 +43,7 @@ from cgalab.cga.basis import (
     restrict,
     scalars,
 )
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, GradeError, OperandTypeError, ParameterError
 
 PointLike = Any  # (..., 3) coordinates or a conformal point
 
@@ -68,7 +68,7 @@ def _conformal_point(x: Any, name: str) -> MultiVector:
     rows[3] *= 0.5
     rows[4] = 1.0
     if checks_apply(x) and not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
-        raise CGAError(f"{name} contains non-finite values (NaN or infinity) or coordinates too large to square")
+        raise ParameterError(f"{name} contains non-finite values (NaN or infinity) or coordinates too large to square")
     return CGA.from_rows(rows, VECTOR)
 
 
@@ -85,7 +85,8 @@ def down(p: MultiVector, *, backend: str = "auto") -> np.ndarray:
         return _located(p)[0]
     x, weight, size = batch.run(_located, "down", {"p": p}, backend)
     if np.any(np.abs(weight) <= TOLERANCE * size):
-        raise CGAError("down() needs a finite point: this vector has no e0 part (a plane or the point at infinity)")
+        raise DegenerateError("down() needs a finite point: this vector has no e0 part (a plane or the point at "
+                              "infinity)")
     return x
 
 
@@ -101,7 +102,7 @@ def as_point(p: PointLike, name: str = "point") -> MultiVector:
     if isinstance(p, MultiVector):
         p = require_cga(p, name)
         if not p.grades <= {1}:
-            raise CGAError(f"{name} must be a point (a CGA vector) or coordinates, got grades {sorted(p.grades)}")
+            raise GradeError(f"{name} must be a point (a CGA vector) or coordinates, got grades {sorted(p.grades)}")
         return p
     return _conformal_point(p, name)
 
@@ -124,11 +125,11 @@ def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None)
     -0.5einf + e0
     """
     if (radius is None) == (radius_squared is None):
-        raise CGAError("give exactly one of radius and radius_squared")
+        raise OperandTypeError("give exactly one of radius and radius_squared")
     if radius is not None:
         r = scalars(radius, "radius")
         if np.any(r < 0):
-            raise CGAError("radius must be >= 0; use radius_squared < 0 for an imaginary sphere")
+            raise ParameterError("radius must be >= 0; use radius_squared < 0 for an imaginary sphere")
         r2 = r * r
     else:
         r2 = scalars(radius_squared, "radius_squared")

@@ -17,7 +17,7 @@ from cgalab.algebra import MultiVector
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import TOLERANCE, VECTOR, einf, euclidean_part, parameter, require_cga, restrict
 from cgalab.cga.entities import as_point
-from cgalab.errors import CGAError
+from cgalab.errors import CGAError, DegenerateError, GradeError, ParameterError
 
 
 def _inner(a: MultiVector, b: MultiVector) -> np.ndarray:
@@ -29,7 +29,7 @@ def normalize_round(s: MultiVector, name: str = "sphere") -> MultiVector:
     s = restrict(require_cga(s, name), VECTOR, f"{name} must be a vector (a point or a sphere)")
     weight = -_inner(s, einf)
     if np.any(np.abs(weight) <= TOLERANCE * s.coefficient_norm()):
-        raise CGAError(f"{name} has no e0 part: it is a plane (or einf), not a point or sphere")
+        raise DegenerateError(f"{name} has no e0 part: it is a plane (or einf), not a point or sphere")
     return s / weight
 
 
@@ -38,7 +38,7 @@ def normalize_plane(p: MultiVector, name: str = "plane") -> MultiVector:
     p = restrict(require_cga(p, name), VECTOR, f"{name} must be a plane vector n + d einf")
     length = np.linalg.norm(euclidean_part(p), axis=-1)
     if np.any(np.abs(np.asarray(p["e0"])) > TOLERANCE * np.maximum(length, 1e-300)) or np.any(length == 0):
-        raise CGAError(f"{name} is not a plane n + d einf (it has an e0 part or no normal)")
+        raise ParameterError(f"{name} is not a plane n + d einf (it has an e0 part or no normal)")
     return p / length
 
 
@@ -89,9 +89,9 @@ def angle(o1: MultiVector, o2: MultiVector) -> Any:
     """
     a, b = require_cga(o1, "o1"), require_cga(o2, "o2")
     if a.grades != b.grades or len(a.grades) != 1:
-        raise CGAError("angle needs two blades of one grade (two lines or two planes in the same representation)")
+        raise GradeError("angle needs two blades of one grade (two lines or two planes in the same representation)")
     aa, bb, ab = _inner(a, a), _inner(b, b), _inner(a, b)
     if np.any(aa == 0) or np.any(bb == 0):
-        raise CGAError("angle: one of the objects has zero magnitude")
+        raise DegenerateError("angle: one of the objects has zero magnitude")
     cosine = ab / (np.sign(aa) * np.sqrt(np.abs(aa) * np.abs(bb)))
     return unwrap(np.arccos(np.clip(cosine, -1.0, 1.0)))

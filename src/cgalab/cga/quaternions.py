@@ -15,7 +15,7 @@ from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import to_rows
 from cgalab.algebra.numeric import as_float, checks_apply
 from cgalab.cga.basis import TOLERANCE, coefficients, euclidean_part, require_cga, restrict, scalars
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
+from cgalab.errors import BatchShapeError, DegenerateError, ParameterError, batch_entries
 
 #: Quaternion units (eq. 3.12): i = e3^e2, j = e1^e3, k = e2^e1.
 QUATERNION_UNITS = ("e3^e2", "e1^e3", "e2^e1")
@@ -54,7 +54,7 @@ def quaternion(wxyz: Any) -> MultiVector:
     if q.ndim == 0 or q.shape[-1] != 4:
         raise BatchShapeError(f"quaternions have shape (..., 4) in (w, x, y, z) order, got {q.shape}")
     if checks_apply(q) and not np.all(np.isfinite(q)):
-        raise CGAError("quaternion contains non-finite values")
+        raise ParameterError("quaternion contains non-finite values")
     w, x, y, z = to_rows(q)  # i = e3^e2 = -e2^e3, j = e1^e3, k = e2^e1 = -e1^e2 on the canonical blades
     return CGA.from_rows(np.stack([w, -z, y, -x]), ("1", "e1^e2", "e1^e3", "e2^e3"))
 
@@ -90,7 +90,7 @@ def from_matrix(matrix: Any) -> MultiVector:
     if m.shape[-2:] != (3, 3):
         raise BatchShapeError(f"rotation matrices have shape (..., 3, 3), got {m.shape}")
     if not np.allclose(m @ np.swapaxes(m, -1, -2), np.eye(3), atol=1e-6) or np.any(np.linalg.det(m) <= 0):
-        raise CGAError("from_matrix needs proper rotation matrices (orthonormal, determinant +1)")
+        raise ParameterError("from_matrix needs proper rotation matrices (orthonormal, determinant +1)")
     trace = np.trace(m, axis1=-2, axis2=-1)
     diagonal = np.diagonal(m, axis1=-2, axis2=-1)
     candidates = np.stack([

@@ -14,7 +14,7 @@ import numpy as np
 from cgalab.algebra import CGA, MultiVector
 from cgalab.cga.basis import LINE, TOLERANCE, coefficients, coordinates, require_cga, restrict, scalars
 from cgalab.cga.entities import line_through
-from cgalab.errors import CGAError, DegenerateError
+from cgalab.errors import DegenerateError, GradeError, ParameterError
 
 
 def translator(t: Any) -> MultiVector:
@@ -42,8 +42,8 @@ def axis_line(axis: Any) -> MultiVector:
         elif axis.grades <= {2}:
             line = axis
         else:
-            raise CGAError(f"an axis is a line (a bivector in standard or a trivector in direct form), "
-                           f"got grades {sorted(axis.grades)}")
+            raise GradeError(f"an axis is a line (a bivector in standard or a trivector in direct form), "
+                             f"got grades {sorted(axis.grades)}")
     else:
         direction = coordinates(axis, "axis")
         if np.any(np.linalg.norm(direction, axis=-1) == 0):
@@ -131,7 +131,7 @@ def interpolate(m1: MultiVector, m2: MultiVector, t: Any, method: str = "twist")
         relative = relative * np.where(np.asarray(relative.scalar()) < 0, -1.0, 1.0)
         step = relative.log() * t if np.ndim(t) else relative.log() * float(t)
         return m1 * step.exp()
-    raise CGAError(f"method must be 'twist' or 'relative', got {method!r}")
+    raise ParameterError(f"method must be 'twist' or 'relative', got {method!r}")
 
 
 __all__ = ["apply", "axis_line", "from_twist", "interpolate", "motor", "rotor", "screw", "translator", "twist"]

@@ -23,7 +23,7 @@ from cgalab.compiler import emit_c, emit_js, emit_numpy, jit
 from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
 from cgalab.compiler.passes import count_operations, optimize
 from cgalab.compiler.trace import trace
-from cgalab.errors import BatchShapeError, CGAError
+from cgalab.errors import AlgebraMismatchError, BatchShapeError, GradeError, OperandTypeError, ParameterError
 
 BACKENDS = ("auto", "c", "numpy")
 
@@ -41,7 +41,7 @@ class CompiledFunction:
                  name: str | None = None, optimise: bool = True, reduce: tuple[str, ...] = (),
                  check: Callable[[], None] | None = None):
         if backend not in BACKENDS:
-            raise CGAError(f"backend must be one of {BACKENDS}, got {backend!r}")
+            raise ParameterError(f"backend must be one of {BACKENDS}, got {backend!r}")
         self.fn = fn
         self.traced = trace(fn, inputs, name)
         if check is not None:
@@ -51,7 +51,7 @@ class CompiledFunction:
         self.reduce = (reduce,) if isinstance(reduce, str) else tuple(reduce)
         unknown = set(self.reduce) - {leaf.name for leaf in self.graph.inputs}
         if unknown:
-            raise CGAError(f"reduce names {sorted(unknown)} that are not inputs of {self.name}")
+            raise ParameterError(f"reduce names {sorted(unknown)} that are not inputs of {self.name}")
         self.types = self.graph.types
         self._numpy = None
         self._c: dict[tuple[frozenset[str], str], Any] = {}
@@ -72,7 +72,7 @@ class CompiledFunction:
             return emit_numpy.emit(self.graph)
         if target == "js":
             return emit_js.emit(self.graph)
-        raise CGAError(f"target must be 'c', 'numpy' or 'js', got {target!r}")
+        raise ParameterError(f"target must be 'c', 'numpy' or 'js', got {target!r}")
 
     def operations(self) -> dict[str, int]:
         """Operation counts of one evaluation (after optimisation)."""
@@ -85,17 +85,17 @@ class CompiledFunction:
     def _arguments(self, args: tuple[Any, ...], kwargs: dict[str, Any]) -> list[np.ndarray]:
         names = [leaf.name for leaf in self.graph.inputs]
         if len(args) > len(names):
-            raise CGAError(f"{self.name} takes {len(names)} inputs ({', '.join(names)}), got {len(args)}")
+            raise OperandTypeError(f"{self.name} takes {len(names)} inputs ({', '.join(names)}), got {len(args)}")
         bound = dict(zip(names, args))
         for key, value in kwargs.items():
             if key not in names:
-                raise CGAError(f"{self.name} has no input {key!r} (inputs: {', '.join(names)})")
+                raise OperandTypeError(f"{self.name} has no input {key!r} (inputs: {', '.join(names)})")
             if key in bound:
-                raise CGAError(f"{self.name}: input {key!r} given twice")
+                raise OperandTypeError(f"{self.name}: input {key!r} given twice")
             bound[key] = value
         missing = [n for n in names if n not in bound]
         if missing:
-            raise CGAError(f"{self.name}: missing inputs {missing}")
+            raise OperandTypeError(f"{self.name}: missing inputs {missing}")
         return [_input_array(leaf, bound[leaf.name]) for leaf in self.graph.inputs]
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
@@ -201,7 +201,7 @@ def _input_array(leaf: Leaf, value: Any) -> np.ndarray:
         if isinstance(value, MultiVector):
             value = _blade_coefficients(value, leaf)
     elif isinstance(value, MultiVector):
-        raise CGAError(f"input {leaf.name!r} is an array input, not a multivector")
+        raise OperandTypeError(f"input {leaf.name!r} is an array input, not a multivector")
     array = np.asarray(value, dtype=float)
     if array.shape[array.ndim - len(leaf.shape):] != leaf.shape or array.ndim < len(leaf.shape):
         raise BatchShapeError(f"input {leaf.name!r} must have shape (..., {', '.join(map(str, leaf.shape))}) "
@@ -213,7 +213,7 @@ def _input_array(leaf: Leaf, value: Any) -> np.ndarray:
 def _blade_coefficients(value: MultiVector, leaf: Leaf) -> np.ndarray:
     """A multivector's coefficients (..., k) on the input's blades, in its order and orientation."""
     if value.algebra is not leaf.algebra:
-        raise CGAError(f"input {leaf.name!r} must be a multivector of {leaf.algebra.name}")
+        raise AlgebraMismatchError(f"input {leaf.name!r} must be a multivector of {leaf.algebra.name}")
     if leaf.blades == value.type.names:  # its own blades: the coefficient rows, entries first
         return np.moveaxis(value.values, 0, -1)
     parsed = [leaf.algebra.parse_blade(b) for b in leaf.blades]
@@ -222,7 +222,7 @@ def _blade_coefficients(value: MultiVector, leaf: Leaf) -> np.ndarray:
     dense = value.to_dense()
     if extra and np.any(dense[..., extra] != 0):
         names = [value.algebra.blade_names[i] for i in extra]
-        raise CGAError(f"input {leaf.name!r} has blades {names} outside its declared type {leaf.blades}")
+        raise GradeError(f"input {leaf.name!r} has blades {names} outside its declared type {leaf.blades}")
     return np.stack([dense[..., index] * sign for index, sign in parsed], axis=-1)
 
 

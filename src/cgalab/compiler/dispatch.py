@@ -21,7 +21,7 @@ from collections.abc import Callable
 from typing import Any
 
 from cgalab.compiler import jit
-from cgalab.errors import CGAError
+from cgalab.errors import ParameterError
 
 BACKENDS = ("auto", "c", "numpy", "interpreted")
 #: the batch size from which ``"auto"`` runs a compiled kernel
@@ -31,11 +31,11 @@ COMPILE_FROM = 4096
 def check(backend: str) -> str:
     """``backend``, validated; ``"auto"`` replaced by ``CGALAB_BACKEND`` where that is set."""
     if backend not in BACKENDS:
-        raise CGAError(f"backend must be one of {BACKENDS}, got {backend!r}")
+        raise ParameterError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "auto":
         backend = os.environ.get("CGALAB_BACKEND", backend)
         if backend not in BACKENDS:
-            raise CGAError(f"the environment variable CGALAB_BACKEND must be one of {BACKENDS}, got {backend!r}")
+            raise ParameterError(f"the environment variable CGALAB_BACKEND must be one of {BACKENDS}, got {backend!r}")
     return backend
 
 

@@ -23,7 +23,7 @@ import math
 from collections.abc import Iterable
 
 from cgalab.compiler.graph import Graph, check_kernel_name
-from cgalab.errors import CGAError
+from cgalab.errors import NotSupportedError, ParameterError
 
 #: math functions with vector variants in glibc's libmvec (declared for ``omp simd`` when CGALAB_LIBMVEC)
 VECTOR_MATH = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "pow")
@@ -65,7 +65,7 @@ def expression(op: str, a: list[str]) -> str:
         return _FORMS[op].format(*a)
     if op in ("sqrt", *VECTOR_MATH):
         return f"{op}({', '.join(a)})"
-    raise CGAError(f"the C emitter has no form for operation {op!r}")
+    raise NotSupportedError(f"the C emitter has no form for operation {op!r}")
 
 
 def body(graph: Graph, indent: str = "    ") -> list[str]:
@@ -95,7 +95,7 @@ def _parameters(graph: Graph) -> list[str]:
 def _check_inputs(graph: Graph, names: set[str], what: str, name: str) -> None:
     unknown = names - {leaf.name for leaf in graph.inputs}
     if unknown:
-        raise CGAError(f"{what} inputs {sorted(unknown)} are not inputs of {name}")
+        raise ParameterError(f"{what} inputs {sorted(unknown)} are not inputs of {name}")
 
 
 #: entries summed in one simd loop before they are added to the running total: the rounding error of a sum
@@ -191,7 +191,7 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = (), red
     _check_inputs(graph, uniform, "uniform", name)
     _check_inputs(graph, items, "reduced", name)
     if uniform & items:
-        raise CGAError(f"inputs {sorted(uniform & items)} cannot be both uniform and summed over")
+        raise ParameterError(f"inputs {sorted(uniform & items)} cannot be both uniform and summed over")
     params = _parameters(graph)
     declarations = "".join(f"#pragma omp declare simd notinbranch\n"
                            f"double {f}(double{', double' * (f in ('atan2', 'pow'))}) CGALAB_CONST;\n"

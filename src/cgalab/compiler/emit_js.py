@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 
 from cgalab.compiler.graph import Graph, check_kernel_name
-from cgalab.errors import CGAError
+from cgalab.errors import NotSupportedError
 
 _BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/", "lt": "<", "le": "<=", "gt": ">", "ge": ">=",
            "eq": "===", "ne": "!==", "and": "&&", "or": "||"}
@@ -30,7 +30,7 @@ def expression(op: str, a: list[str]) -> str:
         return f"({a[0]} {_BINARY[op]} {a[1]})"
     if op in _FORMS:
         return _FORMS[op].format(*a)
-    raise CGAError(f"the JavaScript emitter has no form for operation {op!r}")
+    raise NotSupportedError(f"the JavaScript emitter has no form for operation {op!r}")
 
 
 def emit(graph: Graph, name: str | None = None) -> str:

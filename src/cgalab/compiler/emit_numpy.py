@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
-from cgalab.errors import CGAError
+from cgalab.errors import NotSupportedError
 
 _BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
 _FORMS = {
@@ -41,7 +41,7 @@ def expression(op: str, a: list[str]) -> str:
         return f"{a[0]} {_BINARY[op]} {a[1]}"
     if op in _FORMS:
         return _FORMS[op].format(*a)
-    raise CGAError(f"the NumPy emitter has no form for operation {op!r}")
+    raise NotSupportedError(f"the NumPy emitter has no form for operation {op!r}")
 
 
 def emit(graph: Graph, name: str | None = None) -> str:

@@ -30,8 +30,9 @@ from cgalab.algebra.numeric import Symbolic
 from cgalab.errors import CGAError
 
 
-class TracingError(CGAError):
-    """An algorithm did something that cannot be compiled (a Python branch on a traced value)."""
+class TracingError(CGAError, TypeError):
+    """An algorithm did something that cannot be compiled (a Python branch on a traced value): a ``TypeError``, as
+    a traced value is a type without a truth value or a number."""
 
 
 class InvalidNameError(CGAError, ValueError):
@@ -311,6 +312,8 @@ class Traced(Symbolic):
             return self.builder.const(1.0 if other else 0.0)
         try:
             return self.builder.const(float(other))
+        except CGAError:
+            raise  # the library's own words (float() of a vector)
         except (TypeError, ValueError):
             raise TracingError(f"cannot combine a traced value with {type(other).__name__}") from None
 

@@ -44,8 +44,9 @@ from cgalab.errors import CGAError
 from cgalab.files import write_atomic
 
 
-class CompilerError(CGAError):
-    """The system C compiler is missing or rejected the emitted source, or a built library cannot be used."""
+class CompilerError(CGAError, RuntimeError):
+    """The system C compiler is missing or rejected the emitted source, or a built library cannot be used (a
+    ``RuntimeError``: the environment, not the arguments, is at fault)."""
 
 
 FLAGS = ("-std=c99", "-O3", "-march=native", "-fopenmp-simd", "-fno-math-errno", "-fPIC", "-shared")

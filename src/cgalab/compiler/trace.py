@@ -19,7 +19,7 @@ import numpy as np
 from cgalab.algebra.multivector import TYPE_OBSERVER, MultiVector
 from cgalab.algebra.numeric import is_symbolic, unchecked
 from cgalab.compiler.graph import Builder, Graph, Leaf, Traced, TracingError, check_leaf_name, is_kernel_name
-from cgalab.errors import CGAError
+from cgalab.errors import CGAError, ParameterError
 
 
 @dataclass(frozen=True)
@@ -52,8 +52,8 @@ def input_shape(spec: Any, name: str) -> tuple[int, ...]:
         return (spec,)
     if isinstance(spec, tuple) and all(isinstance(n, int) and n > 0 for n in spec):
         return spec
-    raise CGAError(f"input {name!r}: unknown spec {spec!r}; use 'scalar', 'vector', a shape tuple, "
-                   "or cgalab.compiler.multivector(algebra, blades)")
+    raise ParameterError(f"input {name!r}: unknown spec {spec!r}; use 'scalar', 'vector', a shape tuple, "
+                         "or cgalab.compiler.multivector(algebra, blades)")
 
 
 def _traced_input(builder: Builder, name: str, spec: Any) -> tuple[Any, Leaf]:
@@ -79,6 +79,8 @@ def _node_of(builder: Builder, x: Any, where: str) -> int:
         return builder.const(1.0 if x else 0.0)
     try:
         return builder.const(float(x))
+    except CGAError:
+        raise  # the library's own words (float() of a vector)
     except (TypeError, ValueError):
         raise TracingError(f"output {where}: {type(x).__name__} is not a number or traced value") from None
 
@@ -125,12 +127,12 @@ def _distinct(outputs: list[Leaf]) -> list[Leaf]:
 def trace(fn: Callable[..., Any], inputs: Mapping[str, Any], name: str | None = None) -> Graph:
     """The expression graph of ``fn`` called with symbolic ``inputs`` (argument name -> spec)."""
     if not inputs:
-        raise CGAError("compile needs at least one input, e.g. inputs={'x': 'vector'}")
+        raise ParameterError("compile needs at least one input, e.g. inputs={'x': 'vector'}")
     signature = inspect.signature(fn)
     unknown = [n for n in inputs if n not in signature.parameters
                and not any(p.kind is p.VAR_KEYWORD for p in signature.parameters.values())]
     if unknown:
-        raise CGAError(f"inputs {unknown} are not parameters of {getattr(fn, '__name__', fn)}{signature}")
+        raise ParameterError(f"inputs {unknown} are not parameters of {getattr(fn, '__name__', fn)}{signature}")
     builder = Builder()
     arguments, leaves = {}, []
     for arg, spec in inputs.items():

@@ -30,7 +30,7 @@ from cgalab.algebra.numeric import as_float
 from cgalab.cga import point
 from cgalab.cga.basis import VECTOR, coefficients
 from cgalab.compiler import dispatch
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError, batch_entries
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
 
 #: the points whose mean is the first origin (a strided sample)
 FRAME_SAMPLE = 64
@@ -58,7 +58,7 @@ def check_points(points: Any, weights: Any, minimum: int, dimension: int = 3, ch
     if x.ndim < 2 or x.shape[-1] != dimension:
         raise BatchShapeError(f"points must have shape (..., N, {dimension}), got {x.shape}")
     if x.shape[-2] < minimum:
-        raise CGAError(f"this fit needs at least {minimum} points, got {x.shape[-2]}")
+        raise DegenerateError(f"this fit needs at least {minimum} points, got {x.shape[-2]}")
     if check_finite:
         check_finite_points(x)
     if weights is None:
@@ -70,15 +70,15 @@ def check_points(points: Any, weights: Any, minimum: int, dimension: int = 3, ch
         except ValueError:
             raise BatchShapeError(f"weights of shape {w.shape} do not match points of shape {x.shape}") from None
         if not np.all(np.isfinite(w)) or np.any(w < 0):
-            raise CGAError("weights must be finite and non-negative")
+            raise ParameterError("weights must be finite and non-negative")
         if np.any(np.sum(w > 0, axis=-1) < minimum):
-            raise CGAError(f"this fit needs at least {minimum} points of non-zero weight")
+            raise DegenerateError(f"this fit needs at least {minimum} points of non-zero weight")
     return x, w
 
 
 def check_finite_points(x: np.ndarray) -> None:
     if not np.all(np.isfinite(x)):
-        raise CGAError("points contain non-finite values (NaN or infinity)")
+        raise ParameterError("points contain non-finite values (NaN or infinity)")
 
 
 def ones(x: np.ndarray, w: np.ndarray | None) -> np.ndarray:

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from cgalab import cga
-from cgalab.errors import CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, DegenerateError, ParameterError
 from cgalab.cga.basis import count, parameter
 from cgalab.fit.accumulate import check_points, local_accumulator
 from cgalab.fit.result import FitResult
@@ -58,13 +58,13 @@ def ransac(points: Any, model: str = "sphere", threshold: float | None = None, i
     (coincident, collinear, or coplanar for a sphere) raise :class:`~cgalab.errors.DegenerateError`, as the fits do.
     """
     if model not in MODELS:
-        raise CGAError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+        raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
     check_method(method)
     iterations = count(iterations, "iterations", 1)
     confidence = parameter(confidence, "confidence", 0.0, 1.0, closed=False)
     x, _ = check_points(points, None, minimum=MODELS[model])
     if x.ndim != 2:
-        raise CGAError("ransac fits one point set at a time: points of shape (N, 3)")
+        raise BatchShapeError("ransac fits one point set at a time: points of shape (N, 3)")
     b, origin, spread = local_accumulator(x, None, "interpreted")
     require(span(b, origin, spread), 3 if model == "sphere" else 2, f"fit.ransac ({model})", model.replace("_", " "),
             " (the best sphere has infinite radius: use model='sphere_or_plane')" if model == "sphere" else "")

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA
-from cgalab.errors import CGAError, DegenerateError
+from cgalab.errors import DegenerateError, ParameterError
 from cgalab.fit import solvers
 from cgalab.fit.accumulate import (
     accumulator,
@@ -47,7 +47,7 @@ def _parameters(s: np.ndarray) -> dict[str, np.ndarray]:
 
 def check_method(method: str) -> None:
     if method not in METHODS:
-        raise CGAError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+        raise ParameterError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
 def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, model: str, backend: str = "auto"

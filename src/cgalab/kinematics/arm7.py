@@ -45,7 +45,7 @@ from cgalab.compiler import dispatch
 from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, euclidean, euclidean_part, scalars
-from cgalab.errors import BatchShapeError, CGAError, ParameterError, batch_entries
+from cgalab.errors import BatchShapeError, CGAError, ImaginaryError, ParameterError, batch_entries
 
 I_UNIT = CGA.blade("e3^e2")  # quaternion i: rotation about x (eq. 3.12)
 K_UNIT = CGA.blade("e2^e1")  # quaternion k: rotation about z
@@ -98,7 +98,7 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     phi = scalars(swivel, "swivel")
     d1, d2 = scalars(d1, "d1"), scalars(d2, "d2")
     if np.any(d1 <= 0) or np.any(d2 <= 0):
-        raise CGAError("the link lengths d1 and d2 must be positive")
+        raise ParameterError("the link lengths d1 and d2 must be positive")
     try:
         shape = np.broadcast_shapes(target.shape[:-1], phi.shape, d1.shape, d2.shape)
     except ValueError:
@@ -110,16 +110,16 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
         if np.any(outside):
             where = int(np.argmax(outside.ravel()))
             reach, low, high = (np.broadcast_to(v, shape).ravel()[where] for v in (reach, np.abs(d1 - d2), d1 + d2))
-            raise CGAError(f"wrist target out of reach: its distance {reach:.6g} from the shoulder "
-                           f"is outside [{low:.6g}, {high:.6g}] = [|d1 - d2|, d1 + d2]")
+            raise ImaginaryError(f"wrist target out of reach: its distance {reach:.6g} from the shoulder "
+                                 f"is outside [{low:.6g}, {high:.6g}] = [|d1 - d2|, d1 + d2]")
     if backend == "interpreted":
         with np.errstate(all="ignore"):
             result = solve_kernel(target, phi, d1, d2, clamp)
     else:
         result = _compiled(clamp, backend)(target, phi, d1, d2)
     if strict and not np.all(result["valid"]):
-        raise CGAError(f"no finite solution{batch_entries(~np.asarray(result['valid']))}: the lengths and the "
-                       "target are too far apart in size for floating point")
+        raise ParameterError(f"no finite solution{batch_entries(~np.asarray(result['valid']))}: the lengths and the "
+                             "target are too far apart in size for floating point")
     shoulder, elbow = result["shoulder"], result["elbow"]
     if previous is not None:
         shoulder = shoulder * np.where(np.sum(shoulder * previous.shoulder, axis=-1) < 0, -1.0, 1.0)[..., None]

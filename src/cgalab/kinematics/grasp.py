@@ -37,7 +37,7 @@ from cgalab.cga import (
     translator,
 )
 from cgalab.cga.basis import TOLERANCE, coordinates, count, parameter, scalars
-from cgalab.errors import CGAError, DegenerateError
+from cgalab.errors import BatchShapeError, DegenerateError
 
 
 @dataclass(frozen=True)
@@ -82,7 +82,7 @@ def plan(object_points: Any, gripper_center: Any, gripper_a: Any, gripper_b: Any
     radius ``radius``, in the plane through the centre and the two tracked points ``gripper_a``, ``gripper_b``."""
     pts = coordinates(object_points, "object_points")
     if pts.shape != (4, 3):
-        raise CGAError(f"the object is given by four points of shape (4, 3), got {pts.shape}")
+        raise BatchShapeError(f"the object is given by four points of shape (4, 3), got {pts.shape}")
     _check_spans(pts, "the four object points are coplanar (or three are collinear, or two coincide): there is "
                  "no apex")
     r = parameter(radius, "radius", 0.0, closed=False)  # the gripper radius

@@ -17,7 +17,7 @@ import numpy as np
 
 from cgalab.algebra.numeric import as_float
 from cgalab.cga.basis import coordinates, count, scalars
-from cgalab.errors import CGAError, ParameterError
+from cgalab.errors import OperandTypeError, ParameterError
 from cgalab.kinematics import arm7
 
 
@@ -34,7 +34,7 @@ class JointLimits:
 def within_limits(wrist: Any, swivel: Any, d1: float, d2: float, limits: JointLimits, hand: Any = None) -> Any:
     """Whether the solution for each swivel angle respects the limits (False where the target is unreachable)."""
     if limits.wrist is not None and hand is None:
-        raise CGAError("wrist limits need the hand orientation (hand=...)")
+        raise OperandTypeError("wrist limits need the hand orientation (hand=...)")
     phi = scalars(swivel, "swivel")
     target = np.broadcast_to(coordinates(wrist, "wrist"), phi.shape + (3,))
     if hand is not None:

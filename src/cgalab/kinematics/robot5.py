@@ -23,7 +23,7 @@ from cgalab.cga import angle, dissect, down, e0, einf, line_through, plane, poin
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, scalars
 from cgalab.algebra.numeric import finite_entries
-from cgalab.errors import CGAError, batch_entries
+from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ImaginaryError, ParameterError, batch_entries
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,7 @@ class RobotSolution:
 def _lengths(lengths: Any) -> tuple[np.ndarray, ...]:
     d = scalars(lengths, "lengths")
     if d.shape[-1:] != (4,) or np.any(d <= 0):
-        raise CGAError("lengths must be four positive link lengths (d1, d2, d3, d4)")
+        raise ParameterError("lengths must be four positive link lengths (d1, d2, d3, d4)")
     return tuple(d[..., k] for k in range(4))
 
 
@@ -48,7 +48,7 @@ def forward(angles: Any, lengths: Any) -> np.ndarray:
     """The gripper point (..., 3) of joint angles (..., 5) (theta5 turns the gripper about its own axis)."""
     theta = scalars(angles, "angles")
     if theta.shape[-1:] != (5,):
-        raise CGAError("angles must have shape (..., 5)")
+        raise BatchShapeError("angles must have shape (..., 5)")
     d1, d2, d3, d4 = _lengths(lengths)
     t1, t2, t3, t4 = (theta[..., k] for k in range(4))
     h = np.stack([np.cos(t1), np.zeros_like(t1), -np.sin(t1)], axis=-1)  # e1 turned about e2 by theta1
@@ -69,7 +69,7 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
     ``valid=False``: ``valid`` is True exactly where every output of the entry is finite.
     """
     if elbow not in ("up", "down"):
-        raise CGAError(f"elbow must be 'up' or 'down', got {elbow!r}")
+        raise ParameterError(f"elbow must be 'up' or 'down', got {elbow!r}")
     t = coordinates(target, "target")
     d1, d2, d3, d4 = _lengths(lengths)
     # the angles do not depend on the unit of length: solve in units of the longest link (no square over- or
@@ -80,11 +80,11 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
         t = t / unit[..., None]
         within = np.linalg.norm(t, axis=-1) <= d1 + d2 + d3 + d4
     if strict and not np.all(within):
-        raise CGAError("target out of reach: it is further from the base than the links' total length")
+        raise ImaginaryError("target out of reach: it is further from the base than the links' total length")
     t = np.where(within[..., None], t, np.array([1.0, 0.0, 0.0]))
     horizontal = np.hypot(t[..., 0], t[..., 2])
     if np.any(horizontal < 1e-12):
-        raise CGAError("the target lies on the robot's vertical axis: the arm plane (eq. 6.5) is undefined")
+        raise DegenerateError("the target lies on the robot's vertical axis: the arm plane (eq. 6.5) is undefined")
     p_t, p_y = point(t), point([0.0, 1.0, 0.0])
     arm_plane = (e0 ^ p_y ^ p_t ^ einf).dual()  # eq. 6.5
     gripper_plane = plane([0.0, 1.0, 0.0], t[..., 1])  # eq. 6.6: e2 + t_y einf
@@ -101,7 +101,7 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
     first, second = down(first), down(second)
     reachable = within & np.isfinite(first).all(axis=-1)
     if strict and not np.all(reachable):
-        raise CGAError("target out of reach: the spheres about P0 and P2 (radii d2, d3) do not meet (eq. 6.14)")
+        raise ImaginaryError("target out of reach: the spheres about P0 and P2 (radii d2, d3) do not meet (eq. 6.14)")
     # "up": the elbow on the side of the line P0 -> P2 that the vertical points to (within the arm plane)
     reach = p2 - base
     upward = np.array([0.0, 1.0, 0.0]) - reach * (reach[..., 1] / np.sum(reach * reach, axis=-1))[..., None]
@@ -113,8 +113,8 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
     # valid: reachable and every output finite, the contract that arm7.solve shares
     result = finite_entries({"angles": angles, "p0": base, "p1": p1, "p2": p2}, reachable)
     if strict and not np.all(result["valid"]):
-        raise CGAError(f"no finite solution{batch_entries(~result['valid'])}: the lengths and the target are too "
-                       "far apart in size for floating point")
+        raise ParameterError(f"no finite solution{batch_entries(~result['valid'])}: the lengths and the target are too "
+                             "far apart in size for floating point")
     scale = unit[..., None]  # back from units of the longest link
     return RobotSolution(result["angles"], result["p0"] * scale, result["p1"] * scale, result["p2"] * scale,
                          unwrap(result["valid"]))

@@ -8,7 +8,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from cgalab.algebra import MultiVector
-from cgalab.errors import CGAError
+from cgalab.errors import MissingDependencyError, OperandTypeError, ParameterError
 from cgalab.viewer.server import STATIC
 
 #: colours given in turn to multivectors shown without a script (the script language's Red, Green, Blue ...)
@@ -23,7 +23,7 @@ def scene_of(what: Any, representation: str = "IPNS") -> list[dict[str, Any]]:
     from cgalab.clu.scene import Draw, drawables
 
     if representation not in ("IPNS", "OPNS"):
-        raise CGAError(f"representation must be 'IPNS' or 'OPNS', got {representation!r}")
+        raise ParameterError(f"representation must be 'IPNS' or 'OPNS', got {representation!r}")
     if isinstance(what, Result):
         return what.scene
     if isinstance(what, MultiVector):
@@ -35,8 +35,8 @@ def scene_of(what: Any, representation: str = "IPNS") -> list[dict[str, Any]]:
     elif isinstance(what, (list, tuple)) and all(isinstance(x, MultiVector) for x in what):
         items = [(f"x{k + 1}", x) for k, x in enumerate(what)]
     else:
-        raise CGAError("show takes a clu.run result, a scene (a list of drawables), a multivector, a list of "
-                       f"multivectors or a dict of them, got {type(what).__name__}")
+        raise OperandTypeError("show takes a clu.run result, a scene (a list of drawables), a multivector, a list of "
+                               f"multivectors or a dict of them, got {type(what).__name__}")
     draws = [Draw(value, str(name), 0, PALETTE[k % len(PALETTE)], representation, "SOLID", "SHOW")
              for k, (name, value) in enumerate(items)]
     return [dict(entry, line=max(entry["line"], 1)) for entry in drawables(draws)]
@@ -61,9 +61,9 @@ def _widget_class() -> type:
 def show(what: Any, width: int = 640, height: int = 420, representation: str = "IPNS") -> Any:
     """Draw ``what`` (see :func:`scene_of`) inline in Jupyter; returns the widget (its ``scene`` can be reset)."""
     if not (STATIC / "widget.js").is_file():
-        raise CGAError("the viewer's bundle is not built: run `make demo` (npm ci and esbuild)")
+        raise MissingDependencyError("the viewer's bundle is not built: run `make demo` (npm ci and esbuild)")
     try:
         widget_class = _widget_class()
     except ImportError:
-        raise CGAError("cgalab.show needs anywidget: pip install 'cgalab[jupyter]'") from None
+        raise MissingDependencyError("cgalab.show needs anywidget: pip install 'cgalab[jupyter]'") from None
     return widget_class(scene=scene_of(what, representation), width=width, height=height)
