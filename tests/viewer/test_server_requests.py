@@ -219,3 +219,12 @@ def test_a_request_sent_a_byte_at_a_time_is_cut_at_its_deadline(server):
         time.sleep(0.02)
     assert handler_threads() <= before
     still_answers(server)
+
+
+@pytest.mark.parametrize("line", [b'{"source": 1}', b"garbage", b"GET /", b"\x00\xff"])
+def test_a_request_line_that_is_not_http_gets_a_framed_answer(server, line):
+    # e.g. the body of a GET sent without a Content-Length: HTTP reads it as the next request
+    data = request(server, method="GET", path="/api/script") + line + b"\r\n\r\n"
+    answers = exchange(server, data)
+    assert answers[0][0] == 200 and answers[-1][0] == 400 and answers[-1][1]["error"]["message"]
+    still_answers(server)

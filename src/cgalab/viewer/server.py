@@ -350,6 +350,9 @@ class _DeadlineReader(io.RawIOBase):
 class _Handler(BaseHTTPRequestHandler):
     server: ViewerServer
     protocol_version = "HTTP/1.1"
+    # a request line that is not HTTP/1.x (garbage, or the bytes after a GET that had a body but no length) is
+    # answered as HTTP/1.1: http.server's default, 0.9, sends the error without a status line or headers
+    default_request_version = "HTTP/1.1"
 
     def log_message(self, format: str, *args: Any) -> None:  # quiet: the terminal shows the URL only
         pass
