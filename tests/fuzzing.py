@@ -121,27 +121,44 @@ def json_value(rng: random.Random, depth: int = 0) -> object:
 
 
 def raw_request(rng: random.Random, port: int, token: str) -> bytes:
-    """The bytes of one random HTTP request to the server at ``port``: methods, paths, headers, bodies and
-    framing of every kind, mostly almost right."""
-    method = rng.choice(METHODS)
-    body_value = json_value(rng)
+    """The bytes of one random HTTP request to the server at ``port``: a right request (a script to run,
+    compile or save) half of the time, else one with one to three faults: method, path, headers, token, host,
+    origin, framing or the body's shape."""
+    method, path = "POST", rng.choice(["/api/run", "/api/run", "/api/kernel", "/api/save"])
+    body_value: object = {"source": any_script(rng), "inputs": {"pwx": rng.random(), "x": 1.0},
+                          "time": rng.random()}
+    headers = {"Host": f"127.0.0.1:{port}", "X-Cgalab-Token": token, "Content-Type": "application/json"}
+    length_fault, chunked = None, False
+    for _ in range(rng.choice([0, 0, 0, 1, 2, 3])):
+        fault = rng.randrange(8)
+        if fault == 0:
+            method = rng.choice(METHODS)
+        elif fault == 1:
+            path = rng.choice(PATHS)
+        elif fault == 2:
+            headers["Host"] = rng.choice([f"localhost:{port}", "evil.example", "", "\u00e9", f"127.0.0.1:{port + 1}"])
+        elif fault == 3:
+            headers["X-Cgalab-Token"] = rng.choice(["", "wrong", "\u00e9\u00e9", token + "x"])
+        elif fault == 4:
+            headers["Origin"] = rng.choice(["http://evil.example", f"http://127.0.0.1:{port}", "null"])
+        elif fault == 5:
+            length_fault = rng.choice(["", "-1", "abc", "99999999999999999999", "+10", "0", "1, 2"])
+        elif fault == 6:
+            chunked = True
+        else:
+            body_value = json_value(rng)
     try:
         body = json.dumps(body_value).encode("utf-8", "surrogatepass")
     except (TypeError, ValueError):
         body = b"{"
-    body = rng.choice([body, body, body, body[: len(body) // 2], b"", b"\xff\xfe", b"[1,2]", b'"abc"', b"null"])
-    headers = {"Host": rng.choice([f"127.0.0.1:{port}"] * 6 + [f"localhost:{port}", "evil.example", "", "\u00e9"]),
-               "X-Cgalab-Token": rng.choice([token] * 6 + ["", "wrong", "\u00e9\u00e9", token + "x"]),
-               "Content-Type": "application/json"}
-    length = rng.choice([str(len(body))] * 6 + ["", "-1", "abc", "99999999999999999999", str(len(body) + 10),
-                                                 "0", f"{len(body)}, {len(body)}"])
-    if length:
+    if rng.random() < 0.05:
+        body = rng.choice([body[: len(body) // 2], b"", b"\xff\xfe", b"[1,2]", b'"abc"', b"null"])
+    length = str(len(body)) if length_fault is None else length_fault
+    if length and method == "POST" or length_fault:
         headers["Content-Length"] = length
-    if rng.random() < 0.05:
+    if chunked:
         headers["Transfer-Encoding"] = "chunked"
-    if rng.random() < 0.05:
-        headers["Origin"] = rng.choice(["http://evil.example", f"http://127.0.0.1:{port}", "null"])
-    lines = [f"{method} {rng.choice(PATHS)} HTTP/1.1"] + [f"{k}: {v}" for k, v in headers.items()]
+    lines = [f"{method} {path} HTTP/1.1"] + [f"{k}: {v}" for k, v in headers.items()]
     return "\r\n".join(lines).encode("utf-8", "surrogatepass") + b"\r\n\r\n" + body
 
 
