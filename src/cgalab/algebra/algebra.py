@@ -13,6 +13,7 @@ The ready-made algebras are :data:`G3` (Table 2.2), :data:`P3` (Table 2.3, e0^2 
 from __future__ import annotations
 
 import itertools
+import weakref
 from collections.abc import Iterable, Mapping, Sequence
 from functools import cached_property
 from typing import Any
@@ -36,6 +37,9 @@ PRODUCTS = (
     "anticommutator",
     "regressive",
 )
+
+#: every algebra of this process by its description, so that an unpickled one is the one already here
+_ALGEBRAS: weakref.WeakValueDictionary[tuple[Any, ...], Algebra] = weakref.WeakValueDictionary()
 
 
 class Algebra:
@@ -102,6 +106,19 @@ class Algebra:
         self._grade_plans: dict[tuple[int, tuple[int, ...]], tuple[BladeSet, np.ndarray]] = {}
         self.bilinear_kernels: dict[tuple[str, int, int], BilinearKernel] = {}
         self.sandwich_kernels: dict[tuple[int, int], SandwichKernel] = {}
+        self._description = (p, q, r, self.vector_names, tuple(map(tuple, self.basis.tolist())), self.name)
+        _ALGEBRAS.setdefault(self._description, self)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickling: an algebra is restored as this process's algebra of the same signature, basis and names
+        (operands must share their algebra object), or built anew where there is none."""
+        return (_restore, self._description)
+
+    def __copy__(self) -> Algebra:
+        return self
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Algebra:
+        return self
 
     @classmethod
     def conformal(cls, base: int = 3, *, names: Sequence[str] | None = None, name: str | None = None) -> Algebra:
@@ -139,6 +156,11 @@ class Algebra:
     def grades(self) -> np.ndarray:
         """Grade of each dense blade."""
         return np.array(self.grade_of_index)
+
+    @cached_property
+    def odd_bits(self) -> int:
+        """The blades of odd grade as a :attr:`BladeSet.bits` mask: ``type.bits & odd_bits == 0`` for an even type."""
+        return sum(1 << i for i, grade in enumerate(self.grade_of_index) if grade % 2)
 
     def parse_blade(self, name: str) -> tuple[int, float]:
         """Dense index and sign of a blade name: ``'einf^e1'`` is ``-1`` times blade ``e1^einf``.
@@ -332,3 +354,10 @@ class Algebra:
     def __repr__(self) -> str:
         p, q, r = self.signature
         return f"Algebra({p}, {q}, {r}, names={self.vector_names!r}, name={self.name!r})"
+
+
+def _restore(p: int, q: int, r: int, names: tuple[str, ...], basis: tuple[tuple[float, ...], ...],
+             name: str) -> Algebra:
+    """The algebra of this description (the unpickling of :meth:`Algebra.__reduce__`)."""
+    found = _ALGEBRAS.get((p, q, r, names, basis, name))
+    return found if found is not None else Algebra(p, q, r, names=names, basis=basis, name=name)

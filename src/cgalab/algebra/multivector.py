@@ -23,6 +23,8 @@ import numpy as np
 
 from cgalab.algebra.bladeset import BladeSet
 from cgalab.algebra.exponential import exp as _exp, log as _log
+from cgalab.algebra.forms import DUAL, OUTER, SUM
+from cgalab.algebra.forms import check as check_form
 from cgalab.algebra.inverse import inverse as _inverse, versor_inverse as _versor_inverse
 from cgalab.algebra.kernels import broadcast_batch, lift, per_blade
 from cgalab.algebra.numeric import checks_apply, is_symbolic
@@ -86,16 +88,20 @@ class MultiVector:
     >>> e1, e2 = CGA.e1, CGA.e2
     >>> (e1 + e2) ^ (e1 - e2)          # thesis sec. 2.4.1
     -2e1^e2
+
+    ``form`` is the representation the multivector stands for, "standard", "direct", "both" or None (see
+    :mod:`cgalab.algebra.forms`): a tag that the operations pass on and that ``repr`` shows.
     """
 
-    __slots__ = ("algebra", "type", "values")
+    __slots__ = ("algebra", "type", "values", "_form")
     __array_ufunc__ = None  # NumPy arrays defer to our reflected operators: array * mv works
     __hash__ = None  # type: ignore[assignment] # equality is within a tolerance
 
-    def __init__(self, algebra: Algebra, type: BladeSet, values: np.ndarray):
+    def __init__(self, algebra: Algebra, type: BladeSet, values: np.ndarray, form: str | None = None):
         self.algebra = algebra
         self.type = type
         self.values = values
+        self._form = form
         observer = TYPE_OBSERVER.get()
         if observer is not None:
             observer(self)
@@ -170,8 +176,24 @@ class MultiVector:
                 f"from_dense needs an array of shape (..., {algebra.size}) for {algebra.name}, got {values.shape}")
         return cls(algebra, algebra.blade_set(range(algebra.size)), to_rows(values))
 
-    def _new(self, type: BladeSet, values: np.ndarray) -> MultiVector:
-        return MultiVector(self.algebra, type, values)
+    def _new(self, type: BladeSet, values: np.ndarray, form: str | None = None) -> MultiVector:
+        return MultiVector(self.algebra, type, values, form)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickling and ``copy``: the algebra, the blade set, the coefficients and the form."""
+        return (MultiVector, (self.algebra, self.type, self.values, self._form))
+
+    # ------------------------------------------------------------------ form
+    @property
+    def form(self) -> str | None:
+        """The representation this multivector stands for: "standard" (IPNS), "direct" (OPNS), "both" (a null
+        vector, such as a conformal point) or None (unknown). Passed on by the operations as
+        :mod:`cgalab.algebra.forms` says."""
+        return self._form
+
+    def with_form(self, form: str | None) -> MultiVector:
+        """The same multivector (sharing its coefficients) tagged with ``form`` (one of the forms, or None)."""
+        return MultiVector(self.algebra, self.type, self.values, check_form(form))
 
     # ------------------------------------------------------------------ inspection
     @property
@@ -201,7 +223,7 @@ class MultiVector:
             key = blade if isinstance(blade, tuple) else (blade,)
             if any(k is Ellipsis for k in key) or len(key) > len(self.batch_shape):
                 raise BatchShapeError(f"batch index {blade!r} must address the {len(self.batch_shape)} batch axes only")
-            return self._new(self.type, self.values[(slice(None),) + key])
+            return self._new(self.type, self.values[(slice(None),) + key], self._form)
         index, sign = self.algebra.parse_blade(blade)
         position = self.type.position(index)
         if position is None:
@@ -250,12 +272,12 @@ class MultiVector:
             raise GradeError(f"cannot embed into {type}: it lacks the blades {names}")
         values = np.zeros((len(type),) + self.batch_shape, dtype=self.values.dtype)
         values[[type.position(i) for i in self.type.indices]] = self.values
-        return self._new(type, values)
+        return self._new(type, values, self._form)
 
     def prune(self, tol: float = 1e-12) -> MultiVector:
         """Drop the blades whose coefficients are within ``tol`` of zero in every batch entry."""
         keep = [p for p in range(len(self.type)) if np.any(np.abs(self.values[p]) > tol)]
-        return self._new(self.algebra.blade_set(self.type.indices[p] for p in keep), self.values[keep])
+        return self._new(self.algebra.blade_set(self.type.indices[p] for p in keep), self.values[keep], self._form)
 
     # ------------------------------------------------------------------ operands
     def _operand(self, other: Any, what: str) -> MultiVector | None:
@@ -277,7 +299,7 @@ class MultiVector:
 
     def _scaled(self, factor: Any) -> MultiVector:
         factor = as_coefficients(factor)
-        return self._new(self.type, lift(self.values, factor.ndim) * factor)
+        return self._new(self.type, lift(self.values, factor.ndim) * factor, self._form)
 
     def _product(self, product: str, other: Any, reflected: bool = False) -> MultiVector:
         algebra = self.algebra
@@ -291,7 +313,13 @@ class MultiVector:
         kernel = algebra.bilinear_kernels.get((product, left.type.bits, right.type.bits))
         if kernel is None:
             kernel = algebra.bilinear_kernel(product, left.type, right.type)
-        return MultiVector(algebra, kernel.out, kernel.evaluate(left.values, right.values))
+        if left._form is None and right._form is None:
+            form = None
+        elif product == "outer":
+            form = OUTER.get((left._form, right._form))
+        else:
+            form = _product_form(product, left, right)
+        return MultiVector(algebra, kernel.out, kernel.evaluate(left.values, right.values), form)
 
     # ------------------------------------------------------------------ products
     def geometric(self, other: Any) -> MultiVector:
@@ -383,7 +411,7 @@ class MultiVector:
         if other is None:
             other = self._as_multivector(operand)
         kernel = self.algebra.sandwich_kernel(self.type, other.type)
-        return self._new(kernel.out, kernel(self.values, other.values))
+        return self._new(kernel.out, kernel(self.values, other.values), other._form)
 
     # ------------------------------------------------------------------ linear operations
     def __add__(self, other: Any) -> MultiVector:
@@ -403,9 +431,10 @@ class MultiVector:
             operand = self._operand(other, what)
             other = self._as_multivector(other) if operand is None else operand
         a, b = self.values, other.values
+        form = None if self._form is None and other._form is None else SUM.get((self._form, other._form))
         ndim = len(broadcast_batch(a.shape[1:], b.shape[1:]))
         if other.type is self.type:
-            return self._new(self.type, ufunc(lift(a, ndim), lift(b, ndim)))
+            return self._new(self.type, ufunc(lift(a, ndim), lift(b, ndim)), form)
         union, left, right, only = self.algebra.union_plan(self.type, other.type)
         shape = broadcast_batch(a.shape[1:], b.shape[1:])
         a, b = lift(a, len(shape)), lift(b, len(shape))
@@ -416,10 +445,10 @@ class MultiVector:
         if not np.all(only):
             shared = right[~only]
             values[shared] = ufunc(values[shared], b[~only])
-        return self._new(union, values)
+        return self._new(union, values, form)
 
     def __neg__(self) -> MultiVector:
-        return self._new(self.type, -self.values)
+        return self._new(self.type, -self.values, self._form)
 
     def __pos__(self) -> MultiVector:
         return self
@@ -430,7 +459,7 @@ class MultiVector:
             divisor = as_coefficients(other)
             if checks_apply(divisor) and np.any(divisor == 0):
                 raise NotInvertibleError("division of a multivector by zero")
-            return self._new(self.type, lift(self.values, divisor.ndim) / divisor)
+            return self._new(self.type, lift(self.values, divisor.ndim) / divisor, self._form)
         return self * operand.inverse()
 
     def __rtruediv__(self, other: Any) -> MultiVector:
@@ -438,7 +467,8 @@ class MultiVector:
 
     # ------------------------------------------------------------------ unary operations
     def _signed(self, kind: str) -> MultiVector:
-        return self._new(self.type, self.values * per_blade(self.algebra.sign_vector(kind, self.type), self.values))
+        signs = per_blade(self.algebra.sign_vector(kind, self.type), self.values)
+        return self._new(self.type, self.values * signs, self._form)
 
     def reverse(self) -> MultiVector:
         """Reverse ~A: the order of the vectors of each blade reversed, (-1)^(k(k-1)/2) on grade k."""
@@ -459,18 +489,19 @@ class MultiVector:
     def grade(self, *grades: int) -> MultiVector:
         """Grade projection <A>_k (several grades: their sum). ``A.grade(1)`` is the vector part."""
         type, keep = self.algebra.grade_plan(self.type, grades)
-        return self._new(type, self.values[keep])
+        return self._new(type, self.values[keep], self._form)
 
     def scalar(self) -> Coefficients:
         """The scalar part <A>_0, as a number (or an array for a batch)."""
         return self["1"]
 
     def dual(self) -> MultiVector:
-        """Dual A* = A I^-1 = -A I in CGA (CONVENTIONS.md; the thesis's Maple ``dual``)."""
+        """Dual A* = A I^-1 = -A I in CGA (CONVENTIONS.md; the thesis's Maple ``dual``); a direct form becomes a
+        standard one and back (:data:`~cgalab.algebra.forms.DUAL`)."""
         return self * self.algebra.pseudoscalar_inverse
 
     def undual(self) -> MultiVector:
-        """Undual A I, the inverse of :meth:`dual`."""
+        """Undual A I, the inverse of :meth:`dual` (it flips the form as the dual does)."""
         return self * self.algebra.pseudoscalar
 
     def norm2(self) -> Coefficients:
@@ -546,15 +577,45 @@ class MultiVector:
         return f"a multivector on ({', '.join(self.type.names) or '0'}){batch}"
 
     def __repr__(self) -> str:
+        """The terms in thesis notation and the form, ``-0.5einf + e0 (standard form)``; a batch by its type."""
         if self.batch_shape:
+            form = f", form={self._form!r}" if self._form is not None else ""
             return (f"MultiVector({self.algebra.name}, batch_shape={self.batch_shape}, "
-                    f"blades=({', '.join(self.type.names)}))")
+                    f"blades=({', '.join(self.type.names)}){form})")
+        text = format_terms(self.type.names, self.values)
+        return text if self._form is None else f"{text} ({FORM_NAMES[self._form]})"
+
+    def __str__(self) -> str:
+        """The terms alone, ``-0.5einf + e0`` (what ``print`` and f-strings show); a batch as ``repr``."""
+        if self.batch_shape:
+            return repr(self)
         return format_terms(self.type.names, self.values)
 
     def __format__(self, spec: str) -> str:
         if self.batch_shape or not spec:
-            return repr(self)
+            return str(self)
         return format_terms(self.type.names, self.values, spec)
+
+
+#: how ``repr`` names each form
+FORM_NAMES = {"standard": "standard form", "direct": "direct form", "both": "both forms"}
+
+
+def _product_form(product: str, left: MultiVector, right: MultiVector) -> str | None:
+    """The form of a product of two multivectors of which at least one has a form (:mod:`cgalab.algebra.forms`).
+
+    (The outer product, :data:`~cgalab.algebra.forms.OUTER`, is read in :meth:`MultiVector._product`.) A
+    geometric product with an untagged even operand (a scalar, a rotor, translator or motor: half of a sandwich
+    V X ~V) keeps the other's form, one with an untagged pseudoscalar flips it (A I is the undual, A I^-1 the
+    dual); every other product has none.
+    """
+    if product != "geometric" or (left._form is not None and right._form is not None):
+        return None
+    form, other = (left._form, right) if right._form is None else (right._form, left)
+    bits, algebra = other.type.bits, other.algebra
+    if bits == 1 << (algebra.size - 1):
+        return DUAL[form]
+    return None if bits & algebra.odd_bits else form
 
 
 def unwrap(value: Any) -> Any:

@@ -192,7 +192,7 @@ class CompiledFunction:
         n = int(np.prod(batch, dtype=np.int64)) if batch else 1
         if n:
             function(n, *(a.ctypes.data_as(pointer) for a in inputs + outputs))
-        return [leaf.algebra.from_rows(o, leaf.blades) if rows and leaf.kind == "multivector"
+        return [leaf.algebra.from_rows(o, leaf.blades).with_form(leaf.form) if rows and leaf.kind == "multivector"
                 else o != 0 if leaf.dtype == "b" else o for leaf, o in zip(self.graph.outputs, outputs)]
 
 
@@ -230,7 +230,7 @@ def _output_value(leaf: Leaf, value: Any) -> Any:
     if isinstance(value, MultiVector):
         return value
     if leaf.kind == "multivector":
-        return leaf.algebra.multivector(value, blades=leaf.blades)
+        return leaf.algebra.multivector(value, blades=leaf.blades).with_form(leaf.form)
     return value[()] if value.ndim == 0 else value
 
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 import keyword
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -134,6 +134,7 @@ class Leaf:
     blades: tuple[str, ...] = ()  # the blade set of a multivector leaf
     algebra: Any = None
     dtype: str = "f"
+    form: str | None = None  # the form a multivector leaf carries (cgalab.algebra.forms)
 
 
 @dataclass
@@ -152,10 +153,9 @@ class Graph:
 
     def with_nodes(self, nodes: list[Node], remap: list[int]) -> Graph:
         """The same interface over rebuilt nodes; ``remap[old] = new`` for the output ids."""
-        outputs = [Leaf(o.name, o.shape, tuple(remap[k] for k in o.nodes), o.kind, o.blades, o.algebra, o.dtype)
-                   for o in self.outputs]
-        inputs = [Leaf(i.name, i.shape, tuple(remap[k] if remap[k] is not None else -1 for k in i.nodes),
-                       i.kind, i.blades, i.algebra, i.dtype) for i in self.inputs]
+        outputs = [replace(o, nodes=tuple(remap[k] for k in o.nodes)) for o in self.outputs]
+        inputs = [replace(i, nodes=tuple(remap[k] if remap[k] is not None else -1 for k in i.nodes))
+                  for i in self.inputs]
         return Graph(nodes, inputs, outputs, self.structure, self.types, self.name)
 
     def straight_line(self, load: Callable[[Leaf, tuple[int, ...], int], str], literal: Callable[[float], str],

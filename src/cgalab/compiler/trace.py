@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from cgalab.algebra.forms import check as check_form
 from cgalab.algebra.multivector import TYPE_OBSERVER, MultiVector
 from cgalab.algebra.numeric import is_symbolic, unchecked
 from cgalab.compiler.graph import Builder, Graph, Leaf, Traced, TracingError, check_leaf_name, is_kernel_name
@@ -28,18 +29,21 @@ class MultivectorInput:
 
     Its array form lists the coefficients on ``blades`` in the order and with the orientation given
     (``"e3^e2"`` is minus the ``e2^e3`` coefficient), as ``algebra.multivector(values, blades=blades)``.
+    ``form`` is the form the traced input carries (:mod:`cgalab.algebra.forms`), so that the outputs get theirs.
     """
 
     algebra: Any
     blades: tuple[str, ...]
+    form: str | None = None
 
 
-def multivector(algebra: Any, blades: Any) -> MultivectorInput:
-    """Declare a multivector input: ``multivector(CGA, "1 e2^e3 e3^e1 e1^e2")`` or a list of blade names."""
+def multivector(algebra: Any, blades: Any, form: str | None = None) -> MultivectorInput:
+    """Declare a multivector input: ``multivector(CGA, "1 e2^e3 e3^e1 e1^e2")`` or a list of blade names, with
+    the form it stands for (``"standard"``, ``"direct"``, ``"both"``; default None, no form)."""
     names = tuple(blades.split() if isinstance(blades, str) else blades)
     for b in names:
         algebra.parse_blade(b)  # an unknown blade fails here, with its name
-    return MultivectorInput(algebra, names)
+    return MultivectorInput(algebra, names, check_form(form))
 
 
 def input_shape(spec: Any, name: str) -> tuple[int, ...]:
@@ -61,8 +65,9 @@ def _traced_input(builder: Builder, name: str, spec: Any) -> tuple[Any, Leaf]:
     if isinstance(spec, MultivectorInput):
         nodes = [builder.input(name, (k,)) for k in range(len(spec.blades))]
         values = np.array([Traced(builder, n) for n in nodes], dtype=object)
-        value = spec.algebra.multivector(values, blades=spec.blades)
-        return value, Leaf(name, (len(spec.blades),), tuple(nodes), "multivector", spec.blades, spec.algebra)
+        value = spec.algebra.multivector(values, blades=spec.blades).with_form(spec.form)
+        return value, Leaf(name, (len(spec.blades),), tuple(nodes), "multivector", spec.blades, spec.algebra,
+                           form=spec.form)
     shape = input_shape(spec, name)
     indices = list(np.ndindex(*shape)) if shape else [()]
     nodes = [builder.input(name, index) for index in indices]
@@ -90,7 +95,7 @@ def _output_leaf(builder: Builder, name: str, value: Any) -> Leaf:
         if value.batch_shape:
             raise TracingError(f"output {name}: a batched multivector (traced values are single entries)")
         nodes = tuple(_node_of(builder, v, name) for v in value.values)
-        return Leaf(name, (len(nodes),), nodes, "multivector", value.type.names, value.algebra)
+        return Leaf(name, (len(nodes),), nodes, "multivector", value.type.names, value.algebra, form=value.form)
     array = np.asarray(value, dtype=object)
     nodes = tuple(_node_of(builder, v, name) for v in array.flat)
     dtypes = {builder.nodes[k].dtype for k in nodes}
