@@ -13,11 +13,12 @@ def test_readme_example_runs():
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         exec(compile(code, str(README), "exec"), {})  # noqa: S102 - our own README
-    first, second, third, fourth, fifth, sixth, seventh, eighth, ninth = out.getvalue().splitlines()
+    first, second, third, fourth, forms, fifth, sixth, seventh, eighth, ninth = out.getvalue().splitlines()
     assert first == "4e1 + 7einf + e0"
     assert second.startswith("(1000000,)")
     assert third.startswith("circle [0.  0.  0.5] 0.866")
     assert fourth == "[1. 1. 0.]"
+    assert forms == "direct line point_pair"
     assert fifth == "sphere [-0.5  0.5 -0.5] 2.75"
     assert sixth == "{'additions': 7, 'multiplications': 8}"
     assert seventh == "-0.28e1 - 0.96e3"

@@ -22,8 +22,9 @@ from cgalab.errors import (
 __version__ = "0.1.0"
 
 
-def show(what, width: int = 640, height: int = 420, representation: str = "IPNS"):
-    """Draw a scene, a script's result or multivectors inline in Jupyter (:func:`cgalab.viewer.widget.show`)."""
+def show(what, width: int = 640, height: int = 420, representation: str | None = None):
+    """Draw a scene, a script's result or multivectors inline in Jupyter (:func:`cgalab.viewer.widget.show`),
+    each multivector in the form it carries unless ``representation`` ("IPNS" or "OPNS") says otherwise."""
     from cgalab.viewer.widget import show as show_
 
     return show_(what, width, height, representation)

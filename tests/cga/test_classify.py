@@ -23,7 +23,8 @@ def test_flat_points_directions_and_tangents():
     t = cga.classify(tangent, "direct")
     assert t.kind == "tangent" and t.center == pytest.approx([1, 0, 0]) and abs(t.direction[1]) == pytest.approx(1)
     assert cga.classify(cga.point([1, 2, 3]), "direct").kind == "point"
-    assert cga.classify(cga.standard(cga.point([1, 2, 3]))).kind == "point"  # the point as a 4-blade
+    assert cga.classify(cga.point([1, 2, 3]).dual()).kind == "point"  # the point as a 4-blade
+    assert cga.classify(cga.point([1, 2, 3]).dual(), "direct").kind == "point"  # a sphere of radius zero
 
 
 def test_none_for_non_geometric_elements():
@@ -53,8 +54,9 @@ def test_mixed_batches_give_arrays_of_kinds():
 
 def test_representation_argument():
     z = cga.circle_through([1, 0, 0], [0, 1, 0], [-1, 0, 0])
-    assert cga.classify(z, "direct").kind == "circle"
-    assert cga.classify(z).kind == "point_pair"  # the same trivector read as a standard form
+    assert cga.classify(z, "direct").kind == cga.classify(z).kind == "circle"  # the form z carries
+    assert cga.classify(z, "standard").kind == "point_pair"  # the same trivector read as a standard form
+    assert cga.classify(CGA.from_dense(z.to_dense())).kind == "point_pair"  # without a form: standard
     with pytest.raises(CGAError, match="representation"):
         cga.classify(z, "ipns")
 

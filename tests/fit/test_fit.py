@@ -290,3 +290,18 @@ def test_complex_points_and_weights_are_rejected(fitter):
     if fitter is not fit.ransac:
         with pytest.raises(ParameterError, match="^weights .*complex"):
             fitter(THESIS_POINTS, weights=np.ones(5) * (1 + 1j))
+
+
+def test_fitted_vectors_carry_the_standard_form():
+    """A fit's ``.vector`` is a standard form (eq. 2.24, 2.26, 2.28) and says so: classify reads it as one."""
+    sphere_points = on_sphere(np.array([1.0, 2.0, 3.0]), 2.0, 40)
+    plane_points = on_plane(np.array([0.0, 0.0, 1.0]), 1.5, 40)
+    circle_points = np.c_[np.cos(np.linspace(0, 6, 20)), np.sin(np.linspace(0, 6, 20)), np.zeros(20)]
+    results = [(fit.sphere(sphere_points), "sphere"), (fit.sphere_or_plane(plane_points), "plane"),
+               (fit.sphere_or_plane(np.stack([sphere_points, sphere_points + 1])), "sphere"),
+               (fit.circle(circle_points), "circle"), (fit.ransac(sphere_points, "sphere", rng=4), "sphere")]
+    from cgalab import cga
+
+    for result, kind in results:
+        assert result.vector.form == "standard", kind
+        assert np.all(cga.classify(result.vector).kind == kind)

@@ -28,6 +28,17 @@ def test_scenes_of_what_show_takes():
         scene_of(s1, representation="both")
 
 
+def test_show_reads_each_object_s_form_and_scripts_keep_their_mode():
+    line, circle = cga.line_through([0, 0, 0], [1, 1, 1]), cga.circle_through([1, 0, 0], [0, 1, 0], [0, 0, 1])
+    shown = scene_of({"l": line, "c": circle, "s": cga.sphere([0, 0, 0], 1.0)})
+    assert [(d["kind"], d["representation"]) for d in shown] == [("line", "OPNS"), ("circle", "OPNS"),
+                                                                 ("sphere", "IPNS")]
+    assert scene_of(circle, representation="IPNS")[0]["kind"] == "point_pair"  # the argument overrides the form
+    # a script's draws follow its :IPNS/:OPNS mode, whatever form the value carries (CLUCalc's behaviour)
+    script = "DefVarsN3(); :c = VecN3(1, 0, 0) ^ VecN3(0, 1, 0) ^ VecN3(0, 0, 1); :OPNS; :d = c;"
+    assert [d["kind"] for d in clu.run(script).scene] == ["point_pair", "circle"]
+
+
 def test_show_makes_an_anywidget_with_the_scene():
     pytest.importorskip("anywidget")
     from cgalab.viewer.server import STATIC

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.forms import BOTH
 from cgalab.algebra.numeric import as_float, checks_apply
 from cgalab.errors import (
     AlgebraMismatchError,
@@ -20,7 +21,10 @@ from cgalab.errors import (
     batch_entries,
 )
 
-e1, e2, e3, einf, e0 = CGA.e1, CGA.e2, CGA.e3, CGA.einf, CGA.e0
+e1, e2, e3 = CGA.e1, CGA.e2, CGA.e3
+#: The point at infinity and the origin (eq. 2.14, 2.22): null vectors, so both forms at once, as points are
+#: (``P1 ^ P2 ^ einf`` is a direct line, ``P - r^2/2 einf`` a standard sphere: :mod:`cgalab.algebra.forms`).
+einf, e0 = CGA.einf.with_form(BOTH), CGA.e0.with_form(BOTH)
 #: The pseudoscalar e1^e2^e3^einf^e0, I^2 = -1.
 I = CGA.I  # noqa: E741 - the thesis's name
 #: E = einf ^ e0 = e+ ^ e- (sec. 2.7).

@@ -21,14 +21,15 @@ from cgalab.compiler import dispatch, multivector
 def run(fn: Callable[..., Any], name: str, arguments: dict[str, Any], backend: str = "auto") -> Any:
     """``fn(**arguments)``, interpreted or compiled for the arguments' types (``name``: the kernel's name).
 
-    Coordinates are arrays (..., 3) and multivectors keep their blade sets; arguments of any other form, or
-    batches that do not broadcast, run interpreted, so that ``fn`` reports the problem with its own message.
+    Coordinates are arrays (..., 3) and multivectors keep their blade sets and forms (so that the compiled
+    results carry the forms the interpreted ones would); arguments of any other kind, or batches that do not
+    broadcast, run interpreted, so that ``fn`` reports the problem with its own message.
     The compiled kernel does no checks: the caller checks its results as it would the interpreted ones.
     """
     specs, values, batches = [], {}, []
     for key, value in arguments.items():
         if isinstance(value, MultiVector):
-            specs.append((key, multivector(value.algebra, value.type.names)))
+            specs.append((key, multivector(value.algebra, value.type.names, value.form)))
             batches.append(value.batch_shape)
         else:
             value = np.asarray(value)

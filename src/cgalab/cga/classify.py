@@ -25,9 +25,11 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import MultiVector
+from cgalab.algebra.forms import BOTH, DIRECT
 from cgalab.algebra.numeric import as_float, divide, is_symbolic, isfinite, mask_nan, norm, where
 from cgalab.cga import batch
 from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, parameter, require_cga
+from cgalab.cga.entities import reading
 from cgalab.errors import DegenerateError, GradeError, ImaginaryError, ParameterError, batch_entries
 
 KINDS = ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point", "tangent", "direction", "none")
@@ -49,7 +51,7 @@ class Classification:
     real : bool or ndarray of bool
         False for imaginary spheres, circles and point pairs (negative squared radius) and for "none".
     representation : str
-        The representation the blade was given in: "standard" (IPNS) or "direct" (OPNS).
+        The representation the blade was read in: "standard" (IPNS) or "direct" (OPNS).
     grade : int
         Grade of the blade as given.
     center : (..., 3)
@@ -69,7 +71,7 @@ class Classification:
     points : (..., 2, 3)
         The two points of a real point pair (eq. 6.11), NaN where imaginary.
     axis : MultiVector
-        Axis of a circle as a direct line, Z ^ einf (eq. 6.31).
+        Axis of a circle as a direct line, Z ^ einf (eq. 6.31), carrying the direct form.
     """
 
     kind: Any
@@ -222,15 +224,16 @@ _FAMILY = {**{kind: "round" for kind in ("sphere", "circle", "point_pair", "none
            **{kind: "flat" for kind in ("plane", "line", "flat_point")}, "direction": "direction"}
 
 
-def parameters(x: MultiVector, kind: str, grade: int, representation: str = "standard") -> dict[str, Any]:
+def parameters(x: MultiVector, kind: str, grade: int, representation: str | None = None) -> dict[str, Any]:
     """The parameters :func:`classify` gives a blade of known ``kind`` and ``grade``, without its decisions.
 
     Branch-free, so that it can be traced (the viewer compiles a script's scene with it): where an algorithm
     keeps a blade's kind (a sphere that moves stays a sphere), its parameters are functions of the inputs.
     The parameters are those of ``classify(x, representation)`` for blades of that kind (up to rounding).
     """
-    if kind not in _FAMILY or representation not in ("standard", "direct"):
+    if kind not in _FAMILY or representation not in ("standard", "direct", None):
         raise ParameterError(f"parameters: unknown kind {kind!r} or representation {representation!r}")
+    representation = reading(x, representation)
     k = 5 - grade if representation == "standard" else grade
     m = _measures(x.grade(grade), k, representation == "standard")
     family = _FAMILY[kind]
@@ -245,7 +248,7 @@ _MEASURES = {(k, standard): functools.partial(_measures, k=k, standard=standard)
              for k in (1, 2, 3, 4) for standard in (False, True)}
 
 
-def classify(x: MultiVector, representation: str = "standard", tolerance: float = TOLERANCE, *,
+def classify(x: MultiVector, representation: str | None = None, tolerance: float = TOLERANCE, *,
              backend: str = "auto") -> Classification:
     """What the blade ``x`` represents, in which representation, with its Euclidean parameters.
 
@@ -253,8 +256,9 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
     ----------
     x : MultiVector
         A blade of CGA (or a batch of blades of one grade).
-    representation : {"standard", "direct"}
-        How to read ``x``: as a standard (IPNS, the thesis's default) or direct (OPNS) form.
+    representation : {"standard", "direct"}, optional
+        How to read ``x``: as a standard (IPNS) or direct (OPNS) form. By default, the form ``x`` carries (a
+        multivector without one, or a point, is read as a standard form, the thesis's default).
     tolerance : float
         Relative tolerance for "zero" decisions (zero radius, einf in the blade...).
     backend : str
@@ -266,10 +270,12 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
     >>> c = classify(sphere([1, 2, 3], 2.0))
     >>> c.kind, c.real, c.center.tolist(), c.radius
     ('sphere', True, [1.0, 2.0, 3.0], 2.0)
+    >>> from cgalab.cga import line_through
+    >>> classify(line_through([0, 0, 0], [1, 1, 1])).kind     # a direct form, read as one
+    'line'
     """
     x = require_cga(x, "classify's argument")
-    if representation not in ("standard", "direct"):
-        raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
+    representation = reading(x, representation)
     tolerance = parameter(tolerance, "tolerance", 0.0)
     batch_shape = x.batch_shape
     size = _size(x)
@@ -312,7 +318,7 @@ def classify(x: MultiVector, representation: str = "standard", tolerance: float 
         for name, value in _family_parameters(dict(m, rho2=rho2), k, "round").items():
             params[name] = _masked(value, round_ & m["pair_real"] if name == "points" else roundlike)
         if k == 3:
-            params["axis"] = (blade.dual() if representation == "direct" else blade) ^ einf
+            params["axis"] = ((blade.dual() if representation == "direct" else blade) ^ einf).with_form(DIRECT)
 
     for family, mask, code in (("flat", is_flat, _FLAT_KINDS[k]), ("direction", is_direction, "direction")):
         if np.any(mask):
@@ -356,12 +362,14 @@ def _nothing(batch: tuple[int, ...], representation: str, grade: int) -> Classif
     return Classification("none", False, representation, grade)
 
 
-def dissect(point_pair: MultiVector, representation: str = "standard", strict: bool = True, *,
+def dissect(point_pair: MultiVector, representation: str | None = None, strict: bool = True, *,
             backend: str = "auto") -> tuple[MultiVector, MultiVector]:
     """The two points of a point pair, P = (-+ sqrt(Pp* . Pp*) + Pp*) / (einf . Pp*) (eq. 6.11).
 
-    ``Pp*`` is the direct form (``direct(point_pair)`` for a standard one). Returns normalised conformal points
-    (e0 coefficient 1), the first with the minus sign: for ``point_pair_of(a, b)`` that is ``(a, b)``.
+    ``Pp*`` is the direct form (``direct(point_pair)`` for a standard one); ``point_pair`` is read in the form
+    it carries (without one: as a standard form), or in ``representation`` where given. Returns normalised
+    conformal points (e0 coefficient 1, both forms), the first with the minus sign: for
+    ``point_pair_of(a, b)`` that is ``(a, b)``.
     An imaginary pair (spheres that do not meet) raises :class:`~cgalab.errors.ImaginaryError`, and a blade
     whose points are not both finite (a flat point, whose second point is at infinity, or a zero blade) a
     :class:`~cgalab.errors.DegenerateError`; with ``strict=False`` those entries are NaN instead (check
@@ -369,8 +377,7 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
     """
 
     pp = require_cga(point_pair, "point_pair")
-    if representation not in ("standard", "direct"):
-        raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
+    representation = reading(pp, representation)
     wanted = 3 if representation == "standard" else 2
     if not pp.grades <= {wanted}:
         raise GradeError(f"a {representation} point pair has grade {wanted}, got grades {sorted(pp.grades)}")
@@ -387,7 +394,7 @@ def dissect(point_pair: MultiVector, representation: str = "standard", strict: b
     if strict and not np.all(real):
         raise ImaginaryError(f"dissect: the point pair is imaginary{batch_entries(~real)}; its spheres do not meet "
                              "(pass strict=False for NaN entries instead)")
-    return first, second
+    return first.with_form(BOTH), second.with_form(BOTH)
 
 
 def _nan_where(p: MultiVector, bad: np.ndarray) -> MultiVector:

@@ -72,15 +72,20 @@ def from_matrix4(h: Any) -> MultiVector:
     return translator(h[..., :3, 3]) * from_matrix(h[..., :3, :3])
 
 
-def plucker(line: MultiVector, representation: str = "direct") -> np.ndarray:
+def plucker(line: MultiVector, representation: str | None = None) -> np.ndarray:
     """Pluecker coordinates (u : m) (..., 6) of a line, read from its standard form L = u e123 + m ^ einf (eq. 3.27).
 
     For ``line_through(b, a)`` this is u = b - a and m = a x b (eq. 3.26): u points from the line's second
     point to its first, the orientation the dual gives (thesis example eq. 3.31: (0 : 0 : -1 : 0 : 1 : 0)).
+    The line is read in ``representation``, else in the form it carries, else by its grade (a direct line is a
+    trivector, a standard one a bivector).
     """
     line = require_cga(line, "line")
-    if representation not in ("standard", "direct"):
+    if representation not in ("standard", "direct", None):
         raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
+    if representation is None:
+        representation = line.form if line.form in ("standard", "direct") else (
+            "direct" if line.grades == {3} else "standard")
     standard = line.dual() if representation == "direct" else line
     standard = restrict(standard, LINE, "not a line")
     b = coefficients(standard, ("e1^e2", "e1^e3", "e2^e3"))
@@ -90,7 +95,8 @@ def plucker(line: MultiVector, representation: str = "direct") -> np.ndarray:
 
 
 def line_from_plucker(coordinates6: Any) -> MultiVector:
-    """The standard form u e123 + m ^ einf of Pluecker coordinates (u : m) with u != 0 and u . m = 0 (eq. 3.27)."""
+    """The standard form u e123 + m ^ einf of Pluecker coordinates (u : m) with u != 0 and u . m = 0 (eq. 3.27),
+    carrying the standard form."""
     c = as_float(coordinates6, "coordinates6")
     if c.ndim == 0 or c.shape[-1] != 6:
         raise BatchShapeError(f"Pluecker coordinates have shape (..., 6) as (u, m), got {c.shape}")
@@ -101,4 +107,4 @@ def line_from_plucker(coordinates6: Any) -> MultiVector:
     if np.any(np.abs(np.einsum("...i,...i->...", u, m)) > 1e-9 * length * np.maximum(np.linalg.norm(m, axis=-1), 1)):
         raise ParameterError("Pluecker coordinates must satisfy u . m = 0 (the Klein quadric)")
     euclidean = CGA.multivector(np.stack([u[..., 2], -u[..., 1], u[..., 0]], axis=-1), blades=LINE[:3])
-    return euclidean + (CGA.multivector(m, blades=("e1", "e2", "e3")) ^ einf)
+    return (euclidean + (CGA.multivector(m, blades=("e1", "e2", "e3")) ^ einf)).with_form("standard")

@@ -14,7 +14,10 @@ point pair     Pp = S1 ^ S2 ^ S3 (2.33)            Pp* = P1^P2 (2.34)
 A point X lies on an entity when X . A = 0 (standard form A) or X ^ A* = 0 (direct form A*). The standard
 form is the dual of the direct one, ``standard(A*) = dual(A*) = A* I^-1``, and ``direct`` is its inverse, so
 the two conversions round-trip exactly. Constructors named after the thesis's formulas return the form the
-formula gives: ``sphere`` a standard form, ``sphere_through`` a direct one.
+formula gives: ``sphere`` a standard form, ``sphere_through`` a direct one, and the result remembers it
+(``.form``, :mod:`cgalab.algebra.forms`): a point, whose two forms coincide, is "both". The functions that read
+an entity (:func:`meet`, :func:`join`, ``classify``, ``dissect``, the measures) read the form it carries,
+unless their ``representation`` says otherwise; an entity without a form is read as a standard one.
 
 Points may be given as Euclidean coordinates (arrays of shape (..., 3)) or as conformal points; all functions
 take NumPy batches.
@@ -27,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.forms import BOTH, DIRECT, STANDARD
 from cgalab.algebra.multivector import to_rows
 from cgalab.algebra.numeric import as_float, checks_apply, is_symbolic
 from cgalab.cga import batch
@@ -51,10 +55,13 @@ PointLike = Any  # (..., 3) coordinates or a conformal point
 def point(x: Any) -> MultiVector:
     """The conformal point P = x + (x^2/2) einf + e0 of Euclidean coordinates x (eq. 2.20, Table 5.1 erratum).
 
+    Its form is "both": P is the standard form of Table 2.5 (a sphere of radius zero, X . P = 0 only at x) and
+    also a direct form (X ^ P = 0 only at x), the one points are joined in (P1 ^ P2, eq. 2.34).
+
     Examples
     --------
     >>> point([0, 1, 0])   # eq. 2.23
-    e2 + 0.5einf + e0
+    e2 + 0.5einf + e0 (both forms)
     """
     return _conformal_point(x, "x")
 
@@ -69,7 +76,7 @@ def _conformal_point(x: Any, name: str) -> MultiVector:
     rows[4] = 1.0
     if checks_apply(x) and not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
         raise ParameterError(f"{name} contains non-finite values (NaN or infinity) or coordinates too large to square")
-    return CGA.from_rows(rows, VECTOR)
+    return CGA.from_rows(rows, VECTOR).with_form(BOTH)
 
 
 def down(p: MultiVector, *, backend: str = "auto") -> np.ndarray:
@@ -122,7 +129,7 @@ def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None)
     Examples
     --------
     >>> sphere([0, 0, 0], 1.0)   # the sphere of eq. 2.40
-    -0.5einf + e0
+    -0.5einf + e0 (standard form)
     """
     if (radius is None) == (radius_squared is None):
         raise OperandTypeError("give exactly one of radius and radius_squared")
@@ -134,16 +141,17 @@ def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None)
     else:
         r2 = scalars(radius_squared, "radius_squared")
     p = as_point(center, "center")
-    return p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)
+    return (p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)).with_form(STANDARD)
 
 
 def plane(normal: Any, distance: Any) -> MultiVector:
-    """The plane pi = n + d einf with unit normal n (normalised here) and distance d from the origin (eq. 2.26).
+    """The plane pi = n + d einf with unit normal n (normalised here) and distance d from the origin (eq. 2.26),
+    standard form.
 
     Examples
     --------
     >>> plane([0, 0, 2], 1.5)
-    e3 + 1.5einf
+    e3 + 1.5einf (standard form)
     """
     n = coordinates(normal, "normal")
     length = np.linalg.norm(n, axis=-1)
@@ -156,19 +164,22 @@ def plane(normal: Any, distance: Any) -> MultiVector:
     except ValueError:
         raise BatchShapeError(f"normal of shape {n.shape} and distance of shape {d.shape} do not broadcast") from None
     n, d = np.broadcast_to(n, shape + (3,)), np.broadcast_to(d, shape)
-    return CGA.multivector(np.concatenate([n, d[..., None]], axis=-1), blades=(*EUCLIDEAN, "einf"))
+    values = np.concatenate([n, d[..., None]], axis=-1)
+    return CGA.multivector(values, blades=(*EUCLIDEAN, "einf")).with_form(STANDARD)
 
 
-def _checked(fn: Any, arguments: dict[str, Any], backend: str, message: str, at_infinity: str = "") -> MultiVector:
+def _checked(fn: Any, arguments: dict[str, Any], backend: str, form: str, message: str, at_infinity: str = ""
+             ) -> MultiVector:
     """Run a constructor and check its blade: ``fn`` returns the blade X and the scale of its parts, and for a
-    meet of spheres and planes (``at_infinity``, the message) also the size of einf ^ X (:func:`_finite_size`)."""
+    meet of spheres and planes (``at_infinity``, the message) also the size of einf ^ X (:func:`_finite_size`).
+    The result carries ``form``, the form of the constructor's equation."""
     result, scale, *finite = batch.run(fn, fn.__name__.strip("_"), arguments, backend)
     if not np.all(np.isfinite(scale)):
         result, scale, *finite = fn(**arguments)  # interpreted, point() names the non-finite coordinates
     check_nonzero(result, scale, message)
     if finite:
         check_positive(finite[0], scale, at_infinity)
-    return result
+    return result.with_form(form)
 
 
 def _finite_size(x: MultiVector) -> Any:
@@ -198,7 +209,7 @@ def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike, *
     Four coplanar points give the plane through them (a sphere of infinite radius); coincident points or
     three collinear ones raise :class:`~cgalab.errors.DegenerateError`. ``backend``: see :mod:`cgalab.cga.batch`.
     """
-    return _checked(_sphere_through, {"p1": p1, "p2": p2, "p3": p3, "p4": p4}, backend,
+    return _checked(_sphere_through, {"p1": p1, "p2": p2, "p3": p3, "p4": p4}, backend, DIRECT,
                     "sphere_through: the four points do not span a sphere or plane "
                     "(two coincide, three are collinear or all four lie on one circle)")
 
@@ -210,7 +221,7 @@ def _plane_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVe
 
 def plane_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto") -> MultiVector:
     """The plane pi* = P1 ^ P2 ^ P3 ^ einf through three points, direct form (eq. 2.27)."""
-    return _checked(_plane_through, {"p1": p1, "p2": p2, "p3": p3}, backend,
+    return _checked(_plane_through, {"p1": p1, "p2": p2, "p3": p3}, backend, DIRECT,
                     "plane_through: the three points are collinear or coincide")
 
 
@@ -225,9 +236,11 @@ def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto") -> MultiV
 
     Spheres that do not meet give an imaginary circle (see :func:`~cgalab.cga.classify`). Two planes give
     their line. The same sphere twice, concentric spheres or parallel planes (which meet only at infinity)
-    raise :class:`~cgalab.errors.DegenerateError`.
+    raise :class:`~cgalab.errors.DegenerateError`. Spheres and planes in direct form are read as such (their
+    standard forms are used).
     """
-    return _checked(_circle, {"s1": s1, "s2": s2}, backend, "circle: the two spheres are the same sphere",
+    s1, s2 = as_standard(s1, "s1"), as_standard(s2, "s2")
+    return _checked(_circle, {"s1": s1, "s2": s2}, backend, STANDARD, "circle: the two spheres are the same sphere",
                     "circle: the two spheres are concentric (or the planes parallel): they meet only at infinity")
 
 
@@ -241,17 +254,18 @@ def circle_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str 
 
     Three collinear points give the line through them (a circle of infinite radius).
     """
-    return _checked(_circle_through, {"p1": p1, "p2": p2, "p3": p3}, backend,
+    return _checked(_circle_through, {"p1": p1, "p2": p2, "p3": p3}, backend, DIRECT,
                     "circle_through: two of the three points coincide")
 
 
 def line(pi1: MultiVector, pi2: MultiVector) -> MultiVector:
     """The line L = pi1 ^ pi2 where two planes meet, standard form (eq. 2.30).
 
-    Parallel planes meet only at infinity: :class:`~cgalab.errors.DegenerateError`.
+    Parallel planes meet only at infinity: :class:`~cgalab.errors.DegenerateError`. Planes in direct form are
+    read as such.
     """
-    pi1, pi2 = require_cga(pi1, "pi1"), require_cga(pi2, "pi2")
-    result = pi1 ^ pi2
+    pi1, pi2 = as_standard(pi1, "pi1"), as_standard(pi2, "pi2")
+    result = (pi1 ^ pi2).with_form(STANDARD)
     # einf ^ L = einf ^ n1 ^ n2 carries the direction; it vanishes for parallel planes
     check_positive(_finite_size(result), _scale(pi1, pi2),
                    "line: the two planes are parallel (or the same); they do not meet in a line")
@@ -265,7 +279,7 @@ def _line_through(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
 
 def line_through(p1: PointLike, p2: PointLike, *, backend: str = "auto") -> MultiVector:
     """The line L* = P1 ^ P2 ^ einf through two points, direct form (eq. 2.31), directed from p1 to p2."""
-    return _checked(_line_through, {"p1": p1, "p2": p2}, backend, "line_through: the two points coincide")
+    return _checked(_line_through, {"p1": p1, "p2": p2}, backend, DIRECT, "line_through: the two points coincide")
 
 
 def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[MultiVector, Any, Any]:
@@ -278,9 +292,11 @@ def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: st
     """The point pair Pp = S1 ^ S2 ^ S3 where three spheres or planes meet, standard form (eq. 2.33).
 
     Dependent spheres or planes (sharing a circle or a line) and those that meet only at infinity (spheres with
-    collinear centres, planes whose normals are coplanar) raise :class:`~cgalab.errors.DegenerateError`.
+    collinear centres, planes whose normals are coplanar) raise :class:`~cgalab.errors.DegenerateError`. Spheres
+    and planes in direct form are read as such.
     """
-    return _checked(_point_pair, {"s1": s1, "s2": s2, "s3": s3}, backend,
+    s1, s2, s3 = (as_standard(s, f"s{i + 1}") for i, s in enumerate((s1, s2, s3)))
+    return _checked(_point_pair, {"s1": s1, "s2": s2, "s3": s3}, backend, STANDARD,
                     "point_pair: the three spheres or planes are dependent (they share a circle or a line)",
                     "point_pair: the spheres' centres are collinear (or the planes' normals coplanar): they meet "
                     "in no point pair but at infinity")
@@ -293,24 +309,71 @@ def _point_pair_of(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
 
 def point_pair_of(p1: PointLike, p2: PointLike, *, backend: str = "auto") -> MultiVector:
     """The point pair Pp* = P1 ^ P2 of two points, direct form (eq. 2.34)."""
-    return _checked(_point_pair_of, {"p1": p1, "p2": p2}, backend, "point_pair_of: the two points coincide")
+    return _checked(_point_pair_of, {"p1": p1, "p2": p2}, backend, DIRECT, "point_pair_of: the two points coincide")
 
 
-def standard(direct_form: MultiVector) -> MultiVector:
-    """The standard (IPNS) form of a direct (OPNS) one: its dual, X* I^-1 (Table 2.5)."""
-    return require_cga(direct_form, "the direct form").dual()
+def standard(x: MultiVector) -> MultiVector:
+    """The standard (IPNS) form of an entity: its dual X* I^-1 for a direct form X* (Table 2.5).
+
+    ``x`` itself where it already carries the standard form (or is a point, both forms at once), so that
+    ``standard`` is idempotent; anything else, a multivector without a form included, is taken to be a direct
+    form: asking for its standard form says so.
+
+    Examples
+    --------
+    >>> line = standard(line_through([0, 0, 0], [0, 0, 1]))   # the z axis, eq. 3.10
+    >>> line, standard(line) is line
+    (-e1^e2 (standard form), True)
+    """
+    x = require_cga(x, "the direct form")
+    return x if x.form in (STANDARD, BOTH) else x.dual().with_form(STANDARD)
 
 
-def direct(standard_form: MultiVector) -> MultiVector:
-    """The direct (OPNS) form of a standard (IPNS) one: X I, the inverse of :func:`standard`."""
-    return require_cga(standard_form, "the standard form").undual()
+def direct(x: MultiVector) -> MultiVector:
+    """The direct (OPNS) form of an entity: X I for a standard form X, the inverse of :func:`standard`.
+
+    ``x`` itself where it already carries the direct form (or is a point); anything else, a multivector
+    without a form included, is taken to be a standard form.
+    """
+    x = require_cga(x, "the standard form")
+    return x if x.form in (DIRECT, BOTH) else x.undual().with_form(DIRECT)
 
 
-def meet(a: MultiVector, b: MultiVector) -> MultiVector:
-    """Intersection of two direct forms: direct(standard(A) ^ standard(B)), e.g. two direct spheres -> circle."""
-    return direct(standard(a) ^ standard(b))
+def reading(x: MultiVector, representation: str | None = None) -> str:
+    """How ``x`` is read, "standard" or "direct": ``representation`` where given, else the form ``x`` carries
+    (a point, both forms at once, and a multivector without a form are read as standard forms, the thesis's
+    default)."""
+    if representation is None:
+        return DIRECT if x.form == DIRECT else STANDARD
+    if representation not in (STANDARD, DIRECT):
+        raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
+    return representation
 
 
-def join(a: MultiVector, b: MultiVector) -> MultiVector:
-    """The smallest direct form containing two disjoint ones: A ^ B (e.g. a point and a line -> plane)."""
-    return require_cga(a, "a") ^ require_cga(b, "b")
+def as_standard(x: MultiVector, name: str, representation: str | None = None) -> MultiVector:
+    """``x`` read as :func:`reading` says, as a standard form: x, or its dual where it is read as direct."""
+    x = require_cga(x, name)
+    return x if x.form == BOTH or reading(x, representation) == STANDARD else x.dual()
+
+
+def as_direct(x: MultiVector, name: str, representation: str | None = None) -> MultiVector:
+    """``x`` read as :func:`reading` says, as a direct form: x, or its undual where it is read as standard."""
+    x = require_cga(x, name)
+    return x if x.form == BOTH or reading(x, representation) == DIRECT else x.undual()
+
+
+def meet(a: MultiVector, b: MultiVector, representation: str | None = None) -> MultiVector:
+    """The intersection of two entities, standard(A) ^ standard(B) (Table 2.5), in the form of ``a``.
+
+    Each argument is read in the form it carries (a multivector without one as a standard form), or in
+    ``representation`` where given; the result is a standard form, or its direct form where ``a`` is read as
+    direct. Two direct spheres give their circle in direct form; a direct sphere and a line their point pair.
+    """
+    result = as_standard(a, "a", representation) ^ as_standard(b, "b", representation)
+    return result.undual().with_form(DIRECT) if reading(a, representation) == DIRECT else result.with_form(STANDARD)
+
+
+def join(a: MultiVector, b: MultiVector, representation: str | None = None) -> MultiVector:
+    """The smallest entity containing two disjoint ones, direct(A) ^ direct(B), a direct form (e.g. a point and
+    a line -> their plane, P ^ L* = pi*). The arguments are read as in :func:`meet`."""
+    return (as_direct(a, "a", representation) ^ as_direct(b, "b", representation)).with_form(DIRECT)

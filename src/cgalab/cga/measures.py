@@ -4,7 +4,8 @@ For a point P = x + x^2/2 einf + e0 and a plane pi = n + d einf with |n| = 1, th
 (eq. 5.10) gives: P . Q = -|x - y|^2 / 2 (eq. 5.11), P . pi = x . n - d (eq. 5.12), pi . S = n . s - d
 (eq. 5.13), 2 S1 . S2 = r1^2 + r2^2 - |s2 - s1|^2 (eq. 5.14) and 2 P . S = r^2 - |s - x|^2 (eq. 5.15).
 Every function normalises its inputs first (points and spheres to e0 coefficient 1, planes to unit normals),
-so any scale of the inputs gives the same answer.
+so any scale of the inputs gives the same answer; spheres and planes are read in the form they carry (a direct
+one, ``sphere_through`` or ``plane_through``, is measured through its standard form).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 from cgalab.algebra import MultiVector
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import TOLERANCE, VECTOR, einf, euclidean_part, parameter, require_cga, restrict
-from cgalab.cga.entities import as_point
+from cgalab.cga.entities import as_direct, as_point, as_standard, reading
 from cgalab.errors import CGAError, DegenerateError, GradeError, ParameterError
 
 
@@ -26,7 +27,7 @@ def _inner(a: MultiVector, b: MultiVector) -> np.ndarray:
 
 def normalize_round(s: MultiVector, name: str = "sphere") -> MultiVector:
     """A point or sphere (vector) scaled to e0 coefficient 1, i.e. -S . einf = 1."""
-    s = restrict(require_cga(s, name), VECTOR, f"{name} must be a vector (a point or a sphere)")
+    s = restrict(as_standard(s, name), VECTOR, f"{name} must be a vector (a point or a sphere)")
     weight = -_inner(s, einf)
     if np.any(np.abs(weight) <= TOLERANCE * s.coefficient_norm()):
         raise DegenerateError(f"{name} has no e0 part: it is a plane (or einf), not a point or sphere")
@@ -35,7 +36,7 @@ def normalize_round(s: MultiVector, name: str = "sphere") -> MultiVector:
 
 def normalize_plane(p: MultiVector, name: str = "plane") -> MultiVector:
     """A plane n + d einf scaled to |n| = 1; a :class:`CGAError` for vectors with an e0 part (spheres)."""
-    p = restrict(require_cga(p, name), VECTOR, f"{name} must be a plane vector n + d einf")
+    p = restrict(as_standard(p, name), VECTOR, f"{name} must be a plane vector n + d einf")
     length = np.linalg.norm(euclidean_part(p), axis=-1)
     if np.any(np.abs(np.asarray(p["e0"])) > TOLERANCE * np.maximum(length, 1e-300)) or np.any(length == 0):
         raise ParameterError(f"{name} is not a plane n + d einf (it has an e0 part or no normal)")
@@ -83,11 +84,14 @@ def inside(x: Any, sphere: MultiVector, tolerance: float = TOLERANCE) -> Any:
 def angle(o1: MultiVector, o2: MultiVector) -> Any:
     """Angle between two lines or two planes, arccos(o1 . o2 / (|o1| |o2|)) (eq. 6.1-6.2), in [0, pi].
 
-    Both must be in the same representation (both direct or both standard). |o| is the signed magnitude
+    Both are taken in one representation: where the forms they carry differ, o2 is converted to the form of o1
+    (objects without forms must be given in one representation). |o| is the signed magnitude
     sign(o . o) sqrt(|o . o|), so that an object makes angle 0 with itself in either representation (the
     dual only switches between the two supplementary angles, as the thesis remarks after eq. 6.4).
     """
     a, b = require_cga(o1, "o1"), require_cga(o2, "o2")
+    if reading(b) != reading(a):
+        b = as_standard(b, "o2") if reading(a) == "standard" else as_direct(b, "o2")
     if a.grades != b.grades or len(a.grades) != 1:
         raise GradeError("angle needs two blades of one grade (two lines or two planes in the same representation)")
     aa, bb, ab = _inner(a, a), _inner(b, b), _inner(a, b)

@@ -22,8 +22,8 @@ class FitResult:
     normal, distance : (..., 3), (...)
         Unit normal and distance of a plane (x . normal = distance), or the normal of a circle's plane.
     vector : MultiVector
-        The standard (IPNS) form: a sphere normalised to e0 coefficient 1, a plane to a unit normal, a circle as
-        sphere ^ plane.
+        The standard (IPNS) form, carrying that form: a sphere normalised to e0 coefficient 1 (eq. 2.24), a plane
+        to a unit normal (eq. 2.26), a circle as sphere ^ plane (eq. 2.28).
     residuals : (..., N)
         Signed geometric distance of every point from the fitted object (computed on first access).
     rms : (...)

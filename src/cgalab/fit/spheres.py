@@ -152,7 +152,7 @@ def _standard_form(flat: np.ndarray, p: dict[str, np.ndarray]):
         sphere_values = np.concatenate([p["center"], (0.5 * (np.sum(p["center"] ** 2, axis=-1) - p["radius"] ** 2))
                                         [..., None], np.ones(flat.shape + (1,))], axis=-1)
     plane_values = np.concatenate([p["normal"], p["distance"][..., None], np.zeros(flat.shape + (1,))], axis=-1)
-    return CGA.vector(np.where(flat[..., None], plane_values, sphere_values))
+    return CGA.vector(np.where(flat[..., None], plane_values, sphere_values)).with_form("standard")
 
 
 def sphere(points: Any, method: str = "pratt", weights: Any = None, backend: str = "auto") -> FitResult:

@@ -16,13 +16,14 @@ PALETTE = ([1.0, 0.0, 0.0, 1.0], [0.0, 0.8, 0.0, 1.0], [0.2, 0.4, 1.0, 1.0], [1.
            [0.0, 0.9, 0.9, 1.0], [1.0, 0.0, 1.0, 1.0])
 
 
-def scene_of(what: Any, representation: str = "IPNS") -> list[dict[str, Any]]:
+def scene_of(what: Any, representation: str | None = None) -> list[dict[str, Any]]:
     """A scene (the script language's drawables) from a script's result, a scene, a multivector, a list of
-    multivectors or a mapping of names to multivectors (each read in ``representation``: "IPNS" or "OPNS")."""
+    multivectors or a mapping of names to multivectors, each read in the form it carries (a direct form as OPNS,
+    anything else as IPNS), or in ``representation`` ("IPNS" or "OPNS") where given."""
     from cgalab.clu.interpreter import Result
     from cgalab.clu.scene import Draw, drawables
 
-    if representation not in ("IPNS", "OPNS"):
+    if representation not in ("IPNS", "OPNS", None):
         raise ParameterError(f"representation must be 'IPNS' or 'OPNS', got {representation!r}")
     if isinstance(what, Result):
         return what.scene
@@ -37,9 +38,14 @@ def scene_of(what: Any, representation: str = "IPNS") -> list[dict[str, Any]]:
     else:
         raise OperandTypeError("show takes a clu.run result, a scene (a list of drawables), a multivector, a list of "
                                f"multivectors or a dict of them, got {type(what).__name__}")
-    draws = [Draw(value, str(name), 0, PALETTE[k % len(PALETTE)], representation, "SOLID", "SHOW")
+    draws = [Draw(value, str(name), 0, PALETTE[k % len(PALETTE)], representation or _mode(value), "SOLID", "SHOW")
              for k, (name, value) in enumerate(items)]
     return [dict(entry, line=max(entry["line"], 1)) for entry in drawables(draws)]
+
+
+def _mode(value: MultiVector) -> str:
+    """The script language's drawing mode for the form ``value`` carries (:mod:`cgalab.algebra.forms`)."""
+    return "OPNS" if value.form == "direct" else "IPNS"
 
 
 @functools.cache
@@ -58,7 +64,7 @@ def _widget_class() -> type:
     return SceneWidget
 
 
-def show(what: Any, width: int = 640, height: int = 420, representation: str = "IPNS") -> Any:
+def show(what: Any, width: int = 640, height: int = 420, representation: str | None = None) -> Any:
     """Draw ``what`` (see :func:`scene_of`) inline in Jupyter; returns the widget (its ``scene`` can be reset)."""
     if not (STATIC / "widget.js").is_file():
         raise MissingDependencyError("the viewer's bundle is not built: run `make demo` (npm ci and esbuild)")
