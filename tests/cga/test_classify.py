@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cgalab import cga
-from cgalab.algebra import CGA
+from cgalab.algebra import CGA, MultiVector
 from cgalab.errors import CGAError, DegenerateError, ParameterError
 
 
@@ -119,3 +119,75 @@ def test_tolerances_are_checked(tolerance):
         cga.classify(cga.e0, tolerance=tolerance)
     with pytest.raises(ParameterError, match="tolerance"):
         cga.side([0, 0, 0], cga.sphere([0, 0, 0], 1.0), tolerance)
+
+
+def _entities(kind: str, rng: np.random.Generator, n: int = 4) -> list[tuple[MultiVector, str | None]]:
+    """Batches of n blades of ``kind`` with the representation to read them in (None: the form they carry)."""
+    a, b, c, d = rng.standard_normal((4, n, 3))
+    p = cga.point(a)
+    u = CGA.multivector(rng.standard_normal((n, 3)), blades=("e1", "e2", "e3"))
+    bivector = CGA.multivector(rng.standard_normal((n, 3)), blades=("e1^e2", "e1^e3", "e2^e3"))
+    apart = cga.sphere(a + 5.0, 1.0)  # a unit sphere that the unit sphere at a does not meet
+    tangent_vector, tangent_bivector = p ^ (p | (u ^ cga.einf)), p ^ (p | (bivector ^ cga.einf))
+    return {
+        "point": [(p, None), (p, "direct"), (p.dual(), "standard"), (p.dual(), "direct")],
+        "sphere": [(cga.sphere(a, rng.uniform(0.5, 2, n)), None), (cga.sphere_through(a, b, c, d), None),
+                   (cga.sphere(a, radius_squared=-rng.uniform(0.5, 2, n)), None)],
+        "plane": [(cga.plane(a, rng.standard_normal(n)), None), (cga.plane_through(a, b, c), None)],
+        "circle": [(cga.circle(cga.sphere(a, 2.0), cga.sphere(a + 0.5, 2.0)), None),
+                   (cga.circle_through(a, b, c), None), (cga.circle(cga.sphere(a, 1.0), apart), None)],
+        "line": [(cga.line(cga.plane(a, 1.0), cga.plane(b, -1.0)), None), (cga.line_through(a, b), None)],
+        "point_pair": [(cga.point_pair_of(a, b), None), (cga.point_pair(cga.sphere(a, 2.0), cga.sphere(b, 2.0),
+                                                                         cga.sphere(c, 2.0)), None),
+                       (cga.point_pair(cga.sphere(a, 1.0), apart, cga.plane(b, 0.0)), None)],
+        "flat_point": [(p ^ cga.einf, None), ((p ^ cga.einf).dual(), None)],
+        "tangent": [(tangent_vector, "direct"), (tangent_vector.dual(), "standard"), (tangent_bivector, "direct"),
+                    (tangent_bivector.dual(), "standard")],
+        "direction": [(cga.einf * np.ones(n), "direct"), (cga.einf * np.ones(n), "standard"),
+                      (u ^ cga.einf, "direct"), (bivector ^ cga.einf, "direct"),
+                      ((bivector ^ cga.einf).dual(), "standard"), (cga.I3 * cga.einf * np.ones(n), "direct")],
+    }[kind]
+
+
+def _assert_proportional(x, y):
+    """x = lambda y with lambda != 0 for each entry: the normalised coefficients agree up to their sign."""
+    u, v = x.to_dense(), y.to_dense()
+    u, v = (w / np.linalg.norm(w, axis=-1, keepdims=True) for w in (u, v))
+    sign = np.sign(np.sum(u * v, axis=-1, keepdims=True))
+    assert (sign != 0).all()
+    np.testing.assert_allclose(u, sign * v, atol=1e-9)
+
+
+@pytest.mark.parametrize("kind", [kind for kind in cga.KINDS if kind != "none"])
+def test_blade_rebuilds_every_kind_in_its_form(kind):
+    """classify(x).blade() is x up to a non-zero factor, in the form x is read in, for batches and entries."""
+    rng = np.random.default_rng(sorted(cga.KINDS).index(kind))
+    for x, representation in _entities(kind, rng):
+        for entity in (x, x[0]):
+            found = cga.classify(entity, representation)
+            assert (np.asarray(found.kind) == kind).all(), (kind, found.kind, representation)
+            rebuilt = found.blade()
+            assert rebuilt.batch_shape == entity.batch_shape and rebuilt.grades == {found.grade}
+            _assert_proportional(entity, rebuilt)
+            null_vector = found.grade == 1 and kind in ("point", "direction")  # P and einf: both forms (eq. 2.20)
+            assert rebuilt.form == ("both" if null_vector else found.representation)
+            if entity.form in ("standard", "direct") and representation is None:
+                assert rebuilt.form == entity.form
+            again = cga.classify(rebuilt)  # read in the form it carries: the same entity
+            assert (np.asarray(again.kind) == kind).all() and np.array_equal(again.real, found.real)
+
+
+def test_blade_of_mixed_batches_and_of_none():
+    spheres = cga.sphere(np.zeros((3, 3)) + [1.0, 2.0, 3.0], radius_squared=np.array([1.0, 0.0, -1.0]))
+    found = cga.classify(spheres)
+    assert found.kind.tolist() == ["sphere", "point", "sphere"]
+    rebuilt = found.blade()
+    _assert_proportional(spheres, rebuilt)
+    assert rebuilt.form == "standard"
+    planes_and_spheres = CGA.vector(np.array([[0, 0, 1, 2, 0], [0, 0, 0, -0.5, 1]], dtype=float))
+    _assert_proportional(planes_and_spheres, cga.classify(planes_and_spheres).blade())
+    with pytest.raises(ParameterError, match="kind 'none'"):
+        cga.classify(cga.E).blade()
+    with pytest.raises(ParameterError, match=r"kind 'none'.*\(1 of 2 batch entries\)"):
+        cga.classify(cga.E * np.array([1.0, 0.0]) + cga.circle_through([1, 0, 0], [0, 1, 0], [-1, 0, 0]).dual()
+                     * np.array([0.0, 1.0])).blade()

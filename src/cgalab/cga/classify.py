@@ -14,18 +14,26 @@ Every blade is analysed in its direct (OPNS) form X of grade k (a standard form 
 The centre of a round is the point X einf X (the thesis's P = Z einf Z of sec. 6.3.4); the two points of a point
 pair are P = (-+ sqrt(X . X) + X) / (einf . X) (eq. 6.11), the first with the minus sign; the axis of a circle
 is Z ^ einf for its standard form Z (eq. 6.31-6.32).
+
+How it is read: one table, :data:`_GRADES` (by the grade of the direct form; :data:`_TABLE` by a blade's grade
+and the form it is read in), names the kinds of each family and their readers. The readers compute, for every
+entry and without a branch (so that they run as one compiled kernel per grade and form), typed records:
+:class:`Norms` for the decisions and :class:`Round`, :class:`Flat`, :class:`Direction` for the parameters,
+together a :class:`Measures`. :func:`classify` turns the norms into masks and merges each family's parameters
+where its mask holds; :meth:`Classification.blade` rebuilds the entity from them by the table's builders.
 """
 
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
 
-from cgalab.algebra import MultiVector
-from cgalab.algebra.forms import BOTH, DIRECT
+from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.forms import BOTH, DIRECT, STANDARD
 from cgalab.algebra.numeric import as_float, divide, is_symbolic, isfinite, mask_nan, norm, where
 from cgalab.cga import batch
 from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, parameter, require_cga
@@ -34,9 +42,6 @@ from cgalab.errors import DegenerateError, GradeError, ImaginaryError, Parameter
 
 KINDS = ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point", "tangent", "direction", "none")
 
-_ROUND_KINDS = {1: "none", 2: "point_pair", 3: "circle", 4: "sphere"}
-_TANGENT_KINDS = {1: "point", 2: "tangent", 3: "tangent", 4: "point"}
-_FLAT_KINDS = {1: "direction", 2: "flat_point", 3: "line", 4: "plane"}
 _CODE = {kind: code for code, kind in enumerate(KINDS)}
 
 
@@ -88,6 +93,43 @@ class Classification:
     support: Any = None
     points: Any = None
     axis: Any = field(default=None, repr=False)
+
+    def blade(self) -> MultiVector:
+        """The entity rebuilt from its parameters, in the form it was read in (``representation``).
+
+        Each kind is made by the equation of its parameters (the builders of :data:`_GRADES`): a sphere
+        P - rho^2/2 einf (eq. 2.24, imaginary for rho^2 < 0), a plane n + d einf (eq. 2.26), a circle S ^ pi
+        (eq. 2.28), a point pair S ^ L through its centre (eq. 2.33), a line P1 ^ P2 ^ einf (eq. 2.31), a flat
+        point P ^ einf, tangents as rounds of radius zero (P ^ pi, P ^ L), directions u ^ einf and B ^ einf;
+        a standard form is the dual of a direct one (Table 2.5). The result equals the classified blade up to a
+        non-zero scalar factor and carries the form ``representation`` (a point or einf as a vector: both forms,
+        eq. 2.20). A batch gives a batch, each entry by its kind.
+
+        Raises :class:`~cgalab.errors.ParameterError` where the kind is "none" (nothing to rebuild).
+
+        Examples
+        --------
+        >>> from cgalab.cga import line_through, sphere
+        >>> classify(sphere([1, 2, 3], 2.0)).blade()     # P - r^2/2 einf (eq. 2.24)
+        e1 + 2e2 + 3e3 + 5einf + e0 (standard form)
+        >>> classify(line_through([0, 0, 0], [0, 0, 2])).blade()    # P1 ^ P2 ^ einf (eq. 2.31), up to scale
+        e3^einf^e0 (direct form)
+        """
+        kinds = np.asarray(self.kind)
+        if np.any(kinds == "none"):
+            raise ParameterError("blade: the classified element is no entity (kind 'none')"
+                                 f"{batch_entries(kinds == 'none')}; there are no parameters to rebuild it from")
+        row = _TABLE[self.grade, self.representation]
+        dense = None
+        for kind in np.unique(kinds).tolist():
+            entity, form = row.builders[kind](self)
+            if form != self.representation:  # standard = dual(direct), direct = undual(standard)
+                entity = entity.undual() if self.representation == DIRECT else entity.dual()
+            values = entity.grade(self.grade).to_dense()
+            dense = values if dense is None else np.where((kinds == kind)[..., None], values, dense)
+        null_vector = self.grade == 1 and bool(np.all((kinds == "point") | (kinds == "direction")))
+        return (CGA.from_dense(np.broadcast_to(dense, kinds.shape + dense.shape[-1:])).grade(self.grade)
+                .with_form(BOTH if null_vector else self.representation))
 
 
 def _round_center(x: MultiVector, k: int) -> MultiVector:
@@ -146,78 +188,301 @@ def _standard_dissected(x: MultiVector) -> tuple[MultiVector, MultiVector, Any, 
     return _dissected(x.undual())
 
 
-def _measures(x: MultiVector, k: int, standard: bool) -> dict[str, Any]:
-    """Every number :func:`classify` reads off a blade whose direct form has grade k, for all entries.
+@dataclass(frozen=True)
+class Norms:
+    """The norms :func:`classify`'s decisions compare with its tolerance, for a direct form X of grade k.
+
+    ``size`` |X|; ``with_inf`` |X ^ einf|, zero for flats and directions; ``contraction`` |einf . X|, zero for
+    directions. For k = 2, 3 ``wedge`` |B ^ B| and ``two`` |B| of the 2-vector B (X, or its dual): B is a blade iff
+    B ^ B = 0; vectors and 4-vectors of a 5D algebra always are blades, so for k = 1, 4 these are None.
+    """
+
+    size: Any
+    with_inf: Any
+    contraction: Any
+    wedge: Any = None
+    two: Any = None
+
+
+@dataclass(frozen=True)
+class Round:
+    """The measures of a round (or a tangent, a round of radius zero) X of grade k, for every entry.
+
+    ``center`` the point X einf X (sec. 6.3.4), ``radius_squared`` rho^2 = <X Xhat>_0 / <(einf . X)^2>_0, and by
+    grade: a circle's (k = 3) ``normal``, the unit normal of its carrier plane (X ^ einf)* = n + d einf; a point
+    pair's (k = 2) ``direction``, the unit -(einf . X) ^ einf, and its two points ``first``, ``second`` of
+    eq. 6.11 with ``real`` where they exist.
+    """
+
+    center: Any
+    radius_squared: Any
+    normal: Any = None
+    direction: Any = None
+    first: Any = None
+    second: Any = None
+    real: Any = None
+
+    def parameters(self) -> dict[str, Any]:
+        """The :class:`Classification` fields: these, with radius = sqrt(|rho^2|) and points = (first, second)."""
+        found = {"center": self.center, "radius_squared": self.radius_squared,
+                 "radius": np.sqrt(np.abs(self.radius_squared)), "normal": self.normal, "direction": self.direction,
+                 "points": None if self.first is None else np.stack([self.first, self.second], axis=-2)}
+        return {name: value for name, value in found.items() if value is not None}
+
+
+@dataclass(frozen=True)
+class Flat:
+    """The measures of a flat X of grade k (X ^ einf = 0), for every entry.
+
+    A plane (k = 4): the unit ``normal`` n and ``distance`` d of its standard form X* = n + d einf (eq. 2.26); a line
+    (k = 3): the unit ``direction`` u and ``moment`` m of X = u ^ einf ^ e0 + m* ^ einf (the e_i^einf^e0 and the
+    dual e_jk^einf coefficients over |u|); a flat point (k = 2): its location ``center``, the e_i^einf coefficients
+    over -<X>_{einf^e0}.
+    """
+
+    center: Any = None
+    normal: Any = None
+    distance: Any = None
+    direction: Any = None
+    moment: Any = None
+
+    def parameters(self) -> dict[str, Any]:
+        """The :class:`Classification` fields: these, with the support d n of a plane, u x m of a line."""
+        if self.normal is not None:
+            return {"normal": self.normal, "distance": self.distance, "support": self.normal * self.distance[..., None]}
+        if self.direction is not None:
+            return {"direction": self.direction, "moment": self.moment,
+                    "support": np.cross(self.direction, self.moment)}
+        return {} if self.center is None else {"center": self.center}
+
+
+@dataclass(frozen=True)
+class Direction:
+    """The measures of a direction X (X ^ einf = 0 and einf . X = 0): for k = 2, X = u ^ einf and ``direction`` is
+    the unit u; for k = 3, X = B ^ einf and ``normal`` is the unit normal of the Euclidean bivector B."""
+
+    direction: Any = None
+    normal: Any = None
+
+    def parameters(self) -> dict[str, Any]:
+        """The :class:`Classification` fields."""
+        return {name: value for name, value in (("direction", self.direction), ("normal", self.normal))
+                if value is not None}
+
+
+@dataclass(frozen=True)
+class Measures:
+    """Everything :func:`classify` reads off a direct form of grade k: its norms and each family's measures,
+    computed for every entry (the decisions choose afterwards)."""
+
+    norms: Norms
+    round: Round
+    flat: Flat
+    direction: Direction
+
+    @staticmethod
+    def of(outputs: dict[str, dict[str, Any]]) -> Measures:
+        """The records from the output of :func:`_measures` (a dict per record: what the compiler returns)."""
+        return Measures(Norms(**outputs["norms"]), Round(**outputs["round"]), Flat(**outputs["flat"]),
+                        Direction(**outputs["direction"]))
+
+
+def _fields(record: Any) -> dict[str, Any]:
+    """The fields of a record that are computed (not None), as a dict: what a traced function may return."""
+    return {f.name: getattr(record, f.name) for f in fields(record) if getattr(record, f.name) is not None}
+
+
+def _read_norms(x: MultiVector, contraction: MultiVector, k: int) -> Norms:
+    """The :class:`Norms` of a direct form x of grade k, with contraction = einf . x."""
+    norms = Norms(_size(x), _size(x ^ einf), _size(contraction))
+    if k in (2, 3):
+        two = x if k == 2 else x.dual()
+        norms = replace(norms, wedge=_size(two ^ two), two=_size(two))
+    return norms
+
+
+def _read_round(x: MultiVector, contraction: MultiVector, k: int) -> Round:
+    """Centre X einf X (sec. 6.3.4) and rho^2 = <X Xhat>_0 / <(einf . X)^2>_0 of a direct round x of grade k."""
+    center = _round_center(x, k)
+    return Round(divide(euclidean_part(center), as_float(center["e0"])[..., None]),
+                 divide(as_float(x.scalar_product(x.involution()).scalar()),
+                        as_float(contraction.scalar_product(contraction).scalar())))
+
+
+def _read_circle(x: MultiVector, contraction: MultiVector) -> Round:
+    """:func:`_read_round`, and the unit normal n of the circle's carrier plane (X ^ einf)* = n + d einf."""
+    return replace(_read_round(x, contraction, 3), normal=_unit(euclidean_part((x ^ einf).dual())))
+
+
+def _read_point_pair(x: MultiVector, contraction: MultiVector) -> Round:
+    """:func:`_read_round`, the unit direction -(einf . X) ^ einf and the two points of eq. 6.11."""
+    first, second, real = _pair_points(x)
+    return replace(_read_round(x, contraction, 2),
+                   direction=_unit(coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf"))),
+                   first=euclidean_part(first), second=euclidean_part(second), real=real)
+
+
+def _read_plane(x: MultiVector) -> Flat:
+    """Normal n / |n| and distance d / |n| of the standard form X* = n + d einf of a direct plane x (eq. 2.26)."""
+    dual_plane = x.dual()
+    n = euclidean_part(dual_plane)
+    length = norm(n)[..., None]
+    return Flat(normal=divide(n, length), distance=divide(as_float(dual_plane["einf"]), length[..., 0]))
+
+
+def _read_line(x: MultiVector) -> Flat:
+    """Direction u / |u| and moment m / |u| of a direct line X = u ^ einf ^ e0 + m* ^ einf (Pluecker, eq. 3.27)."""
+    d = coefficients(x, ("e1^einf^e0", "e2^einf^e0", "e3^einf^e0"))
+    moment = coefficients(x, ("e2^e3^einf", "e1^e3^einf", "e1^e2^einf")) * np.array([1.0, -1.0, 1.0])
+    length = norm(d)[..., None]
+    return Flat(direction=divide(d, length), moment=divide(moment, length))
+
+
+def _read_flat_point(x: MultiVector) -> Flat:
+    """The location of a flat point X = P ^ einf: its e_i^einf coefficients over -<X>_{einf^e0}."""
+    return Flat(center=divide(coefficients(x, ("e1^einf", "e2^einf", "e3^einf")), -as_float(x["einf^e0"])[..., None]))
+
+
+def _read_vector_direction(x: MultiVector) -> Direction:
+    """The unit u of a free vector X = u ^ einf."""
+    return Direction(direction=_unit(coefficients(x, ("e1^einf", "e2^einf", "e3^einf"))))
+
+
+def _read_bivector_direction(x: MultiVector) -> Direction:
+    """The unit normal of B for a free bivector X = B ^ einf."""
+    return Direction(normal=_normal_of_bivector(coefficients(x, ("e1^e2^einf", "e1^e3^einf", "e2^e3^einf"))))
+
+
+def _measures(x: MultiVector, k: int, standard: bool) -> dict[str, dict[str, Any]]:
+    """Every number :func:`classify` reads off a blade whose direct form has grade k, for all entries: the
+    :class:`Measures` as one dict per record (:meth:`Measures.of` builds them), which the compiler can return.
 
     Branch-free (each family's parameters are computed for every entry, the choice is made afterwards), so
     that it runs interpreted or as one compiled kernel per grade and representation.
     """
+    row = _GRADES[k]
     opns = x.undual() if standard else x
     contraction = einf | opns
-    m: dict[str, Any] = {"size": _size(opns), "with_inf": _size(opns ^ einf), "contraction": _size(contraction)}
-    if k in (2, 3):  # a 2-vector B is a blade iff B ^ B = 0 (vectors and 4-vectors of a 5D algebra always are)
-        two = opns if k == 2 else opns.dual()
-        m["wedge"], m["two"] = _size(two ^ two), _size(two)
     with np.errstate(all="ignore"):
-        # rounds: rho^2 = <X Xhat>_0 / <(einf . X)^2>_0 and the centre X einf X
-        m["rho2"] = divide(as_float(opns.scalar_product(opns.involution()).scalar()),
-                           as_float(contraction.scalar_product(contraction).scalar()))
-        center = _round_center(opns, k)
-        m["center"] = divide(euclidean_part(center), as_float(center["e0"])[..., None])
-        if k == 3:
-            m["circle_normal"] = _unit(euclidean_part((opns ^ einf).dual()))  # of the carrier n + d einf
-        if k == 2:
-            m["pair_direction"] = _unit(coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf")))
-            first, second, real = _pair_points(opns)
-            m["first"], m["second"], m["pair_real"] = euclidean_part(first), euclidean_part(second), real
-        # flats and directions
-        if k == 4:
-            dual_plane = opns.dual()
-            n = euclidean_part(dual_plane)
-            length = norm(n)[..., None]
-            m["plane_normal"] = divide(n, length)
-            m["distance"] = divide(as_float(dual_plane["einf"]), length[..., 0])
-        elif k == 3:
-            d = coefficients(opns, ("e1^einf^e0", "e2^einf^e0", "e3^einf^e0"))
-            moment = coefficients(opns, ("e2^e3^einf", "e1^e3^einf", "e1^e2^einf")) * np.array([1.0, -1.0, 1.0])
-            length = norm(d)[..., None]
-            m["line_direction"], m["moment"] = divide(d, length), divide(moment, length)
-            b = coefficients(opns, ("e1^e2^einf", "e1^e3^einf", "e2^e3^einf"))
-            m["bivector_normal"] = _normal_of_bivector(b)
-        elif k == 2:
-            m["location"] = divide(coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")),
-                                   -as_float(opns["einf^e0"])[..., None])
-            m["free_direction"] = _unit(coefficients(opns, ("e1^einf", "e2^einf", "e3^einf")))
-    return m
+        records = {"norms": _read_norms(opns, contraction, k), "round": row.read_round(opns, contraction),
+                   "flat": row.read_flat(opns), "direction": row.read_direction(opns)}
+    return {name: _fields(record) for name, record in records.items()}
 
 
-def _family_parameters(m: dict[str, Any], k: int, family: str) -> dict[str, Any]:
-    """The Euclidean parameters of a family ("round", "flat" or "direction") read off the measures ``m`` of a
-    direct form of grade k, for every entry (the caller masks the entries of other families)."""
-    if family == "round":
-        found = {"center": m["center"], "radius_squared": m["rho2"], "radius": np.sqrt(np.abs(m["rho2"]))}
-        if k == 3:
-            found["normal"] = m["circle_normal"]
-        if k == 2:
-            found["direction"] = m["pair_direction"]
-            found["points"] = np.stack([m["first"], m["second"]], axis=-2)
-        return found
-    if family == "flat":
-        if k == 4:
-            normal, distance = m["plane_normal"], m["distance"]
-            return {"normal": normal, "distance": distance, "support": normal * distance[..., None]}
-        if k == 3:
-            direction, moment = m["line_direction"], m["moment"]
-            return {"direction": direction, "moment": moment, "support": np.cross(direction, moment)}
-        if k == 2:
-            return {"center": m["location"]}
-        return {}
-    if k == 2:
-        return {"direction": m["free_direction"]}
-    if k == 3:
-        return {"normal": m["bivector_normal"]}
-    return {}
+# ---------------------------------------------------------------------------------------- rebuilding a blade
+def _up(x: Any) -> MultiVector:
+    """The conformal point x + x^2/2 einf + e0 (eq. 2.20) of coordinates (..., 3), unchecked (NaN passes)."""
+    x = np.asarray(x, dtype=float)
+    return CGA.vector(np.concatenate([x, 0.5 * np.sum(x * x, axis=-1, keepdims=True), np.ones(x.shape[:-1] + (1,))],
+                                     axis=-1))
 
+
+def _sphere_of(c: Classification) -> MultiVector:
+    """S = P - rho^2/2 einf (eq. 2.24) of a round's centre and signed rho^2, standard form."""
+    center = np.asarray(c.center, dtype=float)
+    rho2 = np.asarray(c.radius_squared, dtype=float)[..., None]
+    return CGA.vector(np.concatenate([center, 0.5 * (np.sum(center * center, axis=-1, keepdims=True) - rho2),
+                                      np.ones_like(rho2)], axis=-1))
+
+
+def _plane_of(normal: Any, distance: Any) -> MultiVector:
+    """pi = n + d einf (eq. 2.26), standard form."""
+    normal, distance = np.asarray(normal, dtype=float), np.asarray(distance, dtype=float)[..., None]
+    return CGA.vector(np.concatenate([normal, distance, np.zeros_like(distance)], axis=-1))
+
+
+def _line_of(support: Any, direction: Any) -> MultiVector:
+    """L* = P(s) ^ P(s + u) ^ einf (eq. 2.31), direct form, directed along u."""
+    support = np.asarray(support, dtype=float)
+    return _up(support) ^ _up(support + np.asarray(direction, dtype=float)) ^ einf
+
+
+def _build_point(c: Classification) -> tuple[MultiVector, str]:
+    return _up(c.center), DIRECT
+
+
+def _build_sphere(c: Classification) -> tuple[MultiVector, str]:
+    return _sphere_of(c), STANDARD  # rho^2 = 0: the point P itself (a tangent of grade 4)
+
+
+def _build_circle(c: Classification) -> tuple[MultiVector, str]:
+    """Z = S ^ pi (eq. 2.28): the sphere of the circle's centre and rho^2 meets the plane through the centre."""
+    normal = np.asarray(c.normal, dtype=float)
+    return _sphere_of(c) ^ _plane_of(normal, np.sum(normal * np.asarray(c.center, dtype=float), axis=-1)), STANDARD
+
+
+def _build_point_pair(c: Classification) -> tuple[MultiVector, str]:
+    """Pp = S ^ L (eq. 2.33): the sphere of the pair's centre and rho^2 meets the line through it along the pair."""
+    return _sphere_of(c) ^ _line_of(c.center, c.direction).dual(), STANDARD
+
+
+def _build_plane(c: Classification) -> tuple[MultiVector, str]:
+    return _plane_of(c.normal, c.distance), STANDARD
+
+
+def _build_line(c: Classification) -> tuple[MultiVector, str]:
+    return _line_of(c.support, c.direction), DIRECT
+
+
+def _build_flat_point(c: Classification) -> tuple[MultiVector, str]:
+    return _up(c.center) ^ einf, DIRECT
+
+
+def _build_infinity(c: Classification) -> tuple[MultiVector, str]:
+    return einf, DIRECT  # a vector X with X ^ einf = 0 is a multiple of einf
+
+
+def _build_vector_direction(c: Classification) -> tuple[MultiVector, str]:
+    return CGA.multivector(np.asarray(c.direction, dtype=float), blades=("e1", "e2", "e3")) ^ einf, DIRECT
+
+
+def _build_bivector_direction(c: Classification) -> tuple[MultiVector, str]:
+    """B ^ einf with B = n1 e2^e3 - n2 e1^e3 + n3 e1^e2, the bivector of normal n (:func:`_normal_of_bivector`)."""
+    n = np.asarray(c.normal, dtype=float)
+    b = np.stack([n[..., 2], -n[..., 1], n[..., 0]], axis=-1)
+    return CGA.multivector(b, blades=("e1^e2", "e1^e3", "e2^e3")) ^ einf, DIRECT
+
+
+def _build_trivector_direction(c: Classification) -> tuple[MultiVector, str]:
+    return CGA.blade("e1^e2^e3^einf"), DIRECT  # a 4-vector X with X ^ einf = 0 = einf . X: the plane at infinity
+
+
+@dataclass(frozen=True)
+class _Grade:
+    """What a direct form of grade k can be: the kinds of its families (a round, a round of radius zero, a flat;
+    any grade may be a direction), how each family's measures are read off it, and how each kind is rebuilt."""
+
+    k: int
+    round: str
+    tangent: str
+    flat: str
+    read_round: Callable[[MultiVector, MultiVector], Round]
+    read_flat: Callable[[MultiVector], Flat]
+    read_direction: Callable[[MultiVector], Direction]
+    builders: dict[str, Callable[[Classification], tuple[MultiVector, str]]]
+
+
+#: the table of classify: a direct form's grade -> its kinds, readers and builders
+_GRADES = {row.k: row for row in (
+    _Grade(1, "none", "point", "direction", functools.partial(_read_round, k=1), lambda x: Flat(),
+           lambda x: Direction(), {"point": _build_point, "direction": _build_infinity}),
+    _Grade(2, "point_pair", "tangent", "flat_point", _read_point_pair, _read_flat_point, _read_vector_direction,
+           {"point_pair": _build_point_pair, "tangent": _build_point_pair, "flat_point": _build_flat_point,
+            "direction": _build_vector_direction}),
+    _Grade(3, "circle", "tangent", "line", _read_circle, _read_line, _read_bivector_direction,
+           {"circle": _build_circle, "tangent": _build_circle, "line": _build_line,
+            "direction": _build_bivector_direction}),
+    _Grade(4, "sphere", "point", "plane", functools.partial(_read_round, k=4), _read_plane, lambda x: Direction(),
+           {"sphere": _build_sphere, "point": _build_sphere, "plane": _build_plane,
+            "direction": _build_trivector_direction}),
+)}
+#: a blade's grade and the form it is read in -> the row of its direct form (a standard form of grade g is the
+#: dual of a direct one of grade 5 - g)
+_TABLE = {(grade, form): _GRADES[5 - grade if form == STANDARD else grade]
+          for grade in (1, 2, 3, 4) for form in (STANDARD, DIRECT)}
+#: the measures of each grade and form, as module-level functions (compiled once per blade set)
+_MEASURES = {(grade, form): functools.partial(_measures, k=row.k, standard=form == STANDARD)
+             for (grade, form), row in _TABLE.items()}
 
 _FAMILY = {**{kind: "round" for kind in ("sphere", "circle", "point_pair", "none")},
            **{kind: "tangent" for kind in ("point", "tangent")},
@@ -231,21 +496,17 @@ def parameters(x: MultiVector, kind: str, grade: int, representation: str | None
     keeps a blade's kind (a sphere that moves stays a sphere), its parameters are functions of the inputs.
     The parameters are those of ``classify(x, representation)`` for blades of that kind (up to rounding).
     """
-    if kind not in _FAMILY or representation not in ("standard", "direct", None):
-        raise ParameterError(f"parameters: unknown kind {kind!r} or representation {representation!r}")
+    if kind not in _FAMILY or representation not in ("standard", "direct", None) or grade not in (1, 2, 3, 4):
+        raise ParameterError(f"parameters: unknown kind {kind!r}, grade {grade!r} or representation "
+                             f"{representation!r}")
     representation = reading(x, representation)
-    k = 5 - grade if representation == "standard" else grade
-    m = _measures(x.grade(grade), k, representation == "standard")
+    row = _TABLE[grade, representation]
+    m = Measures.of(_measures(x.grade(grade), row.k, representation == STANDARD))
     family = _FAMILY[kind]
     if family == "tangent":
-        found = _family_parameters(dict(m, rho2=0.0 * m["rho2"]), k, "round")
+        found = replace(m.round, radius_squared=0.0 * m.round.radius_squared).parameters()
         return {name: value for name, value in found.items() if name != "points"}
-    return _family_parameters(m, k, family)
-
-
-#: the measures of each grade and representation, as module-level functions (compiled once per blade set)
-_MEASURES = {(k, standard): functools.partial(_measures, k=k, standard=standard)
-             for k in (1, 2, 3, 4) for standard in (False, True)}
+    return getattr(m, family).parameters()
 
 
 def classify(x: MultiVector, representation: str | None = None, tolerance: float = TOLERANCE, *,
@@ -286,17 +547,17 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
             raise GradeError(f"classify a batch of one grade at a time; this one mixes grades {present}")
         return _nothing(batch_shape, representation, present[0] if present else 0)
     grade = present[0]
-    k = 5 - grade if representation == "standard" else grade
-    if k in (0, 5):
+    if (grade, representation) not in _TABLE:  # a scalar or a pseudoscalar
         return _nothing(batch_shape, representation, grade)
+    row = _TABLE[grade, representation]
     blade = x.grade(grade)
-    m = batch.run(_MEASURES[k, representation == "standard"], f"classify{k}{representation[0]}", {"x": blade},
-                  backend)
-    size = m["size"]
-    is_blade = (np.ones(batch_shape, dtype=bool) if k in (1, 4) else
-                m["wedge"] <= tolerance * np.maximum(m["two"] ** 2, 1e-300))
-    flatlike = m["with_inf"] <= tolerance * size
-    no_contraction = m["contraction"] <= tolerance * size
+    m = Measures.of(batch.run(_MEASURES[grade, representation], f"classify{row.k}{representation[0]}", {"x": blade},
+                              backend))
+    norms = m.norms
+    is_blade = (np.ones(batch_shape, dtype=bool) if norms.wedge is None else
+                norms.wedge <= tolerance * np.maximum(norms.two ** 2, 1e-300))
+    flatlike = norms.with_inf <= tolerance * norms.size
+    no_contraction = norms.contraction <= tolerance * norms.size
     is_direction = flatlike & no_contraction
     is_flat = flatlike & ~is_direction
     roundlike = ~flatlike & ~no_contraction  # the rest ("none") would have its centre at infinity
@@ -306,25 +567,25 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     real = np.zeros(batch_shape, dtype=bool)
 
     if np.any(roundlike):
-        rho2, center = m["rho2"], m["center"]
+        rho2, center = m.round.radius_squared, m.round.center
         noise = tolerance * (1.0 + np.sum(np.where(np.isfinite(center), center, 0.0) ** 2, axis=-1))
         tangent = roundlike & (np.abs(rho2) <= noise)
         round_ = roundlike & ~tangent
         rho2 = np.where(tangent, 0.0, rho2)
-        kind = np.where(tangent, _CODE[_TANGENT_KINDS[k]], kind)
-        kind = np.where(round_, _CODE[_ROUND_KINDS[k]], kind)
+        kind = np.where(tangent, _CODE[row.tangent], kind)
+        kind = np.where(round_, _CODE[row.round], kind)
         real = np.where(tangent, True, real)
-        real = np.where(round_, (rho2 > 0) & (_ROUND_KINDS[k] != "none"), real)
-        for name, value in _family_parameters(dict(m, rho2=rho2), k, "round").items():
-            params[name] = _masked(value, round_ & m["pair_real"] if name == "points" else roundlike)
-        if k == 3:
+        real = np.where(round_, (rho2 > 0) & (row.round != "none"), real)
+        for name, value in replace(m.round, radius_squared=rho2).parameters().items():
+            params[name] = _masked(value, round_ & m.round.real if name == "points" else roundlike)
+        if row.k == 3:
             params["axis"] = ((blade.dual() if representation == "direct" else blade) ^ einf).with_form(DIRECT)
 
-    for family, mask, code in (("flat", is_flat, _FLAT_KINDS[k]), ("direction", is_direction, "direction")):
+    for record, mask, code in ((m.flat, is_flat, row.flat), (m.direction, is_direction, "direction")):
         if np.any(mask):
             kind = np.where(mask, _CODE[code], kind)
             real = np.where(mask, True, real)
-            for name, value in _family_parameters(m, k, family).items():
+            for name, value in record.parameters().items():
                 params[name] = _merge(params.get(name), value, mask)
 
     kind = np.asarray(KINDS)[np.where(is_blade, kind, _CODE["none"])]
