@@ -46,6 +46,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/arm7.py
 	$(PY) benchmarks/clu.py
 	$(PY) benchmarks/viewer.py
+	$(PY) benchmarks/fuzz.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .hypothesis $(WEB)/node_modules src/cgalab/viewer/static
