@@ -13,7 +13,6 @@ from cgalab.algebra.numeric import as_float, checks_apply
 from cgalab.errors import (
     AlgebraMismatchError,
     BatchShapeError,
-    CGAError,
     DegenerateError,
     GradeError,
     OperandTypeError,

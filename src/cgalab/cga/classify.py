@@ -16,27 +16,28 @@ pair are P = (-+ sqrt(X . X) + X) / (einf . X) (eq. 6.11), the first with the mi
 is Z ^ einf for its standard form Z (eq. 6.31-6.32).
 
 How it is read: one table, :data:`_GRADES` (by the grade of the direct form; :data:`_TABLE` by a blade's grade
-and the form it is read in), names the kinds of each family and their readers. The readers compute, for every
-entry and without a branch (so that they run as one compiled kernel per grade and form), typed records:
-:class:`Norms` for the decisions and :class:`Round`, :class:`Flat`, :class:`Direction` for the parameters,
-together a :class:`Measures`. :func:`classify` turns the norms into masks and merges each family's parameters
-where its mask holds; :meth:`Classification.blade` rebuilds the entity from them by the table's builders.
+and the form it is read in), names the kinds of each family and their readers. The readers
+(:mod:`cgalab.cga.readers`) compute, for every entry and without a branch (so that they run as one compiled
+kernel per grade and form), typed records: ``Norms`` for the decisions and ``Round``, ``Flat``, ``Direction`` for
+the parameters, together ``Measures``. :func:`classify` turns the norms into masks and merges each family's
+parameters where its mask holds; :meth:`Classification.blade` rebuilds the entity from them by the table's
+builders (:mod:`cgalab.cga.builders`).
 """
 
 from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.forms import BOTH, DIRECT, STANDARD
-from cgalab.algebra.numeric import as_float, divide, is_symbolic, isfinite, mask_nan, norm, where
-from cgalab.cga import batch
-from cgalab.cga.basis import TOLERANCE, coefficients, einf, euclidean_part, parameter, require_cga
+from cgalab.algebra.numeric import is_symbolic, mask_nan
+from cgalab.cga import batch, builders, readers
+from cgalab.cga.basis import TOLERANCE, einf, parameter, require_cga
 from cgalab.cga.entities import reading
 from cgalab.errors import DegenerateError, GradeError, ImaginaryError, ParameterError, batch_entries
 
@@ -132,230 +133,9 @@ class Classification:
                 .with_form(BOTH if null_vector else self.representation))
 
 
-def _round_center(x: MultiVector, k: int) -> MultiVector:
-    """The vector part of X einf X for a k-blade X: the centre of a round, up to scale (sec. 6.3.4).
-
-    With A = X einf (grades k - 1 and k + 1), <A X>_1 = <A>_{k-1} _| X + <A>_{k+1} |_ X, so only the vector
-    part is ever computed.
-    """
-    a = x * einf
-    return a.grade(k - 1).left_contraction(x) + a.grade(k + 1).right_contraction(x)
-
-
-def _size(x: MultiVector) -> np.ndarray:
-    """The scale that tolerances are relative to: the norm of each entry's coefficients."""
-    return x.coefficient_norm()
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    with np.errstate(all="ignore"):
-        return divide(v, norm(v)[..., None])
-
-
-def _normal_of_bivector(b: np.ndarray) -> np.ndarray:
-    """Unit normal of a Euclidean bivector with coefficients (b12, b13, b23): its dual (b23, -b13, b12)."""
-    return _unit(np.stack([b[..., 2], -b[..., 1], b[..., 0]], axis=-1))
-
-
-def _pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
-    """Eq. 6.11 on a direct point pair x: the two points (normalised, NaN where imaginary) and whether real.
-
-    With w = (einf . X)^-1, (-+ sqrt(X . X) + X) w has the vector part X |_ w -+ sqrt(X . X) w (a bivector
-    times a vector is its right contraction plus a trivector), which is all that is computed.
-    """
-    square = as_float(x.scalar_product(x).scalar())  # X . X for a bivector
-    v = einf | x
-    vv = as_float(v.scalar_product(v).scalar())
-    # X . X / (einf . X)^2 is the squared radius: a pair of (numerically) coincident points is real, not imaginary
-    real = square >= -TOLERANCE * np.abs(vv)
-    root = np.sqrt(where(square > 0, square, 0.0))
-    with np.errstate(all="ignore"):
-        w = v * divide(1.0, vv)  # (einf . X)^-1; infinite for a flat (einf . X = 0), masked by the caller
-        middle = x.right_contraction(w)
-        first, second = (p * divide(1.0, where(real, as_float(p["e0"]), np.nan))
-                         for p in (middle - w * root, middle + w * root))
-    return first, second, real
-
-
-def _dissected(x: MultiVector) -> tuple[MultiVector, MultiVector, Any, Any]:
-    """The kernel of :func:`dissect`: :func:`_pair_points`, and whether both points are finite (a flat point's
-    second point is at infinity), one test per entry on the sum of their coefficients (a NaN or inf propagates)."""
-    first, second, real = _pair_points(x)
-    return first, second, real, isfinite(np.sum(first.values, axis=0) + np.sum(second.values, axis=0))
-
-
-def _standard_dissected(x: MultiVector) -> tuple[MultiVector, MultiVector, Any, Any]:
-    return _dissected(x.undual())
-
-
-@dataclass(frozen=True)
-class Norms:
-    """The norms :func:`classify`'s decisions compare with its tolerance, for a direct form X of grade k.
-
-    ``size`` |X|; ``with_inf`` |X ^ einf|, zero for flats and directions; ``contraction`` |einf . X|, zero for
-    directions. For k = 2, 3 ``wedge`` |B ^ B| and ``two`` |B| of the 2-vector B (X, or its dual): B is a blade iff
-    B ^ B = 0; vectors and 4-vectors of a 5D algebra always are blades, so for k = 1, 4 these are None.
-    """
-
-    size: Any
-    with_inf: Any
-    contraction: Any
-    wedge: Any = None
-    two: Any = None
-
-
-@dataclass(frozen=True)
-class Round:
-    """The measures of a round (or a tangent, a round of radius zero) X of grade k, for every entry.
-
-    ``center`` the point X einf X (sec. 6.3.4), ``radius_squared`` rho^2 = <X Xhat>_0 / <(einf . X)^2>_0, and by
-    grade: a circle's (k = 3) ``normal``, the unit normal of its carrier plane (X ^ einf)* = n + d einf; a point
-    pair's (k = 2) ``direction``, the unit -(einf . X) ^ einf, and its two points ``first``, ``second`` of
-    eq. 6.11 with ``real`` where they exist.
-    """
-
-    center: Any
-    radius_squared: Any
-    normal: Any = None
-    direction: Any = None
-    first: Any = None
-    second: Any = None
-    real: Any = None
-
-    def parameters(self) -> dict[str, Any]:
-        """The :class:`Classification` fields: these, with radius = sqrt(|rho^2|) and points = (first, second)."""
-        found = {"center": self.center, "radius_squared": self.radius_squared,
-                 "radius": np.sqrt(np.abs(self.radius_squared)), "normal": self.normal, "direction": self.direction,
-                 "points": None if self.first is None else np.stack([self.first, self.second], axis=-2)}
-        return {name: value for name, value in found.items() if value is not None}
-
-
-@dataclass(frozen=True)
-class Flat:
-    """The measures of a flat X of grade k (X ^ einf = 0), for every entry.
-
-    A plane (k = 4): the unit ``normal`` n and ``distance`` d of its standard form X* = n + d einf (eq. 2.26); a line
-    (k = 3): the unit ``direction`` u and ``moment`` m of X = u ^ einf ^ e0 + m* ^ einf (the e_i^einf^e0 and the
-    dual e_jk^einf coefficients over |u|); a flat point (k = 2): its location ``center``, the e_i^einf coefficients
-    over -<X>_{einf^e0}.
-    """
-
-    center: Any = None
-    normal: Any = None
-    distance: Any = None
-    direction: Any = None
-    moment: Any = None
-
-    def parameters(self) -> dict[str, Any]:
-        """The :class:`Classification` fields: these, with the support d n of a plane, u x m of a line."""
-        if self.normal is not None:
-            return {"normal": self.normal, "distance": self.distance, "support": self.normal * self.distance[..., None]}
-        if self.direction is not None:
-            return {"direction": self.direction, "moment": self.moment,
-                    "support": np.cross(self.direction, self.moment)}
-        return {} if self.center is None else {"center": self.center}
-
-
-@dataclass(frozen=True)
-class Direction:
-    """The measures of a direction X (X ^ einf = 0 and einf . X = 0): for k = 2, X = u ^ einf and ``direction`` is
-    the unit u; for k = 3, X = B ^ einf and ``normal`` is the unit normal of the Euclidean bivector B."""
-
-    direction: Any = None
-    normal: Any = None
-
-    def parameters(self) -> dict[str, Any]:
-        """The :class:`Classification` fields."""
-        return {name: value for name, value in (("direction", self.direction), ("normal", self.normal))
-                if value is not None}
-
-
-@dataclass(frozen=True)
-class Measures:
-    """Everything :func:`classify` reads off a direct form of grade k: its norms and each family's measures,
-    computed for every entry (the decisions choose afterwards)."""
-
-    norms: Norms
-    round: Round
-    flat: Flat
-    direction: Direction
-
-    @staticmethod
-    def of(outputs: dict[str, dict[str, Any]]) -> Measures:
-        """The records from the output of :func:`_measures` (a dict per record: what the compiler returns)."""
-        return Measures(Norms(**outputs["norms"]), Round(**outputs["round"]), Flat(**outputs["flat"]),
-                        Direction(**outputs["direction"]))
-
-
-def _fields(record: Any) -> dict[str, Any]:
-    """The fields of a record that are computed (not None), as a dict: what a traced function may return."""
-    return {f.name: getattr(record, f.name) for f in fields(record) if getattr(record, f.name) is not None}
-
-
-def _read_norms(x: MultiVector, contraction: MultiVector, k: int) -> Norms:
-    """The :class:`Norms` of a direct form x of grade k, with contraction = einf . x."""
-    norms = Norms(_size(x), _size(x ^ einf), _size(contraction))
-    if k in (2, 3):
-        two = x if k == 2 else x.dual()
-        norms = replace(norms, wedge=_size(two ^ two), two=_size(two))
-    return norms
-
-
-def _read_round(x: MultiVector, contraction: MultiVector, k: int) -> Round:
-    """Centre X einf X (sec. 6.3.4) and rho^2 = <X Xhat>_0 / <(einf . X)^2>_0 of a direct round x of grade k."""
-    center = _round_center(x, k)
-    return Round(divide(euclidean_part(center), as_float(center["e0"])[..., None]),
-                 divide(as_float(x.scalar_product(x.involution()).scalar()),
-                        as_float(contraction.scalar_product(contraction).scalar())))
-
-
-def _read_circle(x: MultiVector, contraction: MultiVector) -> Round:
-    """:func:`_read_round`, and the unit normal n of the circle's carrier plane (X ^ einf)* = n + d einf."""
-    return replace(_read_round(x, contraction, 3), normal=_unit(euclidean_part((x ^ einf).dual())))
-
-
-def _read_point_pair(x: MultiVector, contraction: MultiVector) -> Round:
-    """:func:`_read_round`, the unit direction -(einf . X) ^ einf and the two points of eq. 6.11."""
-    first, second, real = _pair_points(x)
-    return replace(_read_round(x, contraction, 2),
-                   direction=_unit(coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf"))),
-                   first=euclidean_part(first), second=euclidean_part(second), real=real)
-
-
-def _read_plane(x: MultiVector) -> Flat:
-    """Normal n / |n| and distance d / |n| of the standard form X* = n + d einf of a direct plane x (eq. 2.26)."""
-    dual_plane = x.dual()
-    n = euclidean_part(dual_plane)
-    length = norm(n)[..., None]
-    return Flat(normal=divide(n, length), distance=divide(as_float(dual_plane["einf"]), length[..., 0]))
-
-
-def _read_line(x: MultiVector) -> Flat:
-    """Direction u / |u| and moment m / |u| of a direct line X = u ^ einf ^ e0 + m* ^ einf (Pluecker, eq. 3.27)."""
-    d = coefficients(x, ("e1^einf^e0", "e2^einf^e0", "e3^einf^e0"))
-    moment = coefficients(x, ("e2^e3^einf", "e1^e3^einf", "e1^e2^einf")) * np.array([1.0, -1.0, 1.0])
-    length = norm(d)[..., None]
-    return Flat(direction=divide(d, length), moment=divide(moment, length))
-
-
-def _read_flat_point(x: MultiVector) -> Flat:
-    """The location of a flat point X = P ^ einf: its e_i^einf coefficients over -<X>_{einf^e0}."""
-    return Flat(center=divide(coefficients(x, ("e1^einf", "e2^einf", "e3^einf")), -as_float(x["einf^e0"])[..., None]))
-
-
-def _read_vector_direction(x: MultiVector) -> Direction:
-    """The unit u of a free vector X = u ^ einf."""
-    return Direction(direction=_unit(coefficients(x, ("e1^einf", "e2^einf", "e3^einf"))))
-
-
-def _read_bivector_direction(x: MultiVector) -> Direction:
-    """The unit normal of B for a free bivector X = B ^ einf."""
-    return Direction(normal=_normal_of_bivector(coefficients(x, ("e1^e2^einf", "e1^e3^einf", "e2^e3^einf"))))
-
-
 def _measures(x: MultiVector, k: int, standard: bool) -> dict[str, dict[str, Any]]:
     """Every number :func:`classify` reads off a blade whose direct form has grade k, for all entries: the
-    :class:`Measures` as one dict per record (:meth:`Measures.of` builds them), which the compiler can return.
+    ``Measures`` as one dict per record (``readers.Measures.of`` builds them), which the compiler can return.
 
     Branch-free (each family's parameters are computed for every entry, the choice is made afterwards), so
     that it runs interpreted or as one compiled kernel per grade and representation.
@@ -364,87 +144,9 @@ def _measures(x: MultiVector, k: int, standard: bool) -> dict[str, dict[str, Any
     opns = x.undual() if standard else x
     contraction = einf | opns
     with np.errstate(all="ignore"):
-        records = {"norms": _read_norms(opns, contraction, k), "round": row.read_round(opns, contraction),
+        records = {"norms": readers.read_norms(opns, contraction, k), "round": row.read_round(opns, contraction),
                    "flat": row.read_flat(opns), "direction": row.read_direction(opns)}
-    return {name: _fields(record) for name, record in records.items()}
-
-
-# ---------------------------------------------------------------------------------------- rebuilding a blade
-def _up(x: Any) -> MultiVector:
-    """The conformal point x + x^2/2 einf + e0 (eq. 2.20) of coordinates (..., 3), unchecked (NaN passes)."""
-    x = np.asarray(x, dtype=float)
-    return CGA.vector(np.concatenate([x, 0.5 * np.sum(x * x, axis=-1, keepdims=True), np.ones(x.shape[:-1] + (1,))],
-                                     axis=-1))
-
-
-def _sphere_of(c: Classification) -> MultiVector:
-    """S = P - rho^2/2 einf (eq. 2.24) of a round's centre and signed rho^2, standard form."""
-    center = np.asarray(c.center, dtype=float)
-    rho2 = np.asarray(c.radius_squared, dtype=float)[..., None]
-    return CGA.vector(np.concatenate([center, 0.5 * (np.sum(center * center, axis=-1, keepdims=True) - rho2),
-                                      np.ones_like(rho2)], axis=-1))
-
-
-def _plane_of(normal: Any, distance: Any) -> MultiVector:
-    """pi = n + d einf (eq. 2.26), standard form."""
-    normal, distance = np.asarray(normal, dtype=float), np.asarray(distance, dtype=float)[..., None]
-    return CGA.vector(np.concatenate([normal, distance, np.zeros_like(distance)], axis=-1))
-
-
-def _line_of(support: Any, direction: Any) -> MultiVector:
-    """L* = P(s) ^ P(s + u) ^ einf (eq. 2.31), direct form, directed along u."""
-    support = np.asarray(support, dtype=float)
-    return _up(support) ^ _up(support + np.asarray(direction, dtype=float)) ^ einf
-
-
-def _build_point(c: Classification) -> tuple[MultiVector, str]:
-    return _up(c.center), DIRECT
-
-
-def _build_sphere(c: Classification) -> tuple[MultiVector, str]:
-    return _sphere_of(c), STANDARD  # rho^2 = 0: the point P itself (a tangent of grade 4)
-
-
-def _build_circle(c: Classification) -> tuple[MultiVector, str]:
-    """Z = S ^ pi (eq. 2.28): the sphere of the circle's centre and rho^2 meets the plane through the centre."""
-    normal = np.asarray(c.normal, dtype=float)
-    return _sphere_of(c) ^ _plane_of(normal, np.sum(normal * np.asarray(c.center, dtype=float), axis=-1)), STANDARD
-
-
-def _build_point_pair(c: Classification) -> tuple[MultiVector, str]:
-    """Pp = S ^ L (eq. 2.33): the sphere of the pair's centre and rho^2 meets the line through it along the pair."""
-    return _sphere_of(c) ^ _line_of(c.center, c.direction).dual(), STANDARD
-
-
-def _build_plane(c: Classification) -> tuple[MultiVector, str]:
-    return _plane_of(c.normal, c.distance), STANDARD
-
-
-def _build_line(c: Classification) -> tuple[MultiVector, str]:
-    return _line_of(c.support, c.direction), DIRECT
-
-
-def _build_flat_point(c: Classification) -> tuple[MultiVector, str]:
-    return _up(c.center) ^ einf, DIRECT
-
-
-def _build_infinity(c: Classification) -> tuple[MultiVector, str]:
-    return einf, DIRECT  # a vector X with X ^ einf = 0 is a multiple of einf
-
-
-def _build_vector_direction(c: Classification) -> tuple[MultiVector, str]:
-    return CGA.multivector(np.asarray(c.direction, dtype=float), blades=("e1", "e2", "e3")) ^ einf, DIRECT
-
-
-def _build_bivector_direction(c: Classification) -> tuple[MultiVector, str]:
-    """B ^ einf with B = n1 e2^e3 - n2 e1^e3 + n3 e1^e2, the bivector of normal n (:func:`_normal_of_bivector`)."""
-    n = np.asarray(c.normal, dtype=float)
-    b = np.stack([n[..., 2], -n[..., 1], n[..., 0]], axis=-1)
-    return CGA.multivector(b, blades=("e1^e2", "e1^e3", "e2^e3")) ^ einf, DIRECT
-
-
-def _build_trivector_direction(c: Classification) -> tuple[MultiVector, str]:
-    return CGA.blade("e1^e2^e3^einf"), DIRECT  # a 4-vector X with X ^ einf = 0 = einf . X: the plane at infinity
+    return {name: readers.computed_fields(record) for name, record in records.items()}
 
 
 @dataclass(frozen=True)
@@ -456,25 +158,27 @@ class _Grade:
     round: str
     tangent: str
     flat: str
-    read_round: Callable[[MultiVector, MultiVector], Round]
-    read_flat: Callable[[MultiVector], Flat]
-    read_direction: Callable[[MultiVector], Direction]
+    read_round: Callable[[MultiVector, MultiVector], readers.Round]
+    read_flat: Callable[[MultiVector], readers.Flat]
+    read_direction: Callable[[MultiVector], readers.Direction]
     builders: dict[str, Callable[[Classification], tuple[MultiVector, str]]]
 
 
 #: the table of classify: a direct form's grade -> its kinds, readers and builders
 _GRADES = {row.k: row for row in (
-    _Grade(1, "none", "point", "direction", functools.partial(_read_round, k=1), lambda x: Flat(),
-           lambda x: Direction(), {"point": _build_point, "direction": _build_infinity}),
-    _Grade(2, "point_pair", "tangent", "flat_point", _read_point_pair, _read_flat_point, _read_vector_direction,
-           {"point_pair": _build_point_pair, "tangent": _build_point_pair, "flat_point": _build_flat_point,
-            "direction": _build_vector_direction}),
-    _Grade(3, "circle", "tangent", "line", _read_circle, _read_line, _read_bivector_direction,
-           {"circle": _build_circle, "tangent": _build_circle, "line": _build_line,
-            "direction": _build_bivector_direction}),
-    _Grade(4, "sphere", "point", "plane", functools.partial(_read_round, k=4), _read_plane, lambda x: Direction(),
-           {"sphere": _build_sphere, "point": _build_sphere, "plane": _build_plane,
-            "direction": _build_trivector_direction}),
+    _Grade(1, "none", "point", "direction", functools.partial(readers.read_round, k=1), lambda x: readers.Flat(),
+           lambda x: readers.Direction(), {"point": builders.build_point, "direction": builders.build_infinity}),
+    _Grade(2, "point_pair", "tangent", "flat_point", readers.read_point_pair, readers.read_flat_point,
+           readers.read_vector_direction,
+           {"point_pair": builders.build_point_pair, "tangent": builders.build_point_pair,
+            "flat_point": builders.build_flat_point, "direction": builders.build_vector_direction}),
+    _Grade(3, "circle", "tangent", "line", readers.read_circle, readers.read_line, readers.read_bivector_direction,
+           {"circle": builders.build_circle, "tangent": builders.build_circle, "line": builders.build_line,
+            "direction": builders.build_bivector_direction}),
+    _Grade(4, "sphere", "point", "plane", functools.partial(readers.read_round, k=4), readers.read_plane,
+           lambda x: readers.Direction(),
+           {"sphere": builders.build_sphere, "point": builders.build_sphere, "plane": builders.build_plane,
+            "direction": builders.build_trivector_direction}),
 )}
 #: a blade's grade and the form it is read in -> the row of its direct form (a standard form of grade g is the
 #: dual of a direct one of grade 5 - g)
@@ -501,7 +205,7 @@ def parameters(x: MultiVector, kind: str, grade: int, representation: str | None
                              f"{representation!r}")
     representation = reading(x, representation)
     row = _TABLE[grade, representation]
-    m = Measures.of(_measures(x.grade(grade), row.k, representation == STANDARD))
+    m = readers.Measures.of(_measures(x.grade(grade), row.k, representation == STANDARD))
     family = _FAMILY[kind]
     if family == "tangent":
         found = replace(m.round, radius_squared=0.0 * m.round.radius_squared).parameters()
@@ -539,9 +243,9 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     representation = reading(x, representation)
     tolerance = parameter(tolerance, "tolerance", 0.0)
     batch_shape = x.batch_shape
-    size = _size(x)
+    size = readers.size(x)
     present = sorted(x.grades) if len(x.grades) == 1 and np.any(size > 0) else [
-        g for g in sorted(x.grades) if np.any(_size(x.grade(g)) > tolerance * size)]
+        g for g in sorted(x.grades) if np.any(readers.size(x.grade(g)) > tolerance * size)]
     if len(present) != 1:
         if batch_shape and len(present) > 1:
             raise GradeError(f"classify a batch of one grade at a time; this one mixes grades {present}")
@@ -551,8 +255,8 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
         return _nothing(batch_shape, representation, grade)
     row = _TABLE[grade, representation]
     blade = x.grade(grade)
-    m = Measures.of(batch.run(_MEASURES[grade, representation], f"classify{row.k}{representation[0]}", {"x": blade},
-                              backend))
+    name = f"classify{row.k}{representation[0]}"
+    m = readers.Measures.of(batch.run(_MEASURES[grade, representation], name, {"x": blade}, backend))
     norms = m.norms
     is_blade = (np.ones(batch_shape, dtype=bool) if norms.wedge is None else
                 norms.wedge <= tolerance * np.maximum(norms.two ** 2, 1e-300))
@@ -643,9 +347,9 @@ def dissect(point_pair: MultiVector, representation: str | None = None, strict: 
     if not pp.grades <= {wanted}:
         raise GradeError(f"a {representation} point pair has grade {wanted}, got grades {sorted(pp.grades)}")
     if is_symbolic(pp.values):
-        first, second, real = _pair_points(pp.undual() if representation == "standard" else pp)
+        first, second, real = readers.pair_points(pp.undual() if representation == "standard" else pp)
     else:
-        kernel = _standard_dissected if representation == "standard" else _dissected
+        kernel = readers.standard_dissected if representation == "standard" else readers.dissected
         first, second, real, finite = batch.run(kernel, "dissect", {"x": pp}, backend)
         if strict and np.all(real) and not np.all(finite):
             raise DegenerateError(f"dissect: the blade has no two finite points{batch_entries(~finite)} (a flat "

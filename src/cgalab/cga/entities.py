@@ -47,7 +47,7 @@ from cgalab.cga.basis import (
     restrict,
     scalars,
 )
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError, GradeError, OperandTypeError, ParameterError
+from cgalab.errors import BatchShapeError, DegenerateError, GradeError, OperandTypeError, ParameterError
 
 PointLike = Any  # (..., 3) coordinates or a conformal point
 

@@ -18,7 +18,7 @@ from cgalab.algebra import MultiVector
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import TOLERANCE, VECTOR, einf, euclidean_part, parameter, require_cga, restrict
 from cgalab.cga.entities import as_direct, as_point, as_standard, reading
-from cgalab.errors import CGAError, DegenerateError, GradeError, ParameterError
+from cgalab.errors import DegenerateError, GradeError, ParameterError
 
 
 def _inner(a: MultiVector, b: MultiVector) -> np.ndarray:
