@@ -1,5 +1,7 @@
-"""Robotics and animation algorithms of the thesis, written in CGA with :mod:`cgalab.cga` (ch. 6, 7)."""
+"""Robotics and animation algorithms of the thesis, written in CGA with :mod:`cgalab.cga` (ch. 6, 7), and serial
+robot chains from URDF or DH tables (:class:`Chain`)."""
 
-from cgalab.kinematics import arm7, grasp, limits, robot5
+from cgalab.kinematics import arm7, chain, grasp, limits, robot5
+from cgalab.kinematics.chain import Chain, Pose
 
-__all__ = ["arm7", "grasp", "limits", "robot5"]
+__all__ = ["Chain", "Pose", "arm7", "chain", "grasp", "limits", "robot5"]

@@ -1,0 +1,304 @@
+"""Serial robot chains in CGA: joints as lines, links as motors, forward kinematics as one product of motors.
+
+A chain of ``dof`` moving joints is a list of link motors O_0 ... O_dof and joint axes. Joint i sits at the origin
+O_i of the frame before it (fixed joints folded in); its axis is the line L_i (the normalised standard form of
+:func:`cgalab.cga.axis_line`, so that exp(q L_i / 2) = cos(q/2) + sin(q/2) L_i turns by +q right-handedly; the
+thesis's eq. 2.36 writes the oppositely oriented line, exp(-q L / 2)). A revolute joint moves by that rotor, a
+prismatic one by the translator 1 - (q/2) u einf along its unit direction u (eq. 2.38). The pose of the link after
+joint k in the base frame is
+
+    M_k(q) = O_0 J_0(q_0) O_1 J_1(q_1) ... O_k J_k(q_k),        the tip: M(q) = M_{dof-1}(q) O_dof.
+
+Written with the axis in the parent frame, O_i J_i = J_i' O_i with J_i' the same motion about O_i L_i ~O_i
+(:attr:`Chain.axes`). The product is written once (:func:`forward_kernel`): interpreted for small batches and
+compiled by :func:`cgalab.compile` for large ones, the chain's numbers being constants of the trace.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.numeric import as_float
+from cgalab.cga.basis import coefficients, euclidean
+from cgalab.cga.dual_quaternions import from_matrix4, to_matrix4
+from cgalab.cga.versors import axis_line
+from cgalab.compiler import compile as compile_
+from cgalab.compiler import dispatch
+from cgalab.errors import BatchShapeError, ParameterError
+
+MOTOR = ("1", "e1^e2", "e1^e3", "e1^einf", "e2^e3", "e2^einf", "e3^einf", "e1^e2^e3^einf")  # canonical order
+KINDS = ("revolute", "continuous", "prismatic")
+BACKENDS = dispatch.BACKENDS
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Rigid poses (a batch): the CGA motor M = T R and its readings as matrix, position and quaternion."""
+
+    motor: MultiVector  #: batch of motors on :data:`MOTOR`
+
+    @functools.cached_property
+    def matrix(self) -> np.ndarray:
+        """(..., 4, 4) homogeneous matrices [[R, t], [0, 1]]."""
+        return to_matrix4(self.motor)
+
+    @property
+    def position(self) -> np.ndarray:
+        """(..., 3) translations t."""
+        return self.matrix[..., :3, 3]
+
+    @property
+    def quaternion(self) -> np.ndarray:
+        """(..., 4) unit quaternions (w, x, y, z) of the rotations, with w >= 0 (q and -q are one rotation)."""
+        q = coefficients(self.motor, ("1", "e3^e2", "e1^e3", "e2^e1"))
+        q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+        return q * np.where(q[..., :1] < 0, -1.0, 1.0)
+
+
+def _readonly(x: Any) -> np.ndarray:
+    x = np.array(x, dtype=float)
+    x.flags.writeable = False
+    return x
+
+
+@dataclass(frozen=True, eq=False)
+class Chain:
+    """A serial manipulator: ``dof`` moving joints between a base and a tip link (immutable).
+
+    Build one with :meth:`from_urdf` or :meth:`from_dh`. ``origins`` (dof + 1, 4, 4): O_i is the pose of joint i's
+    frame in the frame of the link before it, O_dof the tip's in the last joint's; ``directions`` (dof, 3): each
+    joint's unit axis in its own frame; ``kinds``: "revolute", "continuous" or "prismatic".
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> arm = Chain.from_dh([(1.0, 0, 0, 0), (1.0, 0, 0, 0)])       # a planar 2R arm, links of length 1
+    >>> (np.round(arm.forward([np.pi / 2, -np.pi / 2]).position, 12) + 0.0).tolist()
+    [1.0, 1.0, 0.0]
+    """
+
+    joint_names: tuple[str, ...]
+    kinds: tuple[str, ...]
+    origins: np.ndarray
+    directions: np.ndarray
+    position_limits: np.ndarray  # (dof, 2)
+    velocity_limits: np.ndarray  # (dof,)
+    effort_limits: np.ndarray  # (dof,)
+    link_names: tuple[str, ...] = ()  # the link after each joint, then the tip
+    base: str = "base"
+    tip: str = "tip"
+    name: str = "chain"
+    _kernels: dict = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        dof = len(self.joint_names)
+        for key in ("origins", "directions", "position_limits", "velocity_limits", "effort_limits"):
+            object.__setattr__(self, key, _readonly(getattr(self, key)))
+        if not self.link_names:
+            object.__setattr__(self, "link_names", tuple(f"link{k + 1}" for k in range(dof)) + (self.tip,))
+        shapes = {"origins": (dof + 1, 4, 4), "directions": (dof, 3), "position_limits": (dof, 2),
+                  "velocity_limits": (dof,), "effort_limits": (dof,)}
+        for key, shape in shapes.items():
+            if getattr(self, key).shape != shape:
+                raise BatchShapeError(f"{key} of a chain of {dof} joints has shape {shape}, "
+                                      f"got {getattr(self, key).shape}")
+        unknown = sorted(set(self.kinds) - set(KINDS))
+        if len(self.kinds) != dof or unknown:
+            raise ParameterError(f"joint kinds must be {KINDS}, one per joint; got {self.kinds}")
+        if len(self.link_names) != dof + 1:
+            raise ParameterError(f"link_names names the link after each joint and the tip: {dof + 1} names")
+
+    # --- construction -------------------------------------------------------------------------------------------
+    @classmethod
+    def from_urdf(cls, source: Any, base: str | None = None, tip: str | None = None) -> Chain:
+        """The chain from ``base`` to ``tip`` (default: the root link and the one leaf below it) of a URDF file
+        (a path, or the XML text). Needs the optional extra: ``pip install 'cgalab[robots]'`` (yourdfpy).
+
+        Fixed joints are folded into the origin of the next moving joint or the tip. Mimic, floating and planar
+        joints raise :class:`~cgalab.errors.NotSupportedError`; a tip not below the base, an unknown link or a
+        branching tree without ``tip`` a :class:`~cgalab.errors.ParameterError`.
+        """
+        from cgalab.kinematics import urdf
+
+        name, base, tip, joints, offset = urdf.read(source, base, tip)
+        origins = [joint.origin for joint in joints] + [offset]
+        return cls(tuple(j.name for j in joints), tuple(j.kind for j in joints), np.array(origins),
+                   np.array([j.axis for j in joints]).reshape(-1, 3),
+                   np.array([(j.lower, j.upper) for j in joints]).reshape(-1, 2),
+                   np.array([j.velocity for j in joints]), np.array([j.effort for j in joints]),
+                   tuple(j.child for j in joints) + (tip,), base, tip, name)
+
+    @classmethod
+    def from_dh(cls, rows: Any, modified: bool = False, limits: Any = None, tool: Any = None,
+                names: Sequence[str] | None = None) -> Chain:
+        """A chain of revolute joints from a Denavit-Hartenberg table, rows (a, alpha, d, theta).
+
+        Classic DH (``modified=False``): frame i = frame i-1 Rz(q_i + theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i).
+        Modified DH (Craig, ``modified=True``): frame i = frame i-1 Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i)
+        Tz(d_i) Rz(q_i), the row i holding (a_{i-1}, alpha_{i-1}, d_i, theta_i). ``tool`` (4, 4): the tip's pose in
+        the last frame (default the identity); ``limits`` (dof, 2): position limits (default +-pi).
+        """
+        rows = as_float(rows, "rows")
+        if rows.ndim != 2 or rows.shape[1] != 4 or not rows.shape[0]:
+            raise BatchShapeError(f"a DH table has rows (a, alpha, d, theta), shape (dof, 4); got {rows.shape}")
+        if not np.all(np.isfinite(rows)):
+            raise ParameterError("the DH table has non-finite entries")
+        dof = len(rows)
+        links = [_dh_link(a, alpha, d, theta, modified) for a, alpha, d, theta in rows]
+        origins = links + [np.eye(4)] if modified else [np.eye(4)] + links
+        origins[-1] = origins[-1] @ (np.eye(4) if tool is None else as_float(tool, "tool"))
+        limits = np.tile([-np.pi, np.pi], (dof, 1)) if limits is None else as_float(limits, "limits")
+        names = tuple(names) if names is not None else tuple(f"joint{k + 1}" for k in range(dof))
+        return cls(names, ("revolute",) * dof, np.array(origins), np.tile([0.0, 0, 1], (dof, 1)), limits,
+                   np.full(dof, np.inf), np.full(dof, np.inf))
+
+    # --- description --------------------------------------------------------------------------------------------
+    @property
+    def dof(self) -> int:
+        """The number of moving joints."""
+        return len(self.joint_names)
+
+    @property
+    def limits(self) -> np.ndarray:
+        """(dof, 2) position limits (lower, upper): radians or metres; (-inf, inf) for a continuous joint."""
+        return self.position_limits
+
+    @functools.cached_property
+    def link_motors(self) -> MultiVector:
+        """The link motors O_0 ... O_dof (a batch of dof + 1): O_i the pose of joint i's frame (O_dof: the tip)."""
+        return from_matrix4(self.origins)
+
+    @functools.cached_property
+    def axes(self) -> MultiVector:
+        """Each joint's axis as a CGA line (standard form, normalised) in the frame of the link before it:
+        O_i L_i ~O_i, with L_i the line through the origin along ``directions[i]``."""
+        own = axis_line(self.directions)
+        return self.link_motors[: self.dof].sandwich(own).grade(2) if self.dof else own
+
+    def random(self, n: int | tuple[int, ...], rng: Any = None) -> np.ndarray:
+        """Configurations (n, dof) drawn uniformly within the position limits ([-pi, pi] where unbounded)."""
+        rng = np.random.default_rng(rng)
+        low, high = self.position_limits[:, 0], self.position_limits[:, 1]
+        low, high = np.where(np.isfinite(low), low, -np.pi), np.where(np.isfinite(high), high, np.pi)
+        shape = (n,) if np.ndim(n) == 0 else tuple(n)
+        return low + (high - low) * rng.random(shape + (self.dof,))
+
+    # --- forward kinematics -------------------------------------------------------------------------------------
+    def forward(self, q: Any, backend: str = "auto") -> Pose:
+        """The tip's pose in the base frame for joint values ``q`` (..., dof): the product of link and joint
+        motors (module docstring). ``backend``: as :mod:`cgalab.compiler.dispatch` (``"auto"`` compiles batches
+        of at least 4096 configurations)."""
+        return Pose(self._run(q, backend, frames=False))
+
+    def frames(self, q: Any, backend: str = "auto") -> Pose:
+        """The poses of the link after every joint and of the tip: a Pose of batch shape (..., dof + 1)."""
+        return Pose(self._run(q, backend, frames=True))
+
+    def _run(self, q: Any, backend: str, frames: bool) -> MultiVector:
+        q = as_float(q, "q")
+        if q.ndim == 0 or q.shape[-1] != self.dof:
+            raise BatchShapeError(f"q must have shape (..., {self.dof}) for the {self.dof} joints of "
+                                  f"{self.name!r}, got {q.shape}")
+        if not np.all(np.isfinite(q)):
+            raise ParameterError("q has non-finite joint values")
+        batch = q.shape[:-1]
+        backend = dispatch.choose(backend, int(np.prod(batch, dtype=np.int64)))
+        if backend == "interpreted" or not self.dof:
+            motors = forward_kernel(self, np.moveaxis(q, -1, 0), frames)
+        else:
+            motors = self._compiled(backend, frames)(q)
+        if not frames:
+            return _on_motor(motors, batch)
+        rows = np.stack([_on_motor(m, batch).values for m in motors], axis=-1)
+        return CGA.from_rows(rows, MOTOR)
+
+    def _compiled(self, backend: str, frames: bool) -> Any:
+        """:func:`forward_kernel` compiled for this chain (cached on the chain: traced once per backend)."""
+        key = (backend, frames)
+        if key not in self._kernels:
+            kernel = functools.partial(_traced_kernel, self, frames=frames)
+            self._kernels[key] = compile_(kernel, inputs={"q": (self.dof,)}, backend=backend,
+                                          name="chain_frames" if frames else "chain_forward")
+        return self._kernels[key]
+
+
+def _on_motor(m: MultiVector, batch: tuple[int, ...]) -> MultiVector:
+    """m on exactly the motor blades, broadcast to the batch."""
+    rows = np.stack([np.broadcast_to(as_float(m[b]), batch) for b in MOTOR])
+    return CGA.from_rows(rows, MOTOR)
+
+
+def _dh_link(a: float, alpha: float, d: float, theta: float, modified: bool) -> np.ndarray:
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    rz = np.array([[ct, -st, 0, 0], [st, ct, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+    rx = np.array([[1.0, 0, 0, 0], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1]])
+    tz, tx = np.eye(4), np.eye(4)
+    tz[2, 3], tx[0, 3] = d, a
+    return rx @ tx @ rz @ tz if modified else rz @ tz @ tx @ rx
+
+
+def _traced_kernel(chain: Chain, q: Any, frames: bool) -> Any:
+    return forward_kernel(chain, [q[k] for k in range(chain.dof)], frames)
+
+
+def forward_kernel(chain: Chain, q: Sequence[Any], frames: bool = False) -> Any:
+    """M(q) = O_0 J_0(q_0) O_1 ... J_{dof-1}(q_{dof-1}) O_dof, one motor product (the algorithm that
+    :meth:`Chain.forward` interprets or compiles); with ``frames`` the list of the partial products M_k and the tip.
+
+    The joint motors: J = cos(q/2) + sin(q/2) L about the joint's own axis line L (revolute, continuous), or
+    J = 1 - (q/2) u einf along its direction u (prismatic). The link motors are constants (exact zeros dropped,
+    so that the compiled kernel skips them).
+    """
+    links = _constants(chain)
+    motor = links[0]
+    partial = []
+    for k in range(chain.dof):
+        line, kind = _joint_constants(chain)[k], chain.kinds[k]
+        if kind == "prismatic":
+            joint = line * (-0.5 * q[k]) + 1.0
+        else:
+            joint = line * np.sin(0.5 * q[k]) + np.cos(0.5 * q[k])
+        motor = motor * joint if k == 0 else motor * links[k] * joint
+        partial.append(motor)
+    if not chain.dof:
+        return links[0] if not frames else [links[0]]
+    tip = motor * links[chain.dof]
+    return partial + [tip] if frames else tip
+
+
+def _sparse(m: MultiVector, blades: Sequence[str]) -> MultiVector:
+    """A constant multivector on the blades where it is not (almost) zero."""
+    values = {b: float(as_float(m[b])) for b in blades}
+    scale = max(abs(v) for v in values.values())
+    kept = [b for b, v in values.items() if abs(v) > 1e-15 * scale]
+    return CGA.multivector([values[b] for b in kept], blades=kept)
+
+
+def _constants(chain: Chain) -> list[MultiVector]:
+    """The link motors O_0 ... O_dof as sparse constants (made once per chain)."""
+    key = "links"
+    if key not in chain._kernels:
+        links = [_sparse(from_matrix4(origin), MOTOR) for origin in chain.origins]
+        chain._kernels[key] = links
+    return chain._kernels[key]
+
+
+def _joint_constants(chain: Chain) -> list[MultiVector]:
+    """Each joint's own line L (revolute) or its u einf (prismatic), sparse constants."""
+    key = "joints"
+    if key not in chain._kernels:
+        out = []
+        for direction, kind in zip(chain.directions, chain.kinds):
+            if kind == "prismatic":
+                out.append(_sparse(euclidean(direction) ^ CGA.einf, ("e1^einf", "e2^einf", "e3^einf")))
+            else:
+                line = axis_line(direction)
+                out.append(_sparse(line, line.type.names))
+        chain._kernels[key] = out
+    return chain._kernels[key]

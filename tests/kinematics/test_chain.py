@@ -1,0 +1,237 @@
+"""Serial chains from URDF and DH tables: forward kinematics against pinocchio, limits, errors."""
+
+from __future__ import annotations
+
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+
+from cgalab import cga
+from cgalab.errors import BatchShapeError, CGAError, MissingDependencyError, NotSupportedError, ParameterError
+from cgalab.kinematics import Chain, Pose
+
+pin = pytest.importorskip("pinocchio")
+pytest.importorskip("yourdfpy")
+
+ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "data" / "robots"
+TIPS = {"panda": "panda_hand", "ur5": "tool0", "iiwa14": "iiwa_link_ee"}
+BACKENDS = ("interpreted", "numpy", "c")
+PI2 = np.pi / 2
+
+# The same robots as DH tables, rows (a, alpha, d, theta).
+# Franka's documented modified (Craig) table, the flange 0.107 along z and the hand's -pi/4 about z as the tool.
+PANDA_DH = [(0, 0, 0.333, 0), (0, -PI2, 0, 0), (0, PI2, 0.316, 0), (0.0825, PI2, 0, 0),
+            (-0.0825, -PI2, 0.384, 0), (0, PI2, 0, 0), (0.088, PI2, 0, 0)]
+PANDA_TOOL = np.array([[np.cos(-np.pi / 4), -np.sin(-np.pi / 4), 0, 0], [np.sin(-np.pi / 4), np.cos(-np.pi / 4), 0, 0],
+                       [0, 0, 1, 0.107], [0, 0, 0, 1]])
+# Universal Robots' published classic DH parameters of the UR5
+UR5_DH = [(0, PI2, 0.089159, 0), (-0.425, 0, 0, 0), (-0.39225, 0, 0, 0), (0, PI2, 0.10915, 0),
+          (0, -PI2, 0.09465, 0), (0, 0, 0.0823, 0)]
+
+
+@pytest.fixture(scope="module", params=sorted(TIPS))
+def robot(request):
+    """(name, chain, pinocchio model, its data, frame id of the tip, 1000 configurations, their tip matrices)."""
+    path = str(ROBOTS / f"{request.param}.urdf")
+    chain = Chain.from_urdf(path)
+    model = pin.buildModelFromUrdf(path)
+    data = model.createData()
+    tip = model.getFrameId(TIPS[request.param])
+    q = chain.random(1000, np.random.default_rng(15))
+    reference = []
+    for entry in q:
+        pin.forwardKinematics(model, data, entry)
+        pin.updateFramePlacements(model, data)
+        reference.append(data.oMf[tip].homogeneous.copy())
+    return request.param, chain, model, data, q, np.array(reference)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_forward_agrees_with_pinocchio_batched(robot, backend):
+    name, chain, model, data, q, reference = robot
+    pose = chain.forward(q, backend=backend)
+    assert isinstance(pose, Pose) and pose.matrix.shape == (1000, 4, 4) and pose.position.shape == (1000, 3)
+    np.testing.assert_allclose(pose.matrix, reference, atol=1e-10, rtol=0)
+    np.testing.assert_allclose(pose.position, reference[:, :3, 3], atol=1e-10, rtol=0)
+    # the quaternion is pinocchio's up to the sign of q (w >= 0 here)
+    theirs = np.array([pin.Quaternion(r).coeffs() for r in reference[:, :3, :3]])[:, [3, 0, 1, 2]]
+    theirs *= np.where(theirs[:, :1] < 0, -1.0, 1.0)
+    np.testing.assert_allclose(pose.quaternion, theirs, atol=1e-10, rtol=0)
+
+
+def test_forward_agrees_with_pinocchio_one_at_a_time(robot):
+    name, chain, model, data, q, reference = robot
+    matrices = np.array([chain.forward(entry).matrix for entry in q])
+    np.testing.assert_allclose(matrices, reference, atol=1e-10, rtol=0)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_frames_agree_with_pinocchio(robot, backend):
+    name, chain, model, data, q, reference = robot
+    q = q[:50]
+    frames = chain.frames(q, backend=backend)
+    assert frames.matrix.shape == (50, chain.dof + 1, 4, 4)
+    ids = [model.getFrameId(link) for link in chain.link_names]
+    for entry, mine in zip(q, frames.matrix):
+        pin.forwardKinematics(model, data, entry)
+        pin.updateFramePlacements(model, data)
+        np.testing.assert_allclose(mine, [data.oMf[k].homogeneous for k in ids], atol=1e-10, rtol=0)
+
+
+def test_batch_shapes_and_motor(robot):
+    name, chain, model, data, q, reference = robot
+    pose = chain.forward(q[:12].reshape(3, 4, chain.dof))
+    assert pose.motor.batch_shape == (3, 4) and pose.quaternion.shape == (3, 4, 4)
+    np.testing.assert_allclose(pose.matrix.reshape(12, 4, 4), reference[:12], atol=1e-10, rtol=0)
+    np.testing.assert_allclose(cga.to_matrix4(pose.motor), pose.matrix)
+    moved = cga.down(cga.apply(pose.motor, cga.point([0.0, 0, 0])))  # the motor moves the origin to the tip
+    np.testing.assert_allclose(moved, pose.position, atol=1e-12)
+
+
+@pytest.mark.parametrize("name, rows, modified, tool", [("panda", PANDA_DH, True, PANDA_TOOL),
+                                                        ("ur5", UR5_DH, False, None)])
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_dh_and_urdf_agree(name, rows, modified, tool, backend):
+    from_urdf = Chain.from_urdf(ROBOTS / f"{name}.urdf")
+    from_dh = Chain.from_dh(rows, modified=modified, tool=tool)
+    q = from_urdf.random(1000, 7)
+    np.testing.assert_allclose(from_dh.forward(q, backend=backend).matrix, from_urdf.forward(q, backend=backend).matrix,
+                               atol=1e-12, rtol=0)
+
+
+def test_names_limits_and_random():
+    chain = Chain.from_urdf((ROBOTS / "panda.urdf").read_text())  # the XML text works as well as a path
+    assert chain.dof == 7 and chain.joint_names == tuple(f"panda_joint{k}" for k in range(1, 8))
+    assert (chain.base, chain.tip, chain.name) == ("panda_link0", "panda_hand", "panda")
+    assert chain.link_names[-2:] == ("panda_link7", "panda_hand")
+    assert chain.limits.shape == (7, 2) and chain.limits[3].tolist() == [-3.0718, -0.0698]
+    assert chain.velocity_limits[0] == 2.175 and chain.effort_limits[-1] == 12
+    q = chain.random(10_000, 0)
+    assert q.shape == (10_000, 7)
+    assert np.all(q >= chain.limits[:, 0]) and np.all(q <= chain.limits[:, 1])
+    assert chain.random((2, 3), 0).shape == (2, 3, 7)
+    np.testing.assert_array_equal(chain.random(5, 1), chain.random(5, 1))  # seeded
+    with pytest.raises(ValueError):
+        chain.limits[0, 0] = 1.0  # immutable
+
+
+def test_axes_are_lines_in_the_parent_frame():
+    chain = Chain.from_urdf(ROBOTS / "iiwa14.urdf")
+    origin = chain.origins[:-1, :3, 3]
+    direction = np.einsum("kij,kj->ki", chain.origins[:-1, :3, :3], chain.directions)
+    for step in (0.0, 1.0):
+        on_line = cga.point(origin + step * direction) | chain.axes  # P . L = 0 for P on the standard line L
+        assert np.all(on_line.coefficient_norm() < 1e-12)
+
+
+def test_compiled_kernel_is_cached_per_chain():
+    chain = Chain.from_urdf(ROBOTS / "ur5.urdf")
+    q = chain.random(3, 0)
+    chain.forward(q, backend="numpy")
+    kernel = chain._compiled("numpy", False)
+    chain.forward(q, backend="numpy")
+    assert chain._compiled("numpy", False) is kernel
+    assert Chain.from_urdf(ROBOTS / "ur5.urdf")._kernels == {}
+
+
+PRISMATIC = """<robot name="slider">
+  <link name="a"/><link name="b"/><link name="c"/><link name="d"/>
+  <joint name="slide" type="prismatic"><parent link="a"/><child link="b"/>
+    <origin xyz="0.1 0.2 0.3" rpy="0.3 -0.2 0.7"/><axis xyz="1 1 0"/>
+    <limit lower="-0.5" upper="0.25" effort="10" velocity="1"/></joint>
+  <joint name="spin" type="continuous"><parent link="b"/><child link="c"/>
+    <origin xyz="0 0.5 0" rpy="0 1.2 0"/><axis xyz="0 0.6 0.8"/></joint>
+  <joint name="flange" type="fixed"><parent link="c"/><child link="d"/>
+    <origin xyz="0 0 0.2" rpy="0.1 0 0"/></joint>
+</robot>"""
+
+
+def _rpy(r, p, y):
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    return rz @ ry @ rx
+
+
+def _frame(xyz, rpy):
+    m = np.eye(4)
+    m[:3, :3], m[:3, 3] = _rpy(*rpy), xyz
+    return m
+
+
+def _about(axis, angle):
+    k = np.asarray(axis) / np.linalg.norm(axis)
+    cross = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    m = np.eye(4)
+    m[:3, :3] = np.eye(3) + np.sin(angle) * cross + (1 - np.cos(angle)) * cross @ cross  # Rodrigues
+    return m
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_prismatic_and_continuous_joints_against_matrices(backend):
+    chain = Chain.from_urdf(PRISMATIC)
+    assert chain.kinds == ("prismatic", "continuous") and chain.tip == "d"
+    assert chain.limits[1].tolist() == [-np.inf, np.inf] and chain.limits[0].tolist() == [-0.5, 0.25]
+    q = chain.random(200, 3)
+    assert np.all(np.abs(q[:, 1]) <= np.pi)  # random() draws an unbounded joint in [-pi, pi]
+    expected = []
+    for slide, spin in q:
+        slide_by = np.eye(4)
+        slide_by[:3, 3] = slide * np.array([1, 1, 0]) / np.sqrt(2)
+        expected.append(_frame([0.1, 0.2, 0.3], [0.3, -0.2, 0.7]) @ slide_by @ _frame([0, 0.5, 0], [0, 1.2, 0])
+                        @ _about([0, 0.6, 0.8], spin) @ _frame([0, 0, 0.2], [0.1, 0, 0]))
+    np.testing.assert_allclose(chain.forward(q, backend=backend).matrix, expected, atol=1e-12, rtol=0)
+
+
+def _urdf(joints: str, links: str = "a b c") -> str:
+    return f"<robot name='r'>{''.join(f'<link name={chr(34)}{n}{chr(34)}/>' for n in links.split())}{joints}</robot>"
+
+
+def _joint(name, kind, parent, child, extra=""):
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/><axis xyz="0 0 1"/>'
+            f'<limit lower="-1" upper="1" effort="1" velocity="1"/>{extra}</joint>')
+
+
+@pytest.mark.parametrize("xml, error, words", [
+    (_urdf(_joint("j1", "revolute", "a", "b") + _joint("j2", "revolute", "b", "c", '<mimic joint="j1"/>')),
+     NotSupportedError, "mimic"),
+    (_urdf(_joint("j1", "floating", "a", "b") + _joint("j2", "revolute", "b", "c")), NotSupportedError, "floating"),
+    (_urdf(_joint("j1", "planar", "a", "b") + _joint("j2", "revolute", "b", "c")), NotSupportedError, "planar"),
+    (_urdf(_joint("j1", "revolute", "a", "b") + _joint("j2", "revolute", "a", "c")), ParameterError, "branches"),
+])
+def test_unsupported_urdf_features_are_named(xml, error, words):
+    with pytest.raises(error, match=words) as caught:
+        Chain.from_urdf(xml)
+    assert isinstance(caught.value, CGAError)
+
+
+def test_bad_base_tip_and_files():
+    xml = _urdf(_joint("j1", "revolute", "a", "b") + _joint("j2", "revolute", "a", "c"))
+    assert Chain.from_urdf(xml, tip="c").joint_names == ("j2",)  # naming the tip picks one branch
+    with pytest.raises(ParameterError, match="not below the base"):
+        Chain.from_urdf(xml, base="b", tip="c")
+    with pytest.raises(ParameterError, match="not a link"):
+        Chain.from_urdf(xml, tip="elbow")
+    with pytest.raises(ParameterError, match="no URDF file"):
+        Chain.from_urdf(ROBOTS / "missing.urdf")
+
+
+def test_missing_yourdfpy_names_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "yourdfpy", None)  # import yourdfpy raises ImportError
+    with pytest.raises(MissingDependencyError, match=r"cgalab\[robots\]"):
+        Chain.from_urdf(ROBOTS / "ur5.urdf")
+
+
+def test_bad_configurations_and_tables():
+    chain = Chain.from_dh(UR5_DH)
+    with pytest.raises(BatchShapeError, match=r"\(\.\.\., 6\)"):
+        chain.forward(np.zeros((3, 5)))
+    with pytest.raises(ParameterError, match="non-finite"):
+        chain.forward(np.full(6, np.nan))
+    with pytest.raises(ParameterError, match="backend"):
+        chain.forward(np.zeros(6), backend="gpu")
+    with pytest.raises(BatchShapeError, match="DH table"):
+        Chain.from_dh([(0, 0, 0)])
