@@ -26,7 +26,7 @@ import numpy as np
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.numeric import as_float
 from cgalab.cga.basis import coefficients, euclidean
-from cgalab.cga.dual_quaternions import from_matrix4, to_matrix4
+from cgalab.cga.dual_quaternions import from_matrix4
 from cgalab.cga.versors import axis_line
 from cgalab.compiler import compile as compile_
 from cgalab.compiler import dispatch
@@ -45,8 +45,29 @@ class Pose:
 
     @functools.cached_property
     def matrix(self) -> np.ndarray:
-        """(..., 4, 4) homogeneous matrices [[R, t], [0, 1]]."""
-        return to_matrix4(self.motor)
+        """(..., 4, 4) homogeneous matrices [[R, t], [0, 1]].
+
+        Read in closed form from the motor's dual quaternion (q_r, q_d) = (w + x i + y j + z k, -(M_e123inf +
+        M_e1inf i + M_e2inf j + M_e3inf k)), q_d = t q_r / 2 (eq. 3.37-3.45): R is the rotation of q_r and
+        t = 2 q_d ~q_r / |q_r|^2, as :func:`cgalab.cga.to_matrix4` computes it with products of multivectors.
+        """
+        w, z, y, a1, x, a2, a3, a0 = (np.asarray(self.motor[b], dtype=float) for b in MOTOR)
+        z, x, a0, a1, a2, a3 = -z, -x, -a0, -a1, -a2, -a3  # i = e3^e2, k = e2^e1; q_d = -(dual part)
+        n2 = w * w + x * x + y * y + z * z
+        out = np.zeros(np.shape(w) + (4, 4))
+        rows = ((w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)),
+                (2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)),
+                (2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z))
+        for i, row in enumerate(rows):
+            for j, entry in enumerate(row):
+                out[..., i, j] = entry
+        out[..., :3, :3] /= n2[..., None, None]
+        # t = 2 vec(q_d conj(q_r)) / n2 = 2 (w a - a0 v - a x v) / n2, v = (x, y, z), a = (a1, a2, a3)
+        out[..., 0, 3] = 2 * (w * a1 - a0 * x - (a2 * z - a3 * y)) / n2
+        out[..., 1, 3] = 2 * (w * a2 - a0 * y - (a3 * x - a1 * z)) / n2
+        out[..., 2, 3] = 2 * (w * a3 - a0 * z - (a1 * y - a2 * x)) / n2
+        out[..., 3, 3] = 1.0
+        return out
 
     @property
     def position(self) -> np.ndarray:
