@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cgalab.algebra.numeric import as_float, is_symbolic, where
-from cgalab.errors import CGAError, DegenerateError, GradeError, ImaginaryError, NotInvertibleError, NotSupportedError
+from cgalab.errors import DegenerateError, GradeError, ImaginaryError, NotInvertibleError, NotSupportedError
 
 if TYPE_CHECKING:
     from cgalab.algebra.multivector import MultiVector

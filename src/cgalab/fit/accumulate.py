@@ -30,7 +30,7 @@ from cgalab.algebra.numeric import as_float
 from cgalab.cga import point
 from cgalab.cga.basis import VECTOR, coefficients
 from cgalab.compiler import dispatch
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ParameterError, batch_entries
+from cgalab.errors import BatchShapeError, DegenerateError, ParameterError, batch_entries
 
 #: the points whose mean is the first origin (a strided sample)
 FRAME_SAMPLE = 64

@@ -45,7 +45,7 @@ from cgalab.compiler import dispatch
 from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, euclidean, euclidean_part, scalars
-from cgalab.errors import BatchShapeError, CGAError, ImaginaryError, ParameterError, batch_entries
+from cgalab.errors import BatchShapeError, ImaginaryError, ParameterError, batch_entries
 
 I_UNIT = CGA.blade("e3^e2")  # quaternion i: rotation about x (eq. 3.12)
 K_UNIT = CGA.blade("e2^e1")  # quaternion k: rotation about z

@@ -23,7 +23,7 @@ from cgalab.cga import angle, dissect, down, e0, einf, line_through, plane, poin
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, scalars
 from cgalab.algebra.numeric import finite_entries
-from cgalab.errors import BatchShapeError, CGAError, DegenerateError, ImaginaryError, ParameterError, batch_entries
+from cgalab.errors import BatchShapeError, DegenerateError, ImaginaryError, ParameterError, batch_entries
 
 
 @dataclass(frozen=True)
