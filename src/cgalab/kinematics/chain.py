@@ -12,6 +12,9 @@ joint k in the base frame is
 Written with the axis in the parent frame, O_i J_i = J_i' O_i with J_i' the same motion about O_i L_i ~O_i
 (:attr:`Chain.axes`). The product is written once (:func:`forward_kernel`): interpreted for small batches and
 compiled by :func:`cgalab.compile` for large ones, the chain's numbers being constants of the trace.
+
+The Jacobian (:meth:`Chain.jacobian`, :func:`jacobian_kernel`) reuses those partial products: joint k's line (or
+a prismatic joint's direction u einf) carried to the base by M_k is the twist of its column.
 """
 
 from __future__ import annotations
@@ -35,6 +38,10 @@ from cgalab.errors import BatchShapeError, ParameterError
 MOTOR = ("1", "e1^e2", "e1^e3", "e1^einf", "e2^e3", "e2^einf", "e3^einf", "e1^e2^e3^einf")  # canonical order
 KINDS = ("revolute", "continuous", "prismatic")
 BACKENDS = dispatch.BACKENDS
+FRAMES = ("world", "local", "local_world_aligned")  # the Jacobian's reference frames (pinocchio's)
+# a twist's coefficients as the Jacobian's rows (linear; angular): v = -(B_e1inf, B_e2inf, B_e3inf), w = -(B_e23,
+# -B_e13, B_e12) for the standard-form line B of a direction w (cgalab.cga.axis_line)
+_READ = (("e1^einf", -1.0), ("e2^einf", -1.0), ("e3^einf", -1.0), ("e2^e3", -1.0), ("e1^e3", 1.0), ("e1^e2", -1.0))
 
 
 @dataclass(frozen=True)
@@ -221,7 +228,41 @@ class Chain:
         """The poses of the link after every joint and of the tip: a Pose of batch shape (..., dof + 1)."""
         return Pose(self._run(q, backend, frames=True))
 
-    def _run(self, q: Any, backend: str, frames: bool) -> MultiVector:
+    def jacobian(self, q: Any, frame: str = "world", backend: str = "auto") -> np.ndarray:
+        """The tip's Jacobian (..., 6, dof) for joint values ``q`` (..., dof): rows (linear; angular), one column
+        per joint, in pinocchio's conventions (``pin.getFrameJacobian`` of the tip frame):
+
+        * ``"world"`` (``pin.WORLD``): the spatial twist in the base frame, its linear part the velocity of the
+          point of the moving body at the base origin; a revolute column is (p x u; u) for the joint's world axis
+          through p along u, a prismatic one (u; 0);
+        * ``"local_world_aligned"`` (``pin.LOCAL_WORLD_ALIGNED``): the base frame's axes at the tip's origin t,
+          the linear part the tip origin's velocity: (p x u + u x t; u), (u; 0);
+        * ``"local"`` (``pin.LOCAL``): the tip's own frame, the local-world-aligned columns rotated by R^T.
+
+        Each column is a joint's line carried to the base by the partial motor products of :meth:`forward`
+        (:func:`jacobian_kernel`): its moment and direction are the linear and angular parts (a prismatic
+        joint's column is its direction u einf). ``backend``: as :meth:`forward`.
+
+        >>> arm = Chain.from_dh([(1.0, 0, 0, 0), (1.0, 0, 0, 0)])       # the planar 2R arm, stretched along x
+        >>> (arm.jacobian([0.0, 0.0], frame="local_world_aligned")[[1, 5]] + 0.0).round(12).tolist()  # v_y, w_z
+        [[2.0, 1.0], [1.0, 1.0]]
+        """
+        if frame not in FRAMES:
+            raise ParameterError(f"frame must be one of {FRAMES}, got {frame!r}")
+        q, batch, backend = self._check(q, backend)
+        if not self.dof:
+            return np.zeros(batch + (6, 0))
+        if backend == "interpreted":
+            columns = jacobian_kernel(self, np.moveaxis(q, -1, 0), frame)
+        else:
+            columns = self._compiled(backend, frame)(q)
+        out = np.zeros(batch + (6, self.dof))
+        for k, column in enumerate(columns):
+            for row, (blade, sign) in enumerate(_READ):
+                out[..., row, k] = sign * np.broadcast_to(as_float(column[blade]), batch)
+        return out
+
+    def _check(self, q: Any, backend: str) -> tuple[np.ndarray, tuple[int, ...], str]:
         q = as_float(q, "q")
         if q.ndim == 0 or q.shape[-1] != self.dof:
             raise BatchShapeError(f"q must have shape (..., {self.dof}) for the {self.dof} joints of "
@@ -229,7 +270,10 @@ class Chain:
         if not np.all(np.isfinite(q)):
             raise ParameterError("q has non-finite joint values")
         batch = q.shape[:-1]
-        backend = dispatch.choose(backend, int(np.prod(batch, dtype=np.int64)))
+        return q, batch, dispatch.choose(backend, int(np.prod(batch, dtype=np.int64)))
+
+    def _run(self, q: Any, backend: str, frames: bool) -> MultiVector:
+        q, batch, backend = self._check(q, backend)
         if backend == "interpreted" or not self.dof:
             motors = forward_kernel(self, np.moveaxis(q, -1, 0), frames)
         else:
@@ -239,13 +283,18 @@ class Chain:
         rows = np.stack([_on_motor(m, batch).values for m in motors], axis=-1)
         return CGA.from_rows(rows, MOTOR)
 
-    def _compiled(self, backend: str, frames: bool) -> Any:
-        """:func:`forward_kernel` compiled for this chain (cached on the chain: traced once per backend)."""
+    def _compiled(self, backend: str, frames: bool | str) -> Any:
+        """:func:`forward_kernel` (``frames`` a bool) or :func:`jacobian_kernel` (``frames`` the frame's name)
+        compiled for this chain (cached on the chain: traced once per backend)."""
         key = (backend, frames)
         if key not in self._kernels:
-            kernel = functools.partial(_traced_kernel, self, frames=frames)
-            self._kernels[key] = compile_(kernel, inputs={"q": (self.dof,)}, backend=backend,
-                                          name="chain_frames" if frames else "chain_forward")
+            if isinstance(frames, str):
+                kernel = functools.partial(_traced_jacobian, self, frame=frames)
+                name = "chain_jacobian_" + frames
+            else:
+                kernel = functools.partial(_traced_kernel, self, frames=frames)
+                name = "chain_frames" if frames else "chain_forward"
+            self._kernels[key] = compile_(kernel, inputs={"q": (self.dof,)}, backend=backend, name=name)
         return self._kernels[key]
 
 
@@ -268,6 +317,10 @@ def _traced_kernel(chain: Chain, q: Any, frames: bool) -> Any:
     return forward_kernel(chain, [q[k] for k in range(chain.dof)], frames)
 
 
+def _traced_jacobian(chain: Chain, q: Any, frame: str) -> Any:
+    return jacobian_kernel(chain, [q[k] for k in range(chain.dof)], frame)
+
+
 def forward_kernel(chain: Chain, q: Sequence[Any], frames: bool = False) -> Any:
     """M(q) = O_0 J_0(q_0) O_1 ... J_{dof-1}(q_{dof-1}) O_dof, one motor product (the algorithm that
     :meth:`Chain.forward` interprets or compiles); with ``frames`` the list of the partial products M_k and the tip.
@@ -276,6 +329,16 @@ def forward_kernel(chain: Chain, q: Sequence[Any], frames: bool = False) -> Any:
     J = 1 - (q/2) u einf along its direction u (prismatic). The link motors are constants (exact zeros dropped,
     so that the compiled kernel skips them).
     """
+    links = _constants(chain)
+    if not chain.dof:
+        return links[0] if not frames else [links[0]]
+    partial = _partials(chain, q)
+    tip = partial[-1] * links[chain.dof]
+    return partial + [tip] if frames else tip
+
+
+def _partials(chain: Chain, q: Sequence[Any]) -> list[Any]:
+    """The partial products M_k = O_0 J_0 ... O_k J_k, k = 0 ... dof - 1 (shared by the FK and the Jacobian)."""
     links = _constants(chain)
     motor = links[0]
     partial = []
@@ -287,10 +350,36 @@ def forward_kernel(chain: Chain, q: Sequence[Any], frames: bool = False) -> Any:
             joint = line * np.sin(0.5 * q[k]) + np.cos(0.5 * q[k])
         motor = motor * joint if k == 0 else motor * links[k] * joint
         partial.append(motor)
-    if not chain.dof:
-        return links[0] if not frames else [links[0]]
-    tip = motor * links[chain.dof]
-    return partial + [tip] if frames else tip
+    return partial
+
+
+def jacobian_kernel(chain: Chain, q: Sequence[Any], frame: str = "world") -> list[Any]:
+    """The Jacobian's columns as twists (bivectors, one per joint), the algorithm that :meth:`Chain.jacobian`
+    interprets or compiles.
+
+    Joint k's generator G_k (its line L_k for a revolute joint, -u_k einf for a prismatic one: d J_k / d q_k =
+    G_k J_k / 2) carried to the world by the partial product M_k = O_0 J_0 ... O_k J_k (J_k commutes with G_k):
+    B_k = M_k G_k ~M_k, so that 2 (dM / dq_k) ~M = B_k. ``frame`` "world" keeps B_k; "local" moves it into the
+    tip's frame, ~M B_k M (M the tip's motor); "local_world_aligned" translates it to the tip, ~T B_k T with M =
+    T R (T = M ~R, R the einf-free part of M).
+    """
+    partial = _partials(chain, q)
+    columns = [m * g * m.reverse() for m, g in zip(partial, _generators(chain))]
+    if frame == "world":
+        return columns
+    tip = partial[-1] * _constants(chain)[chain.dof]
+    if frame == "local_world_aligned":
+        rotor = CGA.from_rows([tip[b] for b in _ROTOR], _ROTOR)
+        tip = tip * rotor.reverse()  # the translator T of M = T R
+    return [tip.reverse() * b * tip for b in columns]
+
+
+_ROTOR = ("1", "e1^e2", "e1^e3", "e2^e3")
+
+
+def _generators(chain: Chain) -> list[MultiVector]:
+    """Each joint's generator in its own frame: the line L (revolute, continuous) or -u einf (prismatic)."""
+    return [-line if kind == "prismatic" else line for line, kind in zip(_joint_constants(chain), chain.kinds)]
 
 
 def _sparse(m: MultiVector, blades: Sequence[str]) -> MultiVector:
