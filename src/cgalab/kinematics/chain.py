@@ -262,6 +262,29 @@ class Chain:
                 out[..., row, k] = sign * np.broadcast_to(as_float(column[blade]), batch)
         return out
 
+    def solve(self, target: Any, q0: Any = None, *, position_only: bool = False, tolerance: float = 1e-10,
+              seeds: int = 20, max_iterations: int = 100, rng: Any = None, backend: str = "auto") -> Any:
+        """Inverse kinematics: joint values within the limits that put the tip at ``target``, an
+        :class:`~cgalab.kinematics.ik.IKResult` (``q``, ``success``, ``position_error``, ``orientation_error``,
+        ``iterations``), batched over the target's leading dimensions.
+
+        ``target``: (..., 4, 4) matrices, a :class:`Pose` or a (position (..., 3), quaternion (..., 4)) tuple.
+        Damped least squares on the 6-vector (position error; rotation vector of R* R^T) with the
+        "local_world_aligned" Jacobian, clipped to the limits, restarting stalled entries from random
+        configurations up to ``seeds`` times (:mod:`cgalab.kinematics.ik`). An entry succeeds when its position
+        error (metres) and orientation error (radians) are at most ``tolerance``; ``position_only`` asks for the
+        position alone. An unreachable target gives ``success`` False and the best configuration found.
+
+        >>> arm = Chain.from_dh([(1.0, 0, 0, 0), (1.0, 0, 0, 0)])
+        >>> result = arm.solve(arm.forward([0.3, 0.5]), rng=0)
+        >>> bool(result.success), bool(np.allclose(arm.forward(result.q).position, arm.forward([0.3, 0.5]).position))
+        (True, True)
+        """
+        from cgalab.kinematics import ik
+
+        return ik.solve(self, target, q0, position_only=position_only, tolerance=tolerance, seeds=seeds,
+                        max_iterations=max_iterations, rng=rng, backend=backend)
+
     def _check(self, q: Any, backend: str) -> tuple[np.ndarray, tuple[int, ...], str]:
         q = as_float(q, "q")
         if q.ndim == 0 or q.shape[-1] != self.dof:
