@@ -44,6 +44,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/fit.py
 	$(PY) benchmarks/compiler.py
 	$(PY) benchmarks/arm7.py
+	$(PY) benchmarks/robots.py
 	$(PY) benchmarks/clu.py
 	$(PY) benchmarks/viewer.py
 	$(PY) benchmarks/fuzz.py
