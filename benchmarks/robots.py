@@ -44,10 +44,84 @@ def pin_clik(pin, model, data, tip, target, q0, eps=1e-10, it_max=1000, dt=1e-1,
     return q, False
 
 
+def measure(name: str, pin, n: int, n_pin: int, n_ik: int, runs: int, singles: int):
+    """One robot's rows: batched FK and Jacobian, one configuration per call, IK (each against pinocchio)."""
+    from cgalab.kinematics import Chain
+
+    path = str(ROBOTS / f"{name}.urdf")
+    chain = Chain.from_urdf(path)
+    model = pin.buildModelFromUrdf(path)
+    data = model.createData()
+    tip = model.getFrameId(TIPS[name])
+    rng = np.random.default_rng(15)
+    q = chain.random(n, rng)
+    qp = q[:n_pin]
+
+    def pin_fk(qs=qp):
+        out = np.empty((len(qs), 4, 4))
+        for i, entry in enumerate(qs):
+            pin.forwardKinematics(model, data, entry)
+            pin.updateFramePlacement(model, data, tip)
+            out[i] = data.oMf[tip].homogeneous
+        return out
+
+    def pin_jac(qs=qp):
+        out = np.empty((len(qs), 6, chain.dof))
+        for i, entry in enumerate(qs):
+            out[i] = pin.computeFrameJacobian(model, data, entry, tip, pin.WORLD)
+        return out
+
+    np.testing.assert_allclose(chain.forward(qp, backend="c").matrix, pin_fk(), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(chain.jacobian(qp, backend="c"), pin_jac(), rtol=0, atol=1e-10)
+    t_fk, t_fkm, t_jac, t_pfk, t_pjac = interleaved_medians(
+        [lambda: chain.forward(q, backend="c"), lambda: chain.forward(q, backend="c").matrix,
+         lambda: chain.jacobian(q, backend="c"), pin_fk, pin_jac], runs)
+    fk_row = (name, chain.dof, t_fk / n, t_fkm / n, t_pfk / n_pin, t_jac / n, t_pjac / n_pin)
+
+    # one configuration per call, default backend, the 4x4 matrix read as pinocchio gives it
+    s = q[:singles]
+    np.testing.assert_allclose(chain.forward(s[0]).matrix, pin_fk(s[:1])[0], rtol=0, atol=1e-10)
+    t_s_fk, t_s_pfk, t_s_jac, t_s_pjac = interleaved_medians(
+        [lambda: [chain.forward(e).matrix for e in s], lambda: pin_fk(s),
+         lambda: [chain.jacobian(e) for e in s], lambda: pin_jac(s)], runs)
+    single_row = (name, t_s_fk / singles, t_s_pfk / singles, t_s_jac / singles, t_s_pjac / singles)
+
+    # IK: reachable targets = FK of random configurations within the limits
+    q_goal = chain.random(n_ik, np.random.default_rng(16))
+    targets = chain.forward(q_goal, backend="c").matrix
+    ik_times = []
+    for r in range(3):
+        start = time.perf_counter()
+        result = chain.solve(targets, rng=100 + r)
+        ik_times.append(time.perf_counter() - start)
+    t_ik = float(np.median(ik_times)) / n_ik
+    ok = np.asarray(result.success)
+    low, high = chain.limits[:, 0], chain.limits[:, 1]
+    within = np.all((result.q >= low - 1e-12) & (result.q <= high + 1e-12), axis=-1)
+    check = chain.forward(result.q, backend="c").matrix
+    err = np.max(np.abs(check - targets).reshape(n_ik, -1), axis=-1)
+    cg_ok = ok & within & (err <= 1e-9)
+    neutral = pin.neutral(model)
+    pin_ok, pin_within, pin_t = 0, 0, []
+    for m in targets:
+        goal = pin.SE3(m[:3, :3].copy(), m[:3, 3].copy())
+        start = time.perf_counter()
+        qs, success = pin_clik(pin, model, data, tip, goal, neutral)
+        pin_t.append(time.perf_counter() - start)
+        pin_ok += success
+        pin_within += success and bool(np.all((qs >= low) & (qs <= high)))
+    one_t = []
+    for i in range(10):  # single target per call
+        start = time.perf_counter()
+        chain.solve(targets[i], rng=200 + i)
+        one_t.append(time.perf_counter() - start)
+    ik_row = (name, int(ok.sum()), int(cg_ok.sum()), t_ik, pin_ok, pin_within, float(np.median(pin_t)),
+              float(np.sum(pin_t)) / n_ik, float(np.median(one_t)))
+    return fk_row, single_row, ik_row
+
+
 def main() -> None:
     import pinocchio as pin
-
-    from cgalab.kinematics import Chain
 
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="smaller batches and 50 IK targets (smoke test)")
@@ -67,75 +141,10 @@ def main() -> None:
           f"{n_pin:.0e} and scaled (marked *); ratio = pinocchio time / cgalab time (above 1: cgalab is faster)\n")
     fk_rows, single_rows, ik_rows = [], [], []
     for name in sorted(TIPS):
-        path = str(ROBOTS / f"{name}.urdf")
-        chain = Chain.from_urdf(path)
-        model = pin.buildModelFromUrdf(path)
-        data = model.createData()
-        tip = model.getFrameId(TIPS[name])
-        rng = np.random.default_rng(15)
-        q = chain.random(n, rng)
-        qp = q[:n_pin]
-
-        def pin_fk(qs=qp):
-            out = np.empty((len(qs), 4, 4))
-            for i, entry in enumerate(qs):
-                pin.forwardKinematics(model, data, entry)
-                pin.updateFramePlacement(model, data, tip)
-                out[i] = data.oMf[tip].homogeneous
-            return out
-
-        def pin_jac(qs=qp):
-            out = np.empty((len(qs), 6, chain.dof))
-            for i, entry in enumerate(qs):
-                out[i] = pin.computeFrameJacobian(model, data, entry, tip, pin.WORLD)
-            return out
-
-        np.testing.assert_allclose(chain.forward(qp, backend="c").matrix, pin_fk(), rtol=0, atol=1e-10)
-        np.testing.assert_allclose(chain.jacobian(qp, backend="c"), pin_jac(), rtol=0, atol=1e-10)
-        t_fk, t_fkm, t_jac, t_pfk, t_pjac = interleaved_medians(
-            [lambda: chain.forward(q, backend="c"), lambda: chain.forward(q, backend="c").matrix,
-             lambda: chain.jacobian(q, backend="c"), pin_fk, pin_jac], runs)
-        fk_rows.append((name, chain.dof, t_fk / n, t_fkm / n, t_pfk / n_pin, t_jac / n, t_pjac / n_pin))
-
-        # one configuration per call, default backend, the 4x4 matrix read as pinocchio gives it
-        s = q[:singles]
-        np.testing.assert_allclose(chain.forward(s[0]).matrix, pin_fk(s[:1])[0], rtol=0, atol=1e-10)
-        t_s_fk, t_s_pfk, t_s_jac, t_s_pjac = interleaved_medians(
-            [lambda: [chain.forward(e).matrix for e in s], lambda: pin_fk(s),
-             lambda: [chain.jacobian(e) for e in s], lambda: pin_jac(s)], runs)
-        single_rows.append((name, t_s_fk / singles, t_s_pfk / singles, t_s_jac / singles, t_s_pjac / singles))
-
-        # IK: reachable targets = FK of random configurations within the limits
-        q_goal = chain.random(n_ik, np.random.default_rng(16))
-        targets = chain.forward(q_goal, backend="c").matrix
-        ik_times = []
-        for r in range(3):
-            start = time.perf_counter()
-            result = chain.solve(targets, rng=100 + r)
-            ik_times.append(time.perf_counter() - start)
-        t_ik = float(np.median(ik_times)) / n_ik
-        ok = np.asarray(result.success)
-        low, high = chain.limits[:, 0], chain.limits[:, 1]
-        within = np.all((result.q >= low - 1e-12) & (result.q <= high + 1e-12), axis=-1)
-        check = chain.forward(result.q, backend="c").matrix
-        err = np.max(np.abs(check - targets).reshape(n_ik, -1), axis=-1)
-        cg_ok = ok & within & (err <= 1e-9)
-        neutral = pin.neutral(model)
-        pin_ok, pin_within, pin_t = 0, 0, []
-        for m in targets:
-            goal = pin.SE3(m[:3, :3].copy(), m[:3, 3].copy())
-            start = time.perf_counter()
-            qs, success = pin_clik(pin, model, data, tip, goal, neutral)
-            pin_t.append(time.perf_counter() - start)
-            pin_ok += success
-            pin_within += success and bool(np.all((qs >= low) & (qs <= high)))
-        one_t = []
-        for i in range(10):  # single target per call
-            start = time.perf_counter()
-            chain.solve(targets[i], rng=200 + i)
-            one_t.append(time.perf_counter() - start)
-        ik_rows.append((name, int(ok.sum()), int(cg_ok.sum()), t_ik, pin_ok, pin_within, float(np.median(pin_t)),
-                        float(np.sum(pin_t)) / n_ik, float(np.median(one_t))))
+        fk_row, single_row, ik_row = measure(name, pin, n, n_pin, n_ik, runs, singles)
+        fk_rows.append(fk_row)
+        single_rows.append(single_row)
+        ik_rows.append(ik_row)
 
     print_header(f"| {'robot':<6} | {'dof':>3} | {'cgalab FK ns':>12} | {'+ .matrix ns':>12} | {'pin FK ns*':>10} |"
                  f" {'ratio':>6} | {'cgalab J ns':>11} | {'pin J ns*':>9} | {'ratio':>6} |")
