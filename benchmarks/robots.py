@@ -16,17 +16,15 @@ import argparse
 import datetime
 import importlib.util
 import os
-import pathlib
 import sys
 import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 from common import interleaved_medians, print_header, print_machine  # noqa: E402
-
-ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "tests" / "data" / "robots"
-TIPS = {"panda": "panda_hand", "ur5": "tool0", "iiwa14": "iiwa_link_ee"}
+from robot_models import TIPS, load  # noqa: E402
 
 
 def pin_clik(pin, model, data, tip, target, q0, eps=1e-10, it_max=1000, dt=1e-1, damp=1e-12):
@@ -46,13 +44,7 @@ def pin_clik(pin, model, data, tip, target, q0, eps=1e-10, it_max=1000, dt=1e-1,
 
 def measure(name: str, pin, n: int, n_pin: int, n_ik: int, runs: int, singles: int):
     """One robot's rows: batched FK and Jacobian, one configuration per call, IK (each against pinocchio)."""
-    from cgalab.kinematics import Chain
-
-    path = str(ROBOTS / f"{name}.urdf")
-    chain = Chain.from_urdf(path)
-    model = pin.buildModelFromUrdf(path)
-    data = model.createData()
-    tip = model.getFrameId(TIPS[name])
+    chain, model, data, tip = load(name)
     rng = np.random.default_rng(15)
     q = chain.random(n, rng)
     qp = q[:n_pin]

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import pathlib
 import sys
 
 import numpy as np
 import pytest
+
+from robot_models import ROBOTS, TIPS, load
 
 from cgalab import cga
 from cgalab.errors import BatchShapeError, CGAError, MissingDependencyError, NotSupportedError, ParameterError
@@ -15,8 +16,6 @@ from cgalab.kinematics import Chain, Pose
 pin = pytest.importorskip("pinocchio")
 pytest.importorskip("yourdfpy")
 
-ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "data" / "robots"
-TIPS = {"panda": "panda_hand", "ur5": "tool0", "iiwa14": "iiwa_link_ee"}
 BACKENDS = ("interpreted", "numpy", "c")
 PI2 = np.pi / 2
 
@@ -34,11 +33,7 @@ UR5_DH = [(0, PI2, 0.089159, 0), (-0.425, 0, 0, 0), (-0.39225, 0, 0, 0), (0, PI2
 @pytest.fixture(scope="module", params=sorted(TIPS))
 def robot(request):
     """(name, chain, pinocchio model, its data, frame id of the tip, 1000 configurations, their tip matrices)."""
-    path = str(ROBOTS / f"{request.param}.urdf")
-    chain = Chain.from_urdf(path)
-    model = pin.buildModelFromUrdf(path)
-    data = model.createData()
-    tip = model.getFrameId(TIPS[request.param])
+    chain, model, data, tip = load(request.param)
     q = chain.random(1000, np.random.default_rng(15))
     reference = []
     for entry in q:

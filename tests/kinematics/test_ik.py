@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
-import pathlib
 
 import numpy as np
 import pytest
+
+from robot_models import ROBOTS
 
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics import Chain, IKResult
 
 pytest.importorskip("yourdfpy")
 
-ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "data" / "robots"
 
 
 @pytest.fixture(scope="module", params=["panda", "ur5", "iiwa14"])

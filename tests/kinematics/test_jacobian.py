@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-import pathlib
 
 import numpy as np
 import pytest
+
+from robot_models import ROBOTS, TIPS, load
 
 from cgalab.errors import BatchShapeError, CGAError, ParameterError
 from cgalab.kinematics import Chain
@@ -13,8 +14,6 @@ from cgalab.kinematics import Chain
 pin = pytest.importorskip("pinocchio")
 pytest.importorskip("yourdfpy")
 
-ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "data" / "robots"
-TIPS = {"panda": "panda_hand", "ur5": "tool0", "iiwa14": "iiwa_link_ee"}
 BACKENDS = ("interpreted", "numpy", "c")
 FRAMES = {"world": pin.WORLD, "local": pin.LOCAL, "local_world_aligned": pin.LOCAL_WORLD_ALIGNED}
 
@@ -36,11 +35,7 @@ SLIDER = """<robot name="slider">
 @pytest.fixture(scope="module", params=sorted(TIPS))
 def robot(request):
     """(chain, 200 configurations, pinocchio's tip Jacobians of them by frame name)."""
-    path = str(ROBOTS / f"{request.param}.urdf")
-    chain = Chain.from_urdf(path)
-    model = pin.buildModelFromUrdf(path)
-    data = model.createData()
-    tip = model.getFrameId(TIPS[request.param])
+    chain, model, data, tip = load(request.param)
     q = chain.random(200, np.random.default_rng(16))
     reference = {}
     for name, frame in FRAMES.items():
