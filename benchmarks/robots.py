@@ -1,7 +1,7 @@
 """Serial robots from URDF (issue 15, "Performance"): cgalab's ``Chain`` against pinocchio, roboticstoolbox-python,
 pygafro and ikpy, same run, same configurations, every library's model read from the same URDF file.
 
-For Panda, UR5, iiwa14 and PUMA 560 (``tests/data/robots``), the FK results are checked against pinocchio first
+For Panda, UR5, iiwa14 and PUMA 560 (``examples/robots``), the FK results are checked against pinocchio first
 (allclose 1e-10; each peer's FK, batch FK and Jacobian to 1e-9, a peer that disagrees is not timed), then timed:
 batched FK and tip Jacobian (cgalab's compiled C backend against pinocchio's per-call loop, pinocchio having no
 batch API: it is timed on a tenth of the batch and scaled), one configuration per call from Python, and IK on

@@ -1,4 +1,4 @@
-"""The robots of the kinematics tests and benchmarks/robots.py: URDF files in tests/data/robots, with the link each
+"""The robots of the kinematics tests and benchmarks/robots.py: URDF files in examples/robots, with the link each
 chain ends in, loaded as a cgalab Chain beside its pinocchio model (the oracle)."""
 
 from __future__ import annotations
@@ -6,7 +6,7 @@ from __future__ import annotations
 import pathlib
 from typing import Any
 
-ROBOTS = pathlib.Path(__file__).resolve().parent / "data" / "robots"
+ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "examples" / "robots"
 #: robot name -> its tip link
 TIPS = {"panda": "panda_hand", "ur5": "tool0", "iiwa14": "iiwa_link_ee", "puma560": "puma_link_6"}
 

@@ -86,7 +86,7 @@ def test_bad_settings_are_usage_errors(argv, capsys):
     assert "error: argument --set: takes NAME=" in capsys.readouterr().err
 
 
-ROBOTS = pathlib.Path(__file__).resolve().parent / "data" / "robots"
+ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "examples" / "robots"
 
 
 @pytest.mark.parametrize("argv, why", [

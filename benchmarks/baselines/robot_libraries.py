@@ -1,5 +1,5 @@
 """The robot-kinematics libraries that benchmarks/robots.py measures beside cgalab's Chain, each built from the same
-URDF file (tests/data/robots) and wrapped in one :class:`Peer` record of plain callables.
+URDF file (examples/robots) and wrapped in one :class:`Peer` record of plain callables.
 
 * roboticstoolbox-python (rtb): its URDF reader (``URDF_read``) and the robot's ETS from the base to the tip link
   (its C++ kinematics): ``ets.fkine(q)`` per call and on a (n, dof) batch, ``ets.jacob0(q)`` (the base frame's axes

@@ -29,11 +29,11 @@ PANDA_TOOL = np.array([[np.cos(-np.pi / 4), -np.sin(-np.pi / 4), 0, 0], [np.sin(
 UR5_DH = [(0, PI2, 0.089159, 0), (-0.425, 0, 0, 0), (-0.39225, 0, 0, 0), (0, PI2, 0.10915, 0),
           (0, -PI2, 0.09465, 0), (0, 0, 0.0823, 0)]
 # Corke's classic DH table of the PUMA 560 (Corke and Armstrong-Helouvry, ICRA 1994; roboticstoolbox-python 1.5.0's
-# models.DH.Puma560, with its pedestal d1 = 26.45 in), the source of tests/data/robots/puma560.urdf
+# models.DH.Puma560, with its pedestal d1 = 26.45 in), the source of examples/robots/puma560.urdf
 PUMA560_DH = [(0, PI2, 0.67183, 0), (0.4318, 0, 0, 0), (0.0203, -PI2, 0.15005, 0), (0, PI2, 0.4318, 0),
               (0, -PI2, 0, 0), (0, 0, 0, 0)]
 # KUKA's published classic DH parameters of the LBR iiwa 14 R820 to its flange (d1 = 0.36, d3 = 0.42, d5 = 0.4,
-# d7 = 0.126; a = 0), the numbers that tests/data/robots/iiwa14.urdf's link lengths add up to
+# d7 = 0.126; a = 0), the numbers that examples/robots/iiwa14.urdf's link lengths add up to
 IIWA14_DH = [(0, -PI2, 0.36, 0), (0, PI2, 0, 0), (0, PI2, 0.42, 0), (0, -PI2, 0, 0), (0, -PI2, 0.4, 0),
              (0, PI2, 0, 0), (0, 0, 0.126, 0)]
 # Each robot's published table: (rows, modified, tool). Between the URDF and the DH chain, derived by hand and checked

@@ -100,7 +100,7 @@ def viewer(serve, page_at, tmp_path):
     return open_viewer
 
 
-ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "data" / "robots"
+ROBOTS = pathlib.Path(__file__).resolve().parents[2] / "examples" / "robots"
 
 # A continuous joint about z, a prismatic one along x and a fixed tool, each link with a visual: the base's mesh
 # named by package://, link1's by a path relative to the URDF; link2's file does not exist and the tool's is of a
@@ -144,7 +144,7 @@ def box_stl(size: float) -> str:
 
 @pytest.fixture(scope="session")
 def panda():
-    """The Panda (tests/data/robots/panda.urdf) as the viewer holds it."""
+    """The Panda (examples/robots/panda.urdf) as the viewer holds it."""
     return Robot.load(ROBOTS / "panda.urdf")
 
 
