@@ -1,5 +1,7 @@
 """The robot-kinematics libraries that benchmarks/robots.py measures beside cgalab's Chain, each built from the same
-URDF file (examples/robots) and wrapped in one :class:`Peer` record of plain callables.
+URDF file (examples/robots) and wrapped in one :class:`Peer` record of plain callables; and the analytic IK that
+benchmarks/analytic_ik.py measures beside ``chain.solve_all`` (:class:`AnalyticPeer`: rtb's ``ikine_a`` of the
+PUMA 560, :func:`rtb_puma_analytic`).
 
 * roboticstoolbox-python (rtb): its URDF reader (``URDF_read``) and the robot's ETS from the base to the tip link
   (its C++ kinematics): ``ets.fkine(q)`` per call and on a (n, dof) batch, ``ets.jacob0(q)`` (the base frame's axes
@@ -197,6 +199,47 @@ def ikpy(urdf: str, chain) -> Peer:
 
     return Peer("ikpy", version("ikpy"), fk, None, None, None, None, None, ik,
                 'chain.inverse_kinematics_frame(T, q0, orientation_mode="all", tol=1e-12) (one start)')
+
+
+@dataclass(frozen=True)
+class AnalyticPeer:
+    """One library's closed-form IK of one robot: the configuration of one named branch per call."""
+
+    library: str
+    version: str
+    configs: tuple[str, ...]  #: the library's names of the branches it can be asked for
+    #: (target (4, 4), config) -> (q (dof,), own flag); (targets (n, 4, 4), config) -> (q (n, dof), all flags)
+    ik: Callable[[np.ndarray, str], tuple[np.ndarray, bool]]
+    ik_call: str = ""  #: how the IK is called, for the report
+
+
+def rtb_puma_analytic(chain, check: int = 100) -> AnalyticPeer:
+    """rtb's hand-written PUMA 560 solution (Paul and Zhang 1986), ``models.DH.Puma560().ikine_a(T, config)``,
+    config one of the 8 strings l/r (shoulder), u/d (elbow), n/f (wrist not flipped / flipped).
+
+    The URDF of ``chain`` (examples/robots/puma560.urdf) is written from that model's classic DH table, pedestal
+    included, with no base or tool transform (its comment), so a target of the chain is a target of rtb's model
+    as it is: that is checked here (rtb's ``fkine`` against ``chain.forward`` on ``check`` random configurations
+    within the limits, 1e-9), and a model that differs (a base or tool set, another table) raises ValueError.
+    ``ikine_a`` ignores the joint limits and reports success when its answer reaches the target to its own
+    residual (0.5 e^T e <= 1e-6, e the 6-vector of the angle-axis error)."""
+    import roboticstoolbox
+
+    robot = roboticstoolbox.models.DH.Puma560()
+    if robot.n != chain.dof:
+        raise ValueError(f"rtb's Puma560 has {robot.n} joints, the chain {chain.dof}")
+    q = chain.random(check, np.random.default_rng(0))
+    error = np.abs(np.array([robot.fkine(e).A for e in q]) - chain.forward(q, backend="numpy").matrix).max()
+    if error > 1e-9:
+        raise ValueError(f"rtb's Puma560 differs from the chain {chain.name!r} by {error:.1e} (> 1e-9)")
+
+    def ik(target: np.ndarray, config: str) -> tuple[np.ndarray, bool]:
+        solution = robot.ikine_a(target, config=config)
+        return np.asarray(solution.q, dtype=float), bool(solution.success)
+
+    configs = tuple(a + b + c for a in "lr" for b in "ud" for c in "nf")
+    return AnalyticPeer("rtb", version("roboticstoolbox-python"), configs, ik,
+                        "models.DH.Puma560().ikine_a(T, config) (config l/r, u/d, n/f; no joint limits)")
 
 
 LIBRARIES = {"rtb": rtb, "pygafro": pygafro, "ikpy": ikpy}
