@@ -45,8 +45,9 @@ def normal_of_bivector(b: np.ndarray) -> np.ndarray:
     return unit(np.stack([b[..., 2], -b[..., 1], b[..., 0]], axis=-1))
 
 
-def pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
-    """Eq. 6.11 on a direct point pair x: the two points (normalised, NaN where imaginary) and whether real.
+def pair_points(x: MultiVector, tolerance: float = TOLERANCE) -> tuple[MultiVector, MultiVector, np.ndarray]:
+    """Eq. 6.11 on a direct point pair x: the two points (normalised, NaN where imaginary) and whether real
+    (its squared radius at least -``tolerance``).
 
     With w = (einf . X)^-1, (-+ sqrt(X . X) + X) w has the vector part X |_ w -+ sqrt(X . X) w (a bivector
     times a vector is its right contraction plus a trivector), which is all that is computed.
@@ -55,7 +56,7 @@ def pair_points(x: MultiVector) -> tuple[MultiVector, MultiVector, np.ndarray]:
     v = einf | x
     vv = as_float(v.scalar_product(v).scalar())
     # X . X / (einf . X)^2 is the squared radius: a pair of (numerically) coincident points is real, not imaginary
-    real = square >= -TOLERANCE * np.abs(vv)
+    real = square >= -tolerance * np.abs(vv)
     root = np.sqrt(where(square > 0, square, 0.0))
     with np.errstate(all="ignore"):
         w = v * divide(1.0, vv)  # (einf . X)^-1; infinite for a flat (einf . X = 0), masked by the caller

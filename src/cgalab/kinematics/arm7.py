@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -173,32 +173,9 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     at_shoulder = reach == 0  # (reachable when d1 = d2: the arm folded, the elbow anywhere at distance d1)
 
     p_w = point(target)
-    # 7.2.1 the swivel plane through e0, P_z and P_w, turned by phi about the shoulder-wrist line. e0 ^ P ^ einf
-    # depends only on the direction of P, so P_u, the point of the unit direction u, stands for P_w: the same
-    # line and plane, also defined for the wrist at the shoulder, where e3 serves as u
-    u = where(at_shoulder[..., None], ez, target / where(at_shoulder, 1.0, reach)[..., None])
-    p_u = point(u)
-    off_axis = np.cross(u, ez)
-    on_axis = np.sum(off_axis * off_axis, axis=-1) < 1e-18  # |u x e3| < 1e-9
-    p_z = point(where(on_axis[..., None], np.array([1.0, 0, 0]), ez))  # eq. 7.12 (e1 instead of e3 on the axis)
-    shoulder_wrist = (e0 ^ p_u ^ einf).dual()  # eq. 7.10
-    q_swivel = shoulder_wrist * (np.sin(phi / 2) / abs(shoulder_wrist)) + np.cos(phi / 2)  # eq. 7.11
-    swivel_plane = apply(q_swivel, (e0 ^ p_z ^ p_u ^ einf).dual())  # eq. 7.13-7.14
-    # 7.2.2 the elbow: the circle of the spheres S1 about the wrist and S2 about the shoulder (eq. 7.15-7.16),
-    # S1 ^ S2 = (S1 - S2) ^ S2 = |w| (u + c einf) ^ S2, on the plane x . u = c = (d1^2 - d2^2 + |w|^2) / (2 |w|)
-    # (c = 0 at the shoulder, the limit for d1 = d2; |c| <= d1 against round-off, where the plane touches S2),
-    # then its point pair with the swivel plane (eq. 7.17)
-    c = where(at_shoulder, 0.0, (d1 * d1 - d2 * d2 + reach * reach) / (2 * where(at_shoulder, 1.0, reach)))
-    c = clip(c, -d1, d1)
-    s2 = e0 - einf * (0.5 * d1 * d1)  # eq. 7.15
-    pair = ((euclidean(u) + einf * c) ^ s2) ^ swivel_plane  # eq. 7.16-7.17
-    _, p_e = dissect(pair, strict=False)  # eq. 6.11: the point whose swivel angle is phi
-    elbow_point = down(p_e)
-    # stretched/folded: a circle of radius 0, or one whose radius^2 = d1^2 - c^2 is below the rounding of c^2
-    degenerate = ~all_finite(elbow_point) | (d1 * d1 - c * c <= 1e-15 * d1 * d1)
-    if needs(degenerate):
-        elbow_point = where(degenerate[..., None], u * c[..., None], elbow_point)
-        p_e = point(elbow_point)
+    elbow = swivel_elbow(target, reach, at_shoulder, phi, d1, d2)
+    swivel_plane, c, p_e, elbow_point, degenerate = (elbow.swivel_plane, elbow.c, elbow.p_e, elbow.point,
+                                                     elbow.degenerate)
     # 7.2.3 the elbow quaternion from the angle between upper arm and forearm
     upper = (e0 ^ p_e ^ einf).dual()  # eq. 7.18
     fore = (p_e ^ p_w ^ einf).dual()  # eq. 7.19
@@ -233,6 +210,54 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     result = finite_entries(outputs, valid, scalars=("elbow_angle",))  # valid: reachable, every output finite
     result["elbow_point"] = result["elbow_point"] * unit[..., None]  # back from units of the longer link
     return result
+
+
+class Elbow(NamedTuple):
+    """The elbow of sec. 7.2.1-7.2.2 for a swivel angle (:func:`swivel_elbow`)."""
+
+    swivel_plane: MultiVector  #: the swivel plane (standard form, eq. 7.14)
+    c: Any  #: the elbow circle's plane x . u = c (its centre c u)
+    p_e: MultiVector  #: the elbow as a conformal point
+    point: Any  #: (..., 3) the elbow
+    degenerate: Any  #: the circle has radius 0 (stretched or folded arm): the elbow is its centre
+
+
+def swivel_elbow(target: Any, reach: Any, at_shoulder: Any, phi: Any, d1: Any, d2: Any) -> Elbow:
+    """The elbow at swivel angle ``phi`` for the wrist at ``target`` (..., 3) relative to the shoulder, |target|
+    = ``reach``, with upper arm ``d1`` and forearm ``d2`` (sec. 7.2.1-7.2.2, eq. 7.10-7.17), the reference plane
+    through the e3 axis: elbow(phi) = c u + rho (cos(phi) a + sin(phi) (u x a)) (CONVENTIONS.md), a the unit
+    projection of e3 orthogonal to u = target / reach (e1 where u is on the e3 axis). The one construction of
+    the elbow that :func:`solve_kernel` and the analytic solver of SRS chains
+    (:mod:`cgalab.kinematics.analytic`) share; traceable, for reachable (or placeholder) targets.
+    """
+    ez = np.array([0.0, 0.0, 1.0])
+    # 7.2.1 the swivel plane through e0, P_z and P_w, turned by phi about the shoulder-wrist line. e0 ^ P ^ einf
+    # depends only on the direction of P, so P_u, the point of the unit direction u, stands for P_w: the same
+    # line and plane, also defined for the wrist at the shoulder, where e3 serves as u
+    u = where(at_shoulder[..., None], ez, target / where(at_shoulder, 1.0, reach)[..., None])
+    p_u = point(u)
+    off_axis = np.cross(u, ez)
+    on_axis = np.sum(off_axis * off_axis, axis=-1) < 1e-18  # |u x e3| < 1e-9
+    p_z = point(where(on_axis[..., None], np.array([1.0, 0, 0]), ez))  # eq. 7.12 (e1 instead of e3 on the axis)
+    shoulder_wrist = (e0 ^ p_u ^ einf).dual()  # eq. 7.10
+    q_swivel = shoulder_wrist * (np.sin(phi / 2) / abs(shoulder_wrist)) + np.cos(phi / 2)  # eq. 7.11
+    swivel_plane = apply(q_swivel, (e0 ^ p_z ^ p_u ^ einf).dual())  # eq. 7.13-7.14
+    # 7.2.2 the elbow: the circle of the spheres S1 about the wrist and S2 about the shoulder (eq. 7.15-7.16),
+    # S1 ^ S2 = (S1 - S2) ^ S2 = |w| (u + c einf) ^ S2, on the plane x . u = c = (d1^2 - d2^2 + |w|^2) / (2 |w|)
+    # (c = 0 at the shoulder, the limit for d1 = d2; |c| <= d1 against round-off, where the plane touches S2),
+    # then its point pair with the swivel plane (eq. 7.17)
+    c = where(at_shoulder, 0.0, (d1 * d1 - d2 * d2 + reach * reach) / (2 * where(at_shoulder, 1.0, reach)))
+    c = clip(c, -d1, d1)
+    s2 = e0 - einf * (0.5 * d1 * d1)  # eq. 7.15
+    pair = ((euclidean(u) + einf * c) ^ s2) ^ swivel_plane  # eq. 7.16-7.17
+    _, p_e = dissect(pair, strict=False)  # eq. 6.11: the point whose swivel angle is phi
+    elbow_point = down(p_e)
+    # stretched/folded: a circle of radius 0, or one whose radius^2 = d1^2 - c^2 is below the rounding of c^2
+    degenerate = ~all_finite(elbow_point) | (d1 * d1 - c * c <= 1e-15 * d1 * d1)
+    if needs(degenerate):
+        elbow_point = where(degenerate[..., None], u * c[..., None], elbow_point)
+        p_e = point(elbow_point)
+    return Elbow(swivel_plane, c, p_e, elbow_point, degenerate)
 
 
 def _direction(v: Any) -> Any:

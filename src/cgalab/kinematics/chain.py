@@ -35,7 +35,7 @@ from cgalab.cga.versors import axis_line
 from cgalab.compiler import compile as compile_
 from cgalab.compiler import dispatch
 from cgalab.errors import BatchShapeError, ParameterError
-from cgalab.kinematics import ik
+from cgalab.kinematics import analytic, ik
 from cgalab.kinematics.products import (MOTOR, assemble, choose, forward_kernel, jacobian_rows, on_motor,
                                         pose_matrix)
 
@@ -314,6 +314,39 @@ class Chain:
         """
         return ik.solve(self, target, q0, position_only=position_only, tolerance=tolerance, seeds=seeds,
                         max_iterations=max_iterations, rng=rng, backend=backend)
+
+    # --- analytic inverse kinematics ----------------------------------------------------------------------------
+    @property
+    def family(self) -> str | None:
+        """The analytic family of the chain, read from its joint lines (:mod:`cgalab.kinematics.families`):
+        ``"srs"`` (7 joints, spherical shoulder and wrist: the iiwa), ``"spherical_wrist"`` (6, the PUMA 560,
+        KUKA KR), ``"ur"`` (6, lines 2-4 parallel: UR3/5/10) or None (only the numeric :meth:`solve`)."""
+        try:
+            return analytic.solvable(self).family
+        except analytic.NotAnalyticError:
+            return None
+
+    def solve_all(self, target: Any, swivel: Any = None, backend: str = "auto") -> analytic.AnalyticIK:
+        """Every branch of the analytic inverse kinematics of ``target`` (:mod:`cgalab.kinematics.analytic`): an
+        :class:`~cgalab.kinematics.analytic.AnalyticIK` with ``q`` (..., 8, dof), ``reachable`` and ``valid``
+        (..., 8), for the chain's :attr:`family` (else a :class:`~cgalab.kinematics.analytic.NotAnalyticError`).
+
+        ``target`` as :meth:`solve` takes it; ``swivel`` (...): the swivel angle of an ``"srs"`` chain (default
+        0: the elbow in the plane of the shoulder-wrist line and the first joint's axis), given for no other
+        family. Branch k = 4 s + 2 e + w for the shoulder, elbow and wrist choices (``AnalyticIK.branches``).
+        ``backend``: as :meth:`forward` (the compiled kernel computes all branches in one pass).
+
+        >>> import numpy as np
+        >>> arm = Chain.from_dh([(0, np.pi / 2, 0.3, 0), (0.4, 0, 0, 0), (0, np.pi / 2, 0, 0),
+        ...                      (0, -np.pi / 2, 0.4, 0), (0, np.pi / 2, 0, 0), (0, 0, 0.1, 0)])
+        >>> arm.family
+        'spherical_wrist'
+        >>> q = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+        >>> solutions = arm.solve_all(arm.forward(q), backend="interpreted")
+        >>> bool(np.any(np.all(np.abs(solutions.q - q) < 1e-9, axis=-1)))
+        True
+        """
+        return analytic.solve_all(self, target, swivel, backend)
 
     def _check(self, q: Any, backend: str, what: Any) -> tuple[np.ndarray, tuple[int, ...], str]:
         q = as_float(q, "q")

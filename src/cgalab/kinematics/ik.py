@@ -55,7 +55,7 @@ class IKResult:
     iterations: np.ndarray  #: (...) int, steps spent, all starts together (whole rounds of ROUND steps)
 
 
-def _target(target: Any) -> tuple[np.ndarray, np.ndarray]:
+def target_parts(target: Any) -> tuple[np.ndarray, np.ndarray]:
     """(positions (..., 3), unit quaternions (..., 4)) of a target: matrices, a Pose or (position, quaternion)."""
     if hasattr(target, "motor") and hasattr(target, "quaternion"):  # a chain.Pose (not imported: no cycle)
         return _finite(target.position, "target position"), _finite(target.quaternion, "target quaternion")
@@ -207,7 +207,7 @@ def solve(chain: Chain, target: Any, q0: Any = None, *, position_only: bool = Fa
           seeds: int = 20, max_iterations: int = 100, rng: Any = None, backend: str = "auto") -> IKResult:
     """Joint values that put the chain's tip at ``target`` (module docstring); see :meth:`Chain.solve`."""
     backend = choose(backend)
-    position, quaternion = _target(target)
+    position, quaternion = target_parts(target)
     batch = position.shape[:-1]
     n = int(np.prod(batch, dtype=np.int64))
     position, quaternion = position.reshape(n, 3), quaternion.reshape(n, 4)

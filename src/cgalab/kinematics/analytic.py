@@ -1,0 +1,458 @@
+"""Analytic inverse kinematics of the industrial arm families in CGA: every solution branch of a pose.
+
+A chain whose joint lines have one of the shapes of :mod:`cgalab.kinematics.families` is solved in closed form,
+with the product-of-exponentials form M(q) = J_1(q_1) ... J_n(q_n) M(0) and the subproblems of
+:mod:`cgalab.kinematics.subproblems` (turning a point about a joint's line; circles, spheres and planes meeting
+in point pairs). For the target motor M* the solvers work on G = M* ~M(0) = J_1 ... J_n: a point X0 that the
+last joints leave fixed (the wrist centre W0) goes to G X0 ~G.
+
+Spherical wrist (PUMA 560, KUKA KR, ABB IRB 140): lines 4, 5, 6 meet in W0, lines 2 and 3 are parallel (to u2).
+
+1. The wrist centre W* = G W0 ~G = J_1 J_2 J_3 W0. J_2, J_3 turn about lines along u2 and keep a point's height
+   along u2, so W' = ~J_1 W* J_1 lies on the plane Pi through W0 orthogonal to u2, and on the circle W* sweeps
+   about line 1: W' is a point of the pair (circle ^ Pi), q1 = turn(L1, W', W*) (**shoulder** branch).
+2. In Pi the elbow E (line 3's point, E0 at q = 0) is at |E0 - C2| from C2 (line 2's point) and at |W0 - E0| from W':
+   a point of the pair sphere ^ sphere ^ Pi (eq. 6.12-6.14: the thesis's 5-DOF robot), q2 = turn(L2, E0, E),
+   q3 = turn(L3, W0, ~J_2 W' J_2) (**elbow** branch).
+3. The wrist: H = ~J_3 ~J_2 ~J_1 G = J_4 J_5 J_6 turns about W0; subproblem 2
+   (:func:`~cgalab.kinematics.subproblems.spherical`) gives q4, q5 from a point of line 6 (**wrist** branch), and
+   q6 = turn(L6, R, ~J_5 ~J_4 H R ~H J_4 J_5) for a point R off line 6.
+
+UR (UR3/5/10): lines 2, 3, 4 parallel (to u2), lines 5 and 6 meet in W0.
+
+1. q1 as above, for W0 (J_5, J_6 fix it and J_2 J_3 J_4 keep its height along u2) (**shoulder**).
+2. A point T0 of line 6: K = ~J_1 G = J_2 J_3 J_4 J_5 J_6, and T' = K T0 ~K has the height along u2 of J_5 T0 ~J_5:
+   a point of the pair (circle T0 sweeps about line 5) ^ (the plane through T' orthogonal to u2), q5 = turn
+   (**wrist**). q6: J_2 J_3 J_4 keeps the direction u2, so J_6 takes the point W0 + ~K (u2) to ~J_5 (W0 + u2) J_5.
+3. F = K ~J_6 ~J_5 = J_2 J_3 J_4: the point P4 of line 4 moves to F P4 ~F = J_2 J_3 P4 ~J_3 ~J_2, and q2, q3
+   follow as step 2 of the spherical wrist with P4 for W0 (**elbow**); q4 = turn(L4, R, ~J_3 ~J_2 F R ~F J_2 J_3).
+
+SRS (KUKA LBR iiwa; the thesis's ch. 7 arm): lines 1, 2, 3 meet in the shoulder S, lines 5, 6, 7 in W0.
+
+1. |W* - S| = |J_4 W0 ~J_4 - S| (the shoulder joints keep distances from S): Y = J_4 W0 ~J_4 is a point of the
+   pair (circle W0 sweeps about line 4) ^ (sphere about S through W*), q4 = turn(L4, W0, Y) (**elbow**).
+2. The elbow point F (the point of line 4 nearest S) goes to E on the circle of the spheres about S (radius
+   |F - S|) and W* (radius |F - W0|); the swivel angle phi picks E on it by the thesis's construction
+   (:func:`cgalab.kinematics.arm7.swivel_elbow`, eq. 7.10-7.17) in the shoulder frame whose e3 is line 1's
+   direction: at phi = 0 the elbow lies in the half-plane of the shoulder-wrist line and line 1's direction, and
+   phi turns it right-handedly about the direction from S to W*.
+3. The shoulder rotation R_s about S takes Y to W* and F to E: the half turn about the line from S through the
+   midpoint of Y and W* (eq. 7.4's middle line), then the turn about the line S W* that brings F where E is.
+   Subproblem 2 on lines 1, 2 (a point of line 3) gives q1, q2 (**shoulder** branch), q3 = turn on line 3.
+4. The wrist: H = ~J_4 ~R_s G = J_5 J_6 J_7, as step 3 of the spherical wrist (**wrist** branch).
+
+Branches: k = 4 s + 2 e + w for the shoulder, elbow and wrist choices s, e, w in {0, 1}, each the first or the
+second point of its point pair (the order of eq. 6.11, which moves continuously with the pose: a trajectory that
+keeps k stays on one branch away from singular poses). :data:`BRANCHES` names them.
+
+Singular poses have a documented, finite answer, never NaN for a reachable target: where a point to be turned
+lies on the joint's line, that joint's angle is 0 (the wrist centre on line 1: q1 = 0; axes 4 and 6 aligned, the
+wrist singularity: q4 = 0 (q5 = 0 then) and q6 turns the whole wrist; the shoulder singularity of the SRS arm:
+q1 = 0); a point pair whose radius is 0 up to rounding (a stretched or folded elbow) is its one double point
+(:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). Joint values are in (-pi, pi], moved by 2 pi into the
+joint's limits where that brings them inside; ``valid`` is reachable and within the limits.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.multivector import unwrap
+from cgalab.algebra.numeric import as_float, clip, finite_entries, where
+from cgalab.cga.quaternions import quaternion
+from cgalab.errors import BatchShapeError, ParameterError
+from cgalab.kinematics import arm7
+from cgalab.kinematics.families import Geometry, describe, geometry
+from cgalab.kinematics.products import MOTOR, assemble, choose
+from cgalab.kinematics.subproblems import across, moved, orbit, pair, sphere, spherical, turn
+from cgalab.kinematics.subproblems import motor as joint_motor
+
+if TYPE_CHECKING:
+    from cgalab.kinematics.chain import Chain
+
+EINF = CGA.einf
+BRANCHES = tuple(f"shoulder {'AB'[s]}, elbow {'AB'[e]}, wrist {'AB'[w]}"
+                 for s in range(2) for e in range(2) for w in range(2))
+#: a point within TINY * scale of a joint's line is on it (its angle about the line is then 0)
+TINY = 1e-9
+
+
+class NotAnalyticError(ParameterError):
+    """The chain has no analytic solver (it belongs to none of the families)."""
+
+
+@dataclass(frozen=True)
+class AnalyticIK:
+    """Every branch of the analytic inverse kinematics of a batch of poses (batch shape ``...``)."""
+
+    q: np.ndarray  #: (..., 8, dof) joint values of each branch (:data:`BRANCHES`); NaN where not reachable
+    reachable: np.ndarray  #: (..., 8) the branch reaches the pose (its point pairs are real)
+    valid: np.ndarray  #: (..., 8) reachable and within the joint limits
+    swivel: np.ndarray | None  #: (...) the swivel angle of an "srs" chain, else None
+    family: str  #: the chain's family
+    branches: tuple[str, ...] = BRANCHES  #: the branches' names, in order
+
+    def best(self, near: Any) -> np.ndarray:
+        """(..., dof) the valid branch nearest to ``near`` (..., dof) (the largest cos of the joint differences
+        summed), else the nearest reachable one; NaN where none is reachable."""
+        near = np.asarray(near, dtype=float)[..., None, :]
+        with np.errstate(invalid="ignore"):
+            closeness = np.sum(np.cos(self.q - near), axis=-1)
+        closeness = np.where(self.valid, closeness + 2 * self.q.shape[-1] + 1, closeness)
+        closeness = np.where(self.reachable, closeness, -np.inf)
+        k = np.argmax(closeness, axis=-1)
+        return np.take_along_axis(self.q, k[..., None, None], axis=-2)[..., 0, :]
+
+
+def solvable(chain: Chain) -> Geometry:
+    """The chain's geometry for the analytic solver (cached on the chain), or a :class:`NotAnalyticError`."""
+    key = "analytic geometry"
+    if key not in chain._kernels:
+        chain._kernels[key] = geometry(chain)
+    found = chain._kernels[key]
+    if found is None:
+        raise NotAnalyticError(describe(chain))
+    return found
+
+
+def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "auto") -> AnalyticIK:
+    """Every branch for ``target`` (see :meth:`Chain.solve_all`)."""
+    from cgalab.kinematics.ik import target_parts
+
+    shape = solvable(chain)
+    position, rotor = target_parts(target)
+    batch = position.shape[:-1]
+    inputs = [position, rotor]
+    if shape.family == "srs":
+        phi = np.zeros(batch) if swivel is None else as_float(swivel, "swivel")
+        if not np.all(np.isfinite(phi)):
+            raise ParameterError("the swivel angles must be finite")
+        try:
+            phi = np.broadcast_to(phi, batch)
+        except ValueError:
+            raise BatchShapeError(f"swivel {phi.shape} does not broadcast to the target's batch {batch}") from None
+        inputs.append(phi)
+    elif swivel is not None:
+        raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
+    n = int(np.prod(batch, dtype=np.int64))
+    backend = choose(backend, chain._kernels, "analytic", n)
+    if backend == "interpreted":
+        flat = [np.moveaxis(np.reshape(a, (n,) + a.shape[len(batch):]), 0, -1) for a in inputs]
+        with np.errstate(all="ignore"):
+            out = kernel(chain, *[list(a) if a.ndim > 1 else a for a in flat])
+        q, reachable, valid = (assemble(out[key], (n,)) for key in ("q", "reachable", "valid"))
+    else:
+        arrays = [np.ascontiguousarray(np.reshape(a, (n,) + a.shape[len(batch):])) for a in inputs]
+        q, reachable, valid = compiled(chain, backend).run_entries(arrays)
+    q = q.reshape(batch + q.shape[1:])
+    reachable = reachable.reshape(batch + reachable.shape[1:]).astype(bool)
+    valid = valid.reshape(batch + valid.shape[1:]).astype(bool)
+    return AnalyticIK(q, reachable, valid, inputs[2] if shape.family == "srs" else None, shape.family)
+
+
+def compiled(chain: Chain, backend: str) -> Any:
+    """The chain's analytic kernel compiled (traced once per chain and backend, cached on the chain)."""
+    shape = solvable(chain)
+    inputs = {"position": (3,), "rotor": (4,)} | ({"swivel": "scalar"} if shape.family == "srs" else {})
+    return chain.compiled("analytic", functools.partial(_traced, chain), inputs, backend, f"analytic_{shape.family}")
+
+
+def _traced(chain: Chain, position: Any, rotor: Any, swivel: Any = None) -> dict[str, Any]:
+    out = kernel(chain, list(position), list(rotor), swivel)
+    return {key: np.array(value, dtype=object) for key, value in out.items()}
+
+
+def kernel(chain: Chain, position: list[Any], rotor: list[Any], swivel: Any = None) -> dict[str, Any]:
+    """Every branch for the target pose (position, rotor (w, x, y, z)) and swivel angle, written once for arrays
+    and the tracer: ``q`` (8 lists of dof values), ``reachable`` and ``valid`` (8 values each)."""
+    shape = solvable(chain)
+    home = CGA.from_rows(list(shape.home), MOTOR)
+    goal = (1.0 - 0.5 * _vector(position) * EINF) * quaternion(_last(rotor))
+    out: dict[str, list[Any]] = {"q": [], "reachable": [], "valid": []}
+    for q, real in SOLVERS[shape.family](_Joints(shape), goal * home.reverse(), swivel):
+        q, inside = _into_limits(chain, q)
+        entry = finite_entries({"q": _last(q)}, real)  # reachable: real point pairs and finite joint values
+        out["q"].append(list(np.moveaxis(entry["q"], -1, 0)))
+        out["reachable"].append(entry["valid"])
+        out["valid"].append(entry["valid"] & inside)
+    return out
+
+
+def _last(values: list[Any]) -> np.ndarray:
+    """Values (arrays of one batch shape, or traced) stacked on a last axis: (..., len(values))."""
+    if any(not isinstance(v, (np.ndarray, float, int)) for v in values):
+        return np.array(values, dtype=object)
+    return np.stack(np.broadcast_arrays(*values), axis=-1)
+
+
+def _cross(a: list[Any], u: np.ndarray) -> list[Any]:
+    """a x u for a list of three values and a constant vector."""
+    return [a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2], a[0] * u[1] - a[1] * u[0]]
+
+
+def _vector(x: list[Any]) -> MultiVector:
+    return CGA.from_rows(list(x), ("e1", "e2", "e3"))
+
+
+def _into_limits(chain: Chain, q: list[Any]) -> tuple[list[Any], Any]:
+    """Each angle moved by 2 pi into its joint's limits where that brings it inside, and whether all are inside."""
+    inside: Any = True
+    out = []
+    for value, (low, high) in zip(q, chain.limits):
+        value, low, high = unwrap(value), float(low), float(high)  # (a traced 0-d array compares as booleans)
+        if np.isfinite(low):
+            value = where(value < low, value + 2 * np.pi, value)
+        if np.isfinite(high):
+            value = where(value > high, value - 2 * np.pi, value)
+        if np.isfinite(low):
+            inside = inside & (value >= low)
+        if np.isfinite(high):
+            inside = inside & (value <= high)
+        out.append(value)
+    return out, inside
+
+
+class _Joints:
+    """A chain's constant lines, points and directions as the solvers use them."""
+
+    def __init__(self, shape: Geometry):
+        self.shape = shape
+        self.lines = shape.lines
+        self.u = shape.directions
+        self.p = shape.points
+        self.scale = shape.scale
+        self.tiny = (TINY * shape.scale) ** 2
+
+    def point(self, x: Any) -> MultiVector:
+        return _point(np.asarray(x, dtype=float))
+
+    def motor(self, k: int, q: Any) -> MultiVector:
+        return joint_motor(self.lines[k], q)
+
+    def turn(self, k: int, a: MultiVector, b: MultiVector) -> Any:
+        return turn(self.lines[k], a, b, self.tiny)
+
+    def foot(self, k: int, x: np.ndarray) -> np.ndarray:
+        """The point of line k nearest x."""
+        return self.p[k] + self.u[k] * np.dot(x - self.p[k], self.u[k])
+
+    def in_plane(self, k: int, x: np.ndarray, normal: np.ndarray) -> np.ndarray:
+        """Line k's point on the plane through x orthogonal to ``normal`` (line k along ``normal``)."""
+        return self.p[k] + self.u[k] * (np.dot(x - self.p[k], normal) / np.dot(self.u[k], normal))
+
+    def off(self, k: int, at: np.ndarray) -> MultiVector:
+        """A point at the arm's scale from ``at`` (a point of line k), orthogonal to line k."""
+        u = self.u[k]
+        other = np.eye(3)[int(np.argmin(np.abs(u)))]
+        v = np.cross(u, other)
+        return self.point(at + self.scale * v / np.linalg.norm(v))
+
+    def wrist(self, h: MultiVector, a: int, center: np.ndarray) -> list[tuple[Any, Any, Any, Any]]:
+        """Joints a, a + 1, a + 2 whose lines meet at ``center`` for the motor h = J_a J_a+1 J_a+2 about it: both
+        solutions (q_a, q_a+1, q_a+2, real), subproblem 2 then a turn."""
+        c = self.point(center)
+        p = self.point(center + self.scale * self.u[a + 2])
+        r = self.off(a + 2, center)
+        out = []
+        for qa, qb, real in spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p,
+                                      moved(h, p), c, self.scale, self.tiny):
+            rest = (self.motor(a, qa) * self.motor(a + 1, qb)).reverse() * h
+            out.append((qa, qb, self.turn(a + 2, r, moved(rest, r)), real))
+        return out
+
+    def plane_pair(self, a: int, b: int, target: MultiVector, x0: np.ndarray, normal: np.ndarray
+                   ) -> list[tuple[Any, Any, Any, MultiVector]]:
+        """Two parallel joints a, b (along ``normal``) that take the point x0 (on the plane through x0 orthogonal
+        to ``normal``) to ``target`` on that plane: both solutions (q_a, q_b, real, J_a), eq. 6.12-6.14."""
+        plane = across(normal, self.point(x0))
+        c2, e0 = self.in_plane(a, x0, normal), self.in_plane(b, x0, normal)
+        elbows = pair(sphere(self.point(c2), float(np.linalg.norm(e0 - c2))) ^ sphere(target, float(
+            np.linalg.norm(x0 - e0))) ^ plane, self.scale)
+        out = []
+        for e in elbows[:2]:
+            qa = self.turn(a, self.point(e0), e)
+            ja = self.motor(a, qa)
+            out.append((qa, self.turn(b, self.point(x0), moved(ja.reverse(), target)), elbows[2], ja))
+        return out
+
+    def shoulder(self, g: MultiVector, w0: np.ndarray) -> list[tuple[Any, Any, MultiVector]]:
+        """Joint 1 for a point w0 that joints 2, 3 (, 4) move in the plane orthogonal to u2: both (q1, real, W')."""
+        target = moved(g, self.point(w0))
+        plane = across(self.u[1], self.point(w0))
+        x1, x2, real = pair(orbit(self.u[0], self.point(self.p[0]), target) ^ plane, self.scale)
+        return [(self.turn(0, x, target), real, x) for x in (x1, x2)]
+
+
+def _point(x: Any) -> MultiVector:
+    """The conformal point of coordinates (3,) (constants) or of a list of three values (arrays, traced)."""
+    x = list(x)
+    return CGA.from_rows(x + [0.5 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), 1.0], ("e1", "e2", "e3", "einf", "e0"))
+
+
+def _coordinates(p: MultiVector) -> list[Any]:
+    """The coordinates of a normalised conformal point (e0 coefficient 1)."""
+    return [p["e1"], p["e2"], p["e3"]]
+
+
+def _spherical_wrist(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
+    w0 = j.shape.wrist
+    branches: list[tuple[list[Any], Any]] = []
+    for q1, real1, x in j.shoulder(g, w0):
+        j1 = j.motor(0, q1)
+        for q2, q3, real2, j2 in j.plane_pair(1, 2, x, w0, j.u[1]):
+            h = (j1 * j2 * j.motor(2, q3)).reverse() * g
+            for q4, q5, q6, real3 in j.wrist(h, 3, w0):
+                branches.append(([q1, q2, q3, q4, q5, q6], real1 & real2 & real3))
+    return branches
+
+
+def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
+    w0 = j.shape.wrist
+    t0 = j.point(w0 + j.scale * j.u[5])
+    p4 = j.foot(3, w0)
+    r4 = j.off(3, p4)
+    lifted = j.point(w0 + j.scale * j.u[1])
+    branches: dict[int, tuple[list[Any], Any]] = {}
+    for s, (q1, real1, x) in enumerate(j.shoulder(g, w0)):
+        k = j.motor(0, q1).reverse() * g
+        level = across(j.u[1], moved(k, t0))
+        y1, y2, real5 = pair(orbit(j.u[4], j.point(w0), t0) ^ level, j.scale)
+        for w, y in enumerate((y1, y2)):
+            q5 = j.turn(4, t0, y)
+            j5 = j.motor(4, q5)
+            up = moved(k.reverse(), _point([a + j.scale * b for a, b in zip(_coordinates(x), j.u[1])]))
+            q6 = j.turn(5, up, moved(j5.reverse(), lifted))
+            f = k * (j5 * j.motor(5, q6)).reverse()
+            p4_moved = moved(f, j.point(p4))
+            for e, (q2, q3, real2, j2) in enumerate(j.plane_pair(1, 2, p4_moved, p4, j.u[1])):
+                rest = (j2 * j.motor(2, q3)).reverse() * f
+                q4 = j.turn(3, r4, moved(rest, r4))
+                branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6], real1 & real5 & real2)
+    return [branches[k] for k in range(8)]
+
+
+def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
+    s_at, w0 = j.shape.shoulder, j.shape.wrist
+    s_pt, w0_pt = j.point(s_at), j.point(w0)
+    f_at = j.foot(3, s_at)
+    d1, d2 = float(np.linalg.norm(f_at - s_at)), float(np.linalg.norm(f_at - w0))
+    target = moved(g, w0_pt)
+    w_rel = [a - b for a, b in zip(_coordinates(target), s_at)]
+    reach = np.sqrt(w_rel[0] * w_rel[0] + w_rel[1] * w_rel[1] + w_rel[2] * w_rel[2])
+    # 1. the elbow joint: Y = J_4 W0 ~J_4 at the wrist target's distance from the shoulder
+    ys = pair(orbit(j.u[3], j.point(f_at), w0_pt) ^ (s_pt - EINF * (0.5 * reach * reach)), j.scale)
+    # 2. the elbow point at the swivel angle, in the shoulder frame whose e3 is line 1's direction
+    frame = _frame(j.u[0])
+    unit = max(d1, d2)
+    local = [sum(frame[r][c] * w_rel[c] for c in range(3)) / unit for r in range(3)]
+    reach_local = clip(reach / unit, abs(d1 - d2) / unit, (d1 + d2) / unit)
+    local_target = _last(local)
+    at_shoulder = reach_local * 0.0 > 1.0  # (False: the wrist at the shoulder is beyond an SRS arm's reach)
+    elbow = arm7.swivel_elbow(local_target, reach_local, at_shoulder, swivel, d1 / unit, d2 / unit).point
+    elbow_world = [s_at[r] + unit * sum(frame[c][r] * elbow[..., c] for c in range(3)) for r in range(3)]
+    e_pt = _point(elbow_world)
+    line_sw = _line(s_at, w_rel)
+    branches: dict[int, tuple[list[Any], Any]] = {}
+    for e, y in enumerate(ys[:2]):
+        q4 = j.turn(3, w0_pt, y)
+        # 3. the shoulder rotation: the half turn taking Y to W*, then the turn about S W* that brings F to E
+        y_rel = [a - b for a, b in zip(_coordinates(y), s_at)]
+        middle = [a + b for a, b in zip(y_rel, w_rel)]
+        size = middle[0] * middle[0] + middle[1] * middle[1] + middle[2] * middle[2]
+        across_y = _cross(y_rel, j.u[3])  # (Y opposite W*: any axis across Y)
+        axis = [where(size > j.tiny, m, a) for m, a in zip(middle, across_y)]
+        half = _line(s_at, axis)
+        f_moved = moved(half, j.point(f_at))
+        rotation = joint_motor(line_sw, turn(line_sw, f_moved, e_pt, j.tiny)) * half
+        for s, (q1, q2, q3, real_s) in enumerate(j.wrist(rotation, 0, s_at)):
+            h = (rotation * j.motor(3, q4)).reverse() * g
+            for w, (q5, q6, q7, real_w) in enumerate(j.wrist(h, 4, w0)):
+                branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6, q7], ys[2] & real_s & real_w)
+    return [branches[k] for k in range(8)]
+
+
+def _frame(u: np.ndarray) -> np.ndarray:
+    """A rotation matrix whose third row is u: rows (a, b, u) right-handed, a orthogonal to u."""
+    other = np.eye(3)[int(np.argmin(np.abs(u)))]
+    a = np.cross(other, u)
+    a /= np.linalg.norm(a)
+    return np.array([a, np.cross(u, a), u])
+
+
+def _line(at: np.ndarray, direction: list[Any]) -> MultiVector:
+    """The normalised standard-form line through the constant point ``at`` along ``direction``."""
+    p, q = _point(list(at)), _point([a + d for a, d in zip(at, direction)])
+    line = (p ^ q ^ EINF).dual()
+    size = np.sqrt(np.abs(as_float(line.scalar_product(line).scalar())))
+    return line * (1.0 / where(size > 0, size, 1.0))
+
+
+SOLVERS = {"spherical_wrist": _spherical_wrist, "ur": _ur, "srs": _srs}
+
+
+@dataclass(frozen=True)
+class ElbowCircle:
+    """The circle the elbow of an "srs" chain sweeps as the swivel angle turns, for one wrist target:
+    elbow(phi) = center + radius (cos(phi) reference + sin(phi) normal x reference)."""
+
+    center: np.ndarray  #: (..., 3)
+    normal: np.ndarray  #: (..., 3) the unit direction from the shoulder to the wrist centre
+    radius: np.ndarray  #: (...)
+    reference: np.ndarray  #: (..., 3) the unit direction of the elbow at phi = 0
+
+
+def elbow_circle(chain: Chain, target: Any) -> ElbowCircle:
+    """The elbow circle of an "srs" chain for ``target`` (CONVENTIONS.md: c u + rho (cos(phi) a + sin(phi) u x a),
+    a the unit projection of line 1's direction orthogonal to u, the frame's first axis where u is along it); NaN
+    radius where the wrist centre is out of reach."""
+    from cgalab.kinematics.ik import target_parts
+
+    shape = _srs_shape(chain)
+    position, rotor = target_parts(target)
+    g = (1.0 - 0.5 * _vector(list(np.moveaxis(position, -1, 0))) * EINF) * quaternion(rotor)
+    g = g * CGA.from_rows(list(shape.home), MOTOR).reverse()
+    wrist = np.moveaxis(np.array(_coordinates(moved(g, _point(shape.wrist))), dtype=float), 0, -1)
+    f_at = shape.points[3] + shape.directions[3] * np.dot(shape.shoulder - shape.points[3], shape.directions[3])
+    d1, d2 = np.linalg.norm(f_at - shape.shoulder), np.linalg.norm(f_at - shape.wrist)
+    w = wrist - shape.shoulder
+    reach = np.linalg.norm(w, axis=-1)
+    u = w / reach[..., None]
+    c = (d1 * d1 - d2 * d2 + reach * reach) / (2 * reach)
+    with np.errstate(invalid="ignore"):
+        radius = np.sqrt(d1 * d1 - c * c)
+    frame = _frame(shape.directions[0])
+    axis = np.where((np.linalg.norm(np.cross(u, frame[2]), axis=-1) < 1e-9)[..., None], frame[0], frame[2])
+    a = axis - u * np.sum(axis * u, axis=-1, keepdims=True)
+    a /= np.linalg.norm(a, axis=-1, keepdims=True)
+    return ElbowCircle(shape.shoulder + u * c[..., None], u, radius, a)
+
+
+def swivel(chain: Chain, q: Any) -> np.ndarray:
+    """The swivel angle in [0, 2 pi) of configurations ``q`` (..., 7) of an "srs" chain: where the elbow point
+    (line 4's point nearest the shoulder) lies on the :func:`elbow_circle` of the pose that q reaches."""
+    shape = _srs_shape(chain)
+    q = as_float(q, "q")
+    frames = chain.frames(q, backend="interpreted").matrix
+    home = chain.frames(np.zeros(chain.dof), backend="interpreted").matrix
+    f_at = shape.points[3] + shape.directions[3] * np.dot(shape.shoulder - shape.points[3], shape.directions[3])
+    # F is fixed in the link after joint 3 (joint 4 turns about a line through it): E = F_3(q) F_3(0)^-1 F
+    relative = frames[..., 2, :, :] @ np.linalg.inv(home[2])
+    elbow = relative[..., :3, :3] @ f_at + relative[..., :3, 3]
+    circle = elbow_circle(chain, chain.forward(q, backend="interpreted"))
+    e = elbow - circle.center
+    phi = np.arctan2(np.sum(e * np.cross(circle.normal, circle.reference), axis=-1), np.sum(e * circle.reference,
+                                                                                            axis=-1))
+    return np.mod(phi, 2 * np.pi)
+
+
+def _srs_shape(chain: Chain) -> Geometry:
+    shape = solvable(chain)
+    if shape.family != "srs":
+        raise NotAnalyticError(f"the swivel angle and the elbow circle are for 'srs' chains; {chain.name!r} is "
+                               f"{shape.family!r}")
+    return shape
