@@ -348,6 +348,25 @@ class Chain:
         """
         return analytic.solve_all(self, target, swivel, backend)
 
+    def swivel_intervals(self, target: Any) -> list[list[tuple[float, float]]]:
+        """The swivel angles at which each branch of :meth:`solve_all` reaches one ``target`` pose within the
+        joint limits ("srs" chains), in closed form (:mod:`cgalab.kinematics.swivel`): one list per branch of
+        intervals (start, end) in [0, 2 pi), an interval through 0 with start > end, the whole circle
+        [(0, 2 pi)], none []."""
+        from cgalab.kinematics import swivel
+
+        return swivel.intervals(self, target)
+
+    def elbow_circle(self, target: Any) -> analytic.ElbowCircle:
+        """The circle the elbow of an "srs" chain sweeps over the swivel angles for ``target``
+        (:func:`cgalab.kinematics.analytic.elbow_circle`)."""
+        return analytic.elbow_circle(self, target)
+
+    def swivel(self, q: Any) -> np.ndarray:
+        """The swivel angles in [0, 2 pi) of configurations ``q`` (..., 7) of an "srs" chain: ``solve_all(
+        forward(q), swivel(q))`` has q among its branches."""
+        return analytic.swivel(self, q)
+
     def _check(self, q: Any, backend: str, what: Any) -> tuple[np.ndarray, tuple[int, ...], str]:
         q = as_float(q, "q")
         if q.ndim == 0 or q.shape[-1] != self.dof:
