@@ -45,12 +45,16 @@ Branches: k = 4 s + 2 e + w for the shoulder, elbow and wrist choices s, e, w in
 second point of its point pair (the order of eq. 6.11, which moves continuously with the pose: a trajectory that
 keeps k stays on one branch away from singular poses). :data:`BRANCHES` names them.
 
-Singular poses have a documented, finite answer, never NaN for a reachable target: where a point to be turned
-lies on the joint's line, that joint's angle is 0 (the wrist centre on line 1: q1 = 0; axes 4 and 6 aligned, the
-wrist singularity: q4 = 0 (q5 = 0 then) and q6 turns the whole wrist; the shoulder singularity of the SRS arm:
-q1 = 0); a point pair whose radius is 0 up to rounding (a stretched or folded elbow) is its one double point
-(:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). Joint values are in (-pi, pi], moved by 2 pi into the
-joint's limits where that brings them inside; ``valid`` is reachable and within the limits.
+Singular poses have a finite answer, never NaN for a reachable target: where a point to be turned lies on the
+joint's line (within 1e-9 of the arm's size), that joint's angle is 0 and the next joint of its group takes the
+whole turn (the wrist singularity of a spherical wrist, axes 4 and 6 aligned: q4 = 0; of the UR, q5 = 0: q6 = 0
+and q2-q4 take the rest); a point pair whose radius is 0 up to rounding (a stretched or folded elbow, two circles
+that touch) is its one double point (:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). At an exactly singular
+pose that double point carries the square root of the rounding (about 1e-8), so the split between aligned joints
+follows from rounding there, every branch still reaching the pose to about 1e-8 of the arm's size; elsewhere the
+branches reach it to 1e-15 (1e-16 over the distance from the nearest singularity). Joint values are in
+(-pi, pi], moved by 2 pi into the joint's limits where that brings them inside; ``valid`` is reachable and
+within the limits.
 """
 
 from __future__ import annotations
@@ -141,14 +145,16 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
         raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
     n = int(np.prod(batch, dtype=np.int64))
     backend = choose(backend, chain._kernels, "analytic", n)
+    low, high = chain.limits[:, 0], chain.limits[:, 1]
     if backend == "interpreted":
         flat = [np.moveaxis(np.reshape(a, (n,) + a.shape[len(batch):]), 0, -1) for a in inputs]
         with np.errstate(all="ignore"):
-            out = kernel(chain, *[list(a) if a.ndim > 1 else a for a in flat])
+            out = kernel(chain, *[list(a) if a.ndim > 1 else a for a in flat], low=list(low), high=list(high))
         q, reachable, valid = (assemble(out[key], (n,)) for key in ("q", "reachable", "valid"))
     else:
         arrays = [np.ascontiguousarray(np.reshape(a, (n,) + a.shape[len(batch):])) for a in inputs]
-        q, reachable, valid = compiled(chain, backend).run_entries(arrays)
+        out = compiled(chain, backend)(*arrays, low, high)
+        q, reachable, valid = (np.asarray(out[key]) for key in ("q", "reachable", "valid"))
     q = q.reshape(batch + q.shape[1:])
     reachable = reachable.reshape(batch + reachable.shape[1:]).astype(bool)
     valid = valid.reshape(batch + valid.shape[1:]).astype(bool)
@@ -159,23 +165,27 @@ def compiled(chain: Chain, backend: str) -> Any:
     """The chain's analytic kernel compiled (traced once per chain and backend, cached on the chain)."""
     shape = solvable(chain)
     inputs = {"position": (3,), "rotor": (4,)} | ({"swivel": "scalar"} if shape.family == "srs" else {})
+    inputs |= {"low": (chain.dof,), "high": (chain.dof,)}  # the limits: inputs, so that a chain's kernel serves
+    # any limits (the same source, one build in the disk cache) where its geometry is folded in
     return chain.compiled("analytic", functools.partial(_traced, chain), inputs, backend, f"analytic_{shape.family}")
 
 
-def _traced(chain: Chain, position: Any, rotor: Any, swivel: Any = None) -> dict[str, Any]:
-    out = kernel(chain, list(position), list(rotor), swivel)
+def _traced(chain: Chain, position: Any, rotor: Any, swivel: Any = None, *, low: Any, high: Any) -> dict[str, Any]:
+    out = kernel(chain, list(position), list(rotor), swivel, low=list(low), high=list(high))
     return {key: np.array(value, dtype=object) for key, value in out.items()}
 
 
-def kernel(chain: Chain, position: list[Any], rotor: list[Any], swivel: Any = None) -> dict[str, Any]:
+def kernel(chain: Chain, position: list[Any], rotor: list[Any], swivel: Any = None, *, low: list[Any],
+           high: list[Any]) -> dict[str, Any]:
     """Every branch for the target pose (position, rotor (w, x, y, z)) and swivel angle, written once for arrays
-    and the tracer: ``q`` (8 lists of dof values), ``reachable`` and ``valid`` (8 values each)."""
+    and the tracer: ``q`` (8 lists of dof values), ``reachable`` and ``valid`` (8 values each) within the limits
+    ``low``, ``high`` (dof values each; infinite for none)."""
     shape = solvable(chain)
     home = CGA.from_rows(list(shape.home), MOTOR)
     goal = (1.0 - 0.5 * _vector(position) * EINF) * quaternion(_last(rotor))
     out: dict[str, list[Any]] = {"q": [], "reachable": [], "valid": []}
     for q, real in SOLVERS[shape.family](_Joints(shape), goal * home.reverse(), swivel):
-        q, inside = _into_limits(chain, q)
+        q, inside = _into_limits(q, low, high)
         entry = finite_entries({"q": _last(q)}, real)  # reachable: real point pairs and finite joint values
         out["q"].append(list(np.moveaxis(entry["q"], -1, 0)))
         out["reachable"].append(entry["valid"])
@@ -199,20 +209,16 @@ def _vector(x: list[Any]) -> MultiVector:
     return CGA.from_rows(list(x), ("e1", "e2", "e3"))
 
 
-def _into_limits(chain: Chain, q: list[Any]) -> tuple[list[Any], Any]:
-    """Each angle moved by 2 pi into its joint's limits where that brings it inside, and whether all are inside."""
+def _into_limits(q: list[Any], low: list[Any], high: list[Any]) -> tuple[list[Any], Any]:
+    """Each angle moved by 2 pi into its joint's limits where that brings it inside, and whether all are inside
+    (comparisons with infinite limits are plain: -inf < q always)."""
     inside: Any = True
     out = []
-    for value, (low, high) in zip(q, chain.limits):
-        value, low, high = unwrap(value), float(low), float(high)  # (a traced 0-d array compares as booleans)
-        if np.isfinite(low):
-            value = where(value < low, value + 2 * np.pi, value)
-        if np.isfinite(high):
-            value = where(value > high, value - 2 * np.pi, value)
-        if np.isfinite(low):
-            inside = inside & (value >= low)
-        if np.isfinite(high):
-            inside = inside & (value <= high)
+    for value, lower, upper in zip(q, low, high):
+        value = unwrap(value)  # (a traced 0-d array compares as booleans)
+        value = where(value < lower, value + 2 * np.pi, value)
+        value = where(value > upper, value - 2 * np.pi, value)
+        inside = inside & (value >= lower) & (value <= upper)
         out.append(value)
     return out, inside
 
