@@ -73,8 +73,7 @@ from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics import arm7
 from cgalab.kinematics.families import Geometry, describe, geometry
 from cgalab.kinematics.products import MOTOR, assemble, choose
-from cgalab.kinematics.subproblems import across, moved, orbit, pair, sphere, spherical, turn
-from cgalab.kinematics.subproblems import motor as joint_motor
+from cgalab.kinematics.subproblems import Turn, across, moved, orbit, pair, sphere, spherical, turned
 
 if TYPE_CHECKING:
     from cgalab.kinematics.chain import Chain
@@ -237,11 +236,8 @@ class _Joints:
     def point(self, x: Any) -> MultiVector:
         return _point(np.asarray(x, dtype=float))
 
-    def motor(self, k: int, q: Any) -> MultiVector:
-        return joint_motor(self.lines[k], q)
-
-    def turn(self, k: int, a: MultiVector, b: MultiVector) -> Any:
-        return turn(self.lines[k], a, b, self.tiny)
+    def turn(self, k: int, a: MultiVector, b: MultiVector) -> Turn:
+        return turned(self.lines[k], a, b, self.tiny)
 
     def foot(self, k: int, x: np.ndarray) -> np.ndarray:
         """The point of line k nearest x."""
@@ -265,29 +261,30 @@ class _Joints:
         p = self.point(center + self.scale * self.u[a + 2])
         r = self.off(a + 2, center)
         out = []
-        for qa, qb, real in spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p,
+        for ta, tb, real in spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p,
                                       moved(h, p), c, self.scale, self.tiny):
-            rest = (self.motor(a, qa) * self.motor(a + 1, qb)).reverse() * h
-            out.append((qa, qb, self.turn(a + 2, r, moved(rest, r)), real))
+            rest = (ta.motor * tb.motor).reverse() * h
+            out.append((ta.angle, tb.angle, self.turn(a + 2, r, moved(rest, r)).angle, real))
         return out
 
     def plane_pair(self, a: int, b: int, target: MultiVector, x0: np.ndarray, normal: np.ndarray
-                   ) -> list[tuple[Any, Any, Any, MultiVector]]:
+                   ) -> list[tuple[Any, Turn, Any, MultiVector]]:
         """Two parallel joints a, b (along ``normal``) that take the point x0 (on the plane through x0 orthogonal
-        to ``normal``) to ``target`` on that plane: both solutions (q_a, q_b, real, J_a), eq. 6.12-6.14."""
+        to ``normal``) to ``target`` on that plane: both solutions (q_a, turn b, real, J_a), eq. 6.12-6.14."""
         plane = across(normal, self.point(x0))
         c2, e0 = self.in_plane(a, x0, normal), self.in_plane(b, x0, normal)
         elbows = pair(sphere(self.point(c2), float(np.linalg.norm(e0 - c2))) ^ sphere(target, float(
             np.linalg.norm(x0 - e0))) ^ plane, self.scale)
         out = []
         for e in elbows[:2]:
-            qa = self.turn(a, self.point(e0), e)
-            ja = self.motor(a, qa)
-            out.append((qa, self.turn(b, self.point(x0), moved(ja.reverse(), target)), elbows[2], ja))
+            ta = self.turn(a, self.point(e0), e)
+            tb = self.turn(b, self.point(x0), moved(ta.motor.reverse(), target))
+            out.append((ta.angle, tb, elbows[2], ta.motor))
         return out
 
-    def shoulder(self, g: MultiVector, w0: np.ndarray) -> list[tuple[Any, Any, MultiVector]]:
-        """Joint 1 for a point w0 that joints 2, 3 (, 4) move in the plane orthogonal to u2: both (q1, real, W')."""
+    def shoulder(self, g: MultiVector, w0: np.ndarray) -> list[tuple[Turn, Any, MultiVector]]:
+        """Joint 1 for a point w0 that joints 2, 3 (, 4) move in the plane orthogonal to u2: both (turn 1, real,
+        W')."""
         target = moved(g, self.point(w0))
         plane = across(self.u[1], self.point(w0))
         x1, x2, real = pair(orbit(self.u[0], self.point(self.p[0]), target) ^ plane, self.scale)
@@ -308,10 +305,9 @@ def _coordinates(p: MultiVector) -> list[Any]:
 def _spherical_wrist(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
     w0 = j.shape.wrist
     branches: list[tuple[list[Any], Any]] = []
-    for q1, real1, x in j.shoulder(g, w0):
-        j1 = j.motor(0, q1)
-        for q2, q3, real2, j2 in j.plane_pair(1, 2, x, w0, j.u[1]):
-            h = (j1 * j2 * j.motor(2, q3)).reverse() * g
+    for (q1, j1), real1, x in j.shoulder(g, w0):
+        for q2, (q3, j3), real2, j2 in j.plane_pair(1, 2, x, w0, j.u[1]):
+            h = (j1 * j2 * j3).reverse() * g
             for q4, q5, q6, real3 in j.wrist(h, 3, w0):
                 branches.append(([q1, q2, q3, q4, q5, q6], real1 & real2 & real3))
     return branches
@@ -324,20 +320,19 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
     r4 = j.off(3, p4)
     lifted = j.point(w0 + j.scale * j.u[1])
     branches: dict[int, tuple[list[Any], Any]] = {}
-    for s, (q1, real1, x) in enumerate(j.shoulder(g, w0)):
-        k = j.motor(0, q1).reverse() * g
+    for s, ((q1, j1), real1, x) in enumerate(j.shoulder(g, w0)):
+        k = j1.reverse() * g
         level = across(j.u[1], moved(k, t0))
         y1, y2, real5 = pair(orbit(j.u[4], j.point(w0), t0) ^ level, j.scale)
         for w, y in enumerate((y1, y2)):
-            q5 = j.turn(4, t0, y)
-            j5 = j.motor(4, q5)
+            q5, j5 = j.turn(4, t0, y)
             up = moved(k.reverse(), _point([a + j.scale * b for a, b in zip(_coordinates(x), j.u[1])]))
-            q6 = j.turn(5, up, moved(j5.reverse(), lifted))
-            f = k * (j5 * j.motor(5, q6)).reverse()
+            q6, j6 = j.turn(5, up, moved(j5.reverse(), lifted))
+            f = k * (j5 * j6).reverse()
             p4_moved = moved(f, j.point(p4))
-            for e, (q2, q3, real2, j2) in enumerate(j.plane_pair(1, 2, p4_moved, p4, j.u[1])):
-                rest = (j2 * j.motor(2, q3)).reverse() * f
-                q4 = j.turn(3, r4, moved(rest, r4))
+            for e, (q2, (q3, j3), real2, j2) in enumerate(j.plane_pair(1, 2, p4_moved, p4, j.u[1])):
+                rest = (j2 * j3).reverse() * f
+                q4 = j.turn(3, r4, moved(rest, r4)).angle
                 branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6], real1 & real5 & real2)
     return [branches[k] for k in range(8)]
 
@@ -365,7 +360,7 @@ def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]
     line_sw = _line(s_at, w_rel)
     branches: dict[int, tuple[list[Any], Any]] = {}
     for e, y in enumerate(ys[:2]):
-        q4 = j.turn(3, w0_pt, y)
+        q4, j4 = j.turn(3, w0_pt, y)
         # 3. the shoulder rotation: the half turn taking Y to W*, then the turn about S W* that brings F to E
         y_rel = [a - b for a, b in zip(_coordinates(y), s_at)]
         middle = [a + b for a, b in zip(y_rel, w_rel)]
@@ -374,9 +369,9 @@ def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]
         axis = [where(size > j.tiny, m, a) for m, a in zip(middle, across_y)]
         half = _line(s_at, axis)
         f_moved = moved(half, j.point(f_at))
-        rotation = joint_motor(line_sw, turn(line_sw, f_moved, e_pt, j.tiny)) * half
+        rotation = turned(line_sw, f_moved, e_pt, j.tiny).motor * half
         for s, (q1, q2, q3, real_s) in enumerate(j.wrist(rotation, 0, s_at)):
-            h = (rotation * j.motor(3, q4)).reverse() * g
+            h = (rotation * j4).reverse() * g
             for w, (q5, q6, q7, real_w) in enumerate(j.wrist(h, 4, w0)):
                 branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6, q7], ys[2] & real_s & real_w)
     return [branches[k] for k in range(8)]

@@ -5,7 +5,7 @@ A revolute joint's axis is a normalised standard-form line L (L^2 = -1), its mot
 (:mod:`cgalab.kinematics.chain`). These are the Paden-Kahan subproblems of screw theory written with CGA's
 objects instead of vector algebra:
 
-* :func:`turn` (subproblem 1): the angle q about L that takes a point A to a point B at the same distance from L,
+* :func:`turned` (subproblem 1): the angle q about L that takes a point A to a point B at the same distance from L,
   read from the two planes through L and each point, pi_A = A . L and pi_B = B . L (a point's inner product with
   a line is the plane through both). J turns pi_A into pi_B = J pi_A ~J = J^2 pi_A (a plane through L
   anticommutes with L), so pi_B pi_A = |pi_A| |pi_B| (cos q + sin q L) and
@@ -20,16 +20,17 @@ objects instead of vector algebra:
 
 Everything here runs on NumPy arrays and on the compiler's traced values alike (one source for the interpreted
 and the compiled solvers). Degenerate cases are decided by a squared distance against ``tiny`` (a squared
-length): a point on the line has no plane through it and the line (:func:`turn` then answers 0).
+length): a point on the line has no plane through it and the line (:func:`turned` then answers 0).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
+from cgalab.algebra.multivector import unwrap
 from cgalab.algebra.numeric import as_float, where
 from cgalab.cga.basis import euclidean
 from cgalab.cga.readers import pair_points
@@ -77,19 +78,33 @@ def pair(rounds: MultiVector, scale: float) -> tuple[MultiVector, MultiVector, A
     return pair_points(rounds.undual(), tolerance=PAIR_SLACK * scale * scale)
 
 
-def turn(line: MultiVector, a: MultiVector, b: MultiVector, tiny: float) -> Any:
+class Turn(NamedTuple):
+    """A joint's angle and its motor J = cos(q/2) + sin(q/2) L (up to sign: the same motion)."""
+
+    angle: Any
+    motor: MultiVector
+
+
+def turned(line: MultiVector, a: MultiVector, b: MultiVector, tiny: float) -> Turn:
     """The angle q in (-pi, pi] with J(q) A ~J(q) = B for the joint motor J(q) = cos(q/2) + sin(q/2) L (module
-    docstring); 0 where A lies within sqrt(``tiny``) of the line (any angle would do)."""
+    docstring), and that motor; 0 (and J = 1) where A lies within sqrt(``tiny``) of the line (any angle would do).
+
+    The motor comes from the cosine and sine without trigonometry (the thesis's half angles, eq. 7.8-7.9, taken
+    on the side where they are accurate): cos(q/2) = sqrt((1 + c) / 2), sin(q/2) = s / (2 cos(q/2)) for c >= 0,
+    else sin(q/2) = sqrt((1 - c) / 2), cos(q/2) = s / (2 sin(q/2)) (which may be -J: the same motion).
+    """
     pa, pb = plane_through(line, a), plane_through(line, b)
     cosine = as_float(pb.scalar_product(pa).scalar())
     sine = -as_float((pb ^ pa).scalar_product(line).scalar())
     off = as_float(pa.scalar_product(pa).scalar()) > tiny  # |pi_A|^2 is A's squared distance from L
-    return where(off, np.arctan2(sine, cosine), 0.0)
-
-
-def motor(line: MultiVector, q: Any) -> MultiVector:
-    """The joint motor J(q) = cos(q/2) + sin(q/2) L."""
-    return line * np.sin(0.5 * q) + np.cos(0.5 * q)
+    size = np.sqrt(cosine * cosine + sine * sine)
+    c = unwrap(where(off, cosine / where(off, size, 1.0), 1.0))  # (a traced 0-d array compares as booleans)
+    s = unwrap(where(off, sine / where(off, size, 1.0), 0.0))
+    upper = c >= 0
+    big = np.sqrt(0.5 * (1.0 + where(upper, c, -c)))  # cos(q/2) where c >= 0, else |sin(q/2)|
+    small = s / (2.0 * big)
+    half_cos, half_sin = where(upper, big, small), where(upper, small, big)
+    return Turn(where(off, np.arctan2(sine, cosine), 0.0), line * half_sin + half_cos)
 
 
 def moved(m: MultiVector, p: MultiVector) -> MultiVector:
@@ -98,16 +113,16 @@ def moved(m: MultiVector, p: MultiVector) -> MultiVector:
 
 
 def spherical(first: Any, second: Any, p: MultiVector, q: MultiVector, center: MultiVector, scale: float,
-              tiny: float) -> list[tuple[Any, Any, Any]]:
-    """Subproblem 2: the angles (a, b) of two joints whose lines meet at ``center`` with J_a(a) J_b(b) P = Q
-    (|P - center| = |Q - center|), both solutions, each as (a, b, real).
+              tiny: float) -> list[tuple[Turn, Turn, Any]]:
+    """Subproblem 2: the turns (a, b) of two joints whose lines meet at ``center`` with J_a(a) J_b(b) P = Q
+    (|P - center| = |Q - center|), both solutions, each as (turn a, turn b, real).
 
     ``first``/``second``: (line, direction) of the joints. J_b P ~J_b = ~J_a Q J_a = X lies on the circle P sweeps
     about the second line and on the one Q sweeps about the first, both on the sphere about the centre through P:
     X is a point of the pair across_b(P) ^ across_a(Q) ^ sphere (two circles on one sphere meet twice), then
     b = turn(L_b, P, X) and a = turn(L_a, X, Q). Where Q lies on the first line (its circle is a point: the
-    joints' singularity) a = 0 (:func:`turn`).
+    joints' singularity) a = 0 (:func:`turned`).
     """
     (line_a, u_a), (line_b, u_b) = first, second
     x1, x2, real = pair(across(u_b, p) ^ across(u_a, q) ^ sphere_about(center, p), scale)
-    return [(turn(line_a, x, q, tiny), turn(line_b, p, x, tiny), real) for x in (x1, x2)]
+    return [(turned(line_a, x, q, tiny), turned(line_b, p, x, tiny), real) for x in (x1, x2)]
