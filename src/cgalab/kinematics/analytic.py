@@ -47,8 +47,7 @@ keeps k stays on one branch away from singular poses). :data:`BRANCHES` names th
 
 Singular poses have a finite answer, never NaN for a reachable target: where a point to be turned lies on the
 joint's line (within 1e-9 of the arm's size), that joint's angle is 0 and the next joint of its group takes the
-whole turn (the wrist singularity of a spherical wrist, axes 4 and 6 aligned: q4 = 0; of the UR, q5 = 0: q6 = 0
-and q2-q4 take the rest); a point pair whose radius is 0 up to rounding (a stretched or folded elbow, two circles
+whole turn (e.g. a target whose wrist centre is exactly on line 1 of an arm without shoulder offset: q1 = 0); a point pair whose radius is 0 up to rounding (a stretched or folded elbow, two circles
 that touch) is its one double point (:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). At an exactly singular
 pose that double point carries the square root of the rounding (about 1e-8), so the split between aligned joints
 follows from rounding there, every branch still reaching the pose to about 1e-8 of the arm's size; elsewhere the
