@@ -47,13 +47,13 @@ keeps k stays on one branch away from singular poses). :data:`BRANCHES` names th
 
 Singular poses have a finite answer, never NaN for a reachable target: where a point to be turned lies on the
 joint's line (within 1e-9 of the arm's size), that joint's angle is 0 and the next joint of its group takes the
-whole turn (e.g. a target whose wrist centre is exactly on line 1 of an arm without shoulder offset: q1 = 0); a point pair whose radius is 0 up to rounding (a stretched or folded elbow, two circles
-that touch) is its one double point (:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). At an exactly singular
-pose that double point carries the square root of the rounding (about 1e-8), so the split between aligned joints
-follows from rounding there, every branch still reaching the pose to about 1e-8 of the arm's size; elsewhere the
-branches reach it to 1e-15 (1e-16 over the distance from the nearest singularity). Joint values are in
-(-pi, pi], moved by 2 pi into the joint's limits where that brings them inside; ``valid`` is reachable and
-within the limits.
+whole turn (e.g. a target whose wrist centre is exactly on line 1 of an arm without shoulder offset: q1 = 0); a
+point pair whose radius is 0 up to rounding (a stretched or folded elbow, two circles that touch) is its one double
+point (:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). At an exactly singular pose that double point carries
+the square root of the rounding (about 1e-8), so the split between aligned joints follows from rounding there,
+every branch still reaching the pose to about 1e-8 of the arm's size; elsewhere the branches reach it to 1e-15
+(1e-16 over the distance from the nearest singularity). Joint values are in (-pi, pi], moved by 2 pi into the
+joint's limits where that brings them inside; ``valid`` is reachable and within the limits.
 """
 
 from __future__ import annotations

@@ -11,7 +11,8 @@ the angle a between them, the 4-vector part d sin(a), d their distance. So, in C
 The families (:data:`FAMILIES`), all of revolute joints:
 
 * ``"srs"``: 7 joints, lines 1, 2, 3 meet in a shoulder point S and 5, 6, 7 in a wrist point W (S != W), joint 4
-  the elbow between them (neither S nor W on its line; lines 1 and 3 may coincide, as the iiwa's do at q = 0): the KUKA LBR iiwa, the thesis's ch. 7 arm;
+  the elbow between them (neither S nor W on its line; lines 1 and 3 may coincide, as the iiwa's do at q = 0):
+  the KUKA LBR iiwa, the thesis's ch. 7 arm;
 * ``"spherical_wrist"``: 6 joints, lines 4, 5, 6 meet in a wrist point W, lines 2 and 3 parallel and line 1 not
   parallel to them (PUMA 560, KUKA KR, ABB IRB 140);
 * ``"ur"``: 6 joints, lines 2, 3, 4 parallel, line 1 not parallel to them, lines 5 and 6 meet (in W), line 5 not
