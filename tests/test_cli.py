@@ -95,7 +95,9 @@ ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "examples" / "robots"
     (["--robot", "good.clu"], "the URDF could not be read"),
     (["--robot", str(ROBOTS / "panda.urdf"), "--tip", "panda_nose"], "tip 'panda_nose' is not a link"),
     (["--robot", str(ROBOTS / "panda.urdf"), "--base", "panda_hand"], "has no moving joints"),
-], ids=["missing", "folder", "not-urdf", "unknown-link", "no-joints"])
+    (["--robot", str(ROBOTS / "panda.urdf"), "--home", "0,0"], "home must have 7 values"),
+    (["--robot", str(ROBOTS / "panda.urdf"), "--home", "0,0,0,0,0,0,0"], "home[3] = 0 is outside the limits"),
+], ids=["missing", "folder", "not-urdf", "unknown-link", "no-joints", "home-length", "home-limits"])
 def test_view_of_a_bad_robot_is_one_line_and_status_2(files, capsys, monkeypatch, argv, why):
     monkeypatch.chdir(files)
     assert main(["view", "--no-browser", *argv]) == 2
@@ -111,9 +113,14 @@ def test_view_of_a_robot_serves_its_chain(monkeypatch):
     (file, port, open_browser, inputs, robot), = served
     assert (file, port, open_browser, inputs) == (None, 0, False, {})
     assert (robot.chain.base, robot.chain.tip, robot.chain.dof) == ("panda_link0", "panda_link8", 7)
+    home = [0, -0.3, 0, -2.2, 0, 2.0, 0.8]
+    assert main(["view", "--robot", str(ROBOTS / "panda.urdf"), "--home", ",".join(map(str, home)),
+                 "--no-browser"]) == 0
+    assert served[-1][-1].description()["home"] == home  # the configuration the page shows first
 
 
-@pytest.mark.parametrize("argv", [["view", "--tip", "panda_hand"], ["view", "x.clu", "--robot", "r.urdf"]])
+@pytest.mark.parametrize("argv", [["view", "--tip", "panda_hand"], ["view", "--home", "0,0"],
+                                  ["view", "x.clu", "--robot", "r.urdf"]])
 def test_robot_options_without_a_robot_or_with_a_script_are_usage_errors(argv, capsys):
     with pytest.raises(SystemExit) as exited:
         main(argv)

@@ -149,13 +149,14 @@ def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool) -
 
 
 def view_command(file: str | None, port: int, open_browser: bool, inputs: dict[str, float],
-                 robot: str | None = None, base: str | None = None, tip: str | None = None) -> int:
+                 robot: str | None = None, base: str | None = None, tip: str | None = None,
+                 home: list[float] | None = None) -> int:
     """``cgalab view [FILE]``: serve the editor, 3D view and output pane until interrupted; ``--robot FILE.urdf``:
-    the robot's chain from ``base`` to ``tip`` instead (read before the server starts: a bad file or an unknown
-    link is an error of the command)."""
+    the robot's chain from ``base`` to ``tip`` instead, shown first at ``home`` (read before the server starts:
+    a bad file, an unknown link or a bad ``home`` is an error of the command)."""
     from cgalab.viewer import Robot, serve
 
-    model = Robot.load(robot, base, tip) if robot else None
+    model = Robot.load(robot, base, tip, home) if robot else None
     try:
         serve(file, port, open_browser, inputs, model)
     except OSError as error:
@@ -163,6 +164,14 @@ def view_command(file: str | None, port: int, open_browser: bool, inputs: dict[s
             error.filename = f"127.0.0.1:{port}"
         raise
     return 0
+
+
+def _numbers(text: str) -> list[float]:
+    """``--home Q1,Q2,...`` of ``cgalab view --robot``: numbers separated by commas."""
+    try:
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"takes numbers separated by commas, got {text!r}") from None
 
 
 def _setting(text: str) -> tuple[str, str]:
@@ -209,6 +218,8 @@ def _parser() -> argparse.ArgumentParser:
                         "and an IK target to drag")
     viewer.add_argument("--base", metavar="LINK", help="the robot's base link (default: the URDF's root)")
     viewer.add_argument("--tip", metavar="LINK", help="the robot's tip link (default: the one leaf below the base)")
+    viewer.add_argument("--home", metavar="Q1,Q2,...", type=_numbers, help="the robot's joint values shown first "
+                        "(default: the middle of every joint's range)")
     return parser
 
 
@@ -225,8 +236,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     parser = _parser()
     args = parser.parse_args(argv)
-    if args.command == "view" and args.robot is None and (args.base or args.tip):
-        parser.error("--base and --tip choose the links of a --robot")
+    if args.command == "view" and args.robot is None and (args.base or args.tip or args.home):
+        parser.error("--base, --tip and --home are options of a --robot")
     if args.command == "view" and args.robot is not None and (args.file or args.set):
         parser.error("--robot shows a robot, not a script: give no FILE and no --set with it")
     try:
@@ -238,7 +249,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "compile":
             return compile_command(args.file, args.target, args.output, args.function)
         return view_command(args.file, args.port, not args.no_browser, dict(args.set), args.robot, args.base,
-                            args.tip)
+                            args.tip, args.home)
     except BrokenPipeError:  # `cgalab compile ... | head`: the reader has what it wanted; say nothing, as cat does
         import os
 

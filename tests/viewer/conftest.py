@@ -142,6 +142,17 @@ def box_stl(size: float) -> str:
     return "\n".join(lines + ["endsolid box", ""])
 
 
+#: the iiwa's configuration shown first by `make demo`: the hand pointing down in front of the robot, swivel 0
+IIWA_HOME = [0.0, 0.6, 0.0, -1.5, 0.0, 1.05, 0.0]
+
+
+@pytest.fixture(scope="session")
+def iiwa():
+    """The KUKA LBR iiwa 14 (examples/robots/iiwa14.urdf), an SRS arm with the closed-form IK, shown first at
+    :data:`IIWA_HOME`."""
+    return Robot.load(ROBOTS / "iiwa14.urdf", home=IIWA_HOME)
+
+
 @pytest.fixture(scope="session")
 def panda():
     """The Panda (examples/robots/panda.urdf) as the viewer holds it."""

@@ -27,18 +27,23 @@ the robot's page at ``/`` and (otherwise 404):
 * ``POST /api/robot/pose`` ``{"q"}`` -> the drawing at joint values q (:func:`~cgalab.viewer.robot.pose`);
 * ``POST /api/robot/solve`` ``{"position", "quaternion", "q0", "position_only"}`` -> inverse kinematics from q0
   to the target pose (``chain.solve``; :func:`~cgalab.viewer.robot.solve`): ``{"q", "success", ..., "pose"}``;
+* ``POST /api/robot/analytic`` ``{"position", "quaternion", "swivel", "branch", "q"}`` -> the closed-form IK of
+  a robot of a known family (``chain.solve_all``; :func:`~cgalab.viewer.robot.analytic`): one branch's joint
+  values and pose, all eight branches' reachable and valid flags, and for an SRS arm (the iiwa) the feasible
+  swivel intervals of each branch and the elbow circle; 409 for a robot without one (``chain.family`` None);
 * ``GET /api/robot/mesh/K`` -> the K-th mesh file the URDF names (the description's ``meshes`` map the URDF's
   file names to these URLs): a client names an index, never a path, so nothing else on disk can be read.
 
 A POST body is one JSON object of at most :data:`MAX_BODY` bytes, sent with a ``Content-Length`` (no chunked
-bodies). For the script routes: ``source`` a string (required; valid Unicode, it is stored as UTF-8),
-``inputs`` an object of finite numbers and ``time`` a finite number (both optional); for the robot's: ``q`` and
-``q0`` arrays of one finite number per joint, within its limits, ``position`` 3 and ``quaternion`` (w, x, y, z)
-4 finite numbers, ``position_only`` a boolean (optional). Every failure, of the request or of the server, is
-answered, never a dropped connection: a 4xx or 500 status with ``{"error": {"message"}}``, and the connection
-then closes (:class:`RequestError`). A connection that stays idle, or sends half a request, for
-``request_timeout`` seconds is closed (408 where a body was on its way), so that it holds no thread; the time
-counts for the whole request, so a client that sends a byte now and then is cut off too.
+bodies). For the script routes: ``source`` a string (required; valid Unicode, it is stored as UTF-8), ``inputs`` an
+object of finite numbers and ``time`` a finite number (both optional); for the robot's: ``q`` and ``q0`` arrays of
+one finite number per joint, within its limits, ``position`` 3 and ``quaternion`` (w, x, y, z) 4 finite numbers,
+``position_only`` a boolean (optional); for the analytic route ``swivel`` a finite number, ``branch`` an integer
+from 0 and ``q`` the current joint values, each optional (or null). Every failure, of the request or of the server,
+is answered, never a dropped connection: a 4xx or 500 status with ``{"error": {"message"}}``, and the connection
+then closes (:class:`RequestError`). A connection that stays idle, or sends half a request, for ``request_timeout``
+seconds is closed (408 where a body was on its way), so that it holds no thread; the time counts for the whole
+request, so a client that sends a byte now and then is cut off too.
 
 The save checks the whole body first, then replaces the file atomically with :func:`cgalab.files.write_atomic`
 (a temporary file in the same folder, fsync, ``os.replace``): a reader, or a crash at any instant, sees the old
@@ -230,6 +235,18 @@ class SolveRequest:
     position_only: bool
 
 
+@dataclass(frozen=True)
+class AnalyticRequest:
+    """The body of ``/api/robot/analytic``: the target pose, and the swivel angle, the branch and the current
+    configuration where the page gives them (None where not)."""
+
+    position: tuple[float, ...]
+    quaternion: tuple[float, ...]
+    swivel: float | None
+    branch: int | None
+    q: tuple[float, ...] | None
+
+
 def _object(body: bytes) -> dict[str, Any]:
     """A POST body as a JSON object; :class:`RequestError` (400) otherwise."""
     try:
@@ -275,6 +292,19 @@ def parse_solve(body: bytes) -> SolveRequest:
     return SolveRequest(_numbers("position", value.get("position"), 3),
                         _numbers("quaternion", value.get("quaternion"), 4), _numbers("q0", value.get("q0")),
                         position_only)
+
+
+def parse_analytic(body: bytes) -> AnalyticRequest:
+    """``{"position": [3 numbers], "quaternion": [4 numbers], "swivel": number, "branch": integer >= 0, "q":
+    [numbers]}``, the last three optional (or null), the numbers finite; :class:`RequestError` (400) otherwise."""
+    value = _object(body)
+    swivel, branch, q = value.get("swivel"), value.get("branch"), value.get("q")
+    if branch is not None and (isinstance(branch, bool) or not isinstance(branch, int) or branch < 0):
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"'branch' must be an integer from 0, not {_shown(repr(branch))}")
+    return AnalyticRequest(_numbers("position", value.get("position"), 3),
+                           _numbers("quaternion", value.get("quaternion"), 4),
+                           None if swivel is None else _finite("'swivel'", swivel), branch,
+                           None if q is None else _numbers("q", q))
 
 
 def _numbers(name: str, value: Any, length: int | None = None) -> tuple[float, ...]:
@@ -415,10 +445,23 @@ def _solve(server: ViewerServer, request: SolveRequest) -> dict[str, Any]:
         raise RequestError(HTTPStatus.BAD_REQUEST, str(error)) from None
 
 
+def _analytic(server: ViewerServer, request: AnalyticRequest) -> dict[str, Any]:
+    robot = _robot(server)
+    if robot.chain.family is None:
+        raise RequestError(HTTPStatus.CONFLICT, f"{robot.chain.name} has no closed-form inverse kinematics "
+                                                "(chain.family is None): drag its target for the numeric IK "
+                                                "(/api/robot/solve)")
+    try:
+        return robot.analytic(request.position, request.quaternion, request.swivel, request.branch, request.q)
+    except CGAError as error:  # q's length and limits, a zero quaternion, a branch beyond the eighth
+        raise RequestError(HTTPStatus.BAD_REQUEST, str(error)) from None
+
+
 #: each POST route: the parser that checks its body (a typed record, or RequestError 400) and what answers it
 POST_ROUTES: dict[str, tuple[Callable[[bytes], Any], Callable[[ViewerServer, Any], dict[str, Any]]]] = {
     "/api/run": (parse_request, _run), "/api/kernel": (parse_request, _kernel), "/api/save": (parse_request, _save),
-    "/api/robot/pose": (parse_pose, _pose), "/api/robot/solve": (parse_solve, _solve)}
+    "/api/robot/pose": (parse_pose, _pose), "/api/robot/solve": (parse_solve, _solve),
+    "/api/robot/analytic": (parse_analytic, _analytic)}
 
 
 class _DeadlineReader(io.RawIOBase):
