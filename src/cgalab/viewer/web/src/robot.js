@@ -10,6 +10,7 @@ const CYLINDER = new THREE.CylinderGeometry(1, 1, 1, 16);  // radius 1, height 1
 const SPHERE = new THREE.SphereGeometry(1, 16, 12);
 const LINK = new THREE.MeshStandardMaterial({ color: 0xc8ccd4, roughness: 0.5, metalness: 0.2 });
 const JOINT = new THREE.MeshStandardMaterial({ color: 0xff9a3c, roughness: 0.5 });
+const DIM = new THREE.MeshStandardMaterial({ color: 0x55585e, roughness: 0.8, transparent: true, opacity: 0.4 });
 const COLOURS = { axis: 0xffd24a, x: 0xff4040, y: 0x40d040, z: 0x4080ff };
 const Y = new THREE.Vector3(0, 1, 0);
 const vec = (v) => new THREE.Vector3(v[0], v[1], v[2]);
@@ -63,6 +64,7 @@ export class RobotDrawing {
     this.base.add(this.tip);
     this.meshes = null;  // urdf-loader's robot, where meshes.js adds one
     this.pose = null;
+    this.dimmed = false;
   }
 
   // Pose the drawing: `pose` as robot.py's pose() (points, axes, tip, q).
@@ -81,6 +83,19 @@ export class RobotDrawing {
       this.meshes.setJointValues(Object.fromEntries(this.description.joints.map((j, k) => [j.name, pose.q[k]])));
     }
     this.pose = pose;
+  }
+
+  // Grey the robot out (`on`), or draw it in its colours again: the page's way of saying that the pose shown is
+  // not the answer to what was asked (a branch that cannot take the target).
+  dim(on) {
+    this.dimmed = on;
+    this.links.forEach((link) => { link.material = on ? DIM : LINK; });
+    this.joints.forEach((sphere) => { sphere.material = on ? DIM : JOINT; });
+    this.meshes?.traverse((object) => {
+      if (!object.isMesh) return;
+      object.userData.material ??= object.material;
+      object.material = on ? DIM : object.userData.material;
+    });
   }
 
   // A point of the drawing in the robot's base frame, as drawn: the world position of `object`.
