@@ -30,10 +30,12 @@ chromium:
 	  DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -q chromium >/dev/null || \
 	  echo "make: could not install Debian's chromium; the browser tests will be skipped" >&2; }
 
+# The worked examples, then the thesis's ch. 7 on a real robot: the iiwa's hand follows a dragged target through
+# the closed-form IK (chain.solve_all), with a swivel slider, its feasible arcs and a branch selector; it starts
+# bent, the hand pointing down in front of it (the middle of its ranges is the stretched, singular pose).
 demo: $(STAMP) $(BUNDLE)
 	$(VENV)/bin/cgalab demo
-	$(VENV)/bin/cgalab view examples/arm_ik.clu --set px=0.3 --set py=-0.4 --set pz=0.5 --set phi=0.7 \
-	  --set d1=0.5 --set d2=0.45
+	$(VENV)/bin/cgalab view --robot examples/robots/iiwa14.urdf --home 0,0.6,0,-1.5,0,1.05,0
 
 test: $(STAMP) $(BUNDLE) chromium
 	$(PY) -m pytest src tests
