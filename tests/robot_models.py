@@ -7,6 +7,9 @@ import pathlib
 from typing import Any
 
 ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "examples" / "robots"
+#: the iiwa as the demo and the viewer tests show it first: bent, hand down in front (the middle of its ranges is
+#: the stretched, singular pose)
+IIWA_HOME = [0.0, 0.6, 0.0, -1.5, 0.0, 1.05, 0.0]
 #: robot name -> its tip link
 TIPS = {"panda": "panda_hand", "ur5": "tool0", "iiwa14": "iiwa_link_ee", "puma560": "puma_link_6"}
 

@@ -143,7 +143,7 @@ def box_stl(size: float) -> str:
 
 
 #: the iiwa's configuration shown first by `make demo`: the hand pointing down in front of the robot, swivel 0
-IIWA_HOME = [0.0, 0.6, 0.0, -1.5, 0.0, 1.05, 0.0]
+from robot_models import IIWA_HOME  # noqa: E402  (one definition, for the tests that import it too)
 
 
 @pytest.fixture(scope="session")

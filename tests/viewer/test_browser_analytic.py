@@ -4,7 +4,7 @@ the swivel turns the elbow while the hand stays, and a branch that cannot take t
 from __future__ import annotations
 
 import numpy as np
-from viewer.conftest import IIWA_HOME
+from robot_models import IIWA_HOME
 
 
 def state(page):

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from viewer.conftest import IIWA_HOME
+from robot_models import IIWA_HOME
 from viewer.test_server_robot import call
 
 
