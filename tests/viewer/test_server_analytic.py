@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 from robot_models import IIWA_HOME
-from viewer.test_server_robot import call
+from test_server_robot import call
 
 
 def target_of(chain, q):
