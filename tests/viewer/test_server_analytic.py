@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 from robot_models import IIWA_HOME
-from test_server_robot import call
+from viewer_client import call
 
 
 def target_of(chain, q):

@@ -3,6 +3,8 @@ body a JSON 400 that says what was wrong, and the server's Host, token and route
 
 from __future__ import annotations
 
+from viewer_client import call  # noqa: F401  (the server tests' client)
+
 import http.client
 import json
 import math
@@ -16,20 +18,6 @@ import pytest
 from cgalab.kinematics import Chain
 from cgalab.viewer import robot as robot_module
 from cgalab.viewer.robot import Robot
-
-
-def call(server, path, body=None, token=True, raw=None):
-    """(status, JSON answer) of a GET (no body) or a POST (``body`` as JSON, or ``raw`` bytes)."""
-    headers = {"Content-Type": "application/json"}
-    if token:
-        headers["X-Cgalab-Token"] = server.token
-    data = raw if raw is not None else (None if body is None else json.dumps(body).encode())
-    request = urllib.request.Request(f"{server.origin}{path}", data=data, headers=headers)
-    try:
-        with urllib.request.urlopen(request, timeout=20) as response:
-            return response.status, json.loads(response.read())
-    except urllib.error.HTTPError as error:
-        return error.code, json.loads(error.read())
 
 
 def fetch(server, path):
