@@ -48,6 +48,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/compiler.py
 	$(PY) benchmarks/arm7.py
 	$(PY) benchmarks/robots.py
+	$(PY) benchmarks/analytic_ik.py
 	$(PY) benchmarks/clu.py
 	$(PY) benchmarks/viewer.py
 	$(PY) benchmarks/fuzz.py
