@@ -243,3 +243,26 @@ def test_bad_requests_are_named(robots):
         puma.elbow_circle(np.eye(4))
     with pytest.raises(BatchShapeError):
         iiwa.solve_all(np.eye(3))
+
+
+@pytest.mark.parametrize("backend", ["interpreted", "c"])
+def test_a_configuration_at_its_limits_is_a_valid_branch(robots, backend):
+    """A joint at a limit comes back a rounding past it: it is read as at the limit (within 1e-9), not moved by
+    2 pi to the other side (q2 = 2.0943951 had become -4.1887902, an invalid branch)."""
+    chain = robots["iiwa14"]
+    q = np.array([[0.3, 0.0, 0.2, 1.0, 0.1, 0.5, 0.0]] * 2)
+    q[0, 1], q[0, 3] = chain.limits[1, 1], chain.limits[3, 0]
+    q[1, 1], q[1, 5] = chain.limits[1, 0], chain.limits[5, 1]
+    solution = chain.solve_all(chain.forward(q, backend="interpreted"), chain.swivel(q), backend=backend)
+    nearest = np.nanargmin(angle_distance(solution.q, q[:, None]), axis=1)
+    assert solution.valid[np.arange(2), nearest].all()
+    found = solution.q[np.arange(2), nearest]
+    assert np.all((found >= chain.limits[:, 0]) & (found <= chain.limits[:, 1]))
+
+
+def test_targets_that_are_no_rigid_motions_are_refused(robots):
+    puma = robots["puma560"]
+    for bad in (np.diag([1.0, 1.0, 2.0, 1.0]), np.diag([1.0, -1.0, 1.0, 1.0]), np.full((4, 4), np.nan)):
+        for backend in ("interpreted", "c"):
+            with pytest.raises(ParameterError, match="not a rigid motion|non-finite"):
+                puma.solve_all(np.stack([np.eye(4), bad]), backend=backend)

@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.algebra.multivector import to_rows
-from cgalab.algebra.numeric import as_float, checks_apply
+from cgalab.algebra.multivector import to_rows, unwrap
+from cgalab.algebra.numeric import as_float, checks_apply, is_symbolic, where
 from cgalab.cga.basis import TOLERANCE, coefficients, euclidean_part, require_cga, restrict, scalars
 from cgalab.errors import BatchShapeError, DegenerateError, ParameterError, batch_entries
 
@@ -91,22 +91,28 @@ def from_matrix(matrix: Any) -> MultiVector:
         raise BatchShapeError(f"rotation matrices have shape (..., 3, 3), got {m.shape}")
     if not np.allclose(m @ np.swapaxes(m, -1, -2), np.eye(3), atol=1e-6) or np.any(np.linalg.det(m) <= 0):
         raise ParameterError("from_matrix needs proper rotation matrices (orthonormal, determinant +1)")
-    trace = np.trace(m, axis1=-2, axis2=-1)
-    diagonal = np.diagonal(m, axis1=-2, axis2=-1)
-    candidates = np.stack([
-        np.stack([1 + trace, m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]], -1),
-        np.stack([m[..., 2, 1] - m[..., 1, 2], 1 + 2 * diagonal[..., 0] - trace, m[..., 0, 1] + m[..., 1, 0],
-                  m[..., 0, 2] + m[..., 2, 0]], -1),
-        np.stack([m[..., 0, 2] - m[..., 2, 0], m[..., 0, 1] + m[..., 1, 0], 1 + 2 * diagonal[..., 1] - trace,
-                  m[..., 1, 2] + m[..., 2, 1]], -1),
-        np.stack([m[..., 1, 0] - m[..., 0, 1], m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1],
-                  1 + 2 * diagonal[..., 2] - trace], -1),
-    ], axis=-2)  # each row is 4 w_c q for the c-th largest of (w, x, y, z)
-    best = np.argmax(np.concatenate([trace[..., None], diagonal], axis=-1), axis=-1)
-    q = np.take_along_axis(candidates, best[..., None, None], axis=-2)[..., 0, :]
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    q = q * np.where(q[..., :1] < 0, -1.0, 1.0)
-    return quaternion(q)
+    return quaternion(shepperd(m))
+
+
+def shepperd(m: Any) -> Any:
+    """Unit quaternions (w, x, y, z) (..., 4), w >= 0, of rotation matrices m (..., 3, 3) by Shepperd's method:
+    4 w_c q from the row of the largest of (w, x, y, z), chosen by selects (so it traces: numbers, arrays or
+    traced entries alike; no checks)."""
+    e = [[unwrap(m[..., i, j]) for j in range(3)] for i in range(3)]  # (a traced 0-d array compares as booleans)
+    d0, d1, d2 = e[0][0], e[1][1], e[2][2]
+    trace = d0 + d1 + d2
+    rows = [[1 + trace, e[2][1] - e[1][2], e[0][2] - e[2][0], e[1][0] - e[0][1]],
+            [e[2][1] - e[1][2], 1 + 2 * d0 - trace, e[0][1] + e[1][0], e[0][2] + e[2][0]],
+            [e[0][2] - e[2][0], e[0][1] + e[1][0], 1 + 2 * d1 - trace, e[1][2] + e[2][1]],
+            [e[1][0] - e[0][1], e[0][2] + e[2][0], e[1][2] + e[2][1], 1 + 2 * d2 - trace]]
+    first = (trace >= d0) & (trace >= d1) & (trace >= d2)  # w is the largest: the first row, and so on
+    second = ~first & (d0 >= d1) & (d0 >= d2)
+    third = ~first & ~second & (d1 >= d2)
+    q = [unwrap(where(first, a, where(second, b, where(third, c, e)))) for a, b, c, e in zip(*rows)]
+    size = np.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    flip = unwrap(where(q[0] < 0, -1.0, 1.0)) / size
+    out = [v * flip for v in q]
+    return np.array(out, dtype=object) if is_symbolic(size) else np.stack(out, axis=-1)
 
 
 def from_rotation(rotation: Any) -> MultiVector:

@@ -59,6 +59,7 @@ joint's limits where that brings them inside; ``valid`` is reachable and within 
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -66,12 +67,12 @@ import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import unwrap
-from cgalab.algebra.numeric import as_float, clip, finite_entries, where
-from cgalab.cga.quaternions import quaternion
-from cgalab.errors import BatchShapeError, ParameterError
+from cgalab.algebra.numeric import as_float, clip, finite_entries, isfinite, where
+from cgalab.cga.quaternions import quaternion, shepperd
+from cgalab.errors import BatchShapeError, ParameterError, batch_entries
 from cgalab.kinematics import arm7
 from cgalab.kinematics.families import Geometry, describe, geometry
-from cgalab.kinematics.products import MOTOR, assemble, choose
+from cgalab.kinematics.products import MOTOR, assemble, choose, pose_matrix
 from cgalab.kinematics.subproblems import Turn, across, moved, orbit, pair, sphere, spherical, turned
 
 if TYPE_CHECKING:
@@ -124,12 +125,11 @@ def solvable(chain: Chain) -> Geometry:
 
 def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "auto") -> AnalyticIK:
     """Every branch for ``target`` (see :meth:`Chain.solve_all`)."""
-    from cgalab.kinematics.ik import target_parts
-
     shape = solvable(chain)
-    position, rotor = target_parts(target)
-    batch = position.shape[:-1]
-    inputs = [position, rotor]
+    matrix = target_matrix(target)
+    batch = matrix.shape[:-2]
+    n = math.prod(batch)
+    inputs = [matrix.reshape((n, 4, 4))]
     if shape.family == "srs":
         phi = np.zeros(batch) if swivel is None else as_float(swivel, "swivel")
         if not np.all(np.isfinite(phi)):
@@ -138,49 +138,77 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
             phi = np.broadcast_to(phi, batch)
         except ValueError:
             raise BatchShapeError(f"swivel {phi.shape} does not broadcast to the target's batch {batch}") from None
-        inputs.append(phi)
+        inputs.append(phi.reshape(n))
     elif swivel is not None:
         raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
-    n = int(np.prod(batch, dtype=np.int64))
     backend = choose(backend, chain._kernels, "analytic", n)
     low, high = chain.limits[:, 0], chain.limits[:, 1]
     if backend == "interpreted":
-        flat = [np.moveaxis(np.reshape(a, (n,) + a.shape[len(batch):]), 0, -1) for a in inputs]
         with np.errstate(all="ignore"):
-            out = kernel(chain, *[list(a) if a.ndim > 1 else a for a in flat], low=list(low), high=list(high))
-        q, reachable, valid = (assemble(out[key], (n,)) for key in ("q", "reachable", "valid"))
+            out = kernel(chain, inputs[0], inputs[1] if len(inputs) > 1 else None, low=list(low), high=list(high))
+        q, reachable, valid, rigid = (assemble(out[key], (n,)) for key in ("q", "reachable", "valid", "rigid"))
+    elif n == 1:  # one pose: the runner's fast path, the limits as one entry
+        arrays = [np.ascontiguousarray(a, dtype=float) for a in inputs] + [low[None], high[None]]
+        q, reachable, valid, rigid = compiled(chain, backend).run_entries(arrays)
     else:
-        arrays = [np.ascontiguousarray(np.reshape(a, (n,) + a.shape[len(batch):])) for a in inputs]
-        out = compiled(chain, backend)(*arrays, low, high)
-        q, reachable, valid = (np.asarray(out[key]) for key in ("q", "reachable", "valid"))
-    q = q.reshape(batch + q.shape[1:])
-    reachable = reachable.reshape(batch + reachable.shape[1:]).astype(bool)
-    valid = valid.reshape(batch + valid.shape[1:]).astype(bool)
-    return AnalyticIK(q, reachable, valid, inputs[2] if shape.family == "srs" else None, shape.family)
+        out = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)
+        q, reachable, valid, rigid = (np.asarray(out[key]) for key in ("q", "reachable", "valid", "rigid"))
+    if not np.all(rigid):
+        raise ParameterError("the target is not a rigid motion [[R, t], [0, 1]] with R a rotation (within 1e-6)"
+                             + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch)))
+    return AnalyticIK(q.reshape(batch + q.shape[1:]), reachable.reshape(batch + (8,)).astype(bool),
+                      valid.reshape(batch + (8,)).astype(bool), phi if shape.family == "srs" else None, shape.family)
+
+
+def target_matrix(target: Any) -> np.ndarray:
+    """A target as (..., 4, 4) float matrices: a Pose's, a (position (..., 3), quaternion (..., 4)) tuple's
+    (the quaternion normalised) or matrices themselves (checked to be rigid motions inside the kernel)."""
+    if hasattr(target, "motor") and hasattr(target, "matrix"):  # a chain.Pose (not imported: no cycle)
+        return target.matrix
+    if isinstance(target, tuple):
+        from cgalab.kinematics.ik import target_parts
+
+        position, quaternion = target_parts(target)
+        w, x, y, z = np.moveaxis(quaternion, -1, 0)
+        rows = pose_matrix([w, -z, y, 0.0 * w, -x, 0.0 * w, 0.0 * w, 0.0 * w])  # the rotor on MOTOR: R alone
+        matrix = assemble(rows, position.shape[:-1])
+        matrix[..., :3, 3] = position
+        return matrix
+    matrix = as_float(target, "target")
+    if matrix.ndim < 2 or matrix.shape[-2:] != (4, 4):
+        raise BatchShapeError(f"a target matrix has shape (..., 4, 4), got {matrix.shape}")
+    if not np.isfinite(matrix).all():
+        raise ParameterError("the target matrix has non-finite entries")
+    return matrix
 
 
 def compiled(chain: Chain, backend: str) -> Any:
     """The chain's analytic kernel compiled (traced once per chain and backend, cached on the chain)."""
     shape = solvable(chain)
-    inputs = {"position": (3,), "rotor": (4,)} | ({"swivel": "scalar"} if shape.family == "srs" else {})
+    inputs = {"target": (4, 4)} | ({"swivel": "scalar"} if shape.family == "srs" else {})
     inputs |= {"low": (chain.dof,), "high": (chain.dof,)}  # the limits: inputs, so that a chain's kernel serves
     # any limits (the same source, one build in the disk cache) where its geometry is folded in
     return chain.compiled("analytic", functools.partial(_traced, chain), inputs, backend, f"analytic_{shape.family}")
 
 
-def _traced(chain: Chain, position: Any, rotor: Any, swivel: Any = None, *, low: Any, high: Any) -> dict[str, Any]:
-    out = kernel(chain, list(position), list(rotor), swivel, low=list(low), high=list(high))
+def _traced(chain: Chain, target: Any, swivel: Any = None, *, low: Any, high: Any) -> dict[str, Any]:
+    out = kernel(chain, target, swivel, low=list(low), high=list(high))
     return {key: np.array(value, dtype=object) for key, value in out.items()}
 
 
-def kernel(chain: Chain, position: list[Any], rotor: list[Any], swivel: Any = None, *, low: list[Any],
-           high: list[Any]) -> dict[str, Any]:
-    """Every branch for the target pose (position, rotor (w, x, y, z)) and swivel angle, written once for arrays
-    and the tracer: ``q`` (8 lists of dof values), ``reachable`` and ``valid`` (8 values each) within the limits
-    ``low``, ``high`` (dof values each; infinite for none)."""
+def kernel(chain: Chain, target: Any, swivel: Any = None, *, low: list[Any], high: list[Any]) -> dict[str, Any]:
+    """Every branch for the target matrices (..., 4, 4) (numbers, or traced) and swivel angles (...),
+    written once for arrays and the tracer: ``q`` (8 lists of dof values), ``reachable`` and ``valid`` (8 values
+    each) within the limits ``low``, ``high`` (dof values each; infinite for none), and ``rigid``: whether the
+    target is a rigid motion (finite, R^T R = I and det R > 0 within 1e-6, last row (0, 0, 0, 1)).
+
+    The target's rotor by Shepperd's method (:func:`cgalab.cga.quaternions.shepperd`), its motor T R, and G =
+    M* ~M(0) for the solver of the chain's family."""
     shape = solvable(chain)
+    m = target
+    rotation = m[..., :3, :3]
+    goal = (1.0 - 0.5 * _vector([unwrap(m[..., k, 3]) for k in range(3)]) * EINF) * quaternion(shepperd(rotation))
     home = CGA.from_rows(list(shape.home), MOTOR)
-    goal = (1.0 - 0.5 * _vector(position) * EINF) * quaternion(_last(rotor))
     out: dict[str, list[Any]] = {"q": [], "reachable": [], "valid": []}
     for q, real in SOLVERS[shape.family](_Joints(shape), goal * home.reverse(), swivel):
         q, inside = _into_limits(q, low, high)
@@ -188,7 +216,24 @@ def kernel(chain: Chain, position: list[Any], rotor: list[Any], swivel: Any = No
         out["q"].append(list(np.moveaxis(entry["q"], -1, 0)))
         out["reachable"].append(entry["valid"])
         out["valid"].append(entry["valid"] & inside)
+    out["rigid"] = [_rigid(m)]
     return out
+
+
+def _rigid(m: Any) -> Any:
+    """Whether matrices (..., 4, 4) are rigid motions within 1e-6 (and finite: a NaN fails every comparison)."""
+    r = [[unwrap(m[..., i, j]) for j in range(3)] for i in range(3)]
+    ok: Any = True
+    for i in range(3):
+        for j in range(i, 3):
+            dot = r[0][i] * r[0][j] + r[1][i] * r[1][j] + r[2][i] * r[2][j]
+            ok = ok & (np.abs(dot - (1.0 if i == j else 0.0)) <= 1e-6)
+    det = (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+           + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]))
+    ok = ok & (det > 0) & isfinite(unwrap(m[..., 0, 3]) + unwrap(m[..., 1, 3]) + unwrap(m[..., 2, 3]))
+    for j, value in enumerate((0.0, 0.0, 0.0, 1.0)):
+        ok = ok & (np.abs(unwrap(m[..., 3, j]) - value) <= 1e-6)
+    return ok
 
 
 def _last(values: list[Any]) -> np.ndarray:
@@ -207,16 +252,25 @@ def _vector(x: list[Any]) -> MultiVector:
     return CGA.from_rows(list(x), ("e1", "e2", "e3"))
 
 
+#: a joint value this far outside a limit (radians) is taken as at the limit: rounding of an angle that a
+#: configuration at its limit gives back
+LIMIT_SLACK = 1e-9
+
+
 def _into_limits(q: list[Any], low: list[Any], high: list[Any]) -> tuple[list[Any], Any]:
-    """Each angle moved by 2 pi into its joint's limits where that brings it inside, and whether all are inside
-    (comparisons with infinite limits are plain: -inf < q always)."""
+    """Each angle moved by 2 pi into its joint's limits where that brings it inside (within LIMIT_SLACK, then
+    clipped onto the limit), and whether all are inside (comparisons with infinite limits are plain)."""
     inside: Any = True
     out = []
     for value, lower, upper in zip(q, low, high):
         value = unwrap(value)  # (a traced 0-d array compares as booleans)
-        value = where(value < lower, value + 2 * np.pi, value)
-        value = where(value > upper, value - 2 * np.pi, value)
-        inside = inside & (value >= lower) & (value <= upper)
+        floor, ceiling = lower - LIMIT_SLACK, upper + LIMIT_SLACK
+        up, down = value + 2 * np.pi, value - 2 * np.pi
+        value = unwrap(where((value < floor) & (up <= ceiling), up, value))
+        value = unwrap(where((value > ceiling) & (down >= floor), down, value))
+        within = (value >= floor) & (value <= ceiling)
+        value = unwrap(where(within, clip(value, lower, upper), value))
+        inside = inside & within
         out.append(value)
     return out, inside
 
