@@ -89,10 +89,9 @@ def angle_distance(a, b):
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_every_reachable_branch_reaches_the_pose_and_q_is_one_of_them(robots, name):
     """10^4 configurations within the limits: the test robots through the compiled kernel (a batch of 10^4
-    compiles), the perturbed chains interpreted. Measured: 99.9 % of the poses are within 1e-12 of the arm's size,
-    the largest residual of a reachable branch is 5e-12 (robots) to 2e-11 (perturbed chains): the issue's 1e-12 is
-    not met next to singular poses, where a point pair is a near-double point and eq. 6.11's square root loses
-    digits (about 1e-16 over the distance from the singularity)."""
+    compiles), the perturbed chains interpreted: every reachable branch within 1e-12 of the arm's size (measured:
+    1e-14; before the wrists' middle angles were read from cross and dot products, 2e-11 next to singular
+    poses)."""
     chain = chain_of(name, robots)
     q = chain.random(10_000, np.random.default_rng(11))
     target = chain.forward(q, backend="interpreted")
@@ -103,8 +102,7 @@ def test_every_reachable_branch_reaches_the_pose_and_q_is_one_of_them(robots, na
     assert np.isnan(solution.q[~solution.reachable]).all()
     assert not (solution.valid & ~solution.reachable).any()
     error = residual(chain, solution, target)
-    assert error.max() <= 1e-10
-    assert np.quantile(error.max(axis=1), 0.999) <= 1e-12
+    assert error.max() <= 1e-12
     distance = angle_distance(solution.q, q[:, None])
     nearest = np.nanargmin(distance, axis=1)
     assert np.nanmin(distance, axis=1).max() <= 1e-8  # q itself is a branch (modulo 2 pi)
@@ -147,7 +145,7 @@ def test_singular_poses_have_finite_documented_branches(robots, name):
     solution = chain.solve_all(target, swivel, backend="interpreted")
     assert solution.reachable[0].any()
     assert np.isfinite(solution.q[solution.reachable]).all()
-    assert residual(chain, solution, target).max() <= 1e-7  # a double point pair: the square root of rounding
+    assert residual(chain, solution, target).max() <= 1e-12
     # (at an exactly singular pose the split between the aligned joints follows the rounding: analytic.py)
 
 

@@ -49,11 +49,13 @@ Singular poses have a finite answer, never NaN for a reachable target: where a p
 joint's line (within 1e-9 of the arm's size), that joint's angle is 0 and the next joint of its group takes the
 whole turn (e.g. a target whose wrist centre is exactly on line 1 of an arm without shoulder offset: q1 = 0); a
 point pair whose radius is 0 up to rounding (a stretched or folded elbow, two circles that touch) is its one double
-point (:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). At an exactly singular pose that double point carries
-the square root of the rounding (about 1e-8), so the split between aligned joints follows from rounding there,
-every branch still reaching the pose to about 1e-8 of the arm's size; elsewhere the branches reach it to 1e-15
-(1e-16 over the distance from the nearest singularity). Joint values are in (-pi, pi], moved by 2 pi into the
-joint's limits where that brings them inside; ``valid`` is reachable and within the limits.
+point (:data:`~cgalab.kinematics.subproblems.PAIR_SLACK`). The point pair of subproblem 2 has a double point at
+the wrist's (and the SRS shoulder's) singularity, where its square root would lose half the digits of the middle
+joint's angle; that angle is read from the cross and dot products of the lines it sets apart instead
+(:meth:`_Joints.middle`), so every branch reaches its pose to about 1e-15 of the arm's size, singular poses
+included, and at an exactly singular pose the split between the aligned joints follows the rounding. Joint values
+are in (-pi, pi], moved by 2 pi into the joint's limits where that brings them inside; ``valid`` is reachable and
+within the limits (up to 1e-9, :data:`LIMIT_SLACK`).
 """
 
 from __future__ import annotations
@@ -309,16 +311,47 @@ class _Joints:
 
     def wrist(self, h: MultiVector, a: int, center: np.ndarray) -> list[tuple[Any, Any, Any, Any]]:
         """Joints a, a + 1, a + 2 whose lines meet at ``center`` for the motor h = J_a J_a+1 J_a+2 about it: both
-        solutions (q_a, q_a+1, q_a+2, real), subproblem 2 then a turn."""
+        solutions (q_a, q_a+1, q_a+2, real), subproblem 2 (the middle angle made accurate: :meth:`middle`) then
+        a turn."""
         c = self.point(center)
         p = self.point(center + self.scale * self.u[a + 2])
+        q = moved(h, p)
         r = self.off(a + 2, center)
         out = []
-        for ta, tb, real in spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p,
-                                      moved(h, p), c, self.scale, self.tiny):
+        for ta, tb, real, x in spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p, q, c,
+                                         self.scale, self.tiny):
+            accurate = self.middle(a, a + 1, a + 2, center, _coordinates(q), x)
+            if accurate is not None:
+                tb = accurate
+                ta = self.turn(a, moved(tb.motor, p), q)
             rest = (ta.motor * tb.motor).reverse() * h
             out.append((ta.angle, tb.angle, self.turn(a + 2, r, moved(rest, r)).angle, real))
         return out
+
+    def middle(self, a: int, b: int, c: int, center: np.ndarray, reached: list[Any], x: MultiVector
+               ) -> Turn | None:
+        """Joint b's turn when it sets the angle between lines a and c (joint c's line, through ``center``, taken
+        to the point ``reached`` at the arm's scale): u_a . R_b(q) u_c = u_a . v, v = (reached - center) / scale.
+
+        For a perpendicular triple (u_a, u_c orthogonal to u_b: every arm of the families) that is
+        cos(q - q0) = cos(psi), q0 the angle about u_b from u_c to u_a and psi the angle between u_a and v, read
+        from their cross and dot products (accurate where psi is small: the point pair's square root near its
+        double point, the joints' singularity, loses half the digits); the sign is the side of the pair's point
+        x. None for other triples (the pair's angle stands)."""
+        ua, ub, uc = self.u[a], self.u[b], self.u[c]
+        if abs(ua @ ub) > 1e-12 or abs(uc @ ub) > 1e-12:
+            return None
+        q0 = float(np.arctan2(ub @ np.cross(uc, ua), uc @ ua))
+        v = [(value - at) / self.scale for value, at in zip(reached, center)]
+        cross = _cross(v, ua)
+        psi = np.arctan2(np.sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]),
+                         v[0] * ua[0] + v[1] * ua[1] + v[2] * ua[2])
+        normal = np.cross(ub, ua)  # (x - center) . (u_b x u_a) = sign * sin(psi) * scale
+        side = sum((value - at) * n for value, at, n in zip(_coordinates(x), center, normal))
+        angle = q0 + unwrap(where(side < 0, -1.0, 1.0)) * psi
+        angle = unwrap(where(angle > np.pi, angle - 2 * np.pi, angle))
+        angle = unwrap(where(angle <= -np.pi, angle + 2 * np.pi, angle))
+        return Turn(angle, self.lines[b] * np.sin(0.5 * angle) + np.cos(0.5 * angle))
 
     def plane_pair(self, a: int, b: int, target: MultiVector, x0: np.ndarray, normal: np.ndarray
                    ) -> list[tuple[Any, Turn, Any, MultiVector]]:
@@ -350,6 +383,11 @@ def _point(x: Any) -> MultiVector:
     return CGA.from_rows(x + [0.5 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), 1.0], ("e1", "e2", "e3", "einf", "e0"))
 
 
+def _vector_of(p: MultiVector, origin: MultiVector) -> list[Any]:
+    """The coordinates of the point p relative to the point ``origin`` (both normalised)."""
+    return [a - b for a, b in zip(_coordinates(p), _coordinates(origin))]
+
+
 def _coordinates(p: MultiVector) -> list[Any]:
     """The coordinates of a normalised conformal point (e0 coefficient 1)."""
     return [p["e1"], p["e2"], p["e3"]]
@@ -378,7 +416,8 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
         level = across(j.u[1], moved(k, t0))
         y1, y2, real5 = pair(orbit(j.u[4], j.point(w0), t0) ^ level, j.scale)
         for w, y in enumerate((y1, y2)):
-            q5, j5 = j.turn(4, t0, y)
+            q5, j5 = j.middle(1, 4, 5, w0, [value + at for value, at in zip(_vector_of(moved(k, t0), x), w0)], y) or \
+                j.turn(4, t0, y)
             up = moved(k.reverse(), _point([a + j.scale * b for a, b in zip(_coordinates(x), j.u[1])]))
             q6, j6 = j.turn(5, up, moved(j5.reverse(), lifted))
             f = k * (j5 * j6).reverse()

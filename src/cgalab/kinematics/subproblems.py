@@ -113,9 +113,9 @@ def moved(m: MultiVector, p: MultiVector) -> MultiVector:
 
 
 def spherical(first: Any, second: Any, p: MultiVector, q: MultiVector, center: MultiVector, scale: float,
-              tiny: float) -> list[tuple[Turn, Turn, Any]]:
+              tiny: float) -> list[tuple[Turn, Turn, Any, MultiVector]]:
     """Subproblem 2: the turns (a, b) of two joints whose lines meet at ``center`` with J_a(a) J_b(b) P = Q
-    (|P - center| = |Q - center|), both solutions, each as (turn a, turn b, real).
+    (|P - center| = |Q - center|), both solutions, each as (turn a, turn b, real, X).
 
     ``first``/``second``: (line, direction) of the joints. J_b P ~J_b = ~J_a Q J_a = X lies on the circle P sweeps
     about the second line and on the one Q sweeps about the first, both on the sphere about the centre through P:
@@ -125,4 +125,4 @@ def spherical(first: Any, second: Any, p: MultiVector, q: MultiVector, center: M
     """
     (line_a, u_a), (line_b, u_b) = first, second
     x1, x2, real = pair(across(u_b, p) ^ across(u_a, q) ^ sphere_about(center, p), scale)
-    return [(turned(line_a, x, q, tiny), turned(line_b, p, x, tiny), real) for x in (x1, x2)]
+    return [(turned(line_a, x, q, tiny), turned(line_b, p, x, tiny), real, x) for x in (x1, x2)]
