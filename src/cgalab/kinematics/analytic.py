@@ -311,25 +311,32 @@ class _Joints:
 
     def wrist(self, h: MultiVector, a: int, center: np.ndarray) -> list[tuple[Any, Any, Any, Any]]:
         """Joints a, a + 1, a + 2 whose lines meet at ``center`` for the motor h = J_a J_a+1 J_a+2 about it: both
-        solutions (q_a, q_a+1, q_a+2, real), subproblem 2 (the middle angle made accurate: :meth:`middle`) then
-        a turn."""
+        solutions (q_a, q_a+1, q_a+2, real), subproblem 2 then a turn.
+
+        For a perpendicular triple the middle angle is made accurate (:meth:`middle`) and the second solution is
+        the first one flipped, (q_a + pi, 2 q0 - q_b, q_c + pi): R_a(pi) R_b(x) = R_b(-x) R_a(pi) as u_b is
+        orthogonal to u_a, and R_a(pi) R_c(pi) = R_b(2 q0) for the two half turns about lines q0 apart."""
         c = self.point(center)
         p = self.point(center + self.scale * self.u[a + 2])
         q = moved(h, p)
         r = self.off(a + 2, center)
+        solutions = spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p, q, c, self.scale,
+                              self.tiny)
         out = []
-        for ta, tb, real, x in spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p, q, c,
-                                         self.scale, self.tiny):
+        for ta, tb, real, x in solutions:
             accurate = self.middle(a, a + 1, a + 2, center, _coordinates(q), x)
             if accurate is not None:
-                tb = accurate
+                tb, q0 = accurate
                 ta = self.turn(a, moved(tb.motor, p), q)
             rest = (ta.motor * tb.motor).reverse() * h
             out.append((ta.angle, tb.angle, self.turn(a + 2, r, moved(rest, r)).angle, real))
+            if accurate is not None:  # the other solution is the flip of this one
+                qa, qb, qc, _ = out[0]
+                return out + [(_half_turned(qa), _wrapped(2 * q0 - qb), _half_turned(qc), real)]
         return out
 
     def middle(self, a: int, b: int, c: int, center: np.ndarray, reached: list[Any], x: MultiVector
-               ) -> Turn | None:
+               ) -> tuple[Turn, float] | None:
         """Joint b's turn when it sets the angle between lines a and c (joint c's line, through ``center``, taken
         to the point ``reached`` at the arm's scale): u_a . R_b(q) u_c = u_a . v, v = (reached - center) / scale.
 
@@ -337,7 +344,7 @@ class _Joints:
         cos(q - q0) = cos(psi), q0 the angle about u_b from u_c to u_a and psi the angle between u_a and v, read
         from their cross and dot products (accurate where psi is small: the point pair's square root near its
         double point, the joints' singularity, loses half the digits); the sign is the side of the pair's point
-        x. None for other triples (the pair's angle stands)."""
+        x. Returns the turn and q0; None for other triples (the pair's angle stands)."""
         ua, ub, uc = self.u[a], self.u[b], self.u[c]
         if abs(ua @ ub) > 1e-12 or abs(uc @ ub) > 1e-12:
             return None
@@ -348,10 +355,8 @@ class _Joints:
                          v[0] * ua[0] + v[1] * ua[1] + v[2] * ua[2])
         normal = np.cross(ub, ua)  # (x - center) . (u_b x u_a) = sign * sin(psi) * scale
         side = sum((value - at) * n for value, at, n in zip(_coordinates(x), center, normal))
-        angle = q0 + unwrap(where(side < 0, -1.0, 1.0)) * psi
-        angle = unwrap(where(angle > np.pi, angle - 2 * np.pi, angle))
-        angle = unwrap(where(angle <= -np.pi, angle + 2 * np.pi, angle))
-        return Turn(angle, self.lines[b] * np.sin(0.5 * angle) + np.cos(0.5 * angle))
+        angle = _wrapped(q0 + unwrap(where(side < 0, -1.0, 1.0)) * psi)
+        return Turn(angle, self.lines[b] * np.sin(0.5 * angle) + np.cos(0.5 * angle)), q0
 
     def plane_pair(self, a: int, b: int, target: MultiVector, x0: np.ndarray, normal: np.ndarray
                    ) -> list[tuple[Any, Turn, Any, MultiVector]]:
@@ -381,6 +386,19 @@ def _point(x: Any) -> MultiVector:
     """The conformal point of coordinates (3,) (constants) or of a list of three values (arrays, traced)."""
     x = list(x)
     return CGA.from_rows(x + [0.5 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), 1.0], ("e1", "e2", "e3", "einf", "e0"))
+
+
+def _wrapped(angle: Any) -> Any:
+    """An angle in (-3 pi, 3 pi] as the same angle in (-pi, pi]."""
+    angle = unwrap(angle)
+    angle = unwrap(where(angle > np.pi, angle - 2 * np.pi, angle))
+    return unwrap(where(angle <= -np.pi, angle + 2 * np.pi, angle))
+
+
+def _half_turned(angle: Any) -> Any:
+    """angle + pi in (-pi, pi] for an angle in (-pi, pi]."""
+    angle = unwrap(angle)
+    return unwrap(where(angle > 0, angle - np.pi, angle + np.pi))
 
 
 def _vector_of(p: MultiVector, origin: MultiVector) -> list[Any]:
@@ -416,8 +434,8 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
         level = across(j.u[1], moved(k, t0))
         y1, y2, real5 = pair(orbit(j.u[4], j.point(w0), t0) ^ level, j.scale)
         for w, y in enumerate((y1, y2)):
-            q5, j5 = j.middle(1, 4, 5, w0, [value + at for value, at in zip(_vector_of(moved(k, t0), x), w0)], y) or \
-                j.turn(4, t0, y)
+            accurate = j.middle(1, 4, 5, w0, [value + at for value, at in zip(_vector_of(moved(k, t0), x), w0)], y)
+            q5, j5 = accurate[0] if accurate is not None else j.turn(4, t0, y)
             up = moved(k.reverse(), _point([a + j.scale * b for a, b in zip(_coordinates(x), j.u[1])]))
             q6, j6 = j.turn(5, up, moved(j5.reverse(), lifted))
             f = k * (j5 * j6).reverse()
