@@ -264,3 +264,35 @@ def test_targets_that_are_no_rigid_motions_are_refused(robots):
         for backend in ("interpreted", "c"):
             with pytest.raises(ParameterError, match="not a rigid motion|non-finite"):
                 puma.solve_all(np.stack([np.eye(4), bad]), backend=backend)
+
+
+def test_arm7_is_the_srs_solver_on_the_human_arm_chain():
+    """arm7.solve_pose (the thesis's ch. 7, quaternions) and solve_all on arm7.chain (joint angles) are one
+    construction: every branch's elbow is arm7's elbow point, the branches with elbow angle -theta4 (e = 0) have
+    R1 R2 R3 = Qs and R5 R6 R7 = Qw, at the same swivel angles."""
+    from cgalab.cga import quaternion, to_matrix
+    from cgalab.kinematics import arm7
+
+    d1, d2, n = 0.5, 0.45, 50
+    rng = np.random.default_rng(21)
+    wrist = rng.normal(size=(n, 3))
+    wrist *= (rng.uniform(0.1, 0.9, n) / np.linalg.norm(wrist, axis=1))[:, None]
+    hand = rng.normal(size=(n, 4))
+    hand /= np.linalg.norm(hand, axis=1, keepdims=True)
+    phi = rng.uniform(0, 2 * np.pi, n)
+    arm, wrist_q = arm7.solve_pose(wrist, hand, phi, d1, d2, backend="interpreted")
+    human = arm7.chain(d1, d2)
+    assert human.family == "srs"
+    solution = human.solve_all((wrist, hand), swivel=phi, backend="interpreted")
+    assert solution.reachable.all()
+    frames = human.frames(solution.q.reshape(-1, 7), backend="interpreted").matrix.reshape(n, 8, 8, 4, 4)
+    np.testing.assert_allclose(frames[:, :, 3, :3, 3], np.broadcast_to(arm.elbow_point[:, None], (n, 8, 3)),
+                               atol=1e-14)
+    elbow_down = [k for k in range(8) if (k // 2) % 2 == 0]
+    np.testing.assert_allclose(solution.q[:, elbow_down, 3], -np.broadcast_to(arm.elbow_angle[:, None], (n, 4)),
+                               atol=1e-12)
+    shoulder, wrist_rotation = to_matrix(quaternion(arm.shoulder)), to_matrix(quaternion(wrist_q))
+    for k in elbow_down:
+        np.testing.assert_allclose(frames[:, k, 2, :3, :3], shoulder, atol=1e-12)
+        relative = np.swapaxes(frames[:, k, 3, :3, :3], -1, -2) @ frames[:, k, 6, :3, :3]
+        np.testing.assert_allclose(relative, wrist_rotation, atol=1e-12)

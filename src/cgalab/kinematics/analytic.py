@@ -488,9 +488,11 @@ def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]
 
 
 def _frame(u: np.ndarray) -> np.ndarray:
-    """A rotation matrix whose third row is u: rows (a, b, u) right-handed, a orthogonal to u."""
+    """The shoulder frame: a rotation matrix whose third row is u, rows (a, b, u) right-handed, a the unit part
+    of the base axis least aligned with u orthogonal to u (the identity for u = e3: then the swivel angle is
+    arm7's, fallback included)."""
     other = np.eye(3)[int(np.argmin(np.abs(u)))]
-    a = np.cross(other, u)
+    a = other - u * np.dot(other, u)
     a /= np.linalg.norm(a)
     return np.array([a, np.cross(u, a), u])
 
