@@ -132,34 +132,48 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
     batch = matrix.shape[:-2]
     n = math.prod(batch)
     inputs = [matrix.reshape((n, 4, 4))]
+    phi = None
     if shape.family == "srs":
         phi = np.zeros(batch) if swivel is None else as_float(swivel, "swivel")
-        if not np.all(np.isfinite(phi)):
+        if not np.isfinite(phi).all():
             raise ParameterError("the swivel angles must be finite")
-        try:
-            phi = np.broadcast_to(phi, batch)
-        except ValueError:
-            raise BatchShapeError(f"swivel {phi.shape} does not broadcast to the target's batch {batch}") from None
+        if phi.shape != batch:
+            try:
+                phi = np.broadcast_to(phi, batch)
+            except ValueError:
+                raise BatchShapeError(f"swivel {phi.shape} does not broadcast to the target's batch {batch}") \
+                    from None
         inputs.append(phi.reshape(n))
     elif swivel is not None:
         raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
     backend = choose(backend, chain._kernels, "analytic", n)
     low, high = chain.limits[:, 0], chain.limits[:, 1]
     if backend == "interpreted":
+        if not np.isfinite(matrix).all():  # (the compiled kernel's rigid check finds non-finite entries itself)
+            raise ParameterError("the target matrix has non-finite entries")
         with np.errstate(all="ignore"):
             out = kernel(chain, inputs[0], inputs[1] if len(inputs) > 1 else None, low=list(low), high=list(high))
         q, reachable, valid, rigid = (assemble(out[key], (n,)) for key in ("q", "reachable", "valid", "rigid"))
     elif n == 1:  # one pose: the runner's fast path, the limits as one entry
-        arrays = [np.ascontiguousarray(a, dtype=float) for a in inputs] + [low[None], high[None]]
+        arrays = [a if a.flags.c_contiguous else np.ascontiguousarray(a) for a in inputs] + list(_limit_rows(chain))
         q, reachable, valid, rigid = compiled(chain, backend).run_entries(arrays)
     else:
         out = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)
         q, reachable, valid, rigid = (np.asarray(out[key]) for key in ("q", "reachable", "valid", "rigid"))
-    if not np.all(rigid):
-        raise ParameterError("the target is not a rigid motion [[R, t], [0, 1]] with R a rotation (within 1e-6)"
-                             + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch)))
-    return AnalyticIK(q.reshape(batch + q.shape[1:]), reachable.reshape(batch + (8,)).astype(bool),
-                      valid.reshape(batch + (8,)).astype(bool), phi if shape.family == "srs" else None, shape.family)
+    if not rigid.all():
+        raise ParameterError("the target is not a rigid motion [[R, t], [0, 1]] with R a finite rotation (within "
+                             "1e-6)" + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch)))
+    return AnalyticIK(q.reshape(batch + q.shape[1:]), reachable.reshape(batch + (8,)) != 0,
+                      valid.reshape(batch + (8,)) != 0, phi, shape.family)
+
+
+def _limit_rows(chain: Chain) -> tuple[np.ndarray, np.ndarray]:
+    """The chain's lower and upper limits as one kernel entry each, (1, dof) (cached on the chain)."""
+    key = "analytic limit rows"
+    if key not in chain._kernels:
+        chain._kernels[key] = (np.ascontiguousarray(chain.limits[None, :, 0]),
+                               np.ascontiguousarray(chain.limits[None, :, 1]))
+    return chain._kernels[key]
 
 
 def target_matrix(target: Any) -> np.ndarray:
@@ -179,8 +193,6 @@ def target_matrix(target: Any) -> np.ndarray:
     matrix = as_float(target, "target")
     if matrix.ndim < 2 or matrix.shape[-2:] != (4, 4):
         raise BatchShapeError(f"a target matrix has shape (..., 4, 4), got {matrix.shape}")
-    if not np.isfinite(matrix).all():
-        raise ParameterError("the target matrix has non-finite entries")
     return matrix
 
 
