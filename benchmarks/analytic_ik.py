@@ -102,8 +102,6 @@ def measure(name: str, n: int, runs: int, singles: int):
     """One robot's row: all 8 branches of n poses batched, one pose per call, the branches against the poses'
     configurations and the FK residual; and what the comparisons need."""
     from cgalab.kinematics import Chain, analytic
-    from cgalab.kinematics.ik import target_parts
-
     chain = Chain.from_urdf(ROBOTS / f"{name}.urdf")
     assert chain.family == FAMILIES[name], (name, chain.family)
     q = chain.random(n, np.random.default_rng(16))
@@ -111,9 +109,9 @@ def measure(name: str, n: int, runs: int, singles: int):
     targets = poses.matrix
     swivel = swivel_of(chain, q)
     chain.solve_all(targets[:64], swivel=None if swivel is None else swivel[:64], backend="c")  # build or load
-    # the compiled kernel alone, on the inputs solve_all hands it (positions, quaternions, swivels, the limits)
+    # the compiled kernel alone, on the inputs solve_all hands it (the matrices, swivels, the limits)
     kernel = analytic.compiled(chain, "c")
-    inputs = [np.ascontiguousarray(a) for a in target_parts(targets)] + ([] if swivel is None else [swivel])
+    inputs = [np.ascontiguousarray(targets)] + ([] if swivel is None else [swivel])
     inputs += [chain.limits[:, 0], chain.limits[:, 1]]
     t_batch, t_kernel = (t / n for t in interleaved_medians(
         [lambda: chain.solve_all(targets, swivel=swivel, backend="c"), lambda: kernel(*inputs)], runs))
@@ -240,7 +238,7 @@ def main() -> None:
     print(f"\nall 8 branches of {n:.0e} random reachable poses (FK of random configurations within the limits; the "
           "iiwa at each configuration's own swivel), chain.solve_all(targets, swivel, backend='c'), batch time / "
           "poses; 'kernel': the compiled kernel alone (cgalab.kinematics.analytic.compiled) on the positions, "
-          "quaternions and swivels solve_all hands it (the rest is reading the matrices: target_parts); "
+          "swivels and limits solve_all hands it (the kernel reads the matrices: Shepperd's rotor, the rigid-motion check); "
           "'1 call': chain.solve_all(target, swivel) one pose per call, default backend, the second 'kernel' the "
           "compiled kernel alone on one pose (run_entries, as the chain's own one-entry calls); 'q in valid' / "
           "'q in reachable': the pose's configuration is one of the valid (reachable, within the limits) / "
