@@ -267,7 +267,7 @@ def test_targets_that_are_no_rigid_motions_are_refused(robots):
 
 
 def test_arm7_is_the_srs_solver_on_the_human_arm_chain():
-    """arm7.solve_pose (the thesis's ch. 7, quaternions) and solve_all on arm7.chain (joint angles) are one
+    """arm7.solve_pose (the thesis's ch. 7, quaternions) and solve_all on Chain.human_arm (joint angles) are one
     construction: every branch's elbow is arm7's elbow point, the branches with elbow angle -theta4 (e = 0) have
     R1 R2 R3 = Qs and R5 R6 R7 = Qw, at the same swivel angles."""
     from cgalab.cga import quaternion, to_matrix
@@ -281,7 +281,7 @@ def test_arm7_is_the_srs_solver_on_the_human_arm_chain():
     hand /= np.linalg.norm(hand, axis=1, keepdims=True)
     phi = rng.uniform(0, 2 * np.pi, n)
     arm, wrist_q = arm7.solve_pose(wrist, hand, phi, d1, d2, backend="interpreted")
-    human = arm7.chain(d1, d2)
+    human = Chain.human_arm(d1, d2)
     assert human.family == "srs"
     solution = human.solve_all((wrist, hand), swivel=phi, backend="interpreted")
     assert solution.reachable.all()

@@ -53,6 +53,23 @@ def test_limits_and_inputs_are_checked():
         within_limits([0.5, 0.3, 0.9], 0.0, 1.0, 0.8, JointLimits(shoulder=[-1.0, 1.0]))
     with pytest.raises(ParameterError, match="^swivel .*complex"):
         within_limits([0.5, 0.3, 0.9], 1j, 1.0, 0.8, JointLimits(elbow=(0.0, 3.0)))
-    with pytest.raises(ParameterError, match="samples"):
-        feasible_swivel([0.5, 0.3, 0.9], 1.0, 0.8, JointLimits(elbow=(0.0, 3.0)), samples=0)
     assert within_limits([0.5, 0.3, 0.9], 0.0, 1.0, 0.8, JointLimits(elbow=(0.0, np.inf)))  # no upper limit
+
+
+def test_an_interval_narrower_than_the_old_grid_step_is_found():
+    """A shoulder pitch limit 2e-8 below the pitch's largest value over the circle leaves a feasible interval of a
+    few 1e-4 rad: a grid of 720 steps (the old bracketing) missed it; the closed form finds it, its ends where the
+    pitch equals the limit."""
+    from cgalab.kinematics import arm7
+
+    wrist, d1, d2 = np.array([0.4, -0.3, 0.9]), 1.0, 0.8
+    fine = np.linspace(0, 2 * np.pi, 100_000, endpoint=False)
+    pitch = arm7.euler_zyx(arm7.solve(np.broadcast_to(wrist, (fine.size, 3)), fine, d1, d2).shoulder)[:, 1]
+    limit = np.max(pitch) - 2e-8  # (0.507: a smooth maximum, inside [-pi/2, pi/2])
+    limits = JointLimits(shoulder=[[-np.pi, np.pi], [limit, np.pi], [-np.pi, np.pi]])
+    intervals = feasible_swivel(wrist, d1, d2, limits)
+    assert len(intervals) == 1 and 0 < intervals[0][1] - intervals[0][0] < 1e-3
+    ends = arm7.euler_zyx(arm7.solve(np.broadcast_to(wrist, (2, 3)), np.array(intervals[0]), d1, d2).shoulder)
+    np.testing.assert_allclose(ends[:, 1], limit, atol=1e-9)
+    truth = within_limits(wrist, fine, d1, d2, limits)
+    assert truth.any() and np.all((inside_intervals(fine, intervals) == truth) | (np.abs(pitch - limit) < 1e-9))

@@ -125,8 +125,10 @@ def solvable(chain: Chain) -> Geometry:
     return found
 
 
-def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "auto") -> AnalyticIK:
-    """Every branch for ``target`` (see :meth:`Chain.solve_all`)."""
+def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "auto", limits: Any = None
+              ) -> AnalyticIK:
+    """Every branch for ``target`` (see :meth:`Chain.solve_all`); ``limits`` (dof, 2) in place of the chain's
+    (the kernel takes them as inputs: no new trace)."""
     shape = solvable(chain)
     matrix = target_matrix(target)
     batch = matrix.shape[:-2]
@@ -147,7 +149,8 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
     elif swivel is not None:
         raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
     backend = choose(backend, chain._kernels, "analytic", n)
-    low, high = chain.limits[:, 0], chain.limits[:, 1]
+    bounds = chain.limits if limits is None else np.asarray(limits, dtype=float)
+    low, high = bounds[:, 0], bounds[:, 1]
     if backend == "interpreted":
         if not np.isfinite(matrix).all():  # (the compiled kernel's rigid check finds non-finite entries itself)
             raise ParameterError("the target matrix has non-finite entries")
@@ -155,7 +158,8 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
             out = kernel(chain, inputs[0], inputs[1] if len(inputs) > 1 else None, low=list(low), high=list(high))
         q, reachable, valid, rigid = (assemble(out[key], (n,)) for key in ("q", "reachable", "valid", "rigid"))
     elif n == 1:  # one pose: the runner's fast path, the limits as one entry
-        arrays = [a if a.flags.c_contiguous else np.ascontiguousarray(a) for a in inputs] + list(_limit_rows(chain))
+        rows = _limit_rows(chain) if limits is None else (low[None].copy(), high[None].copy())
+        arrays = [a if a.flags.c_contiguous else np.ascontiguousarray(a) for a in inputs] + list(rows)
         q, reachable, valid, rigid = compiled(chain, backend).run_entries(arrays)
     else:
         out = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)

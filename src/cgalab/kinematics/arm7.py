@@ -13,7 +13,8 @@ phi sweeps the whole elbow circle: elbow(phi) = c + rho (cos(phi) a + sin(phi) (
 shoulder-wrist direction and a the unit projection of e3 orthogonal to u.
 
 The same construction solves serial SRS chains (the KUKA iiwa) in :mod:`cgalab.kinematics.analytic`; this arm as
-such a chain is :func:`chain`, whose joint-angle branches are :func:`solve_pose`'s quaternions (a test checks it).
+such a chain is :meth:`Chain.human_arm <cgalab.kinematics.Chain.human_arm>`, whose joint-angle branches are
+:func:`solve_pose`'s quaternions (a test checks it).
 
 Documented fallbacks, each without NaN:
 * wrist on the e3 axis (a undefined): the swivel reference is e1 instead of e3;
@@ -298,29 +299,6 @@ def _unit_quaternion(q: Any, name: str) -> np.ndarray:
         raise ParameterError(f"{name} must be finite, non-zero quaternions (a zero quaternion is no orientation)")
     q = q / size
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
-
-
-def chain(d1: float, d2: float) -> Any:
-    """The human arm of this module as a serial chain (:class:`~cgalab.kinematics.Chain`, family "srs"): shoulder
-    joints about z, y, x at the origin, the elbow about x at d1 e3, the wrist about z, y, x at (d1 + d2) e3, the
-    tip at the wrist, every joint unlimited (+-pi).
-
-    Its analytic solver (:meth:`Chain.solve_all`) is :func:`solve_pose` read as joint angles: the same elbow
-    construction (:func:`swivel_elbow`, the same swivel angle), the shoulder rotation R1 R2 R3 = Qs and the wrist's
-    R5 R6 R7 = Qw for the branches whose elbow angle is -theta4 (Qe turns by -theta4 about x). ``solve`` itself stays
-    the quaternion solver, with link lengths per batch entry (a chain's are constants of its kernel).
-    """
-    from cgalab.kinematics.chain import Chain
-
-    d1, d2 = float(d1), float(d2)
-    if not (d1 > 0 and d2 > 0):
-        raise ParameterError("the link lengths d1 and d2 must be positive")
-    origins = np.tile(np.eye(4), (8, 1, 1))
-    origins[3, 2, 3], origins[4, 2, 3] = d1, d2
-    axes = np.array([[0.0, 0, 1], [0, 1, 0], [1, 0, 0], [1, 0, 0], [0, 0, 1], [0, 1, 0], [1, 0, 0]])
-    names = ("shoulder_z", "shoulder_y", "shoulder_x", "elbow", "wrist_z", "wrist_y", "wrist_x")
-    return Chain(names, ("revolute",) * 7, origins, axes, np.tile([-np.pi, np.pi], (7, 1)), np.full(7, np.inf),
-                 np.full(7, np.inf), name="human_arm")
 
 
 def euler_zyx(q: Any) -> np.ndarray:

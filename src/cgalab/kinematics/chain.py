@@ -199,6 +199,28 @@ class Chain:
         return cls(names, ("revolute",) * dof, np.array(origins), np.tile([0.0, 0, 1], (dof, 1)), limits,
                    np.full(dof, np.inf), np.full(dof, np.inf))
 
+    @classmethod
+    def human_arm(cls, d1: float, d2: float) -> Chain:
+        """The human arm of :mod:`cgalab.kinematics.arm7` (thesis ch. 7) as a chain of family "srs": shoulder
+        joints about z, y, x at the origin, the elbow about x at d1 e3, the wrist about z, y, x at (d1 + d2) e3,
+        the tip at the wrist, every joint within +-pi.
+
+        Its analytic solver (:meth:`solve_all`) is :func:`arm7.solve_pose <cgalab.kinematics.arm7.solve_pose>`
+        read as joint angles: the same elbow construction (:func:`~cgalab.kinematics.arm7.swivel_elbow`, the same
+        swivel angle), R1 R2 R3 = Qs and R5 R6 R7 = Qw on the branches whose elbow angle is -theta4 (Qe turns by
+        -theta4 about x). arm7 itself stays the quaternion solver, with link lengths per batch entry (a chain's
+        are constants of its kernel).
+        """
+        d1, d2 = float(as_float(d1, "d1")), float(as_float(d2, "d2"))
+        if not (d1 > 0 and d2 > 0 and math.isfinite(d1 + d2)):
+            raise ParameterError("the link lengths d1 and d2 must be positive and finite")
+        origins = np.tile(np.eye(4), (8, 1, 1))
+        origins[3, 2, 3], origins[4, 2, 3] = d1, d2
+        axes = np.array([[0.0, 0, 1], [0, 1, 0], [1, 0, 0], [1, 0, 0], [0, 0, 1], [0, 1, 0], [1, 0, 0]])
+        names = ("shoulder_z", "shoulder_y", "shoulder_x", "elbow", "wrist_z", "wrist_y", "wrist_x")
+        return cls(names, ("revolute",) * 7, origins, axes, np.tile([-np.pi, np.pi], (7, 1)), np.full(7, np.inf),
+                   np.full(7, np.inf), name="human_arm")
+
     # --- description --------------------------------------------------------------------------------------------
     @property
     def dof(self) -> int:

@@ -2,22 +2,22 @@
 
 For a reachable wrist target, the elbow angle is fixed by the distance alone and every other joint angle is a
 smooth function of the swivel angle phi. :func:`feasible_swivel` returns the set of phi in [0, 2 pi) where all
-joint angles lie within their limits, as intervals: the batched solver evaluates the limits on a grid of phi,
-and each change of feasibility is then located by bisection to 1e-12 rad. (IKAN derives the boundaries in
-closed form; the bracketing here finds the same boundaries, and only misses intervals narrower than the grid
-step, 2 pi / samples.)
+joint angles lie within their limits, as intervals, in closed form: the arm as an SRS chain and the interval
+boundaries of :mod:`cgalab.kinematics.swivel` (IKAN's and Shimizu et al.'s question, answered exactly).
+:func:`within_limits` tests given swivel angles one by one through :func:`~cgalab.kinematics.arm7.solve`.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from cgalab.algebra.numeric import as_float
-from cgalab.cga.basis import coordinates, count, scalars
-from cgalab.errors import OperandTypeError, ParameterError
+from cgalab.cga.basis import coordinates, scalars
+from cgalab.errors import BatchShapeError, OperandTypeError, ParameterError
 from cgalab.kinematics import arm7
 
 
@@ -65,38 +65,50 @@ def _bounds(bounds: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
     return b
 
 
-def feasible_swivel(wrist: Any, d1: float, d2: float, limits: JointLimits, hand: Any = None,
-                    samples: int = 720) -> list[tuple[float, float]]:
+def feasible_swivel(wrist: Any, d1: float, d2: float, limits: JointLimits, hand: Any = None
+                    ) -> list[tuple[float, float]]:
     """The intervals [start, end] of swivel angles in [0, 2 pi) that respect ``limits`` for one wrist target.
 
     An interval that runs through 0 is reported as one interval with start > end (e.g. (5.9, 0.4)); the whole
-    circle is [(0, 2 pi)], none is [].
+    circle is [(0, 2 pi)], none is []. In closed form: the arm is the SRS chain :meth:`Chain.human_arm` and these are
+    its swivel intervals (:mod:`cgalab.kinematics.swivel`: every boundary a root of a closed-form function, no
+    grid, so no interval is missed however narrow). The z-y-x Euler angles of the shoulder and wrist
+    (:func:`arm7.euler_zyx`, pitch in [-pi/2, pi/2]) are the chain's joint angles on the branches whose middle
+    joint is in [-pi/2, pi/2], and arm7's elbow angle theta4 is -q4 on the branches with e = 0; so the limits
+    become the chain's (intersected with those ranges and [-pi, pi]) and the result is the union over the
+    shoulder and wrist branches with e = 0.
     """
-    phi = np.linspace(0.0, 2 * np.pi, count(samples, "samples", 1), endpoint=False)
-    ok = within_limits(wrist, phi, d1, d2, limits, hand)
-    if ok.all():
-        return [(0.0, 2 * np.pi)]
-    if not ok.any():
+    from cgalab.kinematics import swivel
+
+    if limits.wrist is not None and hand is None:
+        raise OperandTypeError("wrist limits need the hand orientation (hand=...)")
+    target = coordinates(wrist, "wrist")
+    if target.shape != (3,):
+        raise BatchShapeError(f"feasible_swivel takes one wrist target (3,), got shape {target.shape}")
+    bounds = np.tile([-np.pi, np.pi], (7, 1))
+    bounds[[1, 5]] = [-np.pi / 2, np.pi / 2]  # euler_zyx's pitch
+    for name, rows in (("shoulder", slice(0, 3)), ("wrist", slice(4, 7))):
+        given = getattr(limits, name)
+        if given is not None:
+            b = _bounds(given, f"limits.{name}", (3, 2))
+            bounds[rows] = np.column_stack([np.maximum(bounds[rows, 0], b[:, 0]), np.minimum(bounds[rows, 1], b[:, 1])])
+    if limits.elbow is not None:
+        low, high = _bounds(limits.elbow, "limits.elbow", (2,))
+        bounds[3] = [max(-high, -np.pi), min(-low, 0.0)]  # q4 = -theta4 on the e = 0 branches
+    else:
+        bounds[3] = [-np.pi, 0.0]
+    if np.any(bounds[:, 0] > bounds[:, 1]):
         return []
-    changes = np.nonzero(ok != np.roll(ok, -1))[0]  # feasibility changes between phi[i] and phi[i + 1]
-    low = phi[changes]
-    high = low + 2 * np.pi / samples
-    entering = ~ok[changes]  # False -> True: an interval starts
-    for _ in range(60):  # bisection of every boundary at once
-        middle = (low + high) / 2
-        inside = within_limits(wrist, middle % (2 * np.pi), d1, d2, limits, hand)
-        moves_low = inside != entering  # the boundary lies above the middle
-        low, high = np.where(moves_low, middle, low), np.where(moves_low, high, middle)
-        if np.max(high - low) < 1e-12:
-            break
-    boundary = ((low + high) / 2) % (2 * np.pi)
-    starts = boundary[entering]
-    ends = boundary[~entering]
-    order = np.argsort(starts)
-    starts = starts[order]
-    intervals = []
-    for start in starts:
-        later = ends[ends > start]
-        end = later.min() if len(later) else ends.min()  # wraps through 0
-        intervals.append((float(start), float(end)))
-    return intervals
+    turn = np.array([1.0, 0.0, 0.0, 0.0]) if hand is None else arm7._unit_quaternion(hand, "hand")
+    if turn.shape != (4,):
+        raise BatchShapeError(f"hand must be one quaternion (4,), got shape {turn.shape}")
+    per_branch = swivel.intervals(_human_arm(float(d1), float(d2)), (target, turn), limits=bounds)
+    return swivel.union([per_branch[k] for k in range(len(per_branch)) if (k // 2) % 2 == 0])
+
+
+@functools.lru_cache(maxsize=16)
+def _human_arm(d1: float, d2: float) -> Any:
+    """The arm as a chain (:meth:`Chain.human_arm`; a cache: its kernels are traced once per arm and process)."""
+    from cgalab.kinematics.chain import Chain
+
+    return Chain.human_arm(d1, d2)

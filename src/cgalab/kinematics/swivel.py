@@ -20,7 +20,8 @@ candidates are these roots for every swivel-dependent joint (1, 2, 3, 5, 6, 7) a
 +-pi (where an angle wraps) and the middle joint's singular values (lines a and c aligned: there the branches
 of the outer joints swap). Between two consecutive candidates no joint meets a limit, so one solve at each
 midpoint decides a whole interval: the boundaries are exact, and no interval is missed however narrow
-(``limits.feasible_swivel`` of the human arm samples a grid instead).
+(``limits.feasible_swivel``, the human arm's question in arm7's Euler angles, is these intervals on
+:meth:`Chain.human_arm`).
 """
 
 from __future__ import annotations
@@ -85,15 +86,17 @@ def singular(u: np.ndarray) -> list[float]:
     return out
 
 
-def intervals(chain: Chain, target: Any) -> list[list[tuple[float, float]]]:
-    """The feasible swivel intervals of each branch for one pose (see :meth:`Chain.swivel_intervals`)."""
+def intervals(chain: Chain, target: Any, limits: Any = None) -> list[list[tuple[float, float]]]:
+    """The feasible swivel intervals of each branch for one pose (see :meth:`Chain.swivel_intervals`), under
+    ``limits`` (dof, 2) instead of the chain's where given."""
     from cgalab.kinematics.ik import target_parts
 
     shape = analytic._srs_shape(chain)
     position, quaternion = target_parts(target)
     if position.shape != (3,):
         raise BatchShapeError(f"swivel_intervals takes one pose, got a batch of shape {position.shape[:-1]}")
-    at_zero = chain.solve_all((position, quaternion), swivel=0.0)
+    bounds = chain.limits if limits is None else np.asarray(limits, dtype=float)
+    at_zero = analytic.solve_all(chain, (position, quaternion), 0.0, limits=bounds)
     u = shape.directions
     goal = to_matrix(as_rotor(quaternion)) @ _home_rotation(shape).T  # R*: the rotation of J_1 ... J_7
     wrist_dir = analytic.elbow_circle(chain, (position, quaternion)).normal
@@ -112,20 +115,43 @@ def intervals(chain: Chain, target: Any) -> list[list[tuple[float, float]]]:
             return r4.T @ shoulder(phi, n0).T @ goal
 
         for joints, rotation_at in (((0, 1, 2), shoulder), ((4, 5, 6), wrist)):
-            values = [_values(chain, k) for k in joints]
+            values = [_values(bounds, k) for k in joints]
             values[1] = values[1] + singular(u[list(joints)])
             candidates += conditions(u[list(joints)], rotation_at, values)
     cuts = np.unique(np.mod(np.array(candidates), TWO_PI))
     ends = np.append(cuts[1:], cuts[0] + TWO_PI)
     middles = np.mod((cuts + ends) / 2, TWO_PI)
-    solved = chain.solve_all((np.broadcast_to(position, middles.shape + (3,)),
-                              np.broadcast_to(quaternion, middles.shape + (4,))), swivel=middles)
+    solved = analytic.solve_all(chain, (np.broadcast_to(position, middles.shape + (3,)),
+                                        np.broadcast_to(quaternion, middles.shape + (4,))), middles, limits=bounds)
     return [_merge(cuts, ends, solved.valid[:, k]) for k in range(len(analytic.BRANCHES))]
 
 
-def _values(chain: Chain, k: int) -> list[float]:
+def _values(limits: np.ndarray, k: int) -> list[float]:
     """The values where joint k's feasibility or representation can change: its finite limits and +-pi."""
-    return [float(v) for v in chain.limits[k] if np.isfinite(v)] + [np.pi]
+    return [float(v) for v in limits[k] if np.isfinite(v)] + [np.pi]
+
+
+def union(lists: list[list[tuple[float, float]]]) -> list[tuple[float, float]]:
+    """The union of interval lists on the circle (intervals (start, end) in [0, 2 pi], start > end through 0), as
+    sorted disjoint intervals in the same form."""
+    pieces = []
+    for start, end in (interval for found in lists for interval in found):
+        pieces += [(start, TWO_PI), (0.0, end)] if start > end else [(start, end)]
+    if not pieces:
+        return []
+    pieces.sort()
+    merged = [list(pieces[0])]
+    for start, end in pieces[1:]:
+        if start <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], end)
+        else:
+            merged.append([start, end])
+    if len(merged) == 1 and merged[0][0] <= 0.0 and merged[0][1] >= TWO_PI:
+        return [(0.0, TWO_PI)]
+    if len(merged) > 1 and merged[0][0] <= 0.0 and merged[-1][1] >= TWO_PI:
+        first = merged.pop(0)
+        merged[-1][1] = first[1]
+    return [(float(a), float(b)) for a, b in merged]
 
 
 def _merge(cuts: np.ndarray, ends: np.ndarray, feasible: np.ndarray) -> list[tuple[float, float]]:
