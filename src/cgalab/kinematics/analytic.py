@@ -183,7 +183,8 @@ def _limit_rows(chain: Chain) -> tuple[np.ndarray, np.ndarray]:
 def target_matrix(target: Any) -> np.ndarray:
     """A target as (..., 4, 4) float matrices: a Pose's, a (position (..., 3), quaternion (..., 4)) tuple's
     (the quaternion normalised) or matrices themselves (checked to be rigid motions inside the kernel)."""
-    if hasattr(target, "motor") and hasattr(target, "matrix"):  # a chain.Pose (not imported: no cycle)
+    if hasattr(type(target), "motor") and hasattr(type(target), "matrix"):  # a chain.Pose (not imported: no
+        # cycle; asked of the class, as the instance would build its motor on the question)
         return target.matrix
     if isinstance(target, tuple):
         from cgalab.kinematics.ik import target_parts

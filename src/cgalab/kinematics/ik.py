@@ -57,7 +57,8 @@ class IKResult:
 
 def target_parts(target: Any) -> tuple[np.ndarray, np.ndarray]:
     """(positions (..., 3), unit quaternions (..., 4)) of a target: matrices, a Pose or (position, quaternion)."""
-    if hasattr(target, "motor") and hasattr(target, "quaternion"):  # a chain.Pose (not imported: no cycle)
+    if hasattr(type(target), "motor") and hasattr(type(target), "quaternion"):  # a chain.Pose (not imported:
+        # no cycle; asked of the class, as the instance would build its motor on the question)
         return _finite(target.position, "target position"), _finite(target.quaternion, "target quaternion")
     if isinstance(target, tuple):
         if len(target) != 2:
