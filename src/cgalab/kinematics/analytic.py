@@ -326,17 +326,23 @@ class _Joints:
         v = np.cross(u, other)
         return self.point(at + self.scale * v / np.linalg.norm(v))
 
-    def wrist(self, h: MultiVector, a: int, center: np.ndarray) -> list[tuple[Any, Any, Any, Any]]:
-        """Joints a, a + 1, a + 2 whose lines meet at ``center`` for the motor h = J_a J_a+1 J_a+2 about it: both
-        solutions (q_a, q_a+1, q_a+2, real), subproblem 2 then a turn.
+    def wrist_points(self, a: int, center: np.ndarray) -> tuple[MultiVector, MultiVector]:
+        """The two points the wrist joints a, a + 1, a + 2 (lines through ``center``) are solved from: P on line
+        a + 2 and R off it, both at the arm's scale from the centre (:meth:`wrist` takes them moved by the
+        wrist's motion)."""
+        return self.point(center + self.scale * self.u[a + 2]), self.off(a + 2, center)
 
-        For a perpendicular triple the middle angle is made accurate (:meth:`middle`) and the second solution is
-        the first one flipped, (q_a + pi, 2 q0 - q_b, q_c + pi): R_a(pi) R_b(x) = R_b(-x) R_a(pi) as u_b is
+    def wrist(self, a: int, center: np.ndarray, q: MultiVector, r_moved: MultiVector) -> list[tuple[Any, ...]]:
+        """Joints a, a + 1, a + 2 whose lines meet at ``center``, for the motion h = J_a J_a+1 J_a+2 about it given
+        by what it does to :meth:`wrist_points` P and R: Q = h P ~h and h R ~h. Both solutions (q_a, q_a+1,
+        q_a+2, real): subproblem 2, then q_a+2 = turn(L_a+2, R, ~J_a+1 ~J_a (h R ~h) J_a J_a+1).
+
+        (Points are carried through the joints one rotor at a time, cheaper than composing motors.) For a
+        perpendicular triple the middle angle is made accurate (:meth:`middle`) and the second solution is the
+        first one flipped, (q_a + pi, 2 q0 - q_b, q_c + pi): R_a(pi) R_b(x) = R_b(-x) R_a(pi) as u_b is
         orthogonal to u_a, and R_a(pi) R_c(pi) = R_b(2 q0) for the two half turns about lines q0 apart."""
         c = self.point(center)
-        p = self.point(center + self.scale * self.u[a + 2])
-        q = moved(h, p)
-        r = self.off(a + 2, center)
+        p, r = self.wrist_points(a, center)
         solutions = spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p, q, c, self.scale,
                               self.tiny)
         out = []
@@ -345,8 +351,8 @@ class _Joints:
             if accurate is not None:
                 tb, q0 = accurate
                 ta = self.turn(a, moved(tb.motor, p), q)
-            rest = (ta.motor * tb.motor).reverse() * h
-            out.append((ta.angle, tb.angle, self.turn(a + 2, r, moved(rest, r)).angle, real))
+            back = moved(tb.motor.reverse(), moved(ta.motor.reverse(), r_moved))
+            out.append((ta.angle, tb.angle, self.turn(a + 2, r, back).angle, real))
             if accurate is not None:  # the other solution is the flip of this one
                 qa, qb, qc, _ = out[0]
                 return out + [(_half_turned(qa), _wrapped(2 * q0 - qb), _half_turned(qc), real)]
@@ -430,11 +436,13 @@ def _coordinates(p: MultiVector) -> list[Any]:
 
 def _spherical_wrist(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
     w0 = j.shape.wrist
+    p, r = (moved(g, x) for x in j.wrist_points(3, w0))  # G P ~G, G R ~G: shared by every branch
     branches: list[tuple[list[Any], Any]] = []
     for (q1, j1), real1, x in j.shoulder(g, w0):
+        p1, r1 = (moved(j1.reverse(), v) for v in (p, r))
         for q2, (q3, j3), real2, j2 in j.plane_pair(1, 2, x, w0, j.u[1]):
-            h = (j1 * j2 * j3).reverse() * g
-            for q4, q5, q6, real3 in j.wrist(h, 3, w0):
+            p3, r3 = (moved(j3.reverse(), moved(j2.reverse(), v)) for v in (p1, r1))  # H = ~J3 ~J2 ~J1 G
+            for q4, q5, q6, real3 in j.wrist(3, w0, p3, r3):
                 branches.append(([q1, q2, q3, q4, q5, q6], real1 & real2 & real3))
     return branches
 
@@ -445,21 +453,25 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
     p4 = j.foot(3, w0)
     r4 = j.off(3, p4)
     lifted = j.point(w0 + j.scale * j.u[1])
+    t_moved = moved(g, t0)
     branches: dict[int, tuple[list[Any], Any]] = {}
     for s, ((q1, j1), real1, x) in enumerate(j.shoulder(g, w0)):
-        k = j1.reverse() * g
-        level = across(j.u[1], moved(k, t0))
+        t_level = moved(j1.reverse(), t_moved)  # K T0 ~K, K = ~J1 G
+        level = across(j.u[1], t_level)
         y1, y2, real5 = pair(orbit(j.u[4], j.point(w0), t0) ^ level, j.scale)
+        up = moved(g.reverse(), moved(j1, _point([a + j.scale * b for a, b in zip(_coordinates(x), j.u[1])])))
         for w, y in enumerate((y1, y2)):
-            accurate = j.middle(1, 4, 5, w0, [value + at for value, at in zip(_vector_of(moved(k, t0), x), w0)], y)
+            accurate = j.middle(1, 4, 5, w0, [value + at for value, at in zip(_vector_of(t_level, x), w0)], y)
             q5, j5 = accurate[0] if accurate is not None else j.turn(4, t0, y)
-            up = moved(k.reverse(), _point([a + j.scale * b for a, b in zip(_coordinates(x), j.u[1])]))
             q6, j6 = j.turn(5, up, moved(j5.reverse(), lifted))
-            f = k * (j5 * j6).reverse()
-            p4_moved = moved(f, j.point(p4))
+
+            def through_f(v: MultiVector) -> MultiVector:  # F V ~F for F = K ~J6 ~J5 = J2 J3 J4
+                return moved(j1.reverse(), moved(g, moved(j6.reverse(), moved(j5.reverse(), v))))
+
+            p4_moved = through_f(j.point(p4))
+            r4_moved = through_f(r4)
             for e, (q2, (q3, j3), real2, j2) in enumerate(j.plane_pair(1, 2, p4_moved, p4, j.u[1])):
-                rest = (j2 * j3).reverse() * f
-                q4 = j.turn(3, r4, moved(rest, r4)).angle
+                q4 = j.turn(3, r4, moved(j3.reverse(), moved(j2.reverse(), r4_moved))).angle
                 branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6], real1 & real5 & real2)
     return [branches[k] for k in range(8)]
 
@@ -485,6 +497,7 @@ def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]
     elbow_world = [s_at[r] + unit * sum(frame[c][r] * elbow[..., c] for c in range(3)) for r in range(3)]
     e_pt = _point(elbow_world)
     line_sw = _line(s_at, w_rel)
+    wrist_moved = [moved(g, v) for v in j.wrist_points(4, w0)]
     branches: dict[int, tuple[list[Any], Any]] = {}
     for e, y in enumerate(ys[:2]):
         q4, j4 = j.turn(3, w0_pt, y)
@@ -497,9 +510,10 @@ def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]
         half = _line(s_at, axis)
         f_moved = moved(half, j.point(f_at))
         rotation = turned(line_sw, f_moved, e_pt, j.tiny).motor * half
-        for s, (q1, q2, q3, real_s) in enumerate(j.wrist(rotation, 0, s_at)):
-            h = (rotation * j4).reverse() * g
-            for w, (q5, q6, q7, real_w) in enumerate(j.wrist(h, 4, w0)):
+        shoulder = [moved(rotation, v) for v in j.wrist_points(0, s_at)]
+        wrist = [moved(j4.reverse(), moved(rotation.reverse(), v)) for v in wrist_moved]  # H = ~J4 ~R_s G
+        for s, (q1, q2, q3, real_s) in enumerate(j.wrist(0, s_at, *shoulder)):
+            for w, (q5, q6, q7, real_w) in enumerate(j.wrist(4, w0, *wrist)):
                 branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6, q7], ys[2] & real_s & real_w)
     return [branches[k] for k in range(8)]
 
