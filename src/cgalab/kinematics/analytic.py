@@ -464,12 +464,9 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
             accurate = j.middle(1, 4, 5, w0, [value + at for value, at in zip(_vector_of(t_level, x), w0)], y)
             q5, j5 = accurate[0] if accurate is not None else j.turn(4, t0, y)
             q6, j6 = j.turn(5, up, moved(j5.reverse(), lifted))
-
-            def through_f(v: MultiVector) -> MultiVector:  # F V ~F for F = K ~J6 ~J5 = J2 J3 J4
-                return moved(j1.reverse(), moved(g, moved(j6.reverse(), moved(j5.reverse(), v))))
-
-            p4_moved = through_f(j.point(p4))
-            r4_moved = through_f(r4)
+            # F V ~F for F = K ~J6 ~J5 = J2 J3 J4
+            p4_moved, r4_moved = (moved(j1.reverse(), moved(g, moved(j6.reverse(), moved(j5.reverse(), v))))
+                                  for v in (j.point(p4), r4))
             for e, (q2, (q3, j3), real2, j2) in enumerate(j.plane_pair(1, 2, p4_moved, p4, j.u[1])):
                 q4 = j.turn(3, r4, moved(j3.reverse(), moved(j2.reverse(), r4_moved))).angle
                 branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6], real1 & real5 & real2)
