@@ -8,6 +8,7 @@ kernels and reads no files; kernels are generated on first use and cached.
 
 from cgalab.algebra import CGA, G3, P3, Algebra, MultiVector
 from cgalab.compiler import compile
+from cgalab.compiler.threads import threads
 from cgalab.errors import (
     AlgebraMismatchError,
     BatchShapeError,
@@ -46,5 +47,6 @@ __all__ = [
     "NotInvertibleError",
     "UnknownBladeError",
     "compile",
+    "threads",
     "show",
 ]

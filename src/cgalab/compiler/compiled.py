@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra.multivector import MultiVector
-from cgalab.compiler import emit_c, emit_js, emit_numpy, jit
+from cgalab.compiler import emit_c, emit_js, emit_numpy, jit, threads
 from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
 from cgalab.compiler.passes import count_operations, optimize
 from cgalab.compiler.trace import trace
@@ -150,8 +150,43 @@ class CompiledFunction:
         outputs = [np.empty(sets + leaf.shape) for leaf in self.graph.outputs]
         count = int(np.prod(sets, dtype=np.int64))
         if count:
-            function(count, n, *(a.ctypes.data for a in passed + outputs))
+            self._run_reduce_parts(function, count, n, passed, outputs, items, uniform)
         return outputs
+
+    def _run_reduce_parts(self, function: Any, count: int, n: int, inputs: list[np.ndarray],
+                          outputs: list[np.ndarray], items: list[bool], uniform: frozenset[str]) -> None:
+        """``NAME_reduce`` on the threads: several groups split by groups; one group of many items in fixed parts
+        of :data:`REDUCE_PART` items (whatever the number of threads), whose partial sums are added in order,
+        so that a sum is bit for bit the same on any number of threads."""
+        sizes = [8 * emit_c.entry_size(leaf.shape) for leaf in self.graph.inputs]
+        out_sizes = [8 * emit_c.entry_size(leaf.shape) for leaf in self.graph.outputs]
+        addresses = [a.ctypes.data for a in inputs]
+        if count > 1 or n <= REDUCE_PART:
+            group = [0 if leaf.name in uniform else size * (n if item else 1)
+                     for leaf, size, item in zip(self.graph.inputs, sizes, items)]
+
+            def groups(start: int, stop: int) -> None:
+                function(stop - start, n, *(a + start * g for a, g in zip(addresses, group)),
+                         *(o.ctypes.data + start * size for o, size in zip(outputs, out_sizes)))
+
+            threads.run(groups, count, grain=max(1, threads.GRAIN // max(n, 1)))
+            return
+        chunks = (n + REDUCE_PART - 1) // REDUCE_PART
+        partial = [np.empty((chunks,) + leaf.shape) for leaf in self.graph.outputs]
+
+        def chunk(start: int, stop: int) -> None:
+            for c in range(start, stop):
+                first = c * REDUCE_PART
+                function(1, min(REDUCE_PART, n - first),
+                         *(a + (first * size if item else 0) for a, size, item in zip(addresses, sizes, items)),
+                         *(p.ctypes.data + c * size for p, size in zip(partial, out_sizes)))
+
+        threads.run(chunk, chunks, grain=1)
+        for out, p in zip(outputs, partial):
+            total = p[0].copy()
+            for c in range(1, chunks):
+                total += p[c]
+            out[...] = total.reshape(out.shape)
 
     def _run_numpy(self, arrays: list[np.ndarray]) -> tuple[np.ndarray, ...]:
         if self._numpy is None:
@@ -195,8 +230,22 @@ class CompiledFunction:
             return self._run_single(arrays, variant, sizes, batch)
         outputs = [np.empty(batch + leaf.shape) for leaf in self.graph.outputs]
         if n:
-            self.c_function(frozenset(), variant)(*sizes, *(a.ctypes.data for a in arrays + outputs))
+            self._run_parts(self.c_function(frozenset(), variant), sizes[1:], n, arrays, outputs, frozenset())
         return outputs
+
+    def _run_parts(self, function: Any, extra: tuple[int, ...], n: int, inputs: list[np.ndarray],
+                   outputs: list[np.ndarray], uniform: frozenset[str]) -> None:
+        """``function(n, *extra, inputs..., outputs...)`` on entry-major arrays, the n entries split into parts
+        that run on :mod:`~cgalab.compiler.threads` (each part the same loop on a range of entries: its arrays'
+        addresses moved by its first entry; uniform inputs stay)."""
+        addresses = [a.ctypes.data for a in inputs + outputs]
+        strides = [0 if leaf.name in uniform else 8 * emit_c.entry_size(leaf.shape) for leaf in self.graph.inputs]
+        strides += [8 * emit_c.entry_size(leaf.shape) for leaf in self.graph.outputs]
+
+        def call(start: int, stop: int) -> None:
+            function(stop - start, *extra, *(a + start * stride for a, stride in zip(addresses, strides)))
+
+        threads.run(call, n)
 
     def _run_single(self, arrays: list[np.ndarray], variant: str, sizes: tuple[int, ...],
                     batch: tuple[int, ...]) -> list[np.ndarray]:
@@ -250,7 +299,7 @@ class CompiledFunction:
             leaves = [np.empty(batch + leaf.shape) for leaf in self.graph.outputs]
             n = int(np.prod(batch, dtype=np.int64)) if batch else 1
             if n:
-                function(n, steps, *(a.ctypes.data for a in inputs + leaves))
+                self._run_parts(function, (steps,), n, inputs, leaves, uniform)
             leaves = [o != 0 if leaf.dtype == "b" else o for leaf, o in zip(self.graph.outputs, leaves)]
         return _restructure(self.graph.structure, [_output_value(leaf, value)
                                                    for leaf, value in zip(self.graph.outputs, leaves)])
@@ -272,10 +321,17 @@ class CompiledFunction:
         outputs = [np.empty(leaf.shape + batch if rows and leaf.kind == "multivector" else batch + leaf.shape)
                    for leaf in self.graph.outputs]
         n = int(np.prod(batch, dtype=np.int64)) if batch else 1
-        if n:
+        if n and rows:  # (coefficient rows: a part's entries are not one contiguous range of them)
             function(n, *(a.ctypes.data for a in inputs + outputs))
+        elif n:
+            self._run_parts(function, (), n, inputs, outputs, uniform)
         return [leaf.algebra.from_rows(o, leaf.blades).with_form(leaf.form) if rows and leaf.kind == "multivector"
                 else o != 0 if leaf.dtype == "b" else o for leaf, o in zip(self.graph.outputs, outputs)]
+
+
+#: a sum over more items than this is taken in parts of this many items, their partial sums added in order (the
+#: parts run on the threads; their bounds do not depend on the number of threads)
+REDUCE_PART = 65536
 
 
 def _input_array(leaf: Leaf, value: Any) -> np.ndarray:
