@@ -70,14 +70,14 @@ def main() -> None:
     print_machine("numpy", "cgalab")
     print(f"date: {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC, {cores} cores, "
           f"medians of {runs} interleaved runs\n")
-    print_header(f"| {'kernel':<24} | {'bound':<7} | {'entries':>8} | {'1 thread ms':>11} | {f'{cores} threads ms':>12} |"
-                 f" {'speed-up':>8} | {'same bits':>9} |")
+    print_header(f"| {'kernel':<24} | {'bound':<7} | {'entries':>8} | {'1 thread ms':>11} | "
+                 f"{f'{cores} threads ms':>12} | {'speed-up':>8} | {'same bits':>9} |")
     for name, bound, entries, call in cases(scale):
-        def one() -> np.ndarray:
+        def one(call=call) -> np.ndarray:
             with cgalab.threads(1):
                 return call()
 
-        def every() -> np.ndarray:
+        def every(call=call) -> np.ndarray:
             with cgalab.threads(cores):
                 return call()
 
