@@ -10,7 +10,10 @@ import numpy as np
 import pytest
 
 import cgalab
+from cgalab import cga
+from cgalab.algebra import CGA
 from cgalab.compiler import compile, jit, threads
+from cgalab.compiler.trace import multivector
 from cgalab.errors import ParameterError
 
 needs_cc = pytest.mark.skipif(jit.find_compiler() is None, reason="no C compiler")
@@ -76,6 +79,11 @@ def test_every_loop_gives_the_same_bits_on_any_number_of_threads():
     newton = compile(_step, inputs={"z": "scalar", "a": "scalar"}, backend="c", carry={"z": "z"}, name="newton_t")
     total = compile(lambda x, v: {"m": v * x, "c": x * x}, inputs={"x": "scalar", "v": "vector"},
                     reduce=("x", "v"), backend="c", name="moments_t")
+    rotate = compile(lambda r, s: cga.apply(r, cga.e1 * s + cga.e2), inputs={"r": multivector(CGA, "1 e1^e2"),
+                                                                               "s": "scalar"}, backend="c",
+                     name="rotate_t")
+    angle = RNG.uniform(0, 6, n)
+    rotors = CGA.multivector(np.stack([np.cos(angle), np.sin(angle)], axis=-1), blades=("1", "e1^e2"))
     results = []
     for k in (1, 2, 3):
         with cgalab.threads(k):
@@ -84,7 +92,8 @@ def test_every_loop_gives_the_same_bits_on_any_number_of_threads():
             one = total(xr, vr)
             many = total(xr[: 30_000].reshape(30, 1000), vr[: 30_000].reshape(30, 1000, 3))  # 30 groups
             entries = batch.run_entries([np.ascontiguousarray(x), np.ascontiguousarray(v)])
-        results.append((y["y"], y["s"], z["z"], one["m"], one["c"], many["m"], many["c"], *entries))
+            moved = rotate(rotors, x)  # multivector rows in and out (NAME_rows: parts of each row)
+        results.append((y["y"], y["s"], z["z"], one["m"], one["c"], many["m"], many["c"], *entries, moved.values))
     for other in results[1:]:
         for a, b in zip(results[0], other):
             assert np.array_equal(a, b)
@@ -94,3 +103,5 @@ def test_every_loop_gives_the_same_bits_on_any_number_of_threads():
     np.testing.assert_allclose(results[0][5], (vr[:30_000] * xr[:30_000, None]).reshape(30, 1000, 3).sum(axis=1),
                                rtol=1e-12)
     np.testing.assert_allclose(results[0][2], np.sqrt(np.abs(x) + 1), rtol=1e-12)
+    expected = cga.apply(rotors, cga.e1 * x + cga.e2)
+    np.testing.assert_allclose(results[0][-1], expected.values, atol=1e-14)

@@ -199,7 +199,8 @@ class CompiledFunction:
         """The loaded ``NAME_batch`` (``variant`` ``"rows"``: ``NAME_rows``, ``"reduce"``: ``NAME_reduce``,
         ``"iterate"``: ``NAME_iterate``) for this set of uniform inputs (built and cached on first use).
 
-        Its arguments: the sizes (``n``; ``sets, n`` for reduce; ``n, steps`` for iterate), then the address
+        Its arguments: the sizes (``n``; ``sets, n`` for reduce; ``n, steps`` for iterate; ``n, stride`` for
+        rows), then the address
         (``array.ctypes.data``, an int) of each input and output array, float64 and C-contiguous, unchecked: the
         fast path for a caller that has validated its arrays."""
         key = (uniform, variant)
@@ -207,7 +208,7 @@ class CompiledFunction:
             import ctypes
 
             function = jit.function(self.source("c", tuple(sorted(uniform)), variant), f"{self.name}_{variant}")
-            function.argtypes = ([ctypes.c_size_t] * (2 if variant in ("reduce", "iterate") else 1)
+            function.argtypes = ([ctypes.c_size_t] * (2 if variant in ("reduce", "iterate", "rows") else 1)
                                  + [ctypes.c_void_p] * (len(self.graph.inputs) + len(self.graph.outputs)))
             function.restype = None
             self._c[key] = function
@@ -234,13 +235,17 @@ class CompiledFunction:
         return outputs
 
     def _run_parts(self, function: Any, extra: tuple[int, ...], n: int, inputs: list[np.ndarray],
-                   outputs: list[np.ndarray], uniform: frozenset[str]) -> None:
-        """``function(n, *extra, inputs..., outputs...)`` on entry-major arrays, the n entries split into parts
-        that run on :mod:`~cgalab.compiler.threads` (each part the same loop on a range of entries: its arrays'
-        addresses moved by its first entry; uniform inputs stay)."""
+                   outputs: list[np.ndarray], uniform: frozenset[str], rows: bool = False) -> None:
+        """``function(n, *extra, inputs..., outputs...)``, the n entries split into parts that run on
+        :mod:`~cgalab.compiler.threads` (each part the same loop on a range of entries: its arrays' addresses moved
+        by its first entry, one number for a multivector's coefficient rows with ``rows``; uniform inputs stay)."""
+
+        def size(leaf: Leaf) -> int:
+            return 8 if rows and leaf.kind == "multivector" else 8 * emit_c.entry_size(leaf.shape)
+
         addresses = [a.ctypes.data for a in inputs + outputs]
-        strides = [0 if leaf.name in uniform else 8 * emit_c.entry_size(leaf.shape) for leaf in self.graph.inputs]
-        strides += [8 * emit_c.entry_size(leaf.shape) for leaf in self.graph.outputs]
+        strides = [0 if leaf.name in uniform else size(leaf) for leaf in self.graph.inputs]
+        strides += [size(leaf) for leaf in self.graph.outputs]
 
         def call(start: int, stop: int) -> None:
             function(stop - start, *extra, *(a + start * stride for a, stride in zip(addresses, strides)))
@@ -321,10 +326,8 @@ class CompiledFunction:
         outputs = [np.empty(leaf.shape + batch if rows and leaf.kind == "multivector" else batch + leaf.shape)
                    for leaf in self.graph.outputs]
         n = int(np.prod(batch, dtype=np.int64)) if batch else 1
-        if n and rows:  # (coefficient rows: a part's entries are not one contiguous range of them)
-            function(n, *(a.ctypes.data for a in inputs + outputs))
-        elif n:
-            self._run_parts(function, (), n, inputs, outputs, uniform)
+        if n:
+            self._run_parts(function, (n,) if rows else (), n, inputs, outputs, uniform, rows)
         return [leaf.algebra.from_rows(o, leaf.blades).with_form(leaf.form) if rows and leaf.kind == "multivector"
                 else o != 0 if leaf.dtype == "b" else o for leaf, o in zip(self.graph.outputs, outputs)]
 

@@ -172,7 +172,7 @@ def _layout(leaf, rows_layout: bool, uniform: set[str]) -> str:
 def _element(prefix: str, leaf, size: int, rows_layout: bool) -> str:
     """Number ``k`` of entry ``s + i`` of a leaf in the caller's array (what a block buffer is copied from/to)."""
     if rows_layout and leaf.kind == "multivector":
-        return f"{prefix}_{leaf.name}[k*n + s + i]"
+        return f"{prefix}_{leaf.name}[k*stride + s + i]"
     return f"{prefix}_{leaf.name}[s + i]" if size == 1 else f"{prefix}_{leaf.name}[{size}*(s + i) + k]"
 
 
@@ -198,7 +198,7 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
     def reach(kind: str, prefix: str, leaf_name: str, flat: int) -> str:
         return {"uniform": f"{prefix}_{leaf_name}[{flat}]",
                 "strided": f"{prefix}_{leaf_name}[{sizes[prefix, leaf_name]}*(s + i) + {flat}]",
-                "rows": f"{prefix}_{leaf_name}[{flat}*n + s + i]",
+                "rows": f"{prefix}_{leaf_name}[{flat}*stride + s + i]",
                 "column": f"{prefix}_{leaf_name}[s + i]",
                 "block": f"b{prefix}_{leaf_name}[{flat}][i]"}[kind]
 
@@ -206,7 +206,9 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
                                 _literal, expression)
     params = _parameters(graph)
     function = f"{name}_{'iterate' if iterate else 'rows' if rows_layout else 'batch'}"
-    head = f"void {function}(size_t n, size_t steps, " if iterate else f"void {function}(size_t n, "
+    head = (f"void {function}(size_t n, size_t steps, " if iterate else
+            f"void {function}(size_t n, size_t stride, " if rows_layout else f"void {function}(size_t n, ")
+    stride = "size_t stride, " if rows_layout else ""  # (the rows' length: n for a whole batch, more for a part)
     lines = [head + ", ".join(params) + ")", "{"]
     buffers = [(f"bin_{leaf.name}", sizes["in", leaf.name]) for leaf in graph.inputs if kinds[leaf.name] == "block"]
     buffers += [(f"bout_{leaf.name}", sizes["out", leaf.name]) for leaf in graph.outputs
@@ -230,10 +232,10 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
         arguments = ", ".join([f"in_{leaf.name}" for leaf in graph.inputs] + [f"out_{leaf.name}" for leaf in graph.outputs])
         body = []
         for c, part in enumerate(loops):
-            parts += [f"static CGALAB_NOINLINE void {function}_{c}(size_t n, size_t s, size_t m, double *restrict work, "
-                      f"{', '.join(params)})", "{", *views, "    (void) n; (void) s;",
+            parts += [f"static CGALAB_NOINLINE void {function}_{c}(size_t n, {stride}size_t s, size_t m, "
+                      f"double *restrict work, {', '.join(params)})", "{", *views, "    (void) n; (void) s;",
                       *(line[len(indent) - 4:] if line.startswith(indent) else line for line in part), "}", ""]
-            body.append(f"{indent}{function}_{c}(n, s, m, work, {arguments});")
+            body.append(f"{indent}{function}_{c}(n, {'stride, ' if rows_layout else ''}s, m, work, {arguments});")
         lines += ["    if (!n) return;", rows_of, f"    double *work = malloc(sizeof(double) * {offset} * E);",
                   "    if (!work) return;", *views[1:]]
     lines += [f"    for (size_t s = 0; s < n; s += {ENTRIES}) {{",
@@ -316,9 +318,11 @@ def simd_loops(graph: Graph, sides: list[str], stores: list[tuple[str, int]], in
 def rows(graph: Graph, name: str, uniform: set[str]) -> list[str]:
     """``NAME_rows``: ``NAME_batch`` with the multivector inputs and outputs stored blade-first.
 
-    A multivector of k blades is k rows of n coefficients (``x[k*n + i]``: a structure of arrays, the layout
+    A multivector of k blades is k rows of coefficients (``x[k*stride + i]``: a structure of arrays, the layout
     of cgalab's own multivectors), so the library passes its multivectors without transposing them; array
-    inputs and outputs are entries one after another, as in ``NAME_batch``.
+    inputs and outputs are entries one after another, as in ``NAME_batch``. ``NAME_rows(n, stride, ...)``:
+    ``stride`` is the rows' length (n for a whole batch; a part of a batch passes its first entry's addresses and
+    the whole batch's length).
     """
     return loop(graph, name, uniform, rows_layout=True)
 
