@@ -9,7 +9,7 @@ import pytest
 from robot_models import TIPS, load
 
 from cgalab import cga
-from cgalab.errors import ParameterError
+from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics import Pose, ik
 
 pin = pytest.importorskip("pinocchio")
@@ -78,3 +78,24 @@ def test_the_compiled_step_is_the_interpreted_step(robot, position_only):
     lam = np.full(n, ik.LAMBDA0)
     for a, b in zip(compiled.run(4, q, e, lam, position, rotor), interpreted.run(4, q, e, lam, position, rotor)):
         np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-10)
+
+
+@pytest.mark.parametrize("backend", ["interpreted", "c"])
+def test_forward_and_frames_write_into_an_earlier_pose(robot, backend):
+    """out=: the arrays of an earlier result are written, not new ones (issue 17's "no allocation you didn't ask
+    for"); a pose of another batch shape, or not a Pose, is refused naming the problem."""
+    chain = robot[0]
+    q = chain.random(300, np.random.default_rng(9))
+    for what in ("forward", "frames"):
+        call = getattr(chain, what)
+        earlier = call(q[::-1].copy(), backend=backend)
+        motor, matrix = earlier.coefficients, earlier.matrix
+        again = call(q, backend=backend, out=earlier)
+        assert again is earlier and again.coefficients is motor and again.matrix is matrix
+        fresh = call(q, backend=backend)
+        np.testing.assert_array_equal(again.matrix, fresh.matrix)
+        np.testing.assert_allclose(again.motor.values, fresh.motor.values, atol=1e-15)
+        with pytest.raises(BatchShapeError, match="shape"):
+            call(q[:10], backend=backend, out=earlier)
+        with pytest.raises(ParameterError, match="Pose"):
+            call(q, backend=backend, out=matrix)

@@ -214,22 +214,29 @@ class CompiledFunction:
             self._c[key] = function
         return self._c[key]
 
-    def run_entries(self, arrays: list[np.ndarray], steps: int | None = None) -> list[np.ndarray]:
+    def run_entries(self, arrays: list[np.ndarray], steps: int | None = None,
+                    out: list[np.ndarray] | None = None) -> list[np.ndarray]:
         """The fast path for a caller that has checked its inputs: ``arrays`` (one per input, in order) are
         float64, C-contiguous, with one common leading batch axis and no broadcasting; returns the outputs
         (batch + entry shape, in the order of ``graph.outputs``) of ``NAME_batch``, or of ``NAME_iterate`` run
-        ``steps`` times. The NumPy backend runs the ordinary call (or :meth:`iterate`)."""
+        ``steps`` times: written into ``out`` where given (one array per output, float64, C-contiguous, writable,
+        of that shape: :func:`check_out` checks them). The NumPy backend runs the ordinary call (or
+        :meth:`iterate`)."""
         if self.backend != "c":
             result = self(*arrays) if steps is None else self.iterate(steps, *arrays)
             leaves: list[Any] = []
             _flatten_structure(self.graph.structure, result, leaves)
+            if out is not None:
+                for into, leaf in zip(out, leaves):
+                    into[...] = leaf
+                return out
             return [np.asarray(leaf) for leaf in leaves]
         batch = arrays[0].shape[:arrays[0].ndim - len(self.graph.inputs[0].shape)]
         n = math.prod(batch)
         variant, sizes = ("batch", (n,)) if steps is None else ("iterate", (n, steps))
-        if n == 1:
+        if n == 1 and out is None:
             return self._run_single(arrays, variant, sizes, batch)
-        outputs = [np.empty(batch + leaf.shape) for leaf in self.graph.outputs]
+        outputs = [np.empty(batch + leaf.shape) for leaf in self.graph.outputs] if out is None else out
         if n:
             self._run_parts(self.c_function(frozenset(), variant), sizes[1:], n, arrays, outputs, frozenset())
         return outputs
@@ -330,6 +337,24 @@ class CompiledFunction:
             self._run_parts(function, (n,) if rows else (), n, inputs, outputs, uniform, rows)
         return [leaf.algebra.from_rows(o, leaf.blades).with_form(leaf.form) if rows and leaf.kind == "multivector"
                 else o != 0 if leaf.dtype == "b" else o for leaf, o in zip(self.graph.outputs, outputs)]
+
+
+def check_out(out: Any, shapes: list[tuple[int, ...]], what: str) -> list[np.ndarray]:
+    """``out`` as arrays a kernel can write: one float64, C-contiguous, writable array of each of ``shapes``;
+    else a :class:`~cgalab.errors.BatchShapeError` (shape) or :class:`~cgalab.errors.ParameterError` naming
+    ``what``."""
+    arrays = list(out)
+    if len(arrays) != len(shapes):
+        raise ParameterError(f"{what}: {len(shapes)} output arrays expected, got {len(arrays)}")
+    for k, (array, shape) in enumerate(zip(arrays, shapes)):
+        if not isinstance(array, np.ndarray) or array.dtype != np.float64:
+            raise ParameterError(f"{what}: output {k} must be a float64 NumPy array, got "
+                                 f"{getattr(array, 'dtype', type(array).__name__)}")
+        if array.shape != shape:
+            raise BatchShapeError(f"{what}: output {k} must have shape {shape}, got {array.shape}")
+        if not (array.flags.c_contiguous and array.flags.writeable):
+            raise ParameterError(f"{what}: output {k} must be C-contiguous and writable")
+    return arrays
 
 
 #: a sum over more items than this is taken in parts of this many items, their partial sums added in order (the

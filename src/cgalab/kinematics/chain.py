@@ -34,6 +34,7 @@ from cgalab.cga.dual_quaternions import from_matrix4
 from cgalab.cga.versors import axis_line
 from cgalab.compiler import compile as compile_
 from cgalab.compiler import dispatch
+from cgalab.compiler.compiled import check_out
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics import analytic, ik
 from cgalab.kinematics.products import (MOTOR, assemble, choose, forward_kernel, jacobian_rows, on_motor,
@@ -69,8 +70,8 @@ class Pose:
     @property
     def coefficients(self) -> np.ndarray:
         """(..., 8) the motors' coefficients on :data:`MOTOR`."""
-        if self._coefficients is None:
-            self._coefficients = coefficients(self._motor, MOTOR)
+        if self._coefficients is None:  # (C-contiguous: a kernel can write it, out=)
+            self._coefficients = np.ascontiguousarray(coefficients(self._motor, MOTOR))
         return self._coefficients
 
     @property
@@ -82,7 +83,8 @@ class Pose:
     def matrix(self) -> np.ndarray:
         """(..., 4, 4) homogeneous matrices [[R, t], [0, 1]] (:func:`pose_matrix`)."""
         if self._matrix is None:
-            self._matrix = assemble(pose_matrix(list(np.moveaxis(self.coefficients, -1, 0))), self.shape)
+            self._matrix = np.ascontiguousarray(assemble(pose_matrix(list(np.moveaxis(self.coefficients, -1, 0))),
+                                                         self.shape))
         return self._matrix
 
     @property
@@ -253,29 +255,50 @@ class Chain:
         return low + (high - low) * rng.random(shape + (self.dof,))
 
     # --- forward kinematics -------------------------------------------------------------------------------------
-    def forward(self, q: Any, backend: str = "auto") -> Pose:
+    def forward(self, q: Any, backend: str = "auto", out: Pose | None = None) -> Pose:
         """The tip's pose in the base frame for joint values ``q`` (..., dof): the product of link and joint
         motors (module docstring), with its matrix computed beside it.
 
         ``backend``: as :mod:`cgalab.compiler.dispatch`, except that ``"auto"`` compiles a kernel where a C
         compiler exists for a batch of at least 4096 configurations or at its 16th call
         (:func:`~cgalab.kinematics.products.choose`): traced once per chain and process, built in a few seconds
-        (cached on disk), one configuration then costs microseconds; before that, calls run interpreted."""
+        (cached on disk), one configuration then costs microseconds; before that, calls run interpreted.
+        ``out``: a Pose of the same batch shape (an earlier result, say) whose coefficient and matrix arrays the
+        kernel writes instead of new ones; it is returned (a :class:`~cgalab.errors.BatchShapeError` for
+        another shape)."""
         q, batch, backend = self._check(q, backend, "forward")
-        if backend == "interpreted" or not self.dof:
-            motor = on_motor(forward_kernel(self, list(np.moveaxis(q, -1, 0))), batch)
-            return Pose(motor)
-        motor, matrix = self._call(backend, "forward", q)
-        return Pose(coefficients=motor, matrix=matrix)
+        return self._posed(q, batch, backend, "forward", batch, out)
 
-    def frames(self, q: Any, backend: str = "auto") -> Pose:
-        """The poses of the link after every joint and of the tip: a Pose of batch shape (..., dof + 1)."""
+    def frames(self, q: Any, backend: str = "auto", out: Pose | None = None) -> Pose:
+        """The poses of the link after every joint and of the tip: a Pose of batch shape (..., dof + 1); ``out``
+        as :meth:`forward`."""
         q, batch, backend = self._check(q, backend, "frames")
+        return self._posed(q, batch, backend, "frames", batch + (self.dof + 1,), out)
+
+    def _posed(self, q: np.ndarray, batch: tuple[int, ...], backend: str, what: str, shape: tuple[int, ...],
+               out: Pose | None) -> Pose:
+        """The Pose of :meth:`forward` or :meth:`frames`, written into ``out`` where given."""
+        arrays = None
+        if out is not None:
+            if not isinstance(out, Pose):
+                raise ParameterError(f"out must be a Pose (an earlier result of {what}), got {type(out).__name__}")
+            arrays = check_out([out.coefficients, out.matrix], [shape + (8,), shape + (4, 4)], f"{what}(out=...)")
         if backend == "interpreted" or not self.dof:
-            motors = forward_kernel(self, list(np.moveaxis(q, -1, 0)), frames=True)
-            return Pose(CGA.from_rows(np.stack([on_motor(m, batch).values for m in motors], axis=-1), MOTOR))
-        motor, matrix = self._call(backend, "frames", q)
-        return Pose(coefficients=motor, matrix=matrix)
+            rows = list(np.moveaxis(q, -1, 0))
+            if what == "forward":
+                pose = Pose(on_motor(forward_kernel(self, rows), batch))
+            else:
+                motors = forward_kernel(self, rows, frames=True)
+                pose = Pose(CGA.from_rows(np.stack([on_motor(m, batch).values for m in motors], axis=-1), MOTOR))
+            if arrays is None:
+                return pose
+            arrays[0][...], arrays[1][...] = pose.coefficients, pose.matrix
+        else:
+            motor, matrix = self._call(backend, what, q, arrays)
+            if arrays is None:
+                return Pose(coefficients=motor, matrix=matrix)
+        out._motor = None  # (made again from the new coefficients on use)
+        return out
 
     def jacobian(self, q: Any, frame: str = "world", backend: str = "auto", link: str | None = None) -> np.ndarray:
         """The Jacobian (..., 6, dof) of the tip (or of ``link``, a name of :attr:`link_names`) for joint values
@@ -398,11 +421,12 @@ class Chain:
             raise ParameterError("q has non-finite joint values")  # a few times cheaper for one configuration
         return q, q.shape[:-1], choose(backend, self._kernels, what, q.size // max(self.dof, 1))
 
-    def _call(self, backend: str, what: Any, q: np.ndarray) -> list[np.ndarray]:
+    def _call(self, backend: str, what: Any, q: np.ndarray, out: list[np.ndarray] | None = None
+              ) -> list[np.ndarray]:
         """The outputs of the compiled kernel ``what`` (:meth:`kernel`) for checked joint values, through
         :meth:`~cgalab.compiler.compiled.CompiledFunction.run_entries` (no per-call argument handling in C: the
         fast path of single calls)."""
-        return self.kernel(what, backend).run_entries([np.ascontiguousarray(q)])
+        return self.kernel(what, backend).run_entries([np.ascontiguousarray(q)], out=out)
 
     def kernel(self, what: Any, backend: str = "c") -> Any:
         """The compiled kernel of this chain (cached on the chain: traced once per backend) for ``what``:
