@@ -45,7 +45,7 @@ import numpy as np
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.numeric import all_finite, as_float, clip, finite_entries, maximum, needs, norm, sign, where
 from cgalab.compiler import compile as compile_
-from cgalab.compiler import dispatch
+from cgalab.compiler import dispatch, lazy
 from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.algebra.multivector import unwrap
 from cgalab.cga.basis import coordinates, euclidean, euclidean_part, scalars
@@ -98,6 +98,8 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     ``CGALAB_BACKEND=interpreted`` forces the interpreted path everywhere.
     """
     backend = dispatch.check(backend)
+    if lazy.any_dask(wrist, swivel, d1, d2):
+        return _solve_lazy(wrist, swivel, d1, d2, strict, clamp, previous, backend)
     target = coordinates(wrist, "wrist")
     phi = scalars(swivel, "swivel")
     d1, d2 = scalars(d1, "d1"), scalars(d2, "d2")
@@ -131,6 +133,24 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     return ArmSolution(_full(shoulder, shape + (4,)), _full(elbow, shape + (4,)),
                        _full(result["elbow_point"], shape + (3,)), unwrap(_full(result["elbow_angle"], shape)),
                        unwrap(_full(result["valid"], shape)))
+
+
+def _solve_lazy(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool, clamp: bool, previous: Any,
+                backend: str) -> ArmSolution:
+    """:func:`solve` of dask arrays: a dask array per output, each chunk solved by :func:`solve` on a worker
+    (:func:`cgalab.compiler.lazy.map_entries`)."""
+    if strict or previous is not None:
+        raise ParameterError("strict=True and previous= need the inputs in memory (NumPy arrays), not dask arrays")
+    shoulder, elbow, elbow_point, angle, valid = lazy.map_entries(
+        _solve_chunk, [wrist, swivel, d1, d2], [1, 0, 0, 0], [((4,), "f"), ((4,), "f"), ((3,), "f"), ((), "f"),
+                                                             ((), "b")], clamp=clamp, backend=backend)
+    return ArmSolution(shoulder, elbow, elbow_point, angle, valid)
+
+
+def _solve_chunk(wrist: np.ndarray, swivel: np.ndarray, d1: np.ndarray, d2: np.ndarray, clamp: bool,
+                 backend: str) -> list[np.ndarray]:
+    arm = solve(wrist, swivel, d1, d2, clamp=clamp, backend=backend)
+    return [arm.shoulder, arm.elbow, arm.elbow_point, arm.elbow_angle, arm.valid]
 
 
 def _full(value: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:

@@ -22,7 +22,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -33,7 +33,7 @@ from cgalab.cga.basis import coefficients
 from cgalab.cga.dual_quaternions import from_matrix4
 from cgalab.cga.versors import axis_line
 from cgalab.compiler import compile as compile_
-from cgalab.compiler import dispatch
+from cgalab.compiler import dispatch, lazy
 from cgalab.compiler.compiled import check_out
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics import analytic, ik
@@ -266,14 +266,37 @@ class Chain:
         ``out``: a Pose of the same batch shape (an earlier result, say) whose coefficient and matrix arrays the
         kernel writes instead of new ones; it is returned (a :class:`~cgalab.errors.BatchShapeError` for
         another shape)."""
+        if lazy.is_dask(q):
+            return self._lazy_pose(q, backend, "forward", out)
         q, batch, backend = self._check(q, backend, "forward")
         return self._posed(q, batch, backend, "forward", batch, out)
 
     def frames(self, q: Any, backend: str = "auto", out: Pose | None = None) -> Pose:
         """The poses of the link after every joint and of the tip: a Pose of batch shape (..., dof + 1); ``out``
         as :meth:`forward`."""
+        if lazy.is_dask(q):
+            return self._lazy_pose(q, backend, "frames", out)
         q, batch, backend = self._check(q, backend, "frames")
         return self._posed(q, batch, backend, "frames", batch + (self.dof + 1,), out)
+
+    def _lazy_pose(self, q: Any, backend: str, what: str, out: Pose | None) -> Pose:
+        """:meth:`forward` or :meth:`frames` of a dask array: dask arrays of the coefficients and matrices, each
+        chunk computed by the same method on a worker (:func:`cgalab.compiler.lazy.map_entries`; the chain
+        travels pickled, without its kernels)."""
+        if out is not None:
+            raise ParameterError("out= needs joint values in memory (a NumPy array), not a dask array")
+        if q.ndim == 0 or q.shape[-1] != self.dof:
+            raise BatchShapeError(f"q must have shape (..., {self.dof}) for the {self.dof} joints of "
+                                  f"{self.name!r}, got {q.shape}")
+        extra = () if what == "forward" else (self.dof + 1,)
+        motor, matrix = lazy.map_entries(_pose_chunk, [q], [1], [(extra + (8,), "f"), (extra + (4, 4), "f")],
+                                         chain=self, what=what, backend=backend)
+        return Pose(coefficients=motor, matrix=matrix)
+
+    def __reduce__(self) -> Any:
+        """Pickled (for a Dask worker, say) without its kernels: a chain's compiled functions stay in their process."""
+        names = [f.name for f in fields(self) if f.name != "_kernels"]
+        return (_chain_of, (type(self), {name: getattr(self, name) for name in names}))
 
     def _posed(self, q: np.ndarray, batch: tuple[int, ...], backend: str, what: str, shape: tuple[int, ...],
                out: Pose | None) -> Pose:
@@ -450,6 +473,15 @@ class Chain:
         if found is None:
             found = self._kernels[key] = compile_(fn, inputs=inputs, backend=backend, name=name, carry=carry)
         return found
+
+
+def _chain_of(kind: type, values: dict[str, Any]) -> Chain:
+    return kind(**values)
+
+
+def _pose_chunk(q: np.ndarray, chain: Chain, what: str, backend: str) -> list[np.ndarray]:
+    pose = getattr(chain, what)(q, backend=backend)
+    return [pose.coefficients, pose.matrix]
 
 
 def _dh_link(a: float, alpha: float, d: float, theta: float, modified: bool) -> np.ndarray:

@@ -1,0 +1,72 @@
+"""dask arrays through the batched functions (compiler/lazy.py): lazy results chunk by chunk, equal to the
+in-memory results to the last bit, on dask's local scheduler and on a LocalCluster of two worker processes
+(each compiles the kernels it needs itself: no shared state but the disk cache)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robot_models import ROBOTS
+
+from cgalab.errors import ParameterError
+from cgalab.kinematics import Chain, arm7
+
+da = pytest.importorskip("dask.array")
+distributed = pytest.importorskip("distributed")
+pytest.importorskip("yourdfpy")
+
+RNG = np.random.default_rng(23)
+
+
+@pytest.fixture(scope="module")
+def client():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as connected:
+        yield connected
+
+
+def arm_inputs(n=5000):
+    wrist = RNG.normal(size=(n, 3)) * 0.45
+    return wrist, RNG.uniform(0, 2 * np.pi, n)
+
+
+def same(lazy_value, value):
+    assert np.array_equal(lazy_value.compute() if hasattr(lazy_value, "compute") else lazy_value, value,
+                          equal_nan=True)
+
+
+def test_arm7_solve_of_dask_arrays_is_lazy_and_bit_equal():
+    wrist, phi = arm_inputs()
+    lazy = arm7.solve(da.from_array(wrist, chunks=(1200, 3)), da.from_array(phi, chunks=1200), 0.5, 0.45)
+    assert all(hasattr(v, "dask") for v in (lazy.shoulder, lazy.elbow, lazy.elbow_point, lazy.valid))
+    expected = arm7.solve(wrist, phi, 0.5, 0.45)
+    for name in ("shoulder", "elbow", "elbow_point", "elbow_angle", "valid"):
+        same(getattr(lazy, name), getattr(expected, name))
+    with pytest.raises(ParameterError, match="in memory"):
+        arm7.solve(da.from_array(wrist, chunks=1000), phi, 0.5, 0.45, strict=True)
+
+
+def test_on_two_worker_processes_the_results_are_the_in_memory_ones(client):
+    wrist, phi = arm_inputs()
+    lazy = arm7.solve(da.from_array(wrist, chunks=(1000, 3)), da.from_array(phi, chunks=1000), 0.5, 0.45)
+    shoulder, valid = client.compute([lazy.shoulder, lazy.valid], sync=True)
+    expected = arm7.solve(wrist, phi, 0.5, 0.45)
+    assert np.array_equal(shoulder, expected.shoulder, equal_nan=True) and np.array_equal(valid, expected.valid)
+    panda = Chain.from_urdf(ROBOTS / "panda.urdf")  # the chain travels pickled, without its compiled kernels
+    q = panda.random(3000, RNG)
+    pose = panda.forward(da.from_array(q, chunks=(700, 7)))
+    matrix, motor = client.compute([pose.matrix, pose.coefficients], sync=True)
+    here = panda.forward(q)
+    assert np.array_equal(matrix, here.matrix) and np.array_equal(motor, here.coefficients)
+    workers = client.run(lambda: __import__("os").getpid())
+    assert len(set(workers.values())) == 2
+
+
+def test_chain_frames_of_a_dask_array_and_bad_requests():
+    panda = Chain.from_urdf(ROBOTS / "panda.urdf")
+    q = panda.random(500, RNG)
+    frames = panda.frames(da.from_array(q, chunks=(200, 7)), backend="interpreted")
+    same(frames.matrix, panda.frames(q, backend="interpreted").matrix)
+    with pytest.raises(ParameterError, match="in memory"):
+        panda.forward(da.from_array(q, chunks=100), out=panda.forward(q))
