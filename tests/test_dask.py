@@ -70,3 +70,28 @@ def test_chain_frames_of_a_dask_array_and_bad_requests():
     same(frames.matrix, panda.frames(q, backend="interpreted").matrix)
     with pytest.raises(ParameterError, match="in memory"):
         panda.forward(da.from_array(q, chunks=100), out=panda.forward(q))
+
+
+def noisy_sphere(n=120_000):
+    points = RNG.normal(size=(n, 3))
+    points = points / np.linalg.norm(points, axis=1, keepdims=True) * 2.5 + [1.0, -2.0, 0.5]
+    return points + RNG.normal(scale=1e-3, size=points.shape)
+
+
+@pytest.mark.parametrize("fit_name", ["sphere", "sphere_or_plane"])
+def test_fits_of_dask_points_sum_the_chunks_accumulators(fit_name, client):
+    """The moment matrices of the chunks summed as a tree (on the cluster's two workers), then one solve: the
+    in-memory fit to 1e-12 relative."""
+    from cgalab import fit
+
+    points = noisy_sphere()
+    fitter = getattr(fit, fit_name)
+    expected = fitter(points)
+    found = fitter(da.from_array(points, chunks=(25_000, 3)))  # (the client is the default scheduler here)
+    assert found.kind == expected.kind == "sphere"
+    np.testing.assert_allclose(found.center, expected.center, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(found.radius, expected.radius, rtol=1e-12)
+    with pytest.raises(ParameterError, match="without weights"):
+        fitter(da.from_array(points, chunks=25_000), weights=np.ones(len(points)))
+    with pytest.raises(ParameterError, match="geometric"):
+        fitter(da.from_array(points, chunks=25_000), method="geometric")

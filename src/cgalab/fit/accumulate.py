@@ -29,7 +29,7 @@ from cgalab.algebra import Algebra
 from cgalab.algebra.numeric import as_float
 from cgalab.cga import point
 from cgalab.cga.basis import VECTOR, coefficients
-from cgalab.compiler import dispatch
+from cgalab.compiler import dispatch, lazy
 from cgalab.errors import BatchShapeError, DegenerateError, ParameterError, batch_entries
 
 #: the points whose mean is the first origin (a strided sample)
@@ -172,7 +172,7 @@ def accumulate(x: np.ndarray, w: np.ndarray | None, origin: np.ndarray, scale: A
     return b if np.ndim(scale) == 0 and scale == 1.0 else _dilate(b, scale)
 
 
-def local_accumulator(x: np.ndarray, w: np.ndarray | None, backend: str = "auto"
+def local_accumulator(x: Any, w: np.ndarray | None, backend: str = "auto"
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """B of the points in a local frame, the frame's origin (..., 3) and scale (...): x_local = (x - origin) / scale.
 
@@ -181,14 +181,19 @@ def local_accumulator(x: np.ndarray, w: np.ndarray | None, backend: str = "auto"
     the scale. Where the centroid is further than sigma / 2 from the origin (outliers in the sample), a second
     pass accumulates about the centroid. Non-finite points raise a :class:`CGAError` (B is finite exactly when
     they are) and coincident points a :class:`DegenerateError`.
+
+    ``x`` may be a dask array of points (N, 3), chunked along N (no weights): each pass is then a tree sum of
+    the chunks' accumulators (exact in the sense that B is a sum: each chunk's B as above, added), computed on
+    the dask scheduler; the sample is read first.
     """
+    source = _DaskPoints(x, backend) if lazy.is_dask(x) else _Points(x, w, backend)
     step = max(1, x.shape[-2] // FRAME_SAMPLE)
-    origin = np.mean(x[..., ::step, :][..., :FRAME_SAMPLE, :], axis=-2)
+    origin = np.mean(source.sample(step), axis=-2)
     for attempt in range(2):
-        b = accumulate(x, w, origin, 1.0, backend)
+        b = source.accumulate(origin, 1.0)
         if not np.all(np.isfinite(b)):
-            check_finite_points(x)  # raises for NaN or infinity; else the sums overflowed, about the wrong origin
-            return _in_exact_frame(x, w, backend)
+            source.check_finite()  # raises for NaN or infinity; else the sums overflowed, about the wrong origin
+            return source.exact_frame()
         total = b[..., 3, 3]  # sum w (P . einf)^2 = sum w
         shift = -b[..., :3, 3] / total[..., None]  # sum w (x - origin) / sum w
         variance = 2 * b[..., 3, 4] / total - np.sum(shift * shift, axis=-1)  # sum w |x - origin|^2 / sum w - ...
@@ -197,14 +202,64 @@ def local_accumulator(x: np.ndarray, w: np.ndarray | None, backend: str = "auto"
             break
         origin = origin + shift
     if not np.all(spread > _COINCIDENT * np.linalg.norm(origin + shift, axis=-1)):
-        return _in_exact_frame(x, w, backend)  # (nearly) coincident points: decide exactly, raising if they coincide
+        return source.exact_frame()  # (nearly) coincident points: decide exactly, raising if they coincide
     return _dilate(b, 1.0 / spread), origin, spread
 
 
-def _in_exact_frame(x: np.ndarray, w: np.ndarray | None, backend: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """B about the exact centroid, scaled by the exact RMS radius (:func:`frame`), with that frame."""
-    origin, spread = frame(x, w)
-    return accumulate(x, w, origin, 1.0 / spread, backend), origin, spread
+class _Points:
+    """Points in memory as :func:`local_accumulator` reads them."""
+
+    def __init__(self, x: np.ndarray, w: np.ndarray | None, backend: str):
+        self.x, self.w, self.backend = x, w, backend
+
+    def sample(self, step: int) -> np.ndarray:
+        return self.x[..., ::step, :][..., :FRAME_SAMPLE, :]
+
+    def accumulate(self, origin: np.ndarray, scale: Any) -> np.ndarray:
+        return accumulate(self.x, self.w, origin, scale, self.backend)
+
+    def check_finite(self) -> None:
+        check_finite_points(self.x)
+
+    def exact_frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """B about the exact centroid, scaled by the exact RMS radius (:func:`frame`), with that frame."""
+        origin, spread = frame(self.x, self.w)
+        return self.accumulate(origin, 1.0 / spread), origin, spread
+
+
+class _DaskPoints(_Points):
+    """A dask array of points (N, 3) chunked along N: each pass a tree sum of the chunks' accumulators."""
+
+    def __init__(self, x: Any, backend: str):
+        if x.ndim != 2 or x.shape[-1] != 3:
+            raise BatchShapeError(f"a dask array of points has shape (N, 3), got {x.shape}")
+        super().__init__(x.rechunk({1: 3}), None, backend)
+
+    def sample(self, step: int) -> np.ndarray:
+        return np.asarray(self.x[::step][:FRAME_SAMPLE].compute(), dtype=float)
+
+    def accumulate(self, origin: np.ndarray, scale: Any) -> np.ndarray:
+        parts = self.x.map_blocks(_chunk_accumulator, origin, float(scale), self.backend, dtype=float,
+                                  chunks=((1,) * self.x.numblocks[0], (5,), (5,)), new_axis=2)
+        return np.asarray(parts.sum(axis=0).compute())
+
+    def check_finite(self) -> None:
+        import dask.array as da
+
+        if not bool(da.isfinite(self.x).all().compute()):
+            raise ParameterError("points contain non-finite values (NaN or infinity)")
+
+    def exact_frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        origin = np.asarray(self.x.mean(axis=0).compute())
+        spread = float(np.sqrt((((self.x - origin) ** 2).sum(axis=1)).mean().compute()))
+        if spread == 0:
+            raise DegenerateError("the points coincide: they determine no sphere, plane or circle")
+        return self.accumulate(origin, 1.0 / spread), origin, np.asarray(spread)
+
+
+def _chunk_accumulator(x: np.ndarray, origin: np.ndarray, scale: float, backend: str) -> np.ndarray:
+    """One chunk's B (1, 5, 5) (what a dask task of :class:`_DaskPoints` returns)."""
+    return accumulate(np.asarray(x, dtype=float), None, origin, scale, backend)[None]
 
 
 def original_accumulator(b: np.ndarray, origin: np.ndarray, scale: Any) -> np.ndarray:

@@ -7,7 +7,8 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA
-from cgalab.errors import DegenerateError, ParameterError
+from cgalab.compiler import lazy
+from cgalab.errors import BatchShapeError, DegenerateError, ParameterError
 from cgalab.fit import solvers
 from cgalab.fit.accumulate import (
     accumulator,
@@ -172,7 +173,7 @@ def sphere(points: Any, method: str = "pratt", weights: Any = None, backend: str
     >>> fit.kind, (np.round(fit.center, 12) + 0.0).tolist(), round(fit.radius, 12)
     ('sphere', [0.0, 0.0, 0.0], 1.0)
     """
-    x, w = check_points(points, weights, minimum=4, check_finite=False)
+    x, w = _points(points, weights, 4, method)
     return _result(x, w, fit_vector(x, w, method, "sphere", backend=backend), method)
 
 
@@ -184,8 +185,23 @@ def sphere_or_plane(points: Any, method: str = "pratt", weights: Any = None, bac
     solver would pick any sphere through their circle); collinear or coincident points raise
     :class:`~cgalab.errors.DegenerateError`.
     """
-    x, w = check_points(points, weights, minimum=3 if method != "thesis-linear" else 4, check_finite=False)
+    x, w = _points(points, weights, 3 if method != "thesis-linear" else 4, method)
     return _result(x, w, fit_vector(x, w, method, "sphere_or_plane", backend=backend), method)
+
+
+def _points(points: Any, weights: Any, minimum: int, method: str) -> tuple[Any, Any]:
+    """The checked points and weights of a fit; a dask array of points (N, 3) passes as it is, to be summed chunk
+    by chunk (:func:`~cgalab.fit.accumulate.local_accumulator`), without weights and for the algebraic methods."""
+    if not lazy.is_dask(points):
+        return check_points(points, weights, minimum=minimum, check_finite=False)
+    if weights is not None or method == "geometric":
+        raise ParameterError("a dask array of points is fitted without weights, by an algebraic method (not "
+                             "'geometric', which needs the points in memory)")
+    if points.ndim != 2 or points.shape[-1] != 3:
+        raise BatchShapeError(f"a dask array of points has shape (N, 3), got {points.shape}")
+    if points.shape[0] < minimum:
+        raise ParameterError(f"at least {minimum} points are needed, got {points.shape[0]}")
+    return points.astype(float), None
 
 
 def best_plane(points: Any, weights: Any = None, backend: str = "auto") -> FitResult:
