@@ -95,3 +95,21 @@ def test_fits_of_dask_points_sum_the_chunks_accumulators(fit_name, client):
         fitter(da.from_array(points, chunks=25_000), weights=np.ones(len(points)))
     with pytest.raises(ParameterError, match="geometric"):
         fitter(da.from_array(points, chunks=25_000), method="geometric")
+
+
+def test_jacobians_and_every_analytic_branch_of_dask_arrays():
+    puma = Chain.from_urdf(ROBOTS / "puma560.urdf")
+    q = puma.random(2000, RNG)
+    lazy_q = da.from_array(q, chunks=(600, 6))
+    same(puma.jacobian(lazy_q, frame="local", backend="interpreted"), puma.jacobian(q, frame="local",
+                                                                                   backend="interpreted"))
+    targets = puma.forward(q, backend="interpreted").matrix
+    found = puma.solve_all(da.from_array(targets, chunks=(600, 4, 4)), backend="interpreted")
+    expected = puma.solve_all(targets, backend="interpreted")
+    for name in ("q", "reachable", "valid"):
+        same(getattr(found, name), getattr(expected, name))
+    iiwa = Chain.from_urdf(ROBOTS / "iiwa14.urdf")
+    q = iiwa.random(1000, RNG)
+    phi = iiwa.swivel(q)
+    found = iiwa.solve_all(da.from_array(iiwa.forward(q).matrix, chunks=(300, 4, 4)), da.from_array(phi, chunks=300))
+    same(found.q, iiwa.solve_all(iiwa.forward(q).matrix, phi).q)

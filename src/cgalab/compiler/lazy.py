@@ -47,8 +47,7 @@ def map_entries(fn: Callable[..., Sequence[np.ndarray]], arrays: Sequence[Any], 
     import dask.array as da
 
     batch = np.broadcast_shapes(*(np.shape(a)[:np.ndim(a) - e] for a, e in zip(arrays, entry_ndims)))
-    lead = next(a for a in arrays if is_dask(a))
-    lead_entry = entry_ndims[list(arrays).index(lead)]
+    lead, lead_entry = next((a, e) for a, e in zip(arrays, entry_ndims) if is_dask(a))
     chunks = tuple(lead.chunks[:lead.ndim - lead_entry])
     if len(chunks) < len(batch):  # (the dask array broadcasts along leading axes it lacks: one chunk each)
         chunks = tuple((n,) for n in batch[:len(batch) - len(chunks)]) + chunks

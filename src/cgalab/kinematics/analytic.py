@@ -71,6 +71,7 @@ from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.multivector import unwrap
 from cgalab.algebra.numeric import as_float, clip, finite_entries, isfinite, where
 from cgalab.cga.quaternions import quaternion, shepperd
+from cgalab.compiler import lazy
 from cgalab.errors import BatchShapeError, ParameterError, batch_entries
 from cgalab.kinematics import arm7
 from cgalab.kinematics.families import Geometry, describe, geometry
@@ -131,6 +132,8 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
     (the kernel takes them as inputs: no new trace)."""
     shape = solvable(chain)
     matrix = target_matrix(target)
+    if lazy.any_dask(matrix, swivel):
+        return _solve_all_lazy(chain, shape, matrix, swivel, backend, limits)
     batch = matrix.shape[:-2]
     n = math.prod(batch)
     inputs = [matrix.reshape((n, 4, 4))]
@@ -169,6 +172,30 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
                              "1e-6)" + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch)))
     return AnalyticIK(q.reshape(batch + q.shape[1:]), reachable.reshape(batch + (8,)) != 0,
                       valid.reshape(batch + (8,)) != 0, phi, shape.family)
+
+
+def _solve_all_lazy(chain: Chain, shape: Geometry, matrix: Any, swivel: Any, backend: str, limits: Any
+                    ) -> AnalyticIK:
+    """:func:`solve_all` of dask arrays: dask arrays of every output, each chunk solved by :func:`solve_all` on a
+    worker (:func:`cgalab.compiler.lazy.map_entries`; the chain travels pickled, without its kernels)."""
+    if matrix.ndim < 2 or matrix.shape[-2:] != (4, 4):
+        raise BatchShapeError(f"a target matrix has shape (..., 4, 4), got {matrix.shape}")
+    if shape.family != "srs" and swivel is not None:
+        raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
+    arrays, ndims = [matrix], [2]
+    if shape.family == "srs":
+        arrays.append(0.0 if swivel is None else swivel)
+        ndims.append(0)
+    q, reachable, valid = lazy.map_entries(_solve_all_chunk, arrays, ndims,
+                                           [((8, chain.dof), "f"), ((8,), "b"), ((8,), "b")], chain=chain,
+                                           backend=backend, limits=limits)
+    return AnalyticIK(q, reachable, valid, swivel if shape.family == "srs" else None, shape.family)
+
+
+def _solve_all_chunk(matrix: np.ndarray, swivel: np.ndarray | None = None, *, chain: Chain, backend: str,
+                     limits: Any) -> list[np.ndarray]:
+    found = solve_all(chain, matrix, swivel, backend, limits)
+    return [found.q, found.reachable, found.valid]
 
 
 def _limit_rows(chain: Chain) -> tuple[np.ndarray, np.ndarray]:

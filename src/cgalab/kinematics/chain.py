@@ -285,13 +285,17 @@ class Chain:
         travels pickled, without its kernels)."""
         if out is not None:
             raise ParameterError("out= needs joint values in memory (a NumPy array), not a dask array")
-        if q.ndim == 0 or q.shape[-1] != self.dof:
-            raise BatchShapeError(f"q must have shape (..., {self.dof}) for the {self.dof} joints of "
-                                  f"{self.name!r}, got {q.shape}")
+        self._check_lazy(q)
         extra = () if what == "forward" else (self.dof + 1,)
         motor, matrix = lazy.map_entries(_pose_chunk, [q], [1], [(extra + (8,), "f"), (extra + (4, 4), "f")],
                                          chain=self, what=what, backend=backend)
         return Pose(coefficients=motor, matrix=matrix)
+
+    def _check_lazy(self, q: Any) -> None:
+        """The shape of a dask array of joint values (its numbers are checked chunk by chunk, on the workers)."""
+        if q.ndim == 0 or q.shape[-1] != self.dof:
+            raise BatchShapeError(f"q must have shape (..., {self.dof}) for the {self.dof} joints of "
+                                  f"{self.name!r}, got {q.shape}")
 
     def __reduce__(self) -> Any:
         """Pickled (for a Dask worker, say) without its kernels: a chain's compiled functions stay in their process."""
@@ -347,6 +351,10 @@ class Chain:
         if frame not in FRAMES:
             raise ParameterError(f"frame must be one of {FRAMES}, got {frame!r}")
         at = self.dof if link is None else self.link_index(link)
+        if lazy.is_dask(q):
+            self._check_lazy(q)
+            return lazy.map_entries(_jacobian_chunk, [q], [1], [((6, self.dof), "f")], chain=self, frame=frame,
+                                    link=link, backend=backend)[0]
         q, batch, backend = self._check(q, backend, ("jacobian", frame, at))
         if not self.dof:
             return np.zeros(batch + (6, 0))
@@ -477,6 +485,10 @@ class Chain:
 
 def _chain_of(kind: type, values: dict[str, Any]) -> Chain:
     return kind(**values)
+
+
+def _jacobian_chunk(q: np.ndarray, chain: Chain, frame: str, link: str | None, backend: str) -> list[np.ndarray]:
+    return [chain.jacobian(q, frame=frame, backend=backend, link=link)]
 
 
 def _pose_chunk(q: np.ndarray, chain: Chain, what: str, backend: str) -> list[np.ndarray]:
