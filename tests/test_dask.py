@@ -113,3 +113,25 @@ def test_jacobians_and_every_analytic_branch_of_dask_arrays():
     phi = iiwa.swivel(q)
     found = iiwa.solve_all(da.from_array(iiwa.forward(q).matrix, chunks=(300, 4, 4)), da.from_array(phi, chunks=300))
     same(found.q, iiwa.solve_all(iiwa.forward(q).matrix, phi).q)
+
+
+def test_a_worker_killed_mid_computation_is_retried_and_the_result_is_right(client):
+    """One of the two worker processes exits while the tasks run; its nanny starts another, which loads the
+    kernels from its disk cache, and Dask runs the lost tasks again."""
+    import os
+    import signal
+    import time
+
+    wrist, phi = arm_inputs(60_000)
+    lazy = arm7.solve(da.from_array(wrist, chunks=(500, 3)), da.from_array(phi, chunks=500), 0.5, 0.45)
+    future = client.compute(lazy.shoulder)
+    victim = sorted(client.scheduler_info()["workers"])[0]
+    pid = client.run(os.getpid, workers=[victim])[victim]
+    deadline = time.monotonic() + 30
+    while not client.processing()[victim] and time.monotonic() < deadline:  # until it holds tasks
+        time.sleep(0.005)
+    os.kill(pid, signal.SIGKILL)  # (the worker processes run on this machine)
+    result = future.result(timeout=120)
+    assert np.array_equal(result, arm7.solve(wrist, phi, 0.5, 0.45).shoulder, equal_nan=True)
+    client.wait_for_workers(2, timeout=60)
+    assert victim not in client.scheduler_info()["workers"]  # it was replaced by a new worker
