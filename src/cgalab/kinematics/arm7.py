@@ -121,6 +121,11 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     if backend == "interpreted":
         with np.errstate(all="ignore"):
             result = solve_kernel(target, phi, d1, d2, clamp)
+    elif shape == () and _compiled(clamp, backend).backend == "c":  # one target: the runner's one-entry path
+        kernel = _compiled(clamp, backend)  # (no broadcasting to set up)
+        outputs = kernel.run_entries([target.reshape(1, 3), phi.reshape(1), d1.reshape(1), d2.reshape(1)])
+        result = {leaf.name: value[0] for leaf, value in zip(kernel.graph.outputs, outputs)}
+        result["valid"] = result["valid"] != 0
     else:
         result = _compiled(clamp, backend)(target, phi, d1, d2)
     if strict and not np.all(result["valid"]):

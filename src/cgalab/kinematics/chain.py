@@ -463,6 +463,9 @@ class Chain:
         """The compiled kernel of this chain (cached on the chain: traced once per backend) for ``what``:
         ``"forward"`` (outputs ``motor`` (8,) and ``matrix`` (4, 4)), ``"frames"`` (the same per link, (dof + 1,
         ...)) or ``("jacobian", frame, link index)`` (output ``jacobian`` (6, dof))."""
+        found = self._kernels.get((backend, what))
+        if found is not None:  # (the one-configuration calls come here first: no tracing set-up to make)
+            return found
         if what == "forward":
             fn, name = functools.partial(_traced_forward, self, frames=False), "chain_forward"
         elif what == "frames":
