@@ -251,3 +251,25 @@ def test_the_hand_orientation_is_a_non_zero_quaternion():
     with pytest.raises(ParameterError, match="^q .*complex"):
         arm7.euler_zyx(hand * 1j)
     assert np.isnan(arm7.euler_zyx([[np.nan] * 4, [0, 0, 0, 0]])).all()  # unsolved entries stay NaN
+
+
+@pytest.mark.parametrize("backend", ["c", "numpy"])
+def test_solve_writes_into_the_last_solution(backend):
+    """out=: the last frame's ArmSolution is written in place (issue 17), previous= may be the same object."""
+    rng = np.random.default_rng(31)
+    wrist, phi = rng.normal(size=(500, 3)) * 0.4, rng.uniform(0, 6, 500)
+    last = arm7.solve(wrist[::-1].copy(), phi, 0.5, 0.45, backend=backend)
+    arrays = (last.shoulder, last.elbow, last.elbow_point, last.elbow_angle, last.valid)
+    _ = last.shoulder_versor
+    again = arm7.solve(wrist, phi, 0.5, 0.45, backend=backend, out=last, previous=last)
+    fresh = arm7.solve(wrist, phi, 0.5, 0.45, backend=backend, previous=arm7.solve(wrist[::-1].copy(), phi, 0.5,
+                                                                                     0.45, backend=backend))
+    assert again is last and all(a is b for a, b in zip(arrays, (again.shoulder, again.elbow, again.elbow_point,
+                                                                   again.elbow_angle, again.valid)))
+    for name in ("shoulder", "elbow", "elbow_point", "elbow_angle", "valid"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(fresh, name))
+    np.testing.assert_allclose(again.shoulder_versor.values[0], again.shoulder[:, 0])  # versors made again
+    with pytest.raises(ParameterError, match="ArmSolution"):
+        arm7.solve(wrist, phi, 0.5, 0.45, backend=backend, out=last.shoulder)
+    with pytest.raises(CGAError):
+        arm7.solve(wrist[:10], phi[:10], 0.5, 0.45, backend=backend, out=last)

@@ -316,10 +316,36 @@ class CompiledFunction:
         return _restructure(self.graph.structure, [_output_value(leaf, value)
                                                    for leaf, value in zip(self.graph.outputs, leaves)])
 
+    def call_into(self, out: Mapping[str, np.ndarray], *args: Any, **kwargs: Any) -> None:
+        """The C call with its outputs written into ``out`` (output name -> array of the batch + entry shape:
+        float64, C-contiguous and writable for a number output, bool for a boolean one), not into new arrays.
+        Array outputs only (a multivector output is refused), C backend only."""
+        if self.backend != "c" or emit_c.has_rows(self.graph) or self.reduce:
+            raise ParameterError(f"{self.name}: call_into writes the array outputs of a C batch kernel")
+        arrays = self._arguments(args, kwargs)
+        batches = [a.shape[:a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
+        try:
+            batch = np.broadcast_shapes(*batches)
+        except ValueError:
+            raise BatchShapeError(f"{self.name}: input batch shapes {batches} do not broadcast") from None
+        missing = [leaf.name for leaf in self.graph.outputs if leaf.name not in out]
+        if missing:
+            raise ParameterError(f"{self.name}: out lacks the outputs {missing}")
+        for leaf in self.graph.outputs:
+            array = out[leaf.name]
+            if leaf.dtype == "b":
+                if not isinstance(array, np.ndarray) or array.dtype != bool or array.shape != batch + leaf.shape:
+                    raise BatchShapeError(f"{self.name}: output {leaf.name!r} must be a bool array of shape "
+                                          f"{batch + leaf.shape}")
+            else:
+                check_out([array], [batch + leaf.shape], f"{self.name}: output {leaf.name!r}")
+        self._run_c(arrays, batches, batch, out)
+
     def _run_c(self, arrays: list[np.ndarray], batches: list[tuple[int, ...]],
-               batch: tuple[int, ...]) -> list[Any]:
+               batch: tuple[int, ...], out: Mapping[str, np.ndarray] | None = None) -> list[Any]:
         """Run ``NAME_rows`` where there are multivectors (their coefficient rows pass as they are), else
-        ``NAME_batch``."""
+        ``NAME_batch``; into the arrays of ``out`` where given (:meth:`call_into`: a boolean output through a
+        float buffer)."""
         uniform = frozenset(leaf.name for leaf, b in zip(self.graph.inputs, batches) if b == () and batch != ())
         rows = emit_c.has_rows(self.graph)
         function = self.c_function(uniform, "rows" if rows else "batch")
@@ -330,11 +356,17 @@ class CompiledFunction:
             if rows and leaf.kind == "multivector" and leaf.name not in uniform:
                 array = np.moveaxis(array, -1, 0)  # back to the rows a MultiVector stores: no copy for those
             inputs.append(np.ascontiguousarray(array, dtype=float))
-        outputs = [np.empty(leaf.shape + batch if rows and leaf.kind == "multivector" else batch + leaf.shape)
+        outputs = [out[leaf.name] if out is not None and leaf.dtype != "b" else
+                   np.empty(leaf.shape + batch if rows and leaf.kind == "multivector" else batch + leaf.shape)
                    for leaf in self.graph.outputs]
         n = int(np.prod(batch, dtype=np.int64)) if batch else 1
         if n:
             self._run_parts(function, (n,) if rows else (), n, inputs, outputs, uniform, rows)
+        if out is not None:
+            for leaf, o in zip(self.graph.outputs, outputs):
+                if leaf.dtype == "b":
+                    np.not_equal(o, 0, out=out[leaf.name])
+            return [out[leaf.name] for leaf in self.graph.outputs]
         return [leaf.algebra.from_rows(o, leaf.blades).with_form(leaf.form) if rows and leaf.kind == "multivector"
                 else o != 0 if leaf.dtype == "b" else o for leaf, o in zip(self.graph.outputs, outputs)]
 

@@ -81,7 +81,8 @@ BACKENDS = dispatch.BACKENDS
 
 
 def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp: bool = False,
-          previous: ArmSolution | None = None, backend: str = "auto") -> ArmSolution:
+          previous: ArmSolution | None = None, backend: str = "auto", out: ArmSolution | None = None
+          ) -> ArmSolution:
     """Shoulder and elbow quaternions that put the wrist at ``wrist`` (..., 3) with swivel angle ``swivel``.
 
     Out of reach (|wrist| > d1 + d2 or < |d1 - d2|): with ``strict=True`` a :class:`CGAError` giving the
@@ -96,6 +97,9 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     same code compiled by :func:`cgalab.compile` (traced once per process, the C build cached on disk);
     ``"auto"`` (the default) is ``"c"`` where a C compiler exists, else ``"numpy"``. The environment variable
     ``CGALAB_BACKEND=interpreted`` forces the interpreted path everywhere.
+
+    ``out``: an ArmSolution of the same batch shape (the last frame's, say, which may also be ``previous``)
+    whose arrays the compiled kernel writes instead of new ones; it is returned. A batch of one entry or more.
     """
     backend = dispatch.check(backend)
     if lazy.any_dask(wrist, swivel, d1, d2):
@@ -121,6 +125,8 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     if backend == "interpreted":
         with np.errstate(all="ignore"):
             result = solve_kernel(target, phi, d1, d2, clamp)
+    elif out is not None:
+        return _solve_into(out, target, phi, d1, d2, shape, strict, clamp, previous, backend)
     elif shape == () and _compiled(clamp, backend).backend == "c":  # one target: the runner's one-entry path
         kernel = _compiled(clamp, backend)  # (no broadcasting to set up)
         outputs = kernel.run_entries([target.reshape(1, 3), phi.reshape(1), d1.reshape(1), d2.reshape(1)])
@@ -138,6 +144,40 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     return ArmSolution(_full(shoulder, shape + (4,)), _full(elbow, shape + (4,)),
                        _full(result["elbow_point"], shape + (3,)), unwrap(_full(result["elbow_angle"], shape)),
                        unwrap(_full(result["valid"], shape)))
+
+
+def _solve_into(out: ArmSolution, target: np.ndarray, phi: np.ndarray, d1: np.ndarray, d2: np.ndarray,
+                shape: tuple[int, ...], strict: bool, clamp: bool, previous: ArmSolution | None,
+                backend: str) -> ArmSolution:
+    """:func:`solve` written into ``out``'s arrays (the C kernel's :meth:`call_into`; the NumPy backend solves
+    and copies)."""
+    if not isinstance(out, ArmSolution) or not shape:
+        raise ParameterError("out must be an ArmSolution of the batch (one entry or more), e.g. the last result")
+    arrays = {"shoulder": out.shoulder, "elbow": out.elbow, "elbow_point": out.elbow_point,
+              "elbow_angle": out.elbow_angle, "valid": out.valid}
+    signs = None
+    if previous is not None:  # (read before out, which may be previous, is overwritten)
+        signs = (np.asarray(previous.shoulder).copy(), np.asarray(previous.elbow).copy())
+    for name, entry in (("shoulder", (4,)), ("elbow", (4,)), ("elbow_point", (3,)), ("elbow_angle", ()),
+                        ("valid", ())):
+        if np.shape(arrays[name]) != shape + entry:
+            raise BatchShapeError(f"out.{name} has shape {np.shape(arrays[name])}, not the batch's {shape + entry}")
+    kernel = _compiled(clamp, backend)
+    if kernel.backend == "c":
+        kernel.call_into(arrays, target, phi, d1, d2)
+    else:
+        for name, value in solve(target, phi, d1, d2, clamp=clamp, backend=backend).__dict__.items():
+            if name in arrays:
+                arrays[name][...] = value
+    if strict and not np.all(out.valid):
+        raise ParameterError(f"no finite solution{batch_entries(~out.valid)}: the lengths and the target are too "
+                             "far apart in size for floating point")
+    if signs is not None:
+        out.shoulder[...] *= np.where(np.sum(out.shoulder * signs[0], axis=-1) < 0, -1.0, 1.0)[..., None]
+        out.elbow[...] *= np.where(np.sum(out.elbow * signs[1], axis=-1) < 0, -1.0, 1.0)[..., None]
+    for cached in ("shoulder_versor", "elbow_versor"):
+        out.__dict__.pop(cached, None)  # (made again from the new quaternions on use)
+    return out
 
 
 def _solve_lazy(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool, clamp: bool, previous: Any,
