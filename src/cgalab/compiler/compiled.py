@@ -105,16 +105,21 @@ class CompiledFunction:
             raise OperandTypeError(f"{self.name}: missing inputs {missing}")
         return [_input_array(leaf, bound[leaf.name]) for leaf in self.graph.inputs]
 
+    def _batches(self, arrays: list[np.ndarray]) -> tuple[list[tuple[int, ...]], tuple[int, ...]]:
+        """Each input's batch shape and their broadcast (a :class:`BatchShapeError` where they do not)."""
+        batches = [a.shape[:a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
+        try:
+            return batches, np.broadcast_shapes(*batches)
+        except ValueError:
+            raise BatchShapeError(f"{self.name}: input batch shapes {batches} do not broadcast") from None
+
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         arrays = self._arguments(args, kwargs)
-        batches = [a.shape[:a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
         if self.reduce:
-            leaves = self._run_reduce(arrays, batches)
+            leaves = self._run_reduce(arrays, [a.shape[:a.ndim - len(leaf.shape)]
+                                               for a, leaf in zip(arrays, self.graph.inputs)])
         else:
-            try:
-                batch = np.broadcast_shapes(*batches)
-            except ValueError:
-                raise BatchShapeError(f"{self.name}: input batch shapes {batches} do not broadcast") from None
+            batches, batch = self._batches(arrays)
             leaves = self._run_c(arrays, batches, batch) if self.backend == "c" else self._run_numpy(arrays)
         return _restructure(self.graph.structure, [_output_value(leaf, value)
                                                    for leaf, value in zip(self.graph.outputs, leaves)])
@@ -285,11 +290,7 @@ class CompiledFunction:
         if steps < 1:
             raise ParameterError(f"steps must be at least 1, got {steps}")
         arrays = self._arguments(args, kwargs)
-        batches = [a.shape[:a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
-        try:
-            batch = np.broadcast_shapes(*batches)
-        except ValueError:
-            raise BatchShapeError(f"{self.name}: input batch shapes {batches} do not broadcast") from None
+        batches, batch = self._batches(arrays)
         fed = set(self.carry.values())
         if self.backend != "c":
             index = {leaf.name: k for k, leaf in enumerate(self.graph.inputs)}
@@ -323,11 +324,7 @@ class CompiledFunction:
         if self.backend != "c" or emit_c.has_rows(self.graph) or self.reduce:
             raise ParameterError(f"{self.name}: call_into writes the array outputs of a C batch kernel")
         arrays = self._arguments(args, kwargs)
-        batches = [a.shape[:a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
-        try:
-            batch = np.broadcast_shapes(*batches)
-        except ValueError:
-            raise BatchShapeError(f"{self.name}: input batch shapes {batches} do not broadcast") from None
+        batches, batch = self._batches(arrays)
         missing = [leaf.name for leaf in self.graph.outputs if leaf.name not in out]
         if missing:
             raise ParameterError(f"{self.name}: out lacks the outputs {missing}")
