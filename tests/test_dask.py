@@ -32,8 +32,9 @@ def arm_inputs(n=5000):
 
 
 def same(lazy_value, value):
-    assert np.array_equal(lazy_value.compute() if hasattr(lazy_value, "compute") else lazy_value, value,
-                          equal_nan=True)
+    """``lazy_value`` is a dask array (not computed on the way in) whose values are ``value``'s."""
+    assert hasattr(lazy_value, "dask"), type(lazy_value)
+    assert np.array_equal(lazy_value.compute(), value, equal_nan=True)
 
 
 def test_arm7_solve_of_dask_arrays_is_lazy_and_bit_equal():

@@ -132,6 +132,8 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
     (the kernel takes them as inputs: no new trace)."""
     shape = solvable(chain)
     matrix = target_matrix(target)
+    if shape.family != "srs" and swivel is not None:
+        raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
     if lazy.any_dask(matrix, swivel):
         return _solve_all_lazy(chain, shape, matrix, swivel, backend, limits)
     batch = matrix.shape[:-2]
@@ -149,8 +151,6 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
                 raise BatchShapeError(f"swivel {phi.shape} does not broadcast to the target's batch {batch}") \
                     from None
         inputs.append(phi.reshape(n))
-    elif swivel is not None:
-        raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
     backend = choose(backend, chain._kernels, "analytic", n)
     bounds = chain.limits if limits is None else np.asarray(limits, dtype=float)
     low, high = bounds[:, 0], bounds[:, 1]
@@ -167,9 +167,7 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
     else:
         out = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)
         q, reachable, valid, rigid = (np.asarray(out[key]) for key in ("q", "reachable", "valid", "rigid"))
-    if not rigid.all():
-        raise ParameterError("the target is not a rigid motion [[R, t], [0, 1]] with R a finite rotation (within "
-                             "1e-6)" + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch)))
+    _require_rigid(rigid, batch)
     return AnalyticIK(q.reshape(batch + q.shape[1:]), reachable.reshape(batch + (8,)) != 0,
                       valid.reshape(batch + (8,)) != 0, phi, shape.family)
 
@@ -178,10 +176,6 @@ def _solve_all_lazy(chain: Chain, shape: Geometry, matrix: Any, swivel: Any, bac
                     ) -> AnalyticIK:
     """:func:`solve_all` of dask arrays: dask arrays of every output, each chunk solved by :func:`solve_all` on a
     worker (:func:`cgalab.compiler.lazy.map_entries`; the chain travels pickled, without its kernels)."""
-    if matrix.ndim < 2 or matrix.shape[-2:] != (4, 4):
-        raise BatchShapeError(f"a target matrix has shape (..., 4, 4), got {matrix.shape}")
-    if shape.family != "srs" and swivel is not None:
-        raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
     arrays, ndims = [matrix], [2]
     if shape.family == "srs":
         arrays.append(0.0 if swivel is None else swivel)
@@ -198,6 +192,13 @@ def _solve_all_chunk(matrix: np.ndarray, swivel: np.ndarray | None = None, *, ch
     return [found.q, found.reachable, found.valid]
 
 
+def _require_rigid(rigid: Any, batch: tuple[int, ...]) -> None:
+    """A ParameterError naming the entries whose target is no rigid motion (:func:`_rigid`), if any."""
+    if not np.all(rigid):
+        raise ParameterError("the target is not a rigid motion [[R, t], [0, 1]] with R a finite rotation (within "
+                             "1e-6)" + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch)))
+
+
 def _limit_rows(chain: Chain) -> tuple[np.ndarray, np.ndarray]:
     """The chain's lower and upper limits as one kernel entry each, (1, dof) (cached on the chain)."""
     key = "analytic limit rows"
@@ -209,7 +210,8 @@ def _limit_rows(chain: Chain) -> tuple[np.ndarray, np.ndarray]:
 
 def target_matrix(target: Any) -> np.ndarray:
     """A target as (..., 4, 4) float matrices: a Pose's, a (position (..., 3), quaternion (..., 4)) tuple's
-    (the quaternion normalised) or matrices themselves (checked to be rigid motions inside the kernel)."""
+    (the quaternion normalised) or matrices themselves (checked to be rigid motions inside the kernel); a dask
+    array of matrices stays one (its shape checked)."""
     if hasattr(type(target), "motor") and hasattr(type(target), "matrix"):  # a chain.Pose (not imported: no
         # cycle; asked of the class, as the instance would build its motor on the question)
         return target.matrix
@@ -222,7 +224,7 @@ def target_matrix(target: Any) -> np.ndarray:
         matrix = assemble(rows, position.shape[:-1])
         matrix[..., :3, 3] = position
         return matrix
-    matrix = as_float(target, "target")
+    matrix = target if lazy.is_dask(target) else as_float(target, "target")
     if matrix.ndim < 2 or matrix.shape[-2:] != (4, 4):
         raise BatchShapeError(f"a target matrix has shape (..., 4, 4), got {matrix.shape}")
     return matrix
@@ -251,19 +253,22 @@ def kernel(chain: Chain, target: Any, swivel: Any = None, *, low: list[Any], hig
     The target's rotor by Shepperd's method (:func:`cgalab.cga.quaternions.shepperd`), its motor T R, and G =
     M* ~M(0) for the solver of the chain's family."""
     shape = solvable(chain)
-    m = target
-    rotation = m[..., :3, :3]
-    goal = (1.0 - 0.5 * _vector([unwrap(m[..., k, 3]) for k in range(3)]) * EINF) * quaternion(shepperd(rotation))
-    home = CGA.from_rows(list(shape.home), MOTOR)
     out: dict[str, list[Any]] = {"q": [], "reachable": [], "valid": []}
-    for q, real in SOLVERS[shape.family](_Joints(shape), goal * home.reverse(), swivel):
+    for q, real in SOLVERS[shape.family](_Joints(shape), _goal(shape, target), swivel):
         q, inside = _into_limits(q, low, high)
         entry = finite_entries({"q": _last(q)}, real)  # reachable: real point pairs and finite joint values
         out["q"].append(list(np.moveaxis(entry["q"], -1, 0)))
         out["reachable"].append(entry["valid"])
         out["valid"].append(entry["valid"] & inside)
-    out["rigid"] = [_rigid(m)]
+    out["rigid"] = [_rigid(target)]
     return out
+
+
+def _goal(shape: Geometry, m: Any) -> MultiVector:
+    """G = M* ~M(0) for target matrices (..., 4, 4) (numbers or traced): the motor T R of M* (R by Shepperd's
+    method, :func:`cgalab.cga.quaternions.shepperd`) times the reversed home motor."""
+    translation = 1.0 - 0.5 * _vector([unwrap(m[..., k, 3]) for k in range(3)]) * EINF
+    return translation * quaternion(shepperd(m[..., :3, :3])) * CGA.from_rows(list(shape.home), MOTOR).reverse()
 
 
 def _rigid(m: Any) -> Any:
@@ -503,8 +508,7 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
 def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
     s_at, w0 = j.shape.shoulder, j.shape.wrist
     s_pt, w0_pt = j.point(s_at), j.point(w0)
-    f_at = j.foot(3, s_at)
-    d1, d2 = float(np.linalg.norm(f_at - s_at)), float(np.linalg.norm(f_at - w0))
+    f_at, d1, d2 = _elbow(j.shape)
     target = moved(g, w0_pt)
     w_rel = [a - b for a, b in zip(_coordinates(target), s_at)]
     reach = np.sqrt(w_rel[0] * w_rel[0] + w_rel[1] * w_rel[1] + w_rel[2] * w_rel[2])
@@ -540,6 +544,13 @@ def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]
             for w, (q5, q6, q7, real_w) in enumerate(j.wrist(4, w0, *wrist)):
                 branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6, q7], ys[2] & real_s & real_w)
     return [branches[k] for k in range(8)]
+
+
+def _elbow(shape: Geometry) -> tuple[np.ndarray, float, float]:
+    """An SRS arm's elbow point F (line 4's point nearest the shoulder, fixed by joint 4) and its distances d1
+    from the shoulder and d2 from the wrist centre."""
+    foot = _Joints(shape).foot(3, shape.shoulder)
+    return foot, float(np.linalg.norm(foot - shape.shoulder)), float(np.linalg.norm(foot - shape.wrist))
 
 
 def _frame(u: np.ndarray) -> np.ndarray:
@@ -578,15 +589,11 @@ def elbow_circle(chain: Chain, target: Any) -> ElbowCircle:
     """The elbow circle of an "srs" chain for ``target`` (CONVENTIONS.md: c u + rho (cos(phi) a + sin(phi) u x a),
     a the unit projection of line 1's direction orthogonal to u, the frame's first axis where u is along it); NaN
     radius where the wrist centre is out of reach."""
-    from cgalab.kinematics.ik import target_parts
-
     shape = _srs_shape(chain)
-    position, rotor = target_parts(target)
-    g = (1.0 - 0.5 * _vector(list(np.moveaxis(position, -1, 0))) * EINF) * quaternion(rotor)
-    g = g * CGA.from_rows(list(shape.home), MOTOR).reverse()
-    wrist = np.moveaxis(np.array(_coordinates(moved(g, _point(shape.wrist))), dtype=float), 0, -1)
-    f_at = shape.points[3] + shape.directions[3] * np.dot(shape.shoulder - shape.points[3], shape.directions[3])
-    d1, d2 = np.linalg.norm(f_at - shape.shoulder), np.linalg.norm(f_at - shape.wrist)
+    m = target_matrix(target)
+    _require_rigid(_rigid(m), m.shape[:-2])
+    wrist = np.moveaxis(np.array(_coordinates(moved(_goal(shape, m), _point(shape.wrist))), dtype=float), 0, -1)
+    _, d1, d2 = _elbow(shape)
     w = wrist - shape.shoulder
     reach = np.linalg.norm(w, axis=-1)
     u = w / reach[..., None]
@@ -607,11 +614,11 @@ def swivel(chain: Chain, q: Any) -> np.ndarray:
     q = as_float(q, "q")
     frames = chain.frames(q, backend="interpreted").matrix
     home = chain.frames(np.zeros(chain.dof), backend="interpreted").matrix
-    f_at = shape.points[3] + shape.directions[3] * np.dot(shape.shoulder - shape.points[3], shape.directions[3])
+    f_at = _elbow(shape)[0]
     # F is fixed in the link after joint 3 (joint 4 turns about a line through it): E = F_3(q) F_3(0)^-1 F
     relative = frames[..., 2, :, :] @ np.linalg.inv(home[2])
     elbow = relative[..., :3, :3] @ f_at + relative[..., :3, 3]
-    circle = elbow_circle(chain, chain.forward(q, backend="interpreted"))
+    circle = elbow_circle(chain, frames[..., -1, :, :])  # (the last frame is the tip's pose)
     e = elbow - circle.center
     phi = np.arctan2(np.sum(e * np.cross(circle.normal, circle.reference), axis=-1), np.sum(e * circle.reference,
                                                                                             axis=-1))

@@ -30,8 +30,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cgalab.cga.quaternions import quaternion as as_rotor
-from cgalab.cga.quaternions import to_matrix
 from cgalab.errors import BatchShapeError
 from cgalab.kinematics import analytic
 
@@ -89,17 +87,15 @@ def singular(u: np.ndarray) -> list[float]:
 def intervals(chain: Chain, target: Any, limits: Any = None) -> list[list[tuple[float, float]]]:
     """The feasible swivel intervals of each branch for one pose (see :meth:`Chain.swivel_intervals`), under
     ``limits`` (dof, 2) instead of the chain's where given."""
-    from cgalab.kinematics.ik import target_parts
-
     shape = analytic._srs_shape(chain)
-    position, quaternion = target_parts(target)
-    if position.shape != (3,):
-        raise BatchShapeError(f"swivel_intervals takes one pose, got a batch of shape {position.shape[:-1]}")
+    matrix = analytic.target_matrix(target)
+    if matrix.shape != (4, 4):
+        raise BatchShapeError(f"swivel_intervals takes one pose, got a batch of shape {matrix.shape[:-2]}")
     bounds = chain.limits if limits is None else np.asarray(limits, dtype=float)
-    at_zero = analytic.solve_all(chain, (position, quaternion), 0.0, limits=bounds)
+    at_zero = analytic.solve_all(chain, matrix, 0.0, limits=bounds)  # (raises for a matrix that is no pose)
     u = shape.directions
-    goal = to_matrix(as_rotor(quaternion)) @ _home_rotation(shape).T  # R*: the rotation of J_1 ... J_7
-    wrist_dir = analytic.elbow_circle(chain, (position, quaternion)).normal
+    goal = matrix[:3, :3] @ _home_rotation(shape).T  # R*: the rotation of J_1 ... J_7
+    wrist_dir = analytic.elbow_circle(chain, matrix).normal
     candidates = [0.0]
     for e in (0, 1):
         q = at_zero.q[2 * e]
@@ -121,9 +117,9 @@ def intervals(chain: Chain, target: Any, limits: Any = None) -> list[list[tuple[
     cuts = np.unique(np.mod(np.array(candidates), TWO_PI))
     ends = np.append(cuts[1:], cuts[0] + TWO_PI)
     middles = np.mod((cuts + ends) / 2, TWO_PI)
-    solved = analytic.solve_all(chain, (np.broadcast_to(position, middles.shape + (3,)),
-                                        np.broadcast_to(quaternion, middles.shape + (4,))), middles, limits=bounds)
-    return [_merge(cuts, ends, solved.valid[:, k]) for k in range(len(analytic.BRANCHES))]
+    solved = analytic.solve_all(chain, np.broadcast_to(matrix, middles.shape + (4, 4)), middles, limits=bounds)
+    return [union([[(float(a), float(b)) for a, b, ok in zip(cuts, ends, solved.valid[:, k]) if ok]])
+            for k in range(len(analytic.BRANCHES))]
 
 
 def _values(limits: np.ndarray, k: int) -> list[float]:
@@ -152,23 +148,6 @@ def union(lists: list[list[tuple[float, float]]]) -> list[tuple[float, float]]:
         first = merged.pop(0)
         merged[-1][1] = first[1]
     return [(float(a), float(b)) for a, b in merged]
-
-
-def _merge(cuts: np.ndarray, ends: np.ndarray, feasible: np.ndarray) -> list[tuple[float, float]]:
-    """The runs of feasible segments [cuts[i], ends[i]] as intervals; one through 0 as (start, end), start > end."""
-    if feasible.all():
-        return [(0.0, TWO_PI)]
-    runs: list[list[float]] = []
-    for start, end, ok in zip(cuts, ends, feasible):
-        if not ok:
-            continue
-        if runs and runs[-1][1] == start:
-            runs[-1][1] = end
-        else:
-            runs.append([float(start), float(end)])
-    if len(runs) > 1 and runs[-1][1] >= TWO_PI and runs[0][0] == 0.0 and feasible[0]:
-        runs[0][0] = runs.pop()[0]
-    return [(float(start), float(np.mod(end, TWO_PI)) if end > TWO_PI else float(end)) for start, end in runs]
 
 
 def _home_rotation(shape: Any) -> np.ndarray:
