@@ -166,9 +166,9 @@ def _solve_into(out: ArmSolution, target: np.ndarray, phi: np.ndarray, d1: np.nd
     if kernel.backend == "c":
         kernel.call_into(arrays, target, phi, d1, d2)
     else:
-        for name, value in solve(target, phi, d1, d2, clamp=clamp, backend=backend).__dict__.items():
-            if name in arrays:
-                arrays[name][...] = value
+        solved = solve(target, phi, d1, d2, clamp=clamp, backend=backend)
+        for name, into in arrays.items():
+            into[...] = getattr(solved, name)
     if strict and not np.all(out.valid):
         raise ParameterError(f"no finite solution{batch_entries(~out.valid)}: the lengths and the target are too "
                              "far apart in size for floating point")
