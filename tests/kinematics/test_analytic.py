@@ -241,6 +241,10 @@ def test_bad_requests_are_named(robots):
         puma.elbow_circle(np.eye(4))
     with pytest.raises(BatchShapeError):
         iiwa.solve_all(np.eye(3))
+    stretched = np.diag([1.0, 1.0, 2.0, 1.0])  # no rotation: every analytic call says so, none reads it as a pose
+    for call in (iiwa.solve_all, iiwa.elbow_circle, iiwa.swivel_intervals):
+        with pytest.raises(ParameterError, match="not a rigid motion"):
+            call(stretched)
 
 
 @pytest.mark.parametrize("backend", ["interpreted", "c"])
