@@ -136,3 +136,79 @@ def test_a_worker_killed_mid_computation_is_retried_and_the_result_is_right(clie
     assert np.array_equal(result, arm7.solve(wrist, phi, 0.5, 0.45).shoulder, equal_nan=True)
     client.wait_for_workers(2, timeout=60)
     assert victim not in client.scheduler_info()["workers"]  # it was replaced by a new worker
+
+
+def test_cga_constructors_down_and_dissect_of_dask_arrays_are_lazy_multivectors_bit_equal():
+    """Each constructor of dask coordinates (or of lazy multivectors) is a MultiVector whose values are a dask
+    array, of the in-memory result's blades and form; computed, the in-memory coefficients to the last bit (5000
+    entries: the compiled kernels, as in memory)."""
+    from cgalab import cga
+
+    n = 5000
+    x, y, z, u = (RNG.normal(size=(n, 3)) for _ in range(4))
+    r = RNG.uniform(0.5, 2.0, n)
+    lazy_x, lazy_y, lazy_z, lazy_u = (da.from_array(a, chunks=(1500, 3)) for a in (x, y, z, u))
+    lazy_r = da.from_array(r, chunks=1500)
+    cases = [
+        (cga.point, (lazy_x,), (x,)), (cga.sphere, (lazy_x, lazy_r), (x, r)), (cga.plane, (lazy_x, lazy_r), (x, r)),
+        (cga.sphere_through, (lazy_x, lazy_y, lazy_z, lazy_u), (x, y, z, u)),
+        (cga.plane_through, (lazy_x, y, lazy_z), (x, y, z)), (cga.circle_through, (lazy_x, lazy_y, z), (x, y, z)),
+        (cga.line_through, (lazy_x, [1.0, 2.0, 3.0]), (x, [1.0, 2.0, 3.0])),
+        (cga.point_pair_of, (lazy_x, lazy_y), (x, y)),
+        (cga.circle, (cga.sphere(lazy_x, lazy_r), cga.sphere(lazy_y, 1.5)), (cga.sphere(x, r), cga.sphere(y, 1.5))),
+        (cga.line, (cga.plane(lazy_x, 1.0), cga.plane(lazy_y, lazy_r)), (cga.plane(x, 1.0), cga.plane(y, r))),
+        (cga.point_pair, tuple(cga.sphere(a, 3.0) for a in (lazy_x, lazy_y, lazy_z)),
+         tuple(cga.sphere(a, 3.0) for a in (x, y, z))),
+        (cga.standard, (cga.circle_through(lazy_x, lazy_y, lazy_z),), (cga.circle_through(x, y, z),)),
+    ]
+    for fn, lazy_args, args in cases:
+        found, expected = fn(*lazy_args), fn(*args)
+        assert hasattr(found.values, "dask") and found.batch_shape == (n,), fn.__name__
+        assert found.blades == expected.blades and found.form == expected.form, fn.__name__
+        assert np.array_equal(cga.compute(found).values, expected.values, equal_nan=True), fn.__name__
+    same(cga.down(cga.sphere(lazy_x, lazy_r)), cga.down(cga.sphere(x, r)))
+    first, second = cga.dissect(cga.point_pair_of(lazy_x, lazy_y))
+    first, second = cga.compute((first, second))
+    expected = cga.dissect(cga.point_pair_of(x, y))
+    assert np.array_equal(first.values, expected[0].values) and np.array_equal(second.values, expected[1].values)
+
+
+def test_classify_of_a_lazy_multivector_gives_dask_fields_of_the_in_memory_values():
+    """Every parameter of the grade is a dask array, the in-memory one (NaN where that is None); bad requests
+    fail before anything runs, a degenerate entry at compute time, with the in-memory error."""
+    from cgalab import cga
+    from cgalab.errors import DegenerateError, GradeError
+
+    x, y, z = (RNG.normal(size=(3000, 3)) for _ in range(3))
+    lazy_x = da.from_array(x, chunks=(1000, 3))
+    for lazy_blade, blade in ((cga.circle_through(lazy_x, y, z), cga.circle_through(x, y, z)),
+                              (cga.point_pair_of(lazy_x, y), cga.point_pair_of(x, y))):
+        found, expected = cga.classify(lazy_blade), cga.classify(blade)
+        assert hasattr(found.kind, "dask") and hasattr(found.center, "dask")
+        computed = cga.compute(found)
+        assert np.array_equal(computed.kind, expected.kind) and np.array_equal(computed.real, expected.real)
+        for name in ("center", "radius", "radius_squared", "normal", "direction", "points", "moment", "support"):
+            value = getattr(expected, name)
+            if value is not None:
+                assert np.array_equal(getattr(computed, name), value, equal_nan=True), name
+            elif getattr(computed, name) is not None:
+                assert np.all(np.isnan(getattr(computed, name))), name
+        if expected.axis is not None:
+            assert np.array_equal(computed.axis.values, expected.axis.values)
+    with pytest.raises(GradeError, match="one grade"):
+        cga.classify(cga.point(lazy_x) + cga.point_pair_of(lazy_x, y))
+    coincident = cga.line_through(lazy_x, x)  # built lazily; the check runs with the chunks
+    with pytest.raises(DegenerateError, match="coincide"):
+        cga.compute(coincident)
+
+
+def test_lazy_entities_on_two_worker_processes(client):
+    """The chunk tasks (a multivector's algebra and blade set travel pickled) run on the cluster's workers."""
+    from cgalab import cga
+
+    x, y, z = (RNG.normal(size=(3000, 3)) for _ in range(3))
+    lazy_x = da.from_array(x, chunks=(700, 3))
+    circle = cga.circle_through(lazy_x, y, z)
+    values, center = client.compute([circle.values, cga.classify(circle).center], sync=True)
+    assert np.array_equal(values, cga.circle_through(x, y, z).values)
+    assert np.array_equal(center, cga.classify(cga.circle_through(x, y, z)).center)

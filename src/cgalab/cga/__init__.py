@@ -1,11 +1,13 @@
 """The conformal model of 3D Euclidean space (thesis ch. 2-4, 5.1, 6.1).
 
 Entities in both representations, their classification, versors, the embedded complex numbers, quaternions,
-dual quaternions and Pluecker coordinates, and the inner-product measures, all batched.
+dual quaternions and Pluecker coordinates, and the inner-product measures, all batched (the constructors,
+``down``, ``classify`` and ``dissect`` on dask arrays too: :mod:`cgalab.cga.lazy`, :func:`compute`).
 """
 
 from cgalab.cga.basis import E, I, I3, TOLERANCE, dual, e0, e1, e2, e3, einf, undual
 from cgalab.cga.classify import KINDS, Classification, classify, dissect
+from cgalab.cga.lazy import compute
 from cgalab.cga.entities import (
     circle,
     circle_through,
@@ -60,7 +62,7 @@ from cgalab.cga.quaternions import (
 from cgalab.cga.versors import apply, axis_line, from_twist, interpolate, motor, rotor, screw, translator, twist
 
 __all__ = [
-    "E", "I", "I3", "KINDS", "TOLERANCE", "Classification", "circle", "circle_through", "classify", "direct",
+    "E", "I", "I3", "KINDS", "TOLERANCE", "Classification", "circle", "circle_through", "classify", "compute", "direct",
     "dissect", "down", "dual", "e0", "e1", "e2", "e3", "einf", "join", "line", "line_through", "meet", "plane",
     "plane_through", "point", "point_pair", "point_pair_of", "sphere", "sphere_through", "standard", "undual",
     "EPSILON", "dual_number", "from_dual_quaternion", "from_matrix4", "line_from_plucker", "plucker",

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -36,7 +36,7 @@ import numpy as np
 from cgalab.algebra import CGA, MultiVector
 from cgalab.algebra.forms import BOTH, DIRECT, STANDARD
 from cgalab.algebra.numeric import is_symbolic, mask_nan
-from cgalab.cga import batch, builders, readers
+from cgalab.cga import batch, builders, lazy, readers
 from cgalab.cga.basis import TOLERANCE, einf, parameter, require_cga
 from cgalab.cga.entities import reading
 from cgalab.errors import DegenerateError, GradeError, ImaginaryError, ParameterError, batch_entries
@@ -229,6 +229,11 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     backend : str
         How the measures of a batch are computed: see :mod:`cgalab.cga.batch`.
 
+    A multivector of dask arrays (:mod:`cgalab.cga.lazy`), of one grade, gives a Classification of dask arrays,
+    each chunk classified on its own: every parameter that a blade of its grade can have is a dask array (NaN
+    where it does not apply, all NaN where the in-memory result has None), ``axis`` (a circle's) a lazy
+    multivector for every entry; ``cga.compute`` computes them all at once.
+
     Examples
     --------
     >>> from cgalab.cga import point, sphere
@@ -242,6 +247,8 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     x = require_cga(x, "classify's argument")
     representation = reading(x, representation)
     tolerance = parameter(tolerance, "tolerance", 0.0)
+    if lazy.is_lazy(x):
+        return _lazy_classification(x, representation, tolerance, backend)
     batch_shape = x.batch_shape
     size = readers.size(x)
     present = sorted(x.grades) if len(x.grades) == 1 and np.any(size > 0) else [
@@ -303,6 +310,54 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     return Classification(kind, real.astype(bool), representation, grade, **params)
 
 
+def _lazy_classification(x: MultiVector, representation: str, tolerance: float, backend: str) -> Classification:
+    """:func:`classify` of a multivector of dask arrays: :func:`_fields` chunk by chunk (:func:`lazy.call`)."""
+    if len(x.grades) != 1:
+        raise GradeError(f"classify of a dask multivector takes one grade; this one's blades have grades "
+                         f"{sorted(x.grades)} (classify x.grade(k))")
+    grade = next(iter(x.grades))
+    found = lazy.call(_fields, {"x": x}, {}, representation=representation, tolerance=tolerance, backend=backend,
+                      grade=grade)
+    kind = found.pop("kind").map_blocks(_kind_names, dtype=np.asarray(KINDS).dtype)
+    return Classification(kind, found.pop("real"), representation, grade, **found)
+
+
+def _fields(x: MultiVector, representation: str, tolerance: float, backend: str, grade: int) -> dict[str, Any]:
+    """The fields of ``classify(x)`` for a batch of blades of ``grade``, each there (NaN where it does not
+    apply), the kind as its code in :data:`KINDS`: what a chunk of a lazy classification computes."""
+    c = classify(x, representation, tolerance, backend=backend)
+    batch_shape = x.batch_shape
+    names, codes = np.unique(np.asarray(c.kind), return_inverse=True)
+    found: dict[str, Any] = {"kind": np.array([_CODE[str(n)] for n in names], dtype=float)[codes].reshape(batch_shape),
+                             "real": np.broadcast_to(c.real, batch_shape)}
+    for name, entry in _field_shapes(grade, representation):
+        value = getattr(c, name) if c.grade == grade else None
+        found[name] = np.full(batch_shape + entry, np.nan) if value is None else np.broadcast_to(value, batch_shape
+                                                                                                  + entry)
+    if (grade, representation) in _TABLE and _TABLE[grade, representation].k == 3:
+        found["axis"] = ((x.dual() if representation == "direct" else x) ^ einf).with_form(DIRECT)
+    return found
+
+
+@functools.lru_cache(maxsize=None)
+def _field_shapes(grade: int, representation: str) -> tuple[tuple[str, tuple[int, ...]], ...]:
+    """The parameters a blade of ``grade`` read in ``representation`` can have, with their entry shapes."""
+    if (grade, representation) not in _TABLE:
+        return ()
+    row = _TABLE[grade, representation]
+    blades = CGA.grade_set(grade)
+    sample = CGA.from_rows(np.ones((len(blades), 1)), blades)
+    m = readers.Measures.of(_measures(sample, row.k, representation == STANDARD))
+    shapes = {name: np.shape(value)[1:] for record in (m.round, m.flat, m.direction)
+              for name, value in record.parameters().items()}
+    return tuple((f.name, shapes[f.name]) for f in fields(Classification) if f.name in shapes)
+
+
+def _kind_names(codes: np.ndarray) -> np.ndarray:
+    """The kinds (strings of :data:`KINDS`) of their codes."""
+    return np.asarray(KINDS)[codes.astype(int)]
+
+
 def _masked(value: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return mask_nan(np.asarray(value, dtype=float), mask)
 
@@ -327,6 +382,7 @@ def _nothing(batch: tuple[int, ...], representation: str, grade: int) -> Classif
     return Classification("none", False, representation, grade)
 
 
+@lazy.accepts_dask(probe={"strict": False})
 def dissect(point_pair: MultiVector, representation: str | None = None, strict: bool = True, *,
             backend: str = "auto") -> tuple[MultiVector, MultiVector]:
     """The two points of a point pair, P = (-+ sqrt(Pp* . Pp*) + Pp*) / (einf . Pp*) (eq. 6.11).

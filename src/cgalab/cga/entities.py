@@ -20,7 +20,8 @@ an entity (:func:`meet`, :func:`join`, ``classify``, ``dissect``, the measures) 
 unless their ``representation`` says otherwise; an entity without a form is read as a standard one.
 
 Points may be given as Euclidean coordinates (arrays of shape (..., 3)) or as conformal points; all functions
-take NumPy batches.
+take NumPy batches, and the constructors, :func:`down`, :func:`standard` and :func:`direct` dask arrays too
+(lazy results, :mod:`cgalab.cga.lazy`).
 """
 
 from __future__ import annotations
@@ -47,11 +48,13 @@ from cgalab.cga.basis import (
     restrict,
     scalars,
 )
+from cgalab.cga.lazy import accepts_dask
 from cgalab.errors import BatchShapeError, DegenerateError, GradeError, OperandTypeError, ParameterError
 
 PointLike = Any  # (..., 3) coordinates or a conformal point
 
 
+@accepts_dask({"x": 1})
 def point(x: Any) -> MultiVector:
     """The conformal point P = x + (x^2/2) einf + e0 of Euclidean coordinates x (eq. 2.20, Table 5.1 erratum).
 
@@ -79,6 +82,7 @@ def _conformal_point(x: Any, name: str) -> MultiVector:
     return CGA.from_rows(rows, VECTOR).with_form(BOTH)
 
 
+@accepts_dask()
 def down(p: MultiVector, *, backend: str = "auto") -> np.ndarray:
     """Euclidean coordinates (..., 3) of a conformal point of any scale: x = P_E / (-P . einf).
 
@@ -121,6 +125,7 @@ def _scale(*parts: MultiVector) -> np.ndarray:
     return size
 
 
+@accepts_dask({"center": 1, "radius": 0, "radius_squared": 0})
 def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None) -> MultiVector:
     """The sphere S = P - (r^2/2) einf of centre P and radius r (eq. 2.24), standard form.
 
@@ -144,6 +149,7 @@ def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None)
     return (p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)).with_form(STANDARD)
 
 
+@accepts_dask({"normal": 1, "distance": 0})
 def plane(normal: Any, distance: Any) -> MultiVector:
     """The plane pi = n + d einf with unit normal n (normalised here) and distance d from the origin (eq. 2.26),
     standard form.
@@ -202,6 +208,7 @@ def _sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike) 
     return points[0] ^ points[1] ^ points[2] ^ points[3], _scale(*points)
 
 
+@accepts_dask({"p1": 1, "p2": 1, "p3": 1, "p4": 1})
 def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike, *, backend: str = "auto"
                    ) -> MultiVector:
     """The sphere S* = P1 ^ P2 ^ P3 ^ P4 through four points, direct form (eq. 2.25).
@@ -219,6 +226,7 @@ def _plane_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVe
     return points[0] ^ points[1] ^ points[2] ^ einf, _scale(*points)
 
 
+@accepts_dask({"p1": 1, "p2": 1, "p3": 1})
 def plane_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto") -> MultiVector:
     """The plane pi* = P1 ^ P2 ^ P3 ^ einf through three points, direct form (eq. 2.27)."""
     return _checked(_plane_through, {"p1": p1, "p2": p2, "p3": p3}, backend, DIRECT,
@@ -231,6 +239,7 @@ def _circle(s1: MultiVector, s2: MultiVector) -> tuple[MultiVector, Any, Any]:
     return z, _scale(s1, s2), _finite_size(z)
 
 
+@accepts_dask()
 def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto") -> MultiVector:
     """The circle Z = S1 ^ S2 where two spheres (or a sphere and a plane) meet, standard form (eq. 2.28).
 
@@ -249,6 +258,7 @@ def _circle_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiV
     return points[0] ^ points[1] ^ points[2], _scale(*points)
 
 
+@accepts_dask({"p1": 1, "p2": 1, "p3": 1})
 def circle_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto") -> MultiVector:
     """The circle Z* = P1 ^ P2 ^ P3 through three points, direct form (eq. 2.29).
 
@@ -258,6 +268,7 @@ def circle_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str 
                     "circle_through: two of the three points coincide")
 
 
+@accepts_dask()
 def line(pi1: MultiVector, pi2: MultiVector) -> MultiVector:
     """The line L = pi1 ^ pi2 where two planes meet, standard form (eq. 2.30).
 
@@ -277,6 +288,7 @@ def _line_through(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
     return a ^ b ^ einf, _scale(a, b)
 
 
+@accepts_dask({"p1": 1, "p2": 1})
 def line_through(p1: PointLike, p2: PointLike, *, backend: str = "auto") -> MultiVector:
     """The line L* = P1 ^ P2 ^ einf through two points, direct form (eq. 2.31), directed from p1 to p2."""
     return _checked(_line_through, {"p1": p1, "p2": p2}, backend, DIRECT, "line_through: the two points coincide")
@@ -288,6 +300,7 @@ def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[Mult
     return pair, _scale(s1, s2, s3), _finite_size(pair)
 
 
+@accepts_dask()
 def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: str = "auto") -> MultiVector:
     """The point pair Pp = S1 ^ S2 ^ S3 where three spheres or planes meet, standard form (eq. 2.33).
 
@@ -307,11 +320,13 @@ def _point_pair_of(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
     return a ^ b, _scale(a, b)
 
 
+@accepts_dask({"p1": 1, "p2": 1})
 def point_pair_of(p1: PointLike, p2: PointLike, *, backend: str = "auto") -> MultiVector:
     """The point pair Pp* = P1 ^ P2 of two points, direct form (eq. 2.34)."""
     return _checked(_point_pair_of, {"p1": p1, "p2": p2}, backend, DIRECT, "point_pair_of: the two points coincide")
 
 
+@accepts_dask()
 def standard(x: MultiVector) -> MultiVector:
     """The standard (IPNS) form of an entity: its dual X* I^-1 for a direct form X* (Table 2.5).
 
@@ -329,6 +344,7 @@ def standard(x: MultiVector) -> MultiVector:
     return x if x.form in (STANDARD, BOTH) else x.dual().with_form(STANDARD)
 
 
+@accepts_dask()
 def direct(x: MultiVector) -> MultiVector:
     """The direct (OPNS) form of an entity: X I for a standard form X, the inverse of :func:`standard`.
 
