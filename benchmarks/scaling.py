@@ -7,7 +7,10 @@ branches of 10^6 PUMA poses) and its numeric IK (``chain.solve`` on 2 x 10^4 Pan
 iterated), ``cga.dissect`` of 10^6 point pairs, and the Pratt accumulation behind ``fit.sphere`` (one sum over 10^7
 points). The results are checked to be the same bits on both.
 
-Run: ``.venv/bin/python benchmarks/scaling.py [--quick]``.
+Run: ``.venv/bin/python benchmarks/scaling.py [--quick] [--out-of-core [--points N]]``. ``--out-of-core`` then
+runs ``benchmarks/out_of_core.py`` (a sphere fitted to a Zarr store of 2 x 10^8 points on a LocalCluster of two
+1 GB workers, against reading the store once; ``--points``: its size), a script of its own because it needs its
+own cluster, minutes and 4.8 GB of disk.
 """
 
 from __future__ import annotations
@@ -64,6 +67,8 @@ def dissect_values(pairs):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="10^5 entries instead of 10^6, 3 runs")
+    parser.add_argument("--out-of-core", action="store_true", help="then the out-of-core fit (out_of_core.py)")
+    parser.add_argument("--points", type=float, default=2e8, help="points of the out-of-core store (default 2e8)")
     args = parser.parse_args()
     scale, runs = (0.1, 3) if args.quick else (1.0, 5)
     cores = threads.available()
@@ -86,6 +91,11 @@ def main() -> None:
         print(f"| {name:<24} | {bound:<7} | {entries:>8.0e} | {t1 * 1e3:>11.1f} | {tn * 1e3:>12.1f} | "
               f"{t1 / tn:>7.2f}x | {str(same):>9} |")
     print(f"\ntarget: >= 0.85 x {cores} = {0.85 * cores:.2f}x for the compute-bound kernels")
+    if args.out_of_core:
+        import out_of_core
+
+        print()
+        out_of_core.main(["--points", str(args.points)])
 
 
 if __name__ == "__main__":

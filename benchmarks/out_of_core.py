@@ -1,0 +1,247 @@
+"""Out of core (issue 17): a sphere fitted to 2 x 10^8 points (4.8 GB) in a Zarr store on a LocalCluster whose
+two workers may use 1 GB each, against reading the store once on the same cluster.
+
+The points (N, 3) float64, a noisy sphere of known centre and radius, are written chunk by chunk by the workers
+(each task draws its own chunk from its own seed, so neither the client nor a worker ever holds more than a few
+chunks). Then, interleaved, a median of ``--repeats`` runs each:
+
+- read: ``da.from_zarr(store).sum().compute()``, the store read once;
+- fit: ``cgalab.fit.sphere(da.from_zarr(store))``, the public call (a strided sample for the local frame, then
+  the tree sum of the chunks' 5x5 accumulators, one solve on the client).
+
+Target: fit <= 1.3 x read. Also printed: the fit's error against the known sphere, which of the store's chunks
+each part of the fit reads (from the cluster's task stream), the peak memory of each worker process
+(``ru_maxrss`` of the read and fit phase: the workers are restarted after the write), the client's peak memory,
+and whatever the workers logged about memory (spilling, pausing).
+
+Run: ``.venv/bin/python benchmarks/out_of_core.py [--points N] [--chunk N] [--repeats N] [--dir PATH] [--keep]
+[--uncompressed]`` (``--uncompressed``: a store without codecs, instead of zarr's default zstd)
+(``benchmarks/scaling.py --out-of-core`` runs it too). The store goes to a new folder under ``--dir`` (default:
+the system's temporary folder), removed at the end unless ``--keep``. It is a separate script because it needs
+its own cluster, minutes and 4.8 GB of disk, where scaling.py's thread table takes seconds in one process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import resource
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+from common import cpu_name, print_machine  # noqa: E402
+
+CENTRE = np.array([12.5, -3.0, 40.0])
+RADIUS = 7.25
+NOISE = 0.01  # standard deviation of the Gaussian noise on each coordinate
+TARGET = 1.3
+
+
+def noisy_sphere_block(block_info=None) -> np.ndarray:
+    """One chunk of the points: its rows of the noisy sphere, drawn from a seed of its own (the chunk's index)."""
+    info = block_info[None]
+    (start, stop), _ = info["array-location"]
+    rng = np.random.default_rng([17, info["chunk-location"][0]])
+    x = rng.normal(size=(stop - start, 3))
+    x *= RADIUS / np.linalg.norm(x, axis=1, keepdims=True)
+    x += CENTRE
+    x += rng.normal(scale=NOISE, size=x.shape)
+    return x
+
+
+def write_store(path: str, points: int, chunk: int, compressed: bool) -> float:
+    """Write the points to a Zarr store at ``path`` on the cluster (zarr's default codecs, or none); the seconds it
+    took."""
+    import dask.array as da
+
+    sizes = (chunk,) * (points // chunk) + ((points % chunk,) if points % chunk else ())
+    lazy = da.map_blocks(noisy_sphere_block, dtype=float, chunks=(sizes, (3,)), meta=np.empty((0, 3)))
+    start = time.perf_counter()
+    da.to_zarr(lazy, path, mode="w", **({} if compressed else {"compressors": None}))
+    return time.perf_counter() - start
+
+
+def peak_rss(client) -> dict[str, float]:
+    """The peak resident memory (GB) of each worker process since it started."""
+    def peak() -> float:
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e9
+
+    return client.run(peak)
+
+
+def memory_warnings(client) -> list[str]:
+    """The workers' and nannies' warnings about memory (spilling, pausing, unmanaged memory, restarts), less the
+    nannies' "Restarting worker" of the restart after the write, which this script asks for."""
+    words = ("memory", "spill", "paus", "restart", "terminat")
+    lines = []
+    for logs in (client.get_worker_logs(), client.get_worker_logs(nanny=True)):
+        for worker, entries in logs.items():
+            lines += [f"{worker}: {text}" for level, text in entries
+                      if level in ("WARNING", "ERROR", "CRITICAL") and any(w in text.lower() for w in words)
+                      and "Restarting worker (status=Status.running)" not in text]
+    return lines
+
+
+def spilled(client) -> dict[str, int]:
+    """How many keys each worker's memory manager has moved to disk (0: none was spilled)."""
+    def count(dask_worker) -> int:
+        slow = getattr(dask_worker.data, "slow", None)
+        return len(slow) if slow is not None else 0
+
+    return client.run(count)
+
+
+def chunk_reads(client, compute) -> tuple[object, dict[str, int]]:
+    """``compute()``'s result and the number of tasks it ran per kind (the key's name before its hash)."""
+    from distributed import get_task_stream
+
+    with get_task_stream(client) as stream:
+        result = compute()
+    kinds: dict[str, int] = {}
+    for task in stream.data:
+        name = task["key"][0] if isinstance(task["key"], tuple) else task["key"]
+        name = name.rsplit("-", 1)[0] if "-" in name else name
+        kinds[name] = kinds.get(name, 0) + 1
+    return result, kinds
+
+
+def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool, compressed: bool = True
+        ) -> dict[str, float]:
+    import dask
+    import dask.array as da
+    import distributed
+    import zarr
+
+    from cgalab import fit
+    from cgalab.fit import accumulate
+
+    folder = tempfile.mkdtemp(prefix="cgalab-out-of-core-", dir=directory)
+    path = os.path.join(folder, "points.zarr")
+    cores = os.cpu_count()
+    mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 1e9
+    print_machine("numpy", "cgalab", "dask", "distributed", "zarr")
+    print(f"cpu: {cpu_name()}, {cores} cores, {mem:.1f} GB memory; date: "
+          f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC")
+    print(f"{points:.3g} points ({points * 24 / 1e9:.2f} GB float64) in chunks of {chunk:.3g} "
+          f"({chunk * 24 / 1e6:.0f} MB), store {path}")
+    try:
+        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, memory_limit="1GB",
+                                      host="127.0.0.1", dashboard_address=None) as cluster, \
+                distributed.Client(cluster) as client:
+            print(f"cluster: 2 worker processes x 1 thread, memory_limit 1 GB each "
+                  f"({dask.config.get('distributed.worker.memory.target'):.0%} target, "
+                  f"{dask.config.get('distributed.worker.memory.spill'):.0%} spill, "
+                  f"{dask.config.get('distributed.worker.memory.pause'):.0%} pause)\n")
+            written = write_store(path, points, chunk, compressed)
+            stored = sum(os.path.getsize(os.path.join(d, f)) for d, _, fs in os.walk(path) for f in fs)
+            codecs = [c["name"] for c in zarr.open_array(path, mode="r").metadata.to_dict()["codecs"]]
+            print(f"write: {written:.1f} s ({points / written:.3g} points/s), {stored / 1e9:.2f} GB on disk, "
+                  f"codecs {codecs}")
+            print(f"peak worker memory while writing: "
+                  f"{', '.join(f'{v:.2f} GB' for v in peak_rss(client).values())}")
+            client.restart()  # a fresh peak for the read and fit phase (the kernels come from the disk cache)
+
+            def read() -> float:
+                return float(da.from_zarr(path).sum().compute())
+
+            def fitted():
+                return fit.sphere(da.from_zarr(path))
+
+            total, read_tasks = chunk_reads(client, read)  # (warm-up: page cache, imports, kernels)
+            found, fit_tasks = chunk_reads(client, fitted)
+            times: dict[str, list[float]] = {"read": [], "fit": []}
+            for _ in range(repeats):
+                for name, fn in (("read", read), ("fit", fitted)):
+                    start = time.perf_counter()
+                    fn()
+                    times[name].append(time.perf_counter() - start)
+            t_read, t_fit = (statistics.median(times[k]) for k in ("read", "fit"))
+
+            # the fit's parts, timed alone: the strided sample of the local frame, and one accumulation pass
+            x = da.from_zarr(path)
+            step = max(1, points // accumulate.FRAME_SAMPLE)
+            source = accumulate._DaskPoints(x, "auto")
+            origin = np.mean(source.sample(step), axis=0)
+            _, sample_tasks = chunk_reads(client, lambda: source.sample(step))
+            _, pass_tasks = chunk_reads(client, lambda: source.accumulate(origin, 1.0))
+            t_sample = min(_timed(lambda: source.sample(step)) for _ in range(repeats))
+            t_pass = min(_timed(lambda: source.accumulate(origin, 1.0)) for _ in range(repeats))
+
+            peaks = peak_rss(client)
+            warnings = memory_warnings(client)
+            spills = spilled(client)
+    finally:
+        if keep:
+            print(f"kept {path}")
+        else:
+            shutil.rmtree(folder, ignore_errors=True)
+
+    ratio = t_fit / t_read
+    centre_error = float(np.linalg.norm(found.center - CENTRE))
+    radius_error = float(found.radius - RADIUS)
+    # the algebraic fits' radius bias under isotropic noise: E|x - c|^2 = R^2 + 3 sigma^2
+    bias = np.sqrt(RADIUS**2 + 3 * NOISE**2) - RADIUS
+    n_chunks = len(x.chunks[0])
+    print(f"\n| {'what':<44} | {'median s':>8} | {'points/s':>9} | {'runs':>4} |")
+    print(f"|{'-' * 46}|{'-' * 10}|{'-' * 11}|{'-' * 6}|")
+    print(f"| {'read: da.from_zarr(store).sum().compute()':<44} | {t_read:>8.2f} | {points / t_read:>9.3g} | "
+          f"{repeats:>4} |")
+    print(f"| {'fit: fit.sphere(da.from_zarr(store))':<44} | {t_fit:>8.2f} | {points / t_fit:>9.3g} | "
+          f"{repeats:>4} |")
+    print(f"| {'  its strided sample (64 points; best run)':<44} | {t_sample:>8.2f} | {'':>9} | {repeats:>4} |")
+    print(f"| {'  one accumulation pass (best run)':<44} | {t_pass:>8.2f} | {points / t_pass:>9.3g} | "
+          f"{repeats:>4} |")
+    print(f"\nfit / read = {ratio:.2f} (target <= {TARGET}): {'met' if ratio <= TARGET else 'NOT met'}")
+    for name in ("read", "fit"):
+        print(f"  {name} runs: " + ", ".join(f"{t:.2f}" for t in times[name]) + " s")
+    print(f"the fit's parts: sample + pass = {t_sample + t_pass:.2f} s; one pass alone / read = "
+          f"{t_pass / t_read:.2f}")
+    print(f"read {total:.6g} (check), all times over both workers ({points / t_fit / 2:.3g} points/s per worker "
+          "for the fit)")
+    print(f"chunks in the store: {n_chunks}; tasks run by kind:")
+    for label, tasks in (("read", read_tasks), ("fit", fit_tasks), ("  sample", sample_tasks),
+                         ("  pass", pass_tasks)):
+        print(f"  {label:<8} " + ", ".join(f"{k} {v}" for k, v in sorted(tasks.items())))
+    print(f"fit: centre {np.array2string(found.center, precision=7)}, radius {found.radius:.7f}; "
+          f"|centre error| {centre_error:.2e}, radius error {radius_error:+.2e} "
+          f"(the expected algebraic bias sqrt(R^2 + 3 sigma^2) - R = {bias:+.2e})")
+    peak_client = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e9
+    print(f"peak memory, read and fit phase: workers {', '.join(f'{v:.2f} GB' for v in peaks.values())} "
+          f"(limit 1 GB); client {peak_client:.2f} GB (the store: {points * 24 / 1e9:.2f} GB)")
+    print(f"keys spilled to disk: {sum(spills.values())}; memory warnings in the workers' logs: "
+          f"{len(warnings)}")
+    for line in warnings[:10]:
+        print("  " + line)
+    ok = centre_error < 1e-3 and abs(radius_error - bias) < 1e-3
+    if not ok:
+        raise SystemExit("the fit is off the known sphere")
+    return {"read": t_read, "fit": t_fit, "ratio": ratio, "sample": t_sample, "pass": t_pass}
+
+
+def _timed(fn) -> float:
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--points", type=float, default=2e8, help="points in the store (default 2e8: 4.8 GB)")
+    parser.add_argument("--chunk", type=float, default=2e6, help="points per chunk (default 2e6: 48 MB)")
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs of each (default 3; medians)")
+    parser.add_argument("--dir", default=None, help="where the store's temporary folder goes")
+    parser.add_argument("--keep", action="store_true", help="keep the store")
+    parser.add_argument("--uncompressed", action="store_true", help="store without codecs (default: zarr's, zstd)")
+    args = parser.parse_args(argv)
+    run(int(args.points), int(args.chunk), args.repeats, args.dir, args.keep, not args.uncompressed)
+
+
+if __name__ == "__main__":
+    main()
