@@ -212,3 +212,30 @@ def test_lazy_entities_on_two_worker_processes(client):
     values, center = client.compute([circle.values, cga.classify(circle).center], sync=True)
     assert np.array_equal(values, cga.circle_through(x, y, z).values)
     assert np.array_equal(center, cga.classify(cga.circle_through(x, y, z)).center)
+
+
+def test_numeric_chain_solve_of_dask_targets_is_the_in_memory_solve_whatever_the_chunks(client):
+    """Each chunk solved on a worker with its entries' indices, which key the random restarts: bit-equal to the
+    in-memory solve for two chunkings (targets as matrices, a lazy Pose, and a (position, quaternion) tuple)."""
+    panda = Chain.from_urdf(ROBOTS / "panda.urdf")
+    q = panda.random(160, RNG)
+    pose = panda.forward(q)
+    targets = pose.matrix.copy()
+    targets[:6, :3, 3] *= 4.0  # out of reach: these use all their restarts
+    expected = panda.solve(targets, rng=9, seeds=3)
+    for chunks in (50, 64):
+        found = panda.solve(da.from_array(targets, chunks=(chunks, 4, 4)), rng=9, seeds=3)
+        assert hasattr(found.q, "dask")
+        computed = client.compute([found.q, found.success, found.iterations, found.position_error], sync=True)
+        for value, name in zip(computed, ("q", "success", "iterations", "position_error")):
+            assert np.array_equal(value, getattr(expected, name)), (chunks, name)
+    lazy_pose = panda.forward(da.from_array(q[:40], chunks=(15, 7)))
+    same(panda.solve(lazy_pose, rng=2).q, panda.solve(panda.forward(q[:40]), rng=2).q)
+    pair = (da.from_array(pose.position[:40], chunks=(15, 3)), pose.quaternion[:40])
+    same(panda.solve(pair, q0=q[0], rng=2).q, panda.solve((pose.position[:40], pose.quaternion[:40]), q0=q[0], rng=2).q)
+    from cgalab.errors import BatchShapeError
+
+    with pytest.raises(BatchShapeError, match=r"\(\.\.\., 4, 4\)"):
+        panda.solve(da.from_array(targets[:, :3, :3], chunks=50))
+    with pytest.raises(BatchShapeError, match="q0"):
+        panda.solve(da.from_array(targets, chunks=50), q0=np.zeros(6))

@@ -16,14 +16,20 @@ steps of a round run inside one C call per batch (``NAME_iterate``: the state st
 buffers); ``backend="interpreted"`` runs the same step on NumPy arrays.
 
 Between rounds of :data:`ROUND` steps, entries whose error fell by less than 1 % over the round, or that spent
-``max_iterations`` on one start, restart from a random configuration within the limits (:meth:`Chain.random`),
-up to ``seeds`` times. Every entry keeps the best configuration it has seen, so an unreachable target returns
-success False and that configuration.
+``max_iterations`` on one start, restart from a random configuration within the limits, up to ``seeds`` times.
+Every entry keeps the best configuration it has seen, so an unreachable target returns success False and that
+configuration.
+
+The random starts are drawn per entry (:func:`starts`): uniform in the limits, a counter-based draw (SplitMix64
+of the seed, the entry's index in the batch and the start's number), so that an entry's solution depends on its
+target and the seed alone, never on the other entries: a dask array of targets is solved chunk by chunk, each
+chunk knowing its entries' indices, and gives the in-memory result to the last bit.
 """
 
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -31,6 +37,8 @@ import numpy as np
 
 from cgalab.algebra import CGA, numeric
 from cgalab.algebra.numeric import as_float
+from cgalab.compiler import lazy
+from cgalab.compiler.threads import ALIGN
 from cgalab.cga.quaternions import from_matrix, to_quaternion
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics.products import MOTOR, ROTOR, choose, forward_kernel, jacobian_rows, pose_matrix
@@ -178,9 +186,8 @@ class _Steps:
 
     def run(self, steps: int, q: np.ndarray, e: np.ndarray, lam: np.ndarray, position: np.ndarray,
             rotor: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        if self.backend != "interpreted":
-            return tuple(self.kernel.run_entries([np.ascontiguousarray(a) for a in (q, e, lam, position, rotor)],
-                                                 steps))  # the outputs q, e, lam in the traced dict's order
+        if self.backend != "interpreted":  # (the outputs q, e, lam in the traced dict's order)
+            return tuple(_unpadded(self.kernel.run_entries(_padded([q, e, lam, position, rotor]), steps), len(q)))
         columns = [list(a.T) for a in (q, e, position, rotor)]
         qs, es, ps, rs = columns
         for _ in range(steps):
@@ -190,9 +197,25 @@ class _Steps:
 
     def errors(self, q: np.ndarray, position: np.ndarray, rotor: np.ndarray) -> np.ndarray:
         if self.backend != "interpreted":
-            return self.error.run_entries([np.ascontiguousarray(a) for a in (q, position, rotor)])[0]
+            return _unpadded(self.error.run_entries(_padded([q, position, rotor])), len(q))[0]
         e = pose_error(self.chain, list(q.T), list(position.T), list(rotor.T))
         return np.stack(np.broadcast_arrays(*e), axis=-1)
+
+
+def _padded(arrays: list[np.ndarray]) -> list[np.ndarray]:
+    """The entries (n, ...) of each array, the last repeated up to a multiple of the C loops' blocks
+    (:data:`cgalab.compiler.threads.ALIGN`), contiguous: every entry then runs in a full block's SIMD lanes. An
+    entry of a last, partial block may run in a scalar remainder loop instead, whose transcendental functions
+    and contractions round differently (~1e-16 a step), so that its result would depend on how many entries were
+    solved together; padded, each entry's result is its own, whatever the batch or the dask chunk."""
+    extra = -len(arrays[0]) % ALIGN
+    return [np.ascontiguousarray(np.concatenate([a, np.repeat(a[-1:], extra, axis=0)]) if extra and len(a) else a)
+            for a in arrays]
+
+
+def _unpadded(outputs: list[np.ndarray], n: int) -> list[np.ndarray]:
+    """The first n entries of each output of a :func:`_padded` call."""
+    return [o[:n] for o in outputs]
 
 
 def _traced_step(chain: Chain, q: Any, e: Any, lam: Any, position: Any, rotor: Any, position_only: bool) -> Any:
@@ -204,23 +227,68 @@ def _traced_error(chain: Chain, q: Any, position: Any, rotor: Any) -> Any:
     return np.array(pose_error(chain, list(q), list(position), list(rotor)), dtype=object)
 
 
+_GOLDEN, _MIX1, _MIX2 = np.uint64(0x9E3779B97F4A7C15), np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB)
+
+
+def splitmix64(state: np.ndarray) -> np.ndarray:
+    """The SplitMix64 output (Steele, Lea, Flood 2014; Vigna's reference code) of each uint64 state: the state
+    advanced by the golden gamma, then mixed. A bijection of uint64, element-wise."""
+    with np.errstate(over="ignore"):
+        z = np.asarray(state, dtype=np.uint64) + _GOLDEN
+        z = (z ^ (z >> np.uint64(30))) * _MIX1
+        z = (z ^ (z >> np.uint64(27))) * _MIX2
+    return z ^ (z >> np.uint64(31))
+
+
+def starts(chain: Chain, seed: int, entries: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Random configurations (len(entries), dof) within the limits ([-pi, pi] where unbounded), one per entry:
+    for the entry of index ``entries[i]`` in its batch, its start number ``start[i]`` (0: the first), keyed by
+    ``seed``. Each joint's number is a SplitMix64 hash of (seed, entry, start, joint), chained, its top 53 bits
+    a uniform in [0, 1): the same entry and start give the same configuration in any batch or chunk."""
+    low, high = chain.position_limits[:, 0], chain.position_limits[:, 1]
+    low, high = np.where(np.isfinite(low), low, -np.pi), np.where(np.isfinite(high), high, np.pi)
+    z = splitmix64(np.uint64(seed) ^ splitmix64(np.asarray(entries, dtype=np.uint64)))
+    z = splitmix64(z ^ np.asarray(start, dtype=np.uint64))[:, None]
+    z = splitmix64(z ^ np.arange(chain.dof, dtype=np.uint64))
+    return low + (high - low) * ((z >> np.uint64(11)).astype(np.float64) * 2.0 ** -53)
+
+
 def solve(chain: Chain, target: Any, q0: Any = None, *, position_only: bool = False, tolerance: float = 1e-10,
           seeds: int = 20, max_iterations: int = 100, rng: Any = None, backend: str = "auto") -> IKResult:
-    """Joint values that put the chain's tip at ``target`` (module docstring); see :meth:`Chain.solve`."""
+    """Joint values that put the chain's tip at ``target`` (module docstring); see :meth:`Chain.solve`.
+
+    ``rng`` (a seed or a NumPy Generator, as ``np.random.default_rng`` takes it) gives one seed, from which each
+    entry draws its random starts by its index in the batch (:func:`starts`). Targets as dask arrays (matrices,
+    a Pose of them, or a (position, quaternion) tuple; ``q0`` NumPy or dask) give an IKResult of dask arrays,
+    each chunk solved in memory with its entries' indices: the in-memory result to the last bit, whatever the
+    chunks.
+    """
     backend = choose(backend)
-    position, quaternion = target_parts(target)
-    batch = position.shape[:-1]
-    n = int(np.prod(batch, dtype=np.int64))
-    position, quaternion = position.reshape(n, 3), quaternion.reshape(n, 4)
     tolerance = float(as_float(tolerance, "tolerance"))
     if not tolerance > 0:
         raise ParameterError(f"tolerance must be positive, got {tolerance}")
     if int(seeds) < 0 or int(max_iterations) < 1:
         raise ParameterError(f"seeds >= 0 and max_iterations >= 1 expected, got {seeds}, {max_iterations}")
-    rng = np.random.default_rng(rng)
+    seed = int(np.random.default_rng(rng).integers(2 ** 63))
+    options = {"position_only": position_only, "tolerance": tolerance, "seeds": int(seeds),
+               "max_iterations": int(max_iterations), "backend": backend}
+    if _is_lazy_target(target) or lazy.is_dask(q0):
+        return _solve_lazy(chain, target, q0, seed, options)
+    return _solved(chain, target, q0, seed, None, **options)
+
+
+def _solved(chain: Chain, target: Any, q0: Any, seed: int, entries: np.ndarray | None, position_only: bool,
+            tolerance: float, seeds: int, max_iterations: int, backend: str) -> IKResult:
+    """:func:`solve` in memory, its options checked: ``entries``, the targets' indices in the whole batch that
+    they are part of (None: 0, 1, ...), key their random starts."""
+    position, quaternion = target_parts(target)
+    batch = position.shape[:-1]
+    n = int(np.prod(batch, dtype=np.int64))
+    position, quaternion = position.reshape(n, 3), quaternion.reshape(n, 4)
+    entries = np.arange(n, dtype=np.uint64) if entries is None else entries
     low, high = chain.limits[:, 0], chain.limits[:, 1]
     if q0 is None:
-        q = chain.random(n, rng)
+        q = starts(chain, seed, entries, np.zeros(n, dtype=np.uint64))
     else:
         q0 = as_float(q0, "q0")
         if q0.shape[-1:] != (chain.dof,):
@@ -271,7 +339,7 @@ def solve(chain: Chain, target: Any, q0: Any = None, *, position_only: bool = Fa
         given_up |= stuck & (restarts >= seeds)
         j = np.flatnonzero(stuck & (restarts < seeds))
         if len(j):
-            q[j] = chain.random(len(j), rng)
+            q[j] = starts(chain, seed, entries[j], restarts[j] + 1)
             e[j] = steps.errors(q[j], position[j], quaternion[j])
             cost[j], pe[j], oe[j] = measure(e[j])
             on_start[j], lam[j] = 0, LAMBDA0
@@ -281,3 +349,69 @@ def solve(chain: Chain, target: Any, q0: Any = None, *, position_only: bool = Fa
     success = reached()
     return IKResult(best_q.reshape(batch + (chain.dof,)), success.reshape(batch), best_pe.reshape(batch),
                     best_oe.reshape(batch), iterations.reshape(batch))
+
+
+def _is_lazy_target(target: Any) -> bool:
+    """Whether a target (matrices, a Pose or a (position, quaternion) tuple) holds dask arrays."""
+    if isinstance(target, tuple):
+        return any(lazy.is_dask(part) for part in target)
+    if hasattr(type(target), "motor") and hasattr(type(target), "quaternion"):  # a Pose (see target_parts)
+        return lazy.is_dask(target.matrix)
+    return lazy.is_dask(target)
+
+
+def _solve_lazy(chain: Chain, target: Any, q0: Any, seed: int, options: dict[str, Any]) -> IKResult:
+    """:func:`solve` of dask arrays: one task per chunk (:func:`cgalab.compiler.lazy.map_entries`) solving its
+    targets with their indices in the whole batch. The target's arrays, the indices and q0 travel packed in one
+    array of a flat entry axis (one entry axis of one size for map_entries)."""
+    import dask.array as da
+
+    if isinstance(target, tuple):
+        if len(target) != 2:
+            raise ParameterError(f"a target tuple is (position, quaternion), got {len(target)} items")
+        parts, entries, kind = list(target), [(3,), (4,)], tuple
+    elif hasattr(type(target), "motor"):  # a Pose: its coefficients and matrices, made a Pose again per chunk
+        parts, entries, kind = [target.coefficients, target.matrix], [(8,), (4, 4)], type(target)
+    else:
+        parts, entries, kind = [target], [(4, 4)], None
+    names = ["target"] * len(parts)
+    if q0 is not None:
+        parts, entries, names = parts + [q0], entries + [(chain.dof,)], names + ["q0"]
+    for part, entry, name in zip(parts, entries, names):
+        shape = np.shape(part)
+        if len(shape) < len(entry) or shape[len(shape) - len(entry):] != entry:
+            raise BatchShapeError(f"{name} must have shape (..., {', '.join(map(str, entry))}), got {shape}")
+    try:
+        batch = np.broadcast_shapes(*(np.shape(p)[:np.ndim(p) - len(e)] for p, e in zip(parts, entries)))
+    except ValueError:
+        raise BatchShapeError(f"the target and q0 batch shapes {[np.shape(p) for p in parts]} do not "
+                              "broadcast") from None
+    lead = next(p for p in parts if lazy.is_dask(p))
+    chunks = tuple(lead.chunks[:lead.ndim - len(entries[parts.index(lead)])])
+    chunks = tuple((size,) for size in batch[:len(batch) - len(chunks)]) + chunks
+    n = int(np.prod(batch, dtype=np.int64))
+    index = da.arange(n, dtype=float, chunks=max(n, 1)).reshape(batch)  # (exact: fewer than 2**53 entries)
+    columns = [da.broadcast_to(da.asarray(p), batch + e).reshape(batch + (math.prod(e),)) for p, e in
+               zip(parts, entries)] + [index[..., None]]
+    packed = da.concatenate([c.rechunk(chunks + (-1,)) for c in columns], axis=-1)
+    q, success, position_error, orientation_error, iterations = lazy.map_entries(
+        _solve_chunk, [packed], [1], [((chain.dof,), "f"), ((), "b"), ((), "f"), ((), "f"), ((), "f")],
+        chain=chain, kind=kind, entries=tuple(entries), seed=seed, options=options)
+    return IKResult(q, success, position_error, orientation_error, iterations.astype(int))
+
+
+def _solve_chunk(packed: np.ndarray, chain: Chain, kind: type | None, entries: tuple[tuple[int, ...], ...],
+                 seed: int, options: dict[str, Any]) -> list[np.ndarray]:
+    """One chunk of :func:`_solve_lazy`: its packed targets (``kind``: a tuple or Pose of two arrays, None for
+    matrices), q0 where ``entries`` has it, and entry indices, solved in memory."""
+    batch, arrays, start = packed.shape[:-1], [], 0
+    for entry in entries:
+        size = math.prod(entry)
+        arrays.append(np.ascontiguousarray(packed[..., start:start + size].reshape(batch + entry)))
+        start += size
+    count = 1 if kind is None else 2
+    target = arrays[0] if kind is None else (arrays[0], arrays[1]) if kind is tuple else kind(
+        coefficients=arrays[0], matrix=arrays[1])
+    q0 = arrays[count] if len(arrays) > count else None
+    found = _solved(chain, target, q0, seed, packed[..., -1].reshape(-1).astype(np.uint64), **options)
+    return [found.q, found.success, found.position_error, found.orientation_error, found.iterations]
