@@ -101,7 +101,7 @@ def test_a_truncated_arm7_library_no_longer_kills_the_process(tmp_path):
 def test_a_library_that_passes_its_hash_but_lacks_the_function_is_a_compiler_error(tmp_path, monkeypatch):
     monkeypatch.setenv("CGALAB_CACHE", str(tmp_path / "cache"))
     f = compile(lambda x: x - 4.0, inputs={"x": "scalar"}, name="forged_kernel", backend="c")
-    library = jit.build(f.source("c", only="batch"))  # the library the call builds
+    library = jit.build(f.runner.library_source())  # the library the call builds
     forged = _foreign_library(tmp_path)
     library.write_bytes(forged)  # both files replaced together: not something cgalab does
     library.with_name(library.name + ".sha256").write_bytes(hashlib.sha256(forged).hexdigest().encode())

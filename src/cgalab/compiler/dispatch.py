@@ -21,11 +21,40 @@ from collections.abc import Callable
 from typing import Any
 
 from cgalab.compiler import jit
+from cgalab.compiler.runners import RUNNERS
 from cgalab.errors import ParameterError
 
-BACKENDS = ("auto", "c", "numpy", "interpreted")
+#: every backend: "auto", the compiled ones (a runner each: :data:`cgalab.compiler.runners.RUNNERS`), "interpreted"
+BACKENDS = ("auto", *RUNNERS, "interpreted")
 #: the batch size from which ``"auto"`` runs a compiled kernel
 COMPILE_FROM = 4096
+
+
+def requested() -> str | None:
+    """The value of ``CGALAB_BACKEND``, or None where it is unset: read on every call (a test or a user may
+    change it), through the environment's own dict where it has one (CPython's ``os.environ._data``, which its
+    setters keep current), since ``os.environ.get`` costs microseconds and a one-target call is meant to cost
+    about that in all."""
+    if _ENVIRONMENT is None:
+        return os.environ.get("CGALAB_BACKEND")
+    value = _ENVIRONMENT.get(_ENVIRONMENT_KEY)
+    return None if value is None else os.environ.decodevalue(value)
+
+
+_ENVIRONMENT = getattr(os.environ, "_data", None) if hasattr(os.environ, "encodekey") else None
+_ENVIRONMENT_KEY = os.environ.encodekey("CGALAB_BACKEND") if _ENVIRONMENT is not None else None
+
+
+def asks_for_c(backend: str) -> bool:
+    """Whether ``backend`` means the C kernel where one is built: ``"c"``, or ``"auto"`` unless
+    ``CGALAB_BACKEND`` names another backend (the test of the library's one-entry fast paths)."""
+    if backend == "c":
+        return True
+    if backend != "auto":
+        return False
+    if _ENVIRONMENT is not None and _ENVIRONMENT_KEY not in _ENVIRONMENT:  # unset: the common case, at once
+        return True
+    return requested() in (None, "auto", "c")
 
 
 def check(backend: str) -> str:
@@ -33,7 +62,7 @@ def check(backend: str) -> str:
     if backend not in BACKENDS:
         raise ParameterError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "auto":
-        backend = os.environ.get("CGALAB_BACKEND", backend)
+        backend = requested() or backend
         if backend not in BACKENDS:
             raise ParameterError(f"the environment variable CGALAB_BACKEND must be one of {BACKENDS}, got {backend!r}")
     return backend

@@ -18,6 +18,12 @@ read-only disk), the process warns once, naming that folder, the reason and the 
 temporary folder, for the rest of the process (removed at exit). Verified libraries already in an unwritable
 folder are still used.
 
+Python entry points. A library whose source includes ``Python.h`` (:mod:`~cgalab.compiler.emit_cpython`: the
+one-entry call of a kernel as a CPython function) is built with the interpreter's and NumPy's headers
+(:func:`python_includes`) and is also an extension module: :func:`load_module` imports it from the same cached
+file that ctypes opens. Where the headers are missing (no python3-dev), there is no entry point and the kernels
+run through ctypes alone.
+
 Compiler. ``$CC`` is a compiler command, as make treats it: ``CC="gcc -O0"`` or ``CC="ccache gcc"`` is split
 with :func:`shlex.split`, its first word looked up on the PATH and the build's flags put after its own words;
 it is never run through a shell. Without ``$CC``: the first of gcc, cc, clang on the PATH.
@@ -34,6 +40,7 @@ import shlex
 import shutil
 import subprocess
 import sys
+import sysconfig
 import tempfile
 import threading
 import warnings
@@ -57,6 +64,7 @@ FLAGS = ("-std=c99", "-O3", "-march=native", "-fopenmp-simd", "-fno-math-errno",
 
 _LOCK = threading.Lock()
 _LOADED: dict[str, Any] = {}  # cache: build key -> ctypes.CDLL, verified and loaded once per process
+_MODULES: dict[str, Any] = {}  # cache: build key -> the extension module of a library with an entry point
 _REPLACED: dict[Path, Path] = {}  # cache folders that could not be written -> the private folder used instead
 
 
@@ -138,9 +146,33 @@ def build_flags() -> tuple[tuple[str, ...], tuple[str, ...]]:
     return flags, ("-lm",)
 
 
+@functools.lru_cache(maxsize=None)
+def python_includes() -> tuple[str, ...] | None:
+    """The ``-I`` flags for ``Python.h`` and NumPy's C headers, or None where either is missing."""
+    import numpy
+
+    folders = (sysconfig.get_paths()["include"], numpy.get_include())
+    if not all(os.path.isfile(os.path.join(folder, header))
+               for folder, header in zip(folders, ("Python.h", "numpy/arrayobject.h"))):
+        return None
+    return tuple(f"-I{folder}" for folder in folders)
+
+
+def _flags(source: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """:func:`build_flags`, with the header folders of :func:`python_includes` for a source that includes
+    ``Python.h`` (a :class:`CompilerError` where they are missing)."""
+    flags, libs = build_flags()
+    if "#include <Python.h>" not in source:
+        return flags, libs
+    includes = python_includes()
+    if includes is None:
+        raise CompilerError("this kernel's entry point needs Python.h and NumPy's headers, which are missing")
+    return flags + includes, libs
+
+
 def _key(source: str, command: tuple[str, ...]) -> str:
     """What a library's name promises: the same source, compiler command, flags and machine."""
-    flags, libs = build_flags()
+    flags, libs = _flags(source)
     text = "\0".join((source, *command, *flags, *libs, _cpu()[0], *sorted(_cpu()[1])))
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
@@ -151,7 +183,7 @@ def _compile(source: str, command: tuple[str, ...]) -> bytes:
     The compiler runs there on relative names, so its output does not depend on that folder's (random) name:
     two processes that build the same kernel at once write the same bytes.
     """
-    flags, libs = build_flags()
+    flags, libs = _flags(source)
     with tempfile.TemporaryDirectory(prefix="cgalab-build-") as work:
         Path(work, "kernel.c").write_text(source, encoding="utf-8")
         try:
@@ -274,6 +306,29 @@ def load(source: str, compiler: str | None = None) -> Any:
         if library is None:
             library = _LOADED[key] = _open(_library(source, command, key))
         return library
+
+
+def load_module(source: str, module: str, compiler: str | None = None) -> Any:
+    """The extension module ``module`` (its ``PyInit_<module>`` is in ``source``) from the library built from
+    ``source``: the file :func:`load` opens, imported once per process (thread-safe)."""
+    import importlib.machinery
+    import importlib.util
+
+    command = _command(compiler)
+    key = _key(source, command)
+    with _LOCK:
+        found = _MODULES.get(key)
+        if found is None:
+            path = _library(source, command, key)
+            loader = importlib.machinery.ExtensionFileLoader(module, str(path))
+            spec = importlib.util.spec_from_file_location(module, str(path), loader=loader)
+            try:
+                found = importlib.util.module_from_spec(spec)
+                loader.exec_module(found)
+            except ImportError as error:
+                raise CompilerError(f"the compiled entry point {path} cannot be imported: {error}") from None
+            _MODULES[key] = found
+        return found
 
 
 def _open(path: Path) -> Any:

@@ -1,0 +1,142 @@
+"""The CPython entry point of a compiled kernel (compiler/emit_cpython.py): one entry per call without ctypes.
+
+It is only ever a shortcut: for the inputs it takes, the same bits and types as the general path (which runs the
+same ``NAME_batch`` on one entry); for anything else None, so that the general path broadcasts, converts or raises.
+"""
+
+from __future__ import annotations
+
+import sys
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from cgalab import compile
+from cgalab.algebra import CGA
+from cgalab.compiler import jit, multivector
+from cgalab.errors import ParameterError
+
+needs_gcc = pytest.mark.skipif(not jit.find_compiler(), reason="no C compiler")
+needs_headers = pytest.mark.skipif(jit.python_includes() is None, reason="no Python.h / NumPy headers")
+pytestmark = [needs_gcc, needs_headers]
+
+
+def mixed(x, s, m):
+    """Outputs of every kind: an array, one number, a boolean, a boolean array, nested in a dict and a tuple."""
+    return {"scaled": x * s, "length": np.sqrt(np.sum(x * x)), "first": x[0] > s,
+            "pair": (m @ x, np.stack([x[0] > 0.0, x[1] > 0.0, x[2] > 0.0]))}
+
+
+@pytest.fixture(scope="module")
+def kernel():
+    return compile(mixed, inputs={"x": "vector", "s": "scalar", "m": (3, 3)}, backend="c", name="entry_mixed")
+
+
+def general(kernel, *args):
+    """The general path's answer for one entry: a batch of one (broadcast, ctypes, NAME_batch), unbatched."""
+    batched = kernel(*(np.asarray(a)[None] for a in args))
+    return {"scaled": batched["scaled"][0], "length": batched["length"][0], "first": batched["first"][0],
+            "pair": (batched["pair"][0][0], batched["pair"][1][0])}
+
+
+def leaves(value):
+    return [value["scaled"], value["length"], value["first"], *value["pair"]]
+
+
+def test_one_entry_gives_the_general_paths_bits_and_types(kernel):
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        x, s, m = rng.normal(size=3), float(rng.normal()), rng.normal(size=(3, 3))
+        fast, slow = kernel(x, s, m), general(kernel, x, s, m)
+        assert kernel._entry is not None  # the first one-entry call looked the entry point up
+        for a, b in zip(leaves(fast), leaves(slow)):
+            assert type(a) is type(b) and np.shape(a) == np.shape(b)
+            assert np.array_equal(a, b)
+    assert type(fast["length"]) is np.float64 and type(fast["first"]) is np.bool_
+    assert fast["pair"][1].dtype == bool and fast["scaled"].flags.writeable
+
+
+@pytest.mark.parametrize("args", [
+    ([1.0, 2.0, 3.0], 2.0, np.eye(3)),  # a list
+    (np.ones(3, dtype=np.float32), 2.0, np.eye(3)),  # another dtype
+    (np.ones((1, 3)), 2.0, np.eye(3)),  # a batch of one: the answer has a batch axis
+    (np.ones(6)[::2], 2.0, np.eye(3)),  # not contiguous
+    (np.ones(3).astype(">f8"), 2.0, np.eye(3)),  # not in native byte order
+    (np.ones(3), "2", np.eye(3)),  # not a number
+    (np.ones(3), 2 ** 2000, np.eye(3)),  # an int beyond float
+    (np.ones(3), 2.0),  # too few
+])
+def test_what_is_not_one_entry_of_float64_is_declined_and_the_general_path_answers(kernel, args):
+    entry = kernel.entry()
+    assert entry(*args) is None
+    if len(args) == 3 and not isinstance(args[1], str) and not (isinstance(args[1], int) and args[1] > 1e308):
+        result = kernel(*args)  # the general path: converted or broadcast as ever
+        assert np.array_equal(np.asarray(result["scaled"]).reshape(-1, 3)[0], np.asarray(args[0], float).ravel()[:3] * 2)
+
+
+def test_python_ints_numpy_scalars_and_zero_d_arrays_are_numbers(kernel):
+    entry, x, m = kernel.entry(), np.array([1.0, -2.0, 3.0]), np.eye(3)
+    expected = entry(x, 2.0, m)
+    for s in (2, np.float64(2.0), np.array(2.0)):
+        assert all(np.array_equal(a, b) for a, b in zip(entry(x, s, m), expected))
+
+
+def test_checked_declines_what_is_not_finite(kernel):
+    checked, x, m = kernel.entry(checked=True), np.array([1.0, 2.0, 3.0]), np.eye(3)
+    assert checked(x, 2.0, m) is not None
+    for bad in (np.array([1.0, np.nan, 3.0]), np.array([np.inf, 0.0, 0.0])):
+        assert checked(bad, 2.0, m) is None and kernel.entry()(bad, 2.0, m) is not None
+    assert checked(x, float("nan"), m) is None
+
+
+def test_an_entry_point_keeps_no_references_and_leaks_nothing(kernel):
+    entry, x, m = kernel.entry(), np.array([1.0, 2.0, 3.0]), np.eye(3)
+    before = sys.getrefcount(x), sys.getrefcount(m)
+    result = entry(x, 2.0, m)
+    assert (sys.getrefcount(x), sys.getrefcount(m)) == before
+    arrays = [k for k, value in enumerate(result) if isinstance(value, np.ndarray)]
+    assert len(arrays) == 3
+    assert [sys.getrefcount(result[k]) for k in arrays] == [2, 2, 2]  # the tuple's (and the argument's) alone
+    for _ in range(100):
+        entry(x, 2.0, m)
+    tracemalloc.start()
+    first = tracemalloc.take_snapshot()
+    for _ in range(20000):
+        entry(x, 2.0, m)
+    grown = sum(stat.size_diff for stat in tracemalloc.take_snapshot().compare_to(first, "filename"))
+    tracemalloc.stop()
+    assert grown < 20000  # 20,000 calls of 5 outputs each: a leak would be megabytes
+
+
+def test_multivector_inputs_take_the_general_path():
+    vector = multivector(CGA, ("e1", "e2", "e3"))
+    f = compile(lambda v: v * 2.0, inputs={"v": vector}, backend="c", name="entry_doubled")
+    v = CGA.multivector([1.0, 2.0, 3.0], blades=("e1", "e2", "e3"))
+    assert f(v).isclose(v * 2.0)  # a MultiVector is no entry of float64: declined, then the rows path
+    assert f.entry()(v) is None
+    coefficients = np.array([1.0, 2.0, 3.0])
+    assert np.array_equal(f.entry()(coefficients)[0], coefficients * 2.0)  # its coefficients are one
+
+
+def test_without_the_headers_there_is_no_entry_point_and_calls_still_work(monkeypatch):
+    monkeypatch.setattr(jit, "python_includes", lambda: None)
+    f = compile(lambda x: x * 3.0, inputs={"x": "vector"}, backend="c", name="entry_headless")
+    assert f.entry() is None
+    assert np.array_equal(f(np.array([1.0, 2.0, 3.0])), [3.0, 6.0, 9.0])
+    assert "Python.h" not in f.runner.library_source()
+
+
+def test_the_numpy_backend_and_reductions_have_no_entry_point():
+    assert compile(lambda x: x * 3.0, inputs={"x": "vector"}, backend="numpy").entry() is None
+    total = compile(lambda x: x * 3.0, inputs={"x": "vector"}, backend="c", reduce=("x",), name="entry_sum")
+    assert total.entry() is None
+    assert np.array_equal(total(np.ones((4, 3))), [12.0, 12.0, 12.0])
+
+
+def test_the_emitted_module_is_a_named_extension_of_the_same_library(kernel):
+    source = kernel.runner.library_source()
+    assert source.index("#include <Python.h>") < source.index("#include <math.h>")  # Python.h first, as required
+    assert "void entry_mixed_batch(size_t n" in source and "PyInit_cgalab_entry_entry_mixed_" in source
+    with pytest.raises(ParameterError, match="no C function"):
+        compile(lambda x: x, inputs={"x": "scalar"}, backend="numpy").c_function()
