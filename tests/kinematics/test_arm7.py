@@ -273,3 +273,27 @@ def test_solve_writes_into_the_last_solution(backend):
         arm7.solve(wrist, phi, 0.5, 0.45, backend=backend, out=last.shoulder)
     with pytest.raises(CGAError):
         arm7.solve(wrist[:10], phi[:10], 0.5, 0.45, backend=backend, out=last)
+
+
+def test_one_target_per_call_is_the_batch_answer_bit_for_bit_and_its_errors_are_kept(backend):
+    """One target per call (the C kernel's entry point once it is built) gives the bits and types of the same
+    target in a batch of one; what the entry point declines (NaN, a length <= 0, a list) gets the usual answer."""
+    wrist, phi = RNG.normal(size=(40, 3)) * 0.45, RNG.uniform(0, 2 * np.pi, 40)
+    for i in range(40):
+        one, batch = arm7.solve(wrist[i], phi[i], 0.5, 0.45), arm7.solve(wrist[i:i + 1], phi[i:i + 1], 0.5, 0.45)
+        same = np.array_equal if backend == "c" else lambda a, b, equal_nan: np.allclose(a, b, 0, 1e-14, equal_nan)
+        for name in ("shoulder", "elbow", "elbow_point", "elbow_angle"):
+            assert same(getattr(one, name), getattr(batch, name)[0], equal_nan=True)
+        assert type(one.elbow_angle) is float and type(one.valid) is bool and one.valid == batch.valid[0]
+    if backend == "c":
+        assert arm7._ENTRIES.get(False) is not None  # (where Python's headers exist: the shortcut was taken)
+    with pytest.raises(CGAError, match="wrist"):
+        arm7.solve(np.array([np.nan, 0.0, 0.3]), 0.1, 0.5, 0.45)
+    with pytest.raises(ParameterError, match="positive"):
+        arm7.solve(np.array([0.1, 0.0, 0.3]), 0.1, -0.5, 0.45)
+    listed = arm7.solve([0.1, 0.2, 0.3], 0.4, 0.5, 0.45)
+    assert np.array_equal(listed.shoulder, arm7.solve(np.array([0.1, 0.2, 0.3]), 0.4, 0.5, 0.45).shoulder)
+    fast = arm7.solve(np.array([0.1, 0.2, 0.3]), 0.4, 0.5, 0.45)  # a record like the general path's
+    assert repr(fast).startswith("ArmSolution(shoulder=array(") and fast.shoulder_versor.isclose(listed.shoulder_versor)
+    with pytest.raises(AttributeError):
+        fast.valid = False  # frozen, as ever

@@ -306,3 +306,31 @@ def test_bad_configurations_and_tables():
         chain.forward(np.zeros(6), backend="gpu")
     with pytest.raises(BatchShapeError, match="DH table"):
         Chain.from_dh([(0, 0, 0)])
+
+
+def test_one_configuration_per_call_is_the_batch_answer_bit_for_bit_and_its_errors_are_kept(monkeypatch):
+    """Once a chain's kernel is built, one configuration per call runs through its CPython entry point: the bits of
+    the same configuration in a batch of one; NaN, a list, out=, CGALAB_BACKEND still take the general path."""
+    chain = Chain.from_urdf(ROBOTS / "panda.urdf")
+    q = chain.random(30, 3)
+    for what in ("forward", "frames"):
+        for i in range(30):
+            one, batch = getattr(chain, what)(q[i], backend="c"), getattr(chain, what)(q[i:i + 1], backend="c")
+            assert np.array_equal(one.matrix, batch.matrix[0]) and np.array_equal(one.coefficients, batch.coefficients[0])
+            assert np.all(one.motor.isclose(batch.motor[0])) and one.shape == batch.shape[1:]
+        assert chain._kernels.get(("entry", what)) is not None or jit_headers_missing()
+    with pytest.raises(ParameterError, match="non-finite"):
+        chain.forward(np.full(7, np.nan), backend="c")
+    assert np.array_equal(chain.forward(list(q[0]), backend="c").matrix, chain.forward(q[0], backend="c").matrix)
+    out = chain.forward(q[1], backend="c")
+    assert chain.forward(q[2], backend="c", out=out) is out and np.array_equal(out.matrix, chain.forward(q[2]).matrix)
+    monkeypatch.setenv("CGALAB_BACKEND", "interpreted")
+    interpreted = chain.forward(q[3])
+    assert interpreted._coefficients is None  # the engine's motor: the variable is obeyed, the shortcut not taken
+    assert np.allclose(interpreted.matrix, chain.forward(q[3], backend="c").matrix, atol=1e-12)
+
+
+def jit_headers_missing() -> bool:
+    from cgalab.compiler import jit
+
+    return jit.python_includes() is None

@@ -37,6 +37,7 @@ down).
 from __future__ import annotations
 
 import functools
+import operator
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -100,7 +101,19 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
 
     ``out``: an ArmSolution of the same batch shape (the last frame's, say, which may also be ``previous``)
     whose arrays the compiled kernel writes instead of new ones; it is returned. A batch of one entry or more.
+
+    One target per call (a wrist of shape (3,), numbers for the rest) runs through the C kernel's CPython entry
+    point once the kernel is built: microseconds in all (:mod:`cgalab.compiler.emit_cpython`).
     """
+    if previous is None and out is None and not strict and dispatch.asks_for_c(backend):
+        entry = _ENTRIES.get(clamp)
+        found = None if entry is None else entry[0](wrist, swivel, d1, d2)
+        if found is not None and d1 > 0 and d2 > 0:  # (None: not one finite target; the checks below say why)
+            shoulder, elbow, elbow_point, angle, valid = entry[1](found)
+            solution = _new(ArmSolution)  # (the frozen dataclass's __init__ costs more than the solve: its
+            solution.__dict__.update(shoulder=shoulder, elbow=elbow, elbow_point=elbow_point,  # fields directly)
+                                     elbow_angle=float(angle), valid=bool(valid))
+            return solution
     backend = dispatch.check(backend)
     if lazy.any_dask(wrist, swivel, d1, d2):
         return _solve_lazy(wrist, swivel, d1, d2, strict, clamp, previous, backend)
@@ -129,6 +142,10 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
         return _solve_into(out, target, phi, d1, d2, shape, strict, clamp, previous, backend)
     elif shape == () and _compiled(clamp, backend).backend == "c":  # one target: the runner's one-entry path
         kernel = _compiled(clamp, backend)  # (no broadcasting to set up)
+        entry = kernel.entry(checked=True)
+        if entry is not None:  # the next one goes through the entry point, its outputs in ArmSolution's order
+            names = [leaf.name for leaf in kernel.graph.outputs]
+            _ENTRIES[clamp] = (entry, operator.itemgetter(*(names.index(name) for name in _FIELDS)))
         outputs = kernel.run_entries([target.reshape(1, 3), phi.reshape(1), d1.reshape(1), d2.reshape(1)])
         result = {leaf.name: value[0] for leaf, value in zip(kernel.graph.outputs, outputs)}
         result["valid"] = result["valid"] != 0
@@ -207,6 +224,11 @@ def _out_of_reach(reach: Any, d1: Any, d2: Any) -> Any:
     """|wrist| > d1 + d2 or < |d1 - d2|, with a relative slack of 1e-12 for targets on the boundary."""
     slack = 1e-12 * (d1 + d2)
     return (reach > d1 + d2 + slack) | (reach < np.abs(d1 - d2) - slack)
+
+
+_new = object.__new__
+_ENTRIES: dict[bool, tuple[Any, Any]] = {}  # cache: clamp -> (the C kernel's entry point, its outputs' order)
+_FIELDS = ("shoulder", "elbow", "elbow_point", "elbow_angle", "valid")
 
 
 @functools.lru_cache(maxsize=None)

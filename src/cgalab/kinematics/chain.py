@@ -35,6 +35,7 @@ from cgalab.cga.versors import axis_line
 from cgalab.compiler import compile as compile_
 from cgalab.compiler import dispatch, lazy
 from cgalab.compiler.compiled import check_out
+from cgalab.compiler.dispatch import asks_for_c
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics import analytic, ik
 from cgalab.kinematics.products import (MOTOR, assemble, choose, forward_kernel, jacobian_rows, on_motor,
@@ -43,6 +44,9 @@ from cgalab.kinematics.products import (MOTOR, assemble, choose, forward_kernel,
 KINDS = ("revolute", "continuous", "prismatic")
 BACKENDS = dispatch.BACKENDS
 FRAMES = ("world", "local", "local_world_aligned")  # the Jacobian's reference frames (pinocchio's)
+
+
+_new = object.__new__
 
 
 class Pose:
@@ -59,6 +63,14 @@ class Pose:
         if (motor is None) == (coefficients is None):
             raise ParameterError("a Pose is made from a motor or from its coefficients on MOTOR, one of them")
         self._motor, self._coefficients, self._matrix = motor, coefficients, matrix
+
+    @classmethod
+    def of(cls, coefficients: np.ndarray, matrix: np.ndarray) -> Pose:
+        """A Pose of motor coefficients on :data:`MOTOR` and their matrices as a kernel computed them (unchecked:
+        the one-configuration fast path, where a keyword call costs as much as the kernel)."""
+        pose = object.__new__(cls)
+        pose._motor, pose._coefficients, pose._matrix = None, coefficients, matrix
+        return pose
 
     @property
     def motor(self) -> MultiVector:
@@ -266,6 +278,13 @@ class Chain:
         ``out``: a Pose of the same batch shape (an earlier result, say) whose coefficient and matrix arrays the
         kernel writes instead of new ones; it is returned (a :class:`~cgalab.errors.BatchShapeError` for
         another shape)."""
+        if out is None and asks_for_c(backend):  # one configuration, the kernel built: its CPython entry point
+            entry = self._kernels.get(("entry", "forward"))
+            found = None if entry is None else entry(q)
+            if found is not None:
+                pose = _new(Pose)  # (Pose.of, inlined: a call costs as much here as the kernel)
+                pose._motor, (pose._coefficients, pose._matrix) = None, found
+                return pose
         if lazy.is_dask(q):
             return self._lazy_pose(q, backend, "forward", out)
         q, batch, backend = self._check(q, backend, "forward")
@@ -274,6 +293,13 @@ class Chain:
     def frames(self, q: Any, backend: str = "auto", out: Pose | None = None) -> Pose:
         """The poses of the link after every joint and of the tip: a Pose of batch shape (..., dof + 1); ``out``
         as :meth:`forward`."""
+        if out is None and asks_for_c(backend):
+            entry = self._kernels.get(("entry", "frames"))
+            found = None if entry is None else entry(q)
+            if found is not None:
+                pose = _new(Pose)  # (Pose.of, inlined: a call costs as much here as the kernel)
+                pose._motor, (pose._coefficients, pose._matrix) = None, found
+                return pose
         if lazy.is_dask(q):
             return self._lazy_pose(q, backend, "frames", out)
         q, batch, backend = self._check(q, backend, "frames")
@@ -457,7 +483,12 @@ class Chain:
         """The outputs of the compiled kernel ``what`` (:meth:`kernel`) for checked joint values, through
         :meth:`~cgalab.compiler.compiled.CompiledFunction.run_entries` (no per-call argument handling in C: the
         fast path of single calls)."""
-        return self.kernel(what, backend).run_entries([np.ascontiguousarray(q)], out=out)
+        kernel = self.kernel(what, backend)
+        if backend == "c" and q.ndim == 1 and what in ("forward", "frames"):
+            # the next call of one configuration goes through the entry point (None: answered by the checks
+            # above first, so that an input it declines, NaN say, gets their error)
+            self._kernels[("entry", what)] = kernel.entry(checked=True)
+        return kernel.run_entries([np.ascontiguousarray(q)], out=out)
 
     def kernel(self, what: Any, backend: str = "c") -> Any:
         """The compiled kernel of this chain (cached on the chain: traced once per backend) for ``what``:
