@@ -239,3 +239,30 @@ def test_numeric_chain_solve_of_dask_targets_is_the_in_memory_solve_whatever_the
         panda.solve(da.from_array(targets[:, :3, :3], chunks=50))
     with pytest.raises(BatchShapeError, match="q0"):
         panda.solve(da.from_array(targets, chunks=50), q0=np.zeros(6))
+
+
+def test_circle_fit_of_dask_points_is_tree_sums_then_one_solve(client):
+    """The plane, the in-plane frame and the accumulator as tree sums over the chunks (on the two workers): the
+    in-memory circle to 1e-12 relative, for the algebraic methods; weights and 'geometric' refused."""
+    from cgalab import fit
+
+    t = RNG.uniform(0, 2 * np.pi, 60_000)
+    normal = np.array([1.0, 2.0, 2.0]) / 3
+    u = np.cross(normal, [1.0, 0, 0])
+    u /= np.linalg.norm(u)
+    v = np.cross(normal, u)
+    points = [3.0, -1.0, 2.0] + 1.7 * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
+    points += RNG.normal(scale=1e-3, size=points.shape)
+    lazy_points = da.from_array(points, chunks=(16_000, 3))
+    for method in ("pratt", "thesis-linear"):
+        expected, found = fit.circle(points, method=method), fit.circle(lazy_points, method=method)
+        assert found.kind == "circle"
+        np.testing.assert_allclose(found.center, expected.center, rtol=1e-12)
+        np.testing.assert_allclose(found.radius, expected.radius, rtol=1e-12)
+        np.testing.assert_allclose(found.normal, expected.normal, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(found.vector.values, expected.vector.values, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(found.residuals.compute(), expected.residuals, rtol=1e-9, atol=1e-12)
+    with pytest.raises(ParameterError, match="without weights"):
+        fit.circle(lazy_points, weights=np.ones(len(points)))
+    with pytest.raises(ParameterError, match="geometric"):
+        fit.circle(lazy_points, method="geometric")

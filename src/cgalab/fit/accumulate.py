@@ -206,6 +206,17 @@ def local_accumulator(x: Any, w: np.ndarray | None, backend: str = "auto"
     return _dilate(b, 1.0 / spread), origin, spread
 
 
+def exact_local_accumulator(x: Any, backend: str = "auto") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """B of a dask array of points (N, d) about their exact centroid, scaled by their RMS radius (the frame of
+    :func:`normalise`), with that origin and scale: three tree sums (centroid, radius, B). Non-finite points
+    raise a :class:`CGAError`, coincident ones a :class:`DegenerateError`."""
+    source = _DaskPoints(x, backend)
+    b, origin, spread = source.exact_frame()
+    if not np.all(np.isfinite(b)):
+        source.check_finite()
+    return b, origin, spread
+
+
 class _Points:
     """Points in memory as :func:`local_accumulator` reads them."""
 
@@ -228,19 +239,21 @@ class _Points:
 
 
 class _DaskPoints(_Points):
-    """A dask array of points (N, 3) chunked along N: each pass a tree sum of the chunks' accumulators."""
+    """A dask array of points (N, d) chunked along N (d = 3, or 2: the circle fit's in-plane points): each pass
+    a tree sum of the chunks' accumulators."""
 
     def __init__(self, x: Any, backend: str):
-        if x.ndim != 2 or x.shape[-1] != 3:
+        if x.ndim != 2 or x.shape[-1] not in (2, 3):
             raise BatchShapeError(f"a dask array of points has shape (N, 3), got {x.shape}")
-        super().__init__(x.rechunk({1: 3}), None, backend)
+        super().__init__(x.rechunk({1: x.shape[-1]}), None, backend)
 
     def sample(self, step: int) -> np.ndarray:
         return np.asarray(self.x[::step][:FRAME_SAMPLE].compute(), dtype=float)
 
     def accumulate(self, origin: np.ndarray, scale: Any) -> np.ndarray:
+        d = self.x.shape[-1] + 2
         parts = self.x.map_blocks(_chunk_accumulator, origin, float(scale), self.backend, dtype=float,
-                                  chunks=((1,) * self.x.numblocks[0], (5,), (5,)), new_axis=2)
+                                  chunks=((1,) * self.x.numblocks[0], (d,), (d,)), new_axis=2)
         return np.asarray(parts.sum(axis=0).compute())
 
     def check_finite(self) -> None:
@@ -258,8 +271,12 @@ class _DaskPoints(_Points):
 
 
 def _chunk_accumulator(x: np.ndarray, origin: np.ndarray, scale: float, backend: str) -> np.ndarray:
-    """One chunk's B (1, 5, 5) (what a dask task of :class:`_DaskPoints` returns)."""
-    return accumulate(np.asarray(x, dtype=float), None, origin, scale, backend)[None]
+    """One chunk's B (1, d + 2, d + 2) of its points (x - origin) * scale (what a dask task of :class:`_DaskPoints`
+    returns): 3D points as :func:`accumulate` sums them, others as the in-memory fits do (:func:`accumulator`)."""
+    x = np.asarray(x, dtype=float)
+    if x.shape[-1] == 3:
+        return accumulate(x, None, origin, scale, backend)[None]
+    return accumulator((x - origin) * scale, None)[None]
 
 
 def original_accumulator(b: np.ndarray, origin: np.ndarray, scale: Any) -> np.ndarray:

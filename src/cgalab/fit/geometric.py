@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from cgalab.compiler import lazy
+
 
 def refine_sphere(x: np.ndarray, w: np.ndarray, center: np.ndarray, radius: np.ndarray, iterations: int = 100
                   ) -> tuple[np.ndarray, np.ndarray]:
@@ -65,12 +67,26 @@ def refine_sphere(x: np.ndarray, w: np.ndarray, center: np.ndarray, radius: np.n
     return c, np.abs(r)
 
 
-def plane_pca(x: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The plane of least orthogonal squared distances: the weighted centroid and the direction of least spread."""
+def plane_pca(x: np.ndarray, w: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """The plane of least orthogonal squared distances: the weighted centroid and the direction of least spread.
+
+    ``x`` may be a dask array of points (N, 3) (``w`` None): the centroid and then the covariance about it are
+    tree sums over the chunks, and the 3x3 eigenproblem is solved here."""
+    if lazy.is_dask(x):
+        mean = np.asarray(x.mean(axis=0).compute())
+        centered = x - mean
+        covariance = np.asarray((centered.T @ centered).compute())
+        return _least_spread(covariance, mean)
+    w = np.ones(x.shape[:-1]) if w is None else w
     total = np.sum(w, axis=-1, keepdims=True)
     mean = np.sum(w[..., None] * x, axis=-2) / total
     centered = x - mean[..., None, :]
     covariance = np.einsum("...ni,...n,...nj->...ij", centered, w, centered)
+    return _least_spread(covariance, mean)
+
+
+def _least_spread(covariance: np.ndarray, mean: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The unit normal (the covariance's eigenvector of least eigenvalue) and distance of the plane through mean."""
     _, vectors = np.linalg.eigh(covariance)
     normal = vectors[..., :, 0]
     return normal, np.einsum("...i,...i->...", normal, mean)

@@ -14,6 +14,7 @@ from cgalab.fit.accumulate import (
     accumulator,
     check_finite_points,
     check_points,
+    exact_local_accumulator,
     local_accumulator,
     normalise,
     ones,
@@ -125,6 +126,8 @@ def _local_frame(x: np.ndarray, w: np.ndarray | None, method: str, backend: str
                  ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
     """The points in a local frame x = mean + spread y (only for the geometric fit and in 2D, else None), the
     accumulator B of y, the frame's origin and scale: compiled in one pass for 3D points, else exact."""
+    if lazy.is_dask(x) and x.shape[-1] != 3:  # (the circle fit's in-plane points) the exact frame, tree sums
+        return None, *exact_local_accumulator(x, backend)
     if method == "geometric" or x.shape[-1] != 3:
         check_finite_points(x)
         local, mean, spread = normalise(x, w)
@@ -173,7 +176,7 @@ def sphere(points: Any, method: str = "pratt", weights: Any = None, backend: str
     >>> fit.kind, (np.round(fit.center, 12) + 0.0).tolist(), round(fit.radius, 12)
     ('sphere', [0.0, 0.0, 0.0], 1.0)
     """
-    x, w = _points(points, weights, 4, method)
+    x, w = dask_or_checked(points, weights, 4, method)
     return _result(x, w, fit_vector(x, w, method, "sphere", backend=backend), method)
 
 
@@ -185,11 +188,11 @@ def sphere_or_plane(points: Any, method: str = "pratt", weights: Any = None, bac
     solver would pick any sphere through their circle); collinear or coincident points raise
     :class:`~cgalab.errors.DegenerateError`.
     """
-    x, w = _points(points, weights, 3 if method != "thesis-linear" else 4, method)
+    x, w = dask_or_checked(points, weights, 3 if method != "thesis-linear" else 4, method)
     return _result(x, w, fit_vector(x, w, method, "sphere_or_plane", backend=backend), method)
 
 
-def _points(points: Any, weights: Any, minimum: int, method: str) -> tuple[Any, Any]:
+def dask_or_checked(points: Any, weights: Any, minimum: int, method: str) -> tuple[Any, Any]:
     """The checked points and weights of a fit; a dask array of points (N, 3) passes as it is, to be summed chunk
     by chunk (:func:`~cgalab.fit.accumulate.local_accumulator`), without weights and for the algebraic methods."""
     if not lazy.is_dask(points):
