@@ -266,3 +266,29 @@ def test_circle_fit_of_dask_points_is_tree_sums_then_one_solve(client):
         fit.circle(lazy_points, weights=np.ones(len(points)))
     with pytest.raises(ParameterError, match="geometric"):
         fit.circle(lazy_points, method="geometric")
+
+
+@pytest.mark.parametrize("model", ["sphere", "plane"])
+def test_ransac_of_dask_points_chooses_the_in_memory_sample_whatever_the_chunks(model, client):
+    """Samples drawn by global index and gathered from their chunks, each round scored chunk by chunk on the
+    workers: the same inliers as in memory for two chunkings, the refit to 1e-12."""
+    from cgalab import fit
+
+    n = 20_000
+    if model == "sphere":
+        points = RNG.normal(size=(n, 3))
+        points = points / np.linalg.norm(points, axis=1, keepdims=True) * 2.0 + [1.0, 2.0, 3.0]
+    else:
+        points = RNG.normal(size=(n, 3))
+        points[:, 2] = 0.5 * points[:, 0] + 1.0
+    points += RNG.normal(scale=1e-3, size=points.shape)
+    points[:7000] = RNG.uniform(-3, 6, size=(7000, 3))  # 35 % outliers
+    expected = fit.ransac(points, model, threshold=0.02, rng=5)
+    for chunks in (6000, 7321):
+        found = fit.ransac(da.from_array(points, chunks=(chunks, 3)), model, threshold=0.02, rng=5)
+        assert found.kind == expected.kind == model
+        assert np.array_equal(found.inliers.compute(), expected.inliers)
+        for name in ("center", "radius", "normal", "distance"):
+            np.testing.assert_allclose(getattr(found, name), getattr(expected, name), rtol=1e-12, atol=1e-12)
+    with pytest.raises(ParameterError, match="geometric"):
+        fit.ransac(da.from_array(points, chunks=(6000, 3)), model, method="geometric")

@@ -211,7 +211,8 @@ def best_plane(points: Any, weights: Any = None, backend: str = "auto") -> FitRe
     """The orthogonal-regression plane through points (..., N, 3): least squared distances, through the centroid.
 
     Points on one line (or coincident) raise :class:`~cgalab.errors.DegenerateError`. This is the plane that
-    Pratt's and the geometric fit give for flat data; :func:`~cgalab.fit.ransac` refits planes with it.
+    Pratt's and the geometric fit give for flat data; :func:`~cgalab.fit.ransac` refits planes with it. A dask
+    array of points (N, 3), without weights, is fitted by tree sums as :func:`sphere` does.
     """
-    x, w = check_points(points, weights, minimum=3, check_finite=False)
+    x, w = dask_or_checked(points, weights, 3, "pratt")
     return _result(x, w, fit_vector(x, w, "pratt", "plane", backend=backend), "plane")
