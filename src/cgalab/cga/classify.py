@@ -214,7 +214,7 @@ def parameters(x: MultiVector, kind: str, grade: int, representation: str | None
 
 
 def classify(x: MultiVector, representation: str | None = None, tolerance: float = TOLERANCE, *,
-             backend: str = "auto") -> Classification:
+             backend: str = "auto", out: Classification | None = None) -> Classification:
     """What the blade ``x`` represents, in which representation, with its Euclidean parameters.
 
     Parameters
@@ -228,6 +228,10 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
         Relative tolerance for "zero" decisions (zero radius, einf in the blade...).
     backend : str
         How the measures of a batch are computed: see :mod:`cgalab.cga.batch`.
+    out : Classification, optional
+        An earlier classification of a batch of the same shape, grade and representation, with the same
+        parameters (a batch of the same kinds, say): its arrays are overwritten (a parameter the new one lacks
+        with NaN) and it is returned (:func:`cgalab.cga.batch.into`).
 
     A multivector of dask arrays (:mod:`cgalab.cga.lazy`), of one grade, gives a Classification of dask arrays,
     each chunk classified on its own: every parameter that a blade of its grade can have is a dask array (NaN
@@ -247,6 +251,10 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     x = require_cga(x, "classify's argument")
     representation = reading(x, representation)
     tolerance = parameter(tolerance, "tolerance", 0.0)
+    if out is not None:
+        if lazy.is_lazy(x) or not x.batch_shape:
+            raise ParameterError("classify(out=...) writes a batch in memory: x must hold NumPy arrays of a batch")
+        return batch.into(out, classify(x, representation, tolerance, backend=backend), "classify")
     if lazy.is_lazy(x):
         return _lazy_classification(x, representation, tolerance, backend)
     batch_shape = x.batch_shape
@@ -384,7 +392,8 @@ def _nothing(batch: tuple[int, ...], representation: str, grade: int) -> Classif
 
 @lazy.accepts_dask(probe={"strict": False})
 def dissect(point_pair: MultiVector, representation: str | None = None, strict: bool = True, *,
-            backend: str = "auto") -> tuple[MultiVector, MultiVector]:
+            backend: str = "auto", out: tuple[MultiVector, MultiVector] | None = None
+            ) -> tuple[MultiVector, MultiVector]:
     """The two points of a point pair, P = (-+ sqrt(Pp* . Pp*) + Pp*) / (einf . Pp*) (eq. 6.11).
 
     ``Pp*`` is the direct form (``direct(point_pair)`` for a standard one); ``point_pair`` is read in the form
@@ -394,7 +403,7 @@ def dissect(point_pair: MultiVector, representation: str | None = None, strict: 
     An imaginary pair (spheres that do not meet) raises :class:`~cgalab.errors.ImaginaryError`, and a blade
     whose points are not both finite (a flat point, whose second point is at infinity, or a zero blade) a
     :class:`~cgalab.errors.DegenerateError`; with ``strict=False`` those entries are NaN instead (check
-    ``classify(pp).real``).
+    ``classify(pp).real``). ``out``: two earlier points of the batch's shape, overwritten and returned.
     """
 
     pp = require_cga(point_pair, "point_pair")
@@ -415,7 +424,7 @@ def dissect(point_pair: MultiVector, representation: str | None = None, strict: 
     if strict and not np.all(real):
         raise ImaginaryError(f"dissect: the point pair is imaginary{batch_entries(~real)}; its spheres do not meet "
                              "(pass strict=False for NaN entries instead)")
-    return first.with_form(BOTH), second.with_form(BOTH)
+    return batch.into(out, (first.with_form(BOTH), second.with_form(BOTH)), "dissect")
 
 
 def _nan_where(p: MultiVector, bad: np.ndarray) -> MultiVector:

@@ -55,7 +55,7 @@ PointLike = Any  # (..., 3) coordinates or a conformal point
 
 
 @accepts_dask({"x": 1})
-def point(x: Any) -> MultiVector:
+def point(x: Any, *, out: MultiVector | None = None) -> MultiVector:
     """The conformal point P = x + (x^2/2) einf + e0 of Euclidean coordinates x (eq. 2.20, Table 5.1 erratum).
 
     Its form is "both": P is the standard form of Table 2.5 (a sphere of radius zero, X . P = 0 only at x) and
@@ -65,8 +65,11 @@ def point(x: Any) -> MultiVector:
     --------
     >>> point([0, 1, 0])   # eq. 2.23
     e2 + 0.5einf + e0 (both forms)
+
+    ``out``: an earlier result of the same batch shape whose coefficients are overwritten and which is returned
+    (every constructor here takes one: :func:`cgalab.cga.batch.into` checks its blades, shape and dtype).
     """
-    return _conformal_point(x, "x")
+    return batch.into(out, _conformal_point(x, "x"), "point")
 
 
 def _conformal_point(x: Any, name: str) -> MultiVector:
@@ -83,11 +86,12 @@ def _conformal_point(x: Any, name: str) -> MultiVector:
 
 
 @accepts_dask()
-def down(p: MultiVector, *, backend: str = "auto") -> np.ndarray:
+def down(p: MultiVector, *, backend: str = "auto", out: np.ndarray | None = None) -> np.ndarray:
     """Euclidean coordinates (..., 3) of a conformal point of any scale: x = P_E / (-P . einf).
 
     For a sphere this is its centre. A vector with no e0 part (a plane, einf) has no finite location: a
-    :class:`~cgalab.errors.CGAError`. ``backend``: see :mod:`cgalab.cga.batch`.
+    :class:`~cgalab.errors.CGAError`. ``backend``: see :mod:`cgalab.cga.batch`; ``out``: a float64 array
+    (..., 3) written and returned.
     """
     p = require_cga(p, "down's argument")
     if not p.grades <= {1}:
@@ -98,7 +102,7 @@ def down(p: MultiVector, *, backend: str = "auto") -> np.ndarray:
     if np.any(np.abs(weight) <= TOLERANCE * size):
         raise DegenerateError("down() needs a finite point: this vector has no e0 part (a plane or the point at "
                               "infinity)")
-    return x
+    return batch.into(out, x, "down")
 
 
 def _located(p: MultiVector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -126,7 +130,8 @@ def _scale(*parts: MultiVector) -> np.ndarray:
 
 
 @accepts_dask({"center": 1, "radius": 0, "radius_squared": 0})
-def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None) -> MultiVector:
+def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None, out: MultiVector | None = None
+           ) -> MultiVector:
     """The sphere S = P - (r^2/2) einf of centre P and radius r (eq. 2.24), standard form.
 
     Give ``radius_squared`` instead of ``radius`` for an imaginary sphere (negative r^2).
@@ -146,11 +151,12 @@ def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None)
     else:
         r2 = scalars(radius_squared, "radius_squared")
     p = as_point(center, "center")
-    return (p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)).with_form(STANDARD)
+    return batch.into(out, (p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)).with_form(STANDARD),
+                      "sphere")
 
 
 @accepts_dask({"normal": 1, "distance": 0})
-def plane(normal: Any, distance: Any) -> MultiVector:
+def plane(normal: Any, distance: Any, *, out: MultiVector | None = None) -> MultiVector:
     """The plane pi = n + d einf with unit normal n (normalised here) and distance d from the origin (eq. 2.26),
     standard form.
 
@@ -171,21 +177,22 @@ def plane(normal: Any, distance: Any) -> MultiVector:
         raise BatchShapeError(f"normal of shape {n.shape} and distance of shape {d.shape} do not broadcast") from None
     n, d = np.broadcast_to(n, shape + (3,)), np.broadcast_to(d, shape)
     values = np.concatenate([n, d[..., None]], axis=-1)
-    return CGA.multivector(values, blades=(*EUCLIDEAN, "einf")).with_form(STANDARD)
+    return batch.into(out, CGA.multivector(values, blades=(*EUCLIDEAN, "einf")).with_form(STANDARD), "plane")
 
 
-def _checked(fn: Any, arguments: dict[str, Any], backend: str, form: str, message: str, at_infinity: str = ""
-             ) -> MultiVector:
+def _checked(fn: Any, arguments: dict[str, Any], backend: str, form: str, message: str, at_infinity: str = "",
+             out: MultiVector | None = None) -> MultiVector:
     """Run a constructor and check its blade: ``fn`` returns the blade X and the scale of its parts, and for a
     meet of spheres and planes (``at_infinity``, the message) also the size of einf ^ X (:func:`_finite_size`).
-    The result carries ``form``, the form of the constructor's equation."""
+    The result carries ``form``, the form of the constructor's equation; it is written into ``out`` where given
+    (:func:`cgalab.cga.batch.into`)."""
     result, scale, *finite = batch.run(fn, fn.__name__.strip("_"), arguments, backend)
     if not np.all(np.isfinite(scale)):
         result, scale, *finite = fn(**arguments)  # interpreted, point() names the non-finite coordinates
     check_nonzero(result, scale, message)
     if finite:
         check_positive(finite[0], scale, at_infinity)
-    return result.with_form(form)
+    return batch.into(out, result.with_form(form), fn.__name__.strip("_"))
 
 
 def _finite_size(x: MultiVector) -> Any:
@@ -209,8 +216,8 @@ def _sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike) 
 
 
 @accepts_dask({"p1": 1, "p2": 1, "p3": 1, "p4": 1})
-def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike, *, backend: str = "auto"
-                   ) -> MultiVector:
+def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike, *, backend: str = "auto",
+                   out: MultiVector | None = None) -> MultiVector:
     """The sphere S* = P1 ^ P2 ^ P3 ^ P4 through four points, direct form (eq. 2.25).
 
     Four coplanar points give the plane through them (a sphere of infinite radius); coincident points or
@@ -218,7 +225,7 @@ def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike, *
     """
     return _checked(_sphere_through, {"p1": p1, "p2": p2, "p3": p3, "p4": p4}, backend, DIRECT,
                     "sphere_through: the four points do not span a sphere or plane "
-                    "(two coincide, three are collinear or all four lie on one circle)")
+                    "(two coincide, three are collinear or all four lie on one circle)", out=out)
 
 
 def _plane_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVector, Any]:
@@ -227,10 +234,11 @@ def _plane_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVe
 
 
 @accepts_dask({"p1": 1, "p2": 1, "p3": 1})
-def plane_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto") -> MultiVector:
+def plane_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto",
+                  out: MultiVector | None = None) -> MultiVector:
     """The plane pi* = P1 ^ P2 ^ P3 ^ einf through three points, direct form (eq. 2.27)."""
     return _checked(_plane_through, {"p1": p1, "p2": p2, "p3": p3}, backend, DIRECT,
-                    "plane_through: the three points are collinear or coincide")
+                    "plane_through: the three points are collinear or coincide", out=out)
 
 
 def _circle(s1: MultiVector, s2: MultiVector) -> tuple[MultiVector, Any, Any]:
@@ -240,7 +248,8 @@ def _circle(s1: MultiVector, s2: MultiVector) -> tuple[MultiVector, Any, Any]:
 
 
 @accepts_dask()
-def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto") -> MultiVector:
+def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto", out: MultiVector | None = None
+           ) -> MultiVector:
     """The circle Z = S1 ^ S2 where two spheres (or a sphere and a plane) meet, standard form (eq. 2.28).
 
     Spheres that do not meet give an imaginary circle (see :func:`~cgalab.cga.classify`). Two planes give
@@ -250,7 +259,8 @@ def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto") -> MultiV
     """
     s1, s2 = as_standard(s1, "s1"), as_standard(s2, "s2")
     return _checked(_circle, {"s1": s1, "s2": s2}, backend, STANDARD, "circle: the two spheres are the same sphere",
-                    "circle: the two spheres are concentric (or the planes parallel): they meet only at infinity")
+                    "circle: the two spheres are concentric (or the planes parallel): they meet only at infinity",
+                    out=out)
 
 
 def _circle_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVector, Any]:
@@ -259,17 +269,18 @@ def _circle_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiV
 
 
 @accepts_dask({"p1": 1, "p2": 1, "p3": 1})
-def circle_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto") -> MultiVector:
+def circle_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto",
+                   out: MultiVector | None = None) -> MultiVector:
     """The circle Z* = P1 ^ P2 ^ P3 through three points, direct form (eq. 2.29).
 
     Three collinear points give the line through them (a circle of infinite radius).
     """
     return _checked(_circle_through, {"p1": p1, "p2": p2, "p3": p3}, backend, DIRECT,
-                    "circle_through: two of the three points coincide")
+                    "circle_through: two of the three points coincide", out=out)
 
 
 @accepts_dask()
-def line(pi1: MultiVector, pi2: MultiVector) -> MultiVector:
+def line(pi1: MultiVector, pi2: MultiVector, *, out: MultiVector | None = None) -> MultiVector:
     """The line L = pi1 ^ pi2 where two planes meet, standard form (eq. 2.30).
 
     Parallel planes meet only at infinity: :class:`~cgalab.errors.DegenerateError`. Planes in direct form are
@@ -280,7 +291,7 @@ def line(pi1: MultiVector, pi2: MultiVector) -> MultiVector:
     # einf ^ L = einf ^ n1 ^ n2 carries the direction; it vanishes for parallel planes
     check_positive(_finite_size(result), _scale(pi1, pi2),
                    "line: the two planes are parallel (or the same); they do not meet in a line")
-    return result
+    return batch.into(out, result, "line")
 
 
 def _line_through(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
@@ -289,9 +300,11 @@ def _line_through(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
 
 
 @accepts_dask({"p1": 1, "p2": 1})
-def line_through(p1: PointLike, p2: PointLike, *, backend: str = "auto") -> MultiVector:
+def line_through(p1: PointLike, p2: PointLike, *, backend: str = "auto", out: MultiVector | None = None
+                 ) -> MultiVector:
     """The line L* = P1 ^ P2 ^ einf through two points, direct form (eq. 2.31), directed from p1 to p2."""
-    return _checked(_line_through, {"p1": p1, "p2": p2}, backend, DIRECT, "line_through: the two points coincide")
+    return _checked(_line_through, {"p1": p1, "p2": p2}, backend, DIRECT, "line_through: the two points coincide",
+                    out=out)
 
 
 def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[MultiVector, Any, Any]:
@@ -301,7 +314,8 @@ def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[Mult
 
 
 @accepts_dask()
-def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: str = "auto") -> MultiVector:
+def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: str = "auto",
+               out: MultiVector | None = None) -> MultiVector:
     """The point pair Pp = S1 ^ S2 ^ S3 where three spheres or planes meet, standard form (eq. 2.33).
 
     Dependent spheres or planes (sharing a circle or a line) and those that meet only at infinity (spheres with
@@ -312,7 +326,7 @@ def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: st
     return _checked(_point_pair, {"s1": s1, "s2": s2, "s3": s3}, backend, STANDARD,
                     "point_pair: the three spheres or planes are dependent (they share a circle or a line)",
                     "point_pair: the spheres' centres are collinear (or the planes' normals coplanar): they meet "
-                    "in no point pair but at infinity")
+                    "in no point pair but at infinity", out=out)
 
 
 def _point_pair_of(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
@@ -321,9 +335,11 @@ def _point_pair_of(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
 
 
 @accepts_dask({"p1": 1, "p2": 1})
-def point_pair_of(p1: PointLike, p2: PointLike, *, backend: str = "auto") -> MultiVector:
+def point_pair_of(p1: PointLike, p2: PointLike, *, backend: str = "auto",
+                  out: MultiVector | None = None) -> MultiVector:
     """The point pair Pp* = P1 ^ P2 of two points, direct form (eq. 2.34)."""
-    return _checked(_point_pair_of, {"p1": p1, "p2": p2}, backend, DIRECT, "point_pair_of: the two points coincide")
+    return _checked(_point_pair_of, {"p1": p1, "p2": p2}, backend, DIRECT,
+                    "point_pair_of: the two points coincide", out=out)
 
 
 @accepts_dask()

@@ -34,7 +34,7 @@ import numpy as np
 
 from cgalab.algebra import MultiVector
 from cgalab.compiler import dispatch, lazy
-from cgalab.errors import BatchShapeError
+from cgalab.errors import BatchShapeError, ParameterError
 
 #: the entries of the type probe (two: a batch, so that a compiled backend runs compiled)
 _PROBE = 2
@@ -68,6 +68,8 @@ def accepts_dask(entries: dict[str, int] | None = None, probe: dict[str, Any] | 
                 return fn(*args, **kwargs)
             bound = signature.bind(*args, **kwargs)
             bound.apply_defaults()
+            if bound.arguments.get("out") is not None:
+                raise ParameterError(f"{fn.__name__}: out= needs its inputs in memory (NumPy arrays), not dask arrays")
             arrays = {name: value for name, value in bound.arguments.items()
                       if (name in entries or isinstance(value, MultiVector)) and value is not None}
             static = {name: value for name, value in bound.arguments.items() if name not in arrays}
