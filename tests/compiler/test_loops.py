@@ -124,3 +124,45 @@ def test_one_entry_results_are_not_the_reused_buffers():
         for x, y in zip(first, kept):
             np.testing.assert_array_equal(x, y)
         np.testing.assert_allclose(first[0], f.iterate(2, z1, a, b)["z"], rtol=1e-14)
+
+
+def _transcendental(x, m):
+    """sin, atan2, acos, exp: the functions whose vector (libmvec) and scalar (libm) versions round differently."""
+    a = np.arctan2(x[0], x[1]) + np.sin(x[2]) * np.cos(m[0])
+    return {"a": a, "b": np.array([np.arccos(x[1] / (1.0 + x[1] * x[1])), np.exp(0.1 * x[2]) * m[1]])}
+
+
+@needs_cc
+def test_an_entry_gets_the_same_bits_whatever_the_batch_around_it():
+    """A last group of fewer than PAD entries is computed padded, in the vector body: a batch of one, any slice, a
+    thread's part or a Dask chunk give an entry the bits it has in the whole batch (batch, rows and iterate)."""
+    from cgalab.compiler import multivector
+    from cgalab.algebra import CGA
+    from cgalab.compiler.emit_c import PAD
+
+    x, m = RNG.standard_normal((700, 3)), RNG.standard_normal((700, 2))
+    f = compile(_transcendental, inputs={"x": "vector", "m": (2,)}, backend="c", name="bits_batch")
+    whole = f(x, m)
+    uniform = f(x, m[0])  # m shared by the batch: one entry, read in place by every part
+    for n in (1, 2, PAD - 1, PAD, PAD + 1, 13, ENTRIES - 1, ENTRIES + 3, 201):
+        for start in (0, 5, 64, 333):
+            part = f(x[start:start + n], m[start:start + n])
+            assert np.array_equal(part["a"], whole["a"][start:start + n])
+            assert np.array_equal(part["b"], whole["b"][start:start + n])
+            assert np.array_equal(f(x[start:start + n], m[0])["b"], uniform["b"][start:start + n])
+    one = f(x[17], m[17])  # (the CPython entry point: a batch of one)
+    assert np.array_equal(one["b"], whole["b"][17]) and one["a"] == whole["a"][17]
+
+    point = multivector(CGA, ("e1", "e2", "e3"))
+    g = compile(lambda p: p * np.arctan2(p["e1"], p["e2"]), inputs={"p": point}, backend="c", name="bits_rows")
+    rows = CGA.multivector(x, blades=("e1", "e2", "e3"))
+    expected = g(rows)
+    for n in (1, 3, PAD + 3, 77):
+        assert np.array_equal(g(rows[10:10 + n]).values, expected.values[:, 10:10 + n])
+
+    step = compile(lambda z, c: {"z": np.sin(z) * c + np.arctan2(z, c)}, inputs={"z": "scalar", "c": "scalar"},
+                   carry={"z": "z"}, backend="c", name="bits_iterate")
+    z, c = RNG.standard_normal(300), RNG.standard_normal(300)
+    after = step.iterate(4, z, c)["z"]
+    for n in (1, 6, 71):
+        assert np.array_equal(step.iterate(4, z[40:40 + n], c[40:40 + n])["z"], after[40:40 + n])

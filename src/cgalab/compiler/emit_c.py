@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
-from cgalab.compiler.graph import Graph, check_kernel_name
+from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
 from cgalab.errors import NotSupportedError, ParameterError
 
 #: math functions with vector variants in glibc's libmvec (declared for ``omp simd`` when CGALAB_LIBMVEC)
@@ -206,8 +206,9 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
                                 _literal, expression)
     params = _parameters(graph)
     function = f"{name}_{'iterate' if iterate else 'rows' if rows_layout else 'batch'}"
-    head = (f"void {function}(size_t n, size_t steps, " if iterate else
-            f"void {function}(size_t n, size_t stride, " if rows_layout else f"void {function}(size_t n, ")
+    blocks = f"{function}_blocks"
+    head = (f"static void {blocks}(size_t n, size_t steps, " if iterate else
+            f"static void {blocks}(size_t n, size_t stride, " if rows_layout else f"static void {blocks}(size_t n, ")
     stride = "size_t stride, " if rows_layout else ""  # (the rows' length: n for a whole batch, more for a part)
     lines = [head + ", ".join(params) + ")", "{"]
     buffers = [(f"bin_{leaf.name}", sizes["in", leaf.name]) for leaf in graph.inputs if kinds[leaf.name] == "block"]
@@ -258,7 +259,56 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
             lines += ["        for (size_t i = 0; i < m; i++)",
                       f"            for (size_t k = 0; k < {size}; k++) {target} = {buffer}[k][i];"]
     lines += ["    }"] + (["    free(work);"] if parts else []) + ["}", ""]
-    return parts + lines
+    return parts + lines + _padded(graph, function, blocks, params, kinds, rows_layout, iterate)
+
+
+#: a batch is computed in groups of this many entries: a last group of fewer is copied into buffers of this many
+#: (the last entry repeated) and computed whole, so that every entry goes through the simd loop's vector body and
+#: never its scalar remainder, whose sin, atan2 ... (scalar libm, not libmvec) round differently. An entry's
+#: result is then the same bits whatever the batch around it: one call, any part a thread or a Dask chunk gets.
+#: 8 doubles is the widest vector (AVX-512); every wider group size is a multiple of the vector length.
+PAD = 8
+
+
+def _padded(graph: Graph, function: str, blocks: str, params: list[str], kinds: dict[str, str],
+            rows_layout: bool, iterate: bool) -> list[str]:
+    """``function``: :data:`PAD`-multiples of entries through ``blocks`` in place, the rest through padded copies."""
+    sizes = ([(leaf, "in", entry_size(leaf.shape)) for leaf in graph.inputs if kinds[leaf.name] != "uniform"]
+             + [(leaf, "out", entry_size(leaf.shape)) for leaf in graph.outputs])
+    extra = "size_t steps, " if iterate else "size_t stride, " if rows_layout else ""
+    lines = [f"void {function}(size_t n, {extra}{', '.join(params)})", "{",
+             f"    const size_t full = n - n % {PAD};",
+             f"    if (full) {blocks}(full, {'steps, ' if iterate else 'stride, ' if rows_layout else ''}"
+             + ", ".join(_names(graph)) + ");",
+             "    if (full == n) return;",
+             "    const size_t r = n - full;"]
+
+    def at(leaf: Leaf, prefix: str, size: int, entry: str, padded: bool) -> str:
+        if rows_layout and leaf.kind == "multivector":
+            return f"p{prefix}_{leaf.name}[k*{PAD} + {entry}]" if padded else f"{prefix}_{leaf.name}[k*stride + ({entry})]"
+        return f"p{prefix}_{leaf.name}[{size}*({entry}) + k]" if padded else f"{prefix}_{leaf.name}[{size}*({entry}) + k]"
+
+    for leaf, prefix, size in sizes:
+        lines.append(f"    double p{prefix}_{leaf.name}[{PAD * size}];")
+    for leaf, prefix, size in sizes:
+        if prefix == "in":
+            lines += [f"    for (size_t i = 0; i < {PAD}; i++)",
+                      f"        for (size_t k = 0; k < {size}; k++) "
+                      f"{at(leaf, 'in', size, 'i', True)} = {at(leaf, 'in', size, 'full + (i < r ? i : r - 1)', False)};"]
+    arguments = [f"pin_{leaf.name}" if kinds[leaf.name] != "uniform" else f"in_{leaf.name}" for leaf in graph.inputs]
+    arguments += [f"pout_{leaf.name}" for leaf in graph.outputs]
+    lines.append(f"    {blocks}({PAD}, {'steps, ' if iterate else f'{PAD}, ' if rows_layout else ''}"
+                 + ", ".join(arguments) + ");")
+    for leaf, prefix, size in sizes:
+        if prefix == "out":
+            lines += ["    for (size_t i = 0; i < r; i++)",
+                      f"        for (size_t k = 0; k < {size}; k++) "
+                      f"{at(leaf, 'out', size, 'full + i', False)} = {at(leaf, 'out', size, 'i', True)};"]
+    return lines + ["}", ""]
+
+
+def _names(graph: Graph) -> list[str]:
+    return [f"in_{leaf.name}" for leaf in graph.inputs] + [f"out_{leaf.name}" for leaf in graph.outputs]
 
 
 def simd_loops(graph: Graph, sides: list[str], stores: list[tuple[str, int]], indent: str
