@@ -300,3 +300,29 @@ def test_arm7_is_the_srs_solver_on_the_human_arm_chain():
         np.testing.assert_allclose(frames[:, k, 2, :3, :3], shoulder, atol=1e-12)
         relative = np.swapaxes(frames[:, k, 3, :3, :3], -1, -2) @ frames[:, k, 6, :3, :3]
         np.testing.assert_allclose(relative, wrist_rotation, atol=1e-12)
+
+
+@pytest.mark.parametrize("backend", ["c", "interpreted"])
+def test_solve_all_writes_into_an_earlier_result(backend):
+    """out=: the C kernel writes q, reachable and valid into an earlier AnalyticIK's arrays (call_into), the
+    interpreted path copies; equal to a fresh call; a wrong shape, dtype or type is named, nothing written."""
+    iiwa = Chain.from_urdf(ROBOTS / "iiwa14.urdf")
+    rng = np.random.default_rng(31)
+    q = iiwa.random(200, rng)
+    targets, phi = iiwa.forward(q).matrix, iiwa.swivel(q)
+    earlier = analytic.solve_all(iiwa, targets[::-1].copy(), phi[::-1].copy(), backend)
+    arrays = (earlier.q, earlier.reachable, earlier.valid)
+    found = analytic.solve_all(iiwa, targets, phi, backend, out=earlier)
+    fresh = analytic.solve_all(iiwa, targets, phi, backend)
+    assert all(a is b for a, b in zip((found.q, found.reachable, found.valid), arrays))
+    assert np.array_equal(found.q, fresh.q, equal_nan=True) and np.array_equal(found.valid, fresh.valid)
+    assert np.array_equal(found.reachable, fresh.reachable) and found.swivel is phi
+    before = earlier.q.copy()
+    with pytest.raises(BatchShapeError, match=r"q: output 0 must have shape \(20, 8, 7\)"):
+        analytic.solve_all(iiwa, targets[:20], phi[:20], backend, out=earlier)
+    bad = analytic.AnalyticIK(earlier.q, earlier.reachable.astype(float), earlier.valid, phi, "srs")
+    with pytest.raises(BatchShapeError, match="reachable must be a writable bool array"):
+        analytic.solve_all(iiwa, targets, phi, backend, out=bad)
+    with pytest.raises(ParameterError, match="AnalyticIK"):
+        analytic.solve_all(iiwa, targets, phi, backend, out=earlier.q)
+    assert np.array_equal(earlier.q, before, equal_nan=True)

@@ -62,7 +62,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -72,6 +72,7 @@ from cgalab.algebra.multivector import unwrap
 from cgalab.algebra.numeric import as_float, clip, finite_entries, isfinite, where
 from cgalab.cga.quaternions import quaternion, shepperd
 from cgalab.compiler import lazy
+from cgalab.compiler.compiled import check_out
 from cgalab.errors import BatchShapeError, ParameterError, batch_entries
 from cgalab.kinematics import arm7
 from cgalab.kinematics.families import Geometry, describe, geometry
@@ -126,15 +127,24 @@ def solvable(chain: Chain) -> Geometry:
     return found
 
 
-def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "auto", limits: Any = None
-              ) -> AnalyticIK:
+def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "auto", limits: Any = None,
+              out: AnalyticIK | None = None) -> AnalyticIK:
     """Every branch for ``target`` (see :meth:`Chain.solve_all`); ``limits`` (dof, 2) in place of the chain's
-    (the kernel takes them as inputs: no new trace)."""
+    (the kernel takes them as inputs: no new trace).
+
+    ``out``: an earlier AnalyticIK of the same batch shape (``q`` float64 and C-contiguous, ``reachable`` and
+    ``valid`` bool, all writable) whose arrays are overwritten, by the C kernel itself where it runs
+    (:meth:`~cgalab.compiler.compiled.CompiledFunction.call_into`); the result returned holds them (and the new
+    swivel angles). Shape, dtype and layout errors are named before anything is written; a target that is no
+    rigid motion raises after out was written.
+    """
     shape = solvable(chain)
     matrix = target_matrix(target)
     if shape.family != "srs" and swivel is not None:
         raise ParameterError(f"a swivel angle is for 'srs' chains; {chain.name!r} is {shape.family!r}")
     if lazy.any_dask(matrix, swivel):
+        if out is not None:
+            raise ParameterError("solve_all(out=...) needs the targets in memory (NumPy arrays), not dask arrays")
         return _solve_all_lazy(chain, shape, matrix, swivel, backend, limits)
     batch = matrix.shape[:-2]
     n = math.prod(batch)
@@ -154,6 +164,8 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
     backend = choose(backend, chain._kernels, "analytic", n)
     bounds = chain.limits if limits is None else np.asarray(limits, dtype=float)
     low, high = bounds[:, 0], bounds[:, 1]
+    if out is not None:
+        return _solve_all_into(out, chain, shape, matrix, phi, low, high, backend, limits)
     if backend == "interpreted":
         if not np.isfinite(matrix).all():  # (the compiled kernel's rigid check finds non-finite entries itself)
             raise ParameterError("the target matrix has non-finite entries")
@@ -167,9 +179,36 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
     else:
         out = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)
         q, reachable, valid, rigid = (np.asarray(out[key]) for key in ("q", "reachable", "valid", "rigid"))
-    _require_rigid(rigid, batch)
-    return AnalyticIK(q.reshape(batch + q.shape[1:]), reachable.reshape(batch + (8,)) != 0,
+    _require_rigid(rigid, batch)  # (q C-contiguous: a later call can write it, out=)
+    return AnalyticIK(np.ascontiguousarray(q.reshape(batch + q.shape[1:])), reachable.reshape(batch + (8,)) != 0,
                       valid.reshape(batch + (8,)) != 0, phi, shape.family)
+
+
+def _solve_all_into(out: AnalyticIK, chain: Chain, shape: Geometry, matrix: np.ndarray, phi: np.ndarray | None,
+                    low: np.ndarray, high: np.ndarray, backend: str, limits: Any) -> AnalyticIK:
+    """:func:`solve_all` written into ``out``'s arrays (checked first): by the C kernel's :meth:`call_into`, else
+    solved and copied."""
+    batch = matrix.shape[:-2]
+    if not isinstance(out, AnalyticIK):
+        raise ParameterError(f"out must be an AnalyticIK (an earlier result of solve_all), got {type(out).__name__}")
+    check_out([out.q], [batch + (8, chain.dof)], "solve_all(out=...): q")
+    for name in ("reachable", "valid"):
+        array = getattr(out, name)
+        if not isinstance(array, np.ndarray) or array.dtype != bool or array.shape != batch + (8,) \
+                or not array.flags.writeable:
+            raise BatchShapeError(f"solve_all(out=...): {name} must be a writable bool array of shape {batch + (8,)}, "
+                                  f"got {getattr(array, 'dtype', type(array).__name__)} {np.shape(array)}")
+    kernel = None if backend == "interpreted" else compiled(chain, backend)
+    if kernel is not None and kernel.backend == "c":
+        rigid = np.empty(batch + (1,), dtype=bool)
+        inputs = [np.ascontiguousarray(matrix, dtype=float)] + ([] if phi is None else [phi])
+        kernel.call_into({"q": out.q, "reachable": out.reachable, "valid": out.valid, "rigid": rigid}, *inputs,
+                         np.ascontiguousarray(low), np.ascontiguousarray(high))
+        _require_rigid(rigid, batch)
+    else:
+        found = solve_all(chain, matrix, phi, backend, limits)
+        out.q[...], out.reachable[...], out.valid[...] = found.q, found.reachable, found.valid
+    return out if phi is None or out.swivel is phi else replace(out, swivel=phi)
 
 
 def _solve_all_lazy(chain: Chain, shape: Geometry, matrix: Any, swivel: Any, backend: str, limits: Any
