@@ -133,3 +133,28 @@ def test_the_accumulator_maps_back_from_the_local_frame_exactly(dimension):
     expected = accumulator(x, w)
     np.testing.assert_allclose(acc.original_accumulator(accumulator(local, w), mean, spread), expected,
                                rtol=1e-12, atol=1e-13 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("backend", ["interpreted", "c"])
+def test_the_accumulators_write_into_out(backend):
+    """out=: B written into a given (..., 5, 5) array and returned, equal to a fresh accumulation; a wrong
+    shape, dtype or layout is named."""
+    from cgalab.errors import BatchShapeError, ParameterError
+
+    rng = np.random.default_rng(12)
+    x = rng.normal(size=(2, 5000, 3))
+    w = rng.uniform(size=(2, 5000))
+    origin = np.array([[0.1, 0.2, 0.3], [0.0, -0.1, 0.2]])
+    out = np.empty((2, 5, 5))
+    for weights, scale in ((None, 1.0), (w, 0.5), (None, np.array([2.0, 3.0]))):
+        assert accumulate(x, weights, origin, scale, backend, out=out) is out
+        assert np.array_equal(out, accumulate(x, weights, origin, scale, backend))
+    four = np.empty((2, 4, 4))
+    assert accumulator(x[..., :2], None, out=four) is four
+    np.testing.assert_array_equal(four, accumulator(x[..., :2], None))
+    with pytest.raises(BatchShapeError, match=r"accumulate\(out=...\).*\(2, 5, 5\)"):
+        accumulate(x, None, origin, 1.0, backend, out=np.empty((5, 5)))
+    with pytest.raises(ParameterError, match="C-contiguous"):
+        accumulate(x, None, origin, 1.0, backend, out=np.empty((2, 5, 5)).transpose(0, 2, 1))
+    with pytest.raises(ParameterError, match="float64"):
+        accumulator(x, None, out=np.empty((2, 5, 5), dtype=np.float32))

@@ -30,6 +30,7 @@ from cgalab.algebra.numeric import as_float
 from cgalab.cga import point
 from cgalab.cga.basis import VECTOR, coefficients
 from cgalab.compiler import dispatch, lazy
+from cgalab.compiler.compiled import check_out
 from cgalab.errors import BatchShapeError, DegenerateError, ParameterError, batch_entries
 
 #: the points whose mean is the first origin (a strided sample)
@@ -116,13 +117,21 @@ def conformal_rows(x: np.ndarray) -> np.ndarray:
     return rows
 
 
-def accumulator(x: np.ndarray, w: np.ndarray | None) -> np.ndarray:
-    """B = sum_i w_i G P_i P_i^T G (eq. 5.28), shape (..., d + 2, d + 2), on the points as given."""
+def accumulator(x: np.ndarray, w: np.ndarray | None, out: np.ndarray | None = None) -> np.ndarray:
+    """B = sum_i w_i G P_i P_i^T G (eq. 5.28), shape (..., d + 2, d + 2), on the points as given; written into
+    ``out`` where given (:func:`check_accumulator_out`)."""
+    out = check_accumulator_out(out, x.shape[:-2], x.shape[-1], "accumulator")
     rows = np.moveaxis(conformal_rows(x), 0, -2)  # (..., d + 2, N)
     weighted = rows if w is None or np.all(w == 1) else rows * w[..., None, :]
     moments = weighted @ np.swapaxes(rows, -1, -2)  # sum_i w_i P_i P_i^T: one BLAS pass
     metric = conformal_metric(x.shape[-1])
-    return metric @ moments @ metric
+    return np.matmul(metric @ moments, metric, out=out)
+
+
+def check_accumulator_out(out: np.ndarray | None, batch: tuple[int, ...], d: int, what: str) -> np.ndarray | None:
+    """``out`` for an accumulator B of ``batch`` and points of dimension ``d``: a float64, C-contiguous, writable
+    array (..., d + 2, d + 2) (:func:`~cgalab.compiler.compiled.check_out` names a wrong one), or None."""
+    return None if out is None else check_out([out], [batch + (d + 2, d + 2)], f"{what}(out=...)")[0]
 
 
 def point_moments(x: Any, origin: Any, w: Any = 1.0) -> Any:
@@ -149,18 +158,20 @@ _INPUTS = (("x", "vector"), ("origin", "vector"))
 
 
 def accumulate(x: np.ndarray, w: np.ndarray | None, origin: np.ndarray, scale: Any,
-               backend: str = "auto") -> np.ndarray:
+               backend: str = "auto", out: np.ndarray | None = None) -> np.ndarray:
     """B (..., 5, 5) of the points (x - origin) * scale of (..., N, 3), weights (..., N) or None, in one pass.
 
     Compiled (``backend`` as in :mod:`cgalab.compiler.dispatch`), one kernel sums :func:`point_moments` of
     x - origin while it reads every point once; interpreted, :func:`accumulator` makes the conformal points of
     the whole batch and sums their products with one matrix product. Scaling is exact afterwards (:func:`_dilate`).
+    ``out``: a float64, C-contiguous, writable array (..., 5, 5) that B is written into and returned as.
     """
+    out = check_accumulator_out(out, x.shape[:-2], 3, "accumulate")
     backend = dispatch.choose(backend, x.shape[-2] * int(np.prod(x.shape[:-2])))
     if backend == "interpreted":
         check_finite_points(x)
-        b = accumulator(x - origin[..., None, :], w)
-        return b if np.ndim(scale) == 0 and scale == 1.0 else _dilate(b, scale)
+        b = accumulator(x - origin[..., None, :], w, out)
+        return b if np.ndim(scale) == 0 and scale == 1.0 else _dilate(b, scale, b)
     if w is None:
         upper = dispatch.kernel(point_moments, _INPUTS, backend, "fit_moments", ("x",))(x, origin)
     else:
@@ -168,8 +179,8 @@ def accumulate(x: np.ndarray, w: np.ndarray | None, origin: np.ndarray, scale: A
                                 ("x", "w"))(x, origin, w)
     metric = conformal_metric(3)
     with np.errstate(invalid="ignore"):  # non-finite points give non-finite sums: the caller checks them
-        b = metric @ _symmetric(upper) @ metric
-    return b if np.ndim(scale) == 0 and scale == 1.0 else _dilate(b, scale)
+        b = np.matmul(metric @ _symmetric(upper), metric, out=out)
+    return b if np.ndim(scale) == 0 and scale == 1.0 else _dilate(b, scale, b)
 
 
 def local_accumulator(x: Any, w: np.ndarray | None, backend: str = "auto"
@@ -299,8 +310,10 @@ def original_accumulator(b: np.ndarray, origin: np.ndarray, scale: Any) -> np.nd
     return c @ b @ np.swapaxes(c, -1, -2)
 
 
-def _dilate(b: np.ndarray, scale: Any) -> np.ndarray:
-    """B of the points scaled by ``scale`` about the origin: G P(s y) = diag(s, .., s, 1, s^2) G P(y)."""
+def _dilate(b: np.ndarray, scale: Any, out: np.ndarray | None = None) -> np.ndarray:
+    """B of the points scaled by ``scale`` about the origin: G P(s y) = diag(s, .., s, 1, s^2) G P(y) (into
+    ``out`` where given, which may be b)."""
     s = np.asarray(scale, dtype=float)[..., None]
     d = np.concatenate([np.broadcast_to(s, s.shape[:-1] + (b.shape[-1] - 2,)), np.ones_like(s), s * s], axis=-1)
-    return b * d[..., :, None] * d[..., None, :]
+    scaled = np.multiply(b, d[..., :, None], out=out)
+    return np.multiply(scaled, d[..., None, :], out=scaled)
