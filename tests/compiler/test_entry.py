@@ -140,3 +140,30 @@ def test_the_emitted_module_is_a_named_extension_of_the_same_library(kernel):
     assert "void entry_mixed_batch(size_t n" in source and "PyInit_cgalab_entry_entry_mixed_" in source
     with pytest.raises(ParameterError, match="no C function"):
         compile(lambda x: x, inputs={"x": "scalar"}, backend="numpy").c_function()
+
+
+@pytest.mark.parametrize("shape", ["tuple", "list", "dict", "bare", "multivector"])
+def test_a_one_entry_call_returns_what_fn_returns_in_its_structure(shape):
+    point = multivector(CGA, ("e1", "e2", "e3"))
+    fns = {"tuple": lambda x: (x * 2.0, (np.sum(x),)), "list": lambda x: [x[0], x * 3.0],
+           "dict": lambda x: {"a": x * 2.0, "n": {"sum": np.sum(x)}}, "bare": lambda x: x + 1.0,
+           "multivector": lambda x: {"p": CGA.multivector(list(x), blades=("e1", "e2", "e3")) * 2.0, "x": x}}
+    f = compile(fns[shape], inputs={"x": "vector"}, backend="c", name=f"entry_shape_{shape}")
+    x = np.array([1.0, -2.0, 0.5])
+    first, second = f(x), f(x)  # the general path's answer, then the entry point's
+    assert f._entry is not None and type(first) is type(second)
+    flat_first, flat_second = _flat(first), _flat(second)
+    assert len(flat_first) == len(flat_second)
+    for a, b in zip(flat_first, flat_second):
+        assert type(a) is type(b)
+        assert a.isclose(b) if hasattr(a, "isclose") else np.array_equal(a, b)
+    if shape == "multivector":
+        assert second["p"].type.names == point.blades and second["p"].isclose(CGA.multivector(x * 2.0, blades=point.blades))
+
+
+def _flat(value):
+    if isinstance(value, dict):
+        return [leaf for key in value for leaf in [key, *_flat(value[key])]]
+    if isinstance(value, (tuple, list)):
+        return [leaf for item in value for leaf in _flat(item)]
+    return [value]

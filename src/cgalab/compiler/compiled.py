@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import functools
 import warnings
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -54,6 +55,7 @@ class CompiledFunction:
                 warnings.warn("no C compiler found: cgalab.compile falls back to the NumPy emitter", stacklevel=3)
         self.runner = runners.runner(self.program, backend)
         self._entry: Any = None  # cache: the runner's entry point, looked up at the first one-entry call
+        self._assemble: Callable[[tuple[Any, ...]], Any] = self._returned  # cache: its outputs -> fn's structure
         self.__doc__ = getattr(fn, "__doc__", None)
         self.__name__ = getattr(fn, "__name__", self.name)
 
@@ -132,7 +134,7 @@ class CompiledFunction:
         if self._entry is not None and not kwargs:
             found = self._entry(*args)
             if found is not None:
-                return self._returned(found)
+                return self._assemble(found)
         arrays = self._arguments(args, kwargs)
         if self.reduce:
             return self._returned(self.runner.reduce(arrays, [a.shape[:a.ndim - len(leaf.shape)]
@@ -141,9 +143,10 @@ class CompiledFunction:
         if batch == () and self._entry is None:
             self._entry = self.runner.entry()
             if self._entry is not None:
+                self._assemble = _assembler(self.graph.structure, self.graph.outputs)
                 found = self._entry(*arrays)
                 if found is not None:
-                    return self._returned(found)
+                    return self._assemble(found)
         return self._returned(self.runner.batch(arrays, batches, batch))
 
     def entry(self, checked: bool = False) -> Any:
@@ -265,6 +268,27 @@ def _output_value(leaf: Leaf, value: Any) -> Any:
     if leaf.kind == "multivector":
         return leaf.algebra.multivector(value, blades=leaf.blades).with_form(leaf.form)
     return value[()] if value.ndim == 0 else value
+
+
+def _assembler(structure: Any, outputs: list[Leaf]) -> Callable[[tuple[Any, ...]], Any]:
+    """A function from an entry point's outputs (arrays and NumPy scalars, in the order of ``outputs``) to what
+    ``fn`` returns: one expression made once (``{'y': v[0], 'n': v[1]}``; output names are identifiers), since
+    walking the structure costs more per call than the kernel."""
+    namespace: dict[str, Any] = {}
+
+    def text(s: Any) -> str:
+        if isinstance(s, tuple):
+            return "(" + "".join(f"{text(x)}, " for x in s) + ")"
+        if isinstance(s, list):
+            return "[" + ", ".join(text(x) for x in s) + "]"
+        if isinstance(s, dict):
+            return "{" + ", ".join(f"{key!r}: {text(x)}" for key, x in s.items()) + "}"
+        if outputs[s].kind == "multivector":
+            namespace[f"m{s}"] = functools.partial(_output_value, outputs[s])
+            return f"m{s}(v[{s}])"
+        return f"v[{s}]"
+
+    return eval(f"lambda v: {text(structure)}", namespace)  # noqa: S307 (indices and identifiers, no input)
 
 
 def _restructure(structure: Any, leaves: list[Any]) -> Any:

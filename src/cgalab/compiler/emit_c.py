@@ -266,7 +266,8 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
 #: (the last entry repeated) and computed whole, so that every entry goes through the simd loop's vector body and
 #: never its scalar remainder, whose sin, atan2 ... (scalar libm, not libmvec) round differently. An entry's
 #: result is then the same bits whatever the batch around it: one call, any part a thread or a Dask chunk gets.
-#: 8 doubles is the widest vector (AVX-512); every wider group size is a multiple of the vector length.
+#: 8 doubles is the widest vector (AVX-512) and the default; the build may set a machine's own vector length
+#: (``-DCGALAB_PAD=4`` for 256-bit vectors: :func:`cgalab.compiler.jit.build_flags`), which halves a single call.
 PAD = 8
 
 
@@ -277,7 +278,7 @@ def _padded(graph: Graph, function: str, blocks: str, params: list[str], kinds: 
              + [(leaf, "out", entry_size(leaf.shape)) for leaf in graph.outputs])
     extra = "size_t steps, " if iterate else "size_t stride, " if rows_layout else ""
     lines = [f"void {function}(size_t n, {extra}{', '.join(params)})", "{",
-             f"    const size_t full = n - n % {PAD};",
+             "    const size_t full = n - n % CGALAB_PAD;",
              f"    if (full) {blocks}(full, {'steps, ' if iterate else 'stride, ' if rows_layout else ''}"
              + ", ".join(_names(graph)) + ");",
              "    if (full == n) return;",
@@ -285,19 +286,19 @@ def _padded(graph: Graph, function: str, blocks: str, params: list[str], kinds: 
 
     def at(leaf: Leaf, prefix: str, size: int, entry: str, padded: bool) -> str:
         if rows_layout and leaf.kind == "multivector":
-            return f"p{prefix}_{leaf.name}[k*{PAD} + {entry}]" if padded else f"{prefix}_{leaf.name}[k*stride + ({entry})]"
+            return f"p{prefix}_{leaf.name}[k*CGALAB_PAD + {entry}]" if padded else f"{prefix}_{leaf.name}[k*stride + ({entry})]"
         return f"p{prefix}_{leaf.name}[{size}*({entry}) + k]" if padded else f"{prefix}_{leaf.name}[{size}*({entry}) + k]"
 
     for leaf, prefix, size in sizes:
-        lines.append(f"    double p{prefix}_{leaf.name}[{PAD * size}];")
+        lines.append(f"    double p{prefix}_{leaf.name}[CGALAB_PAD * {size}];")
     for leaf, prefix, size in sizes:
         if prefix == "in":
-            lines += [f"    for (size_t i = 0; i < {PAD}; i++)",
+            lines += ["    for (size_t i = 0; i < CGALAB_PAD; i++)",
                       f"        for (size_t k = 0; k < {size}; k++) "
                       f"{at(leaf, 'in', size, 'i', True)} = {at(leaf, 'in', size, 'full + (i < r ? i : r - 1)', False)};"]
     arguments = [f"pin_{leaf.name}" if kinds[leaf.name] != "uniform" else f"in_{leaf.name}" for leaf in graph.inputs]
     arguments += [f"pout_{leaf.name}" for leaf in graph.outputs]
-    lines.append(f"    {blocks}({PAD}, {'steps, ' if iterate else f'{PAD}, ' if rows_layout else ''}"
+    lines.append(f"    {blocks}(CGALAB_PAD, {'steps, ' if iterate else 'CGALAB_PAD, ' if rows_layout else ''}"
                  + ", ".join(arguments) + ");")
     for leaf, prefix, size in sizes:
         if prefix == "out":
@@ -433,6 +434,11 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = (), red
         "#include <math.h>",
         "#include <stddef.h>",
         "#include <stdlib.h>",
+        "",
+        "/* a last group of fewer entries is computed padded to this many: the vector length, or a multiple */",
+        "#ifndef CGALAB_PAD",
+        f"#define CGALAB_PAD {PAD}",
+        "#endif",
         "",
         "#if defined(__GNUC__)",
         "#define CGALAB_NOINLINE __attribute__((noinline))",

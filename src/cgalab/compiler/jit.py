@@ -139,7 +139,7 @@ def build_flags() -> tuple[tuple[str, ...], tuple[str, ...]]:
     if "avx512f" in _cpu()[1]:  # gcc uses 256-bit vectors unless told: 512 is ~1.25x faster on the arm IK
         flags = flags + ("-mprefer-vector-width=512",)
     elif "avx2" in _cpu()[1]:  # gcc's tuning for AMD Zen 1 picks 128: 256 is 1.3-1.6x faster (arm IK, chain FK)
-        flags = flags + ("-mprefer-vector-width=256",)
+        flags = flags + ("-mprefer-vector-width=256", "-DCGALAB_PAD=4")  # (4 doubles a vector: emit_c.PAD)
     if libmvec():
         # (without the two -fno-builtin flags gcc fuses sin and cos into sincos, which has no vector form)
         return flags + ("-DCGALAB_LIBMVEC", "-fno-builtin-sin", "-fno-builtin-cos"), ("-lmvec", "-lm")
