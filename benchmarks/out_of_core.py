@@ -154,25 +154,33 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
             def fitted():
                 return fit.sphere(da.from_zarr(path))
 
-            total, read_tasks = chunk_reads(client, read)  # (warm-up: page cache, imports, kernels)
-            found, fit_tasks = chunk_reads(client, fitted)
-            times: dict[str, list[float]] = {"read": [], "fit": []}
-            for _ in range(repeats):
-                for name, fn in (("read", read), ("fit", fitted)):
-                    start = time.perf_counter()
+            # the fit's parts, as fit.sphere runs them (accumulate.local_accumulator): the strided sample of
+            # the local frame, and one pass of the chunks' accumulators about the sample's mean
+            step = max(1, points // accumulate.FRAME_SAMPLE)
+            source = accumulate._DaskPoints(da.from_zarr(path), "auto")
+            origin = np.mean(source.sample(step), axis=0)
+            runs = {"read": read, "fit": fitted, "sample": lambda: source.sample(step),
+                    "pass": lambda: source.accumulate(origin, 1.0)}
+            results, tasks = {}, {}
+            for name, fn in runs.items():  # (also the warm-up: page cache, imports, kernels)
+                results[name], tasks[name] = chunk_reads(client, fn)
+            total, found = results["read"], results["fit"]
+
+            def worker_cpu() -> float:
+                return sum(client.run(time.process_time).values())
+
+            times: dict[str, list[float]] = {name: [] for name in runs}
+            cpu: dict[str, list[float]] = {name: [] for name in runs}
+            for _ in range(repeats):  # interleaved: read, fit, sample, pass, read, ...
+                for name, fn in runs.items():
+                    start, used = time.perf_counter(), worker_cpu()
                     fn()
                     times[name].append(time.perf_counter() - start)
-            t_read, t_fit = (statistics.median(times[k]) for k in ("read", "fit"))
-
-            # the fit's parts, timed alone: the strided sample of the local frame, and one accumulation pass
-            x = da.from_zarr(path)
-            step = max(1, points // accumulate.FRAME_SAMPLE)
-            source = accumulate._DaskPoints(x, "auto")
-            origin = np.mean(source.sample(step), axis=0)
-            _, sample_tasks = chunk_reads(client, lambda: source.sample(step))
-            _, pass_tasks = chunk_reads(client, lambda: source.accumulate(origin, 1.0))
-            t_sample = min(_timed(lambda: source.sample(step)) for _ in range(repeats))
-            t_pass = min(_timed(lambda: source.accumulate(origin, 1.0)) for _ in range(repeats))
+                    cpu[name].append(worker_cpu() - used)
+            wall = {name: statistics.median(v) for name, v in times.items()}
+            work = {name: statistics.median(v) for name, v in cpu.items()}
+            pairs = statistics.median(f / r for f, r in zip(times["fit"], times["read"]))
+            n_chunks = source.x.numblocks[0]
 
             peaks = peak_rss(client)
             warnings = memory_warnings(client)
@@ -183,32 +191,34 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
         else:
             shutil.rmtree(folder, ignore_errors=True)
 
-    ratio = t_fit / t_read
+    ratio = wall["fit"] / wall["read"]
     centre_error = float(np.linalg.norm(found.center - CENTRE))
     radius_error = float(found.radius - RADIUS)
-    # the algebraic fits' radius bias under isotropic noise: E|x - c|^2 = R^2 + 3 sigma^2
+    # the algebraic fits' radius bias under isotropic noise, about: E|x - c|^2 = R^2 + 3 sigma^2
     bias = np.sqrt(RADIUS**2 + 3 * NOISE**2) - RADIUS
-    n_chunks = len(x.chunks[0])
-    print(f"\n| {'what':<44} | {'median s':>8} | {'points/s':>9} | {'runs':>4} |")
-    print(f"|{'-' * 46}|{'-' * 10}|{'-' * 11}|{'-' * 6}|")
-    print(f"| {'read: da.from_zarr(store).sum().compute()':<44} | {t_read:>8.2f} | {points / t_read:>9.3g} | "
-          f"{repeats:>4} |")
-    print(f"| {'fit: fit.sphere(da.from_zarr(store))':<44} | {t_fit:>8.2f} | {points / t_fit:>9.3g} | "
-          f"{repeats:>4} |")
-    print(f"| {'  its strided sample (64 points; best run)':<44} | {t_sample:>8.2f} | {'':>9} | {repeats:>4} |")
-    print(f"| {'  one accumulation pass (best run)':<44} | {t_pass:>8.2f} | {points / t_pass:>9.3g} | "
-          f"{repeats:>4} |")
-    print(f"\nfit / read = {ratio:.2f} (target <= {TARGET}): {'met' if ratio <= TARGET else 'NOT met'}")
-    for name in ("read", "fit"):
-        print(f"  {name} runs: " + ", ".join(f"{t:.2f}" for t in times[name]) + " s")
-    print(f"the fit's parts: sample + pass = {t_sample + t_pass:.2f} s; one pass alone / read = "
-          f"{t_pass / t_read:.2f}")
-    print(f"read {total:.6g} (check), all times over both workers ({points / t_fit / 2:.3g} points/s per worker "
-          "for the fit)")
+    labels = {"read": "read: da.from_zarr(store).sum().compute()", "fit": "fit: fit.sphere(da.from_zarr(store))",
+              "sample": "  the fit's strided sample (64 points)", "pass": "  the fit's accumulation pass"}
+    print(f"\nmedians of {repeats} interleaved runs; CPU: the workers' CPU seconds (time.process_time)\n")
+    print(f"| {'what':<42} | {'wall s':>6} | {'points/s':>8} | {'CPU s':>6} | {'chunks read':>11} |")
+    print(f"|{'-' * 44}|{'-' * 8}|{'-' * 10}|{'-' * 8}|{'-' * 13}|")
+    for name, label in labels.items():
+        # the tasks that load a chunk: the chunk-level "sum" into which dask fuses the zarr read (and the
+        # accumulator), and the sample's "from-zarr-getitem"
+        reads = tasks[name].get("sum", 0) + tasks[name].get("from-zarr-getitem", 0)
+        rate = "" if name == "sample" else f"{points / wall[name]:.3g}"
+        print(f"| {label:<42} | {wall[name]:>6.2f} | {rate:>8} | "
+              f"{work[name]:>6.1f} | {reads:>11} |")
+    print(f"\nfit / read = {ratio:.2f} (target <= {TARGET}): {'met' if ratio <= TARGET else 'NOT met'}; "
+          f"median of each run's own fit / read {pairs:.2f}; CPU seconds fit / read {work['fit'] / work['read']:.2f}")
+    print(f"sample + pass = {wall['sample'] + wall['pass']:.2f} s (the fit: {wall['fit']:.2f} s); "
+          f"one pass / read = {wall['pass'] / wall['read']:.2f} (CPU {work['pass'] / work['read']:.2f})")
+    for name in runs:
+        print(f"  {name} runs: " + ", ".join(f"{t:.2f}" for t in times[name]) + " s; CPU "
+              + ", ".join(f"{t:.1f}" for t in cpu[name]) + " s")
+    print(f"read {total:.6g} (check); the fit: {points / wall['fit'] / 2:.3g} points/s per worker (1 core each)")
     print(f"chunks in the store: {n_chunks}; tasks run by kind:")
-    for label, tasks in (("read", read_tasks), ("fit", fit_tasks), ("  sample", sample_tasks),
-                         ("  pass", pass_tasks)):
-        print(f"  {label:<8} " + ", ".join(f"{k} {v}" for k, v in sorted(tasks.items())))
+    for name, kinds in tasks.items():
+        print(f"  {name:<7} " + ", ".join(f"{k} {v}" for k, v in sorted(kinds.items())))
     print(f"fit: centre {np.array2string(found.center, precision=7)}, radius {found.radius:.7f}; "
           f"|centre error| {centre_error:.2e}, radius error {radius_error:+.2e} "
           f"(the expected algebraic bias sqrt(R^2 + 3 sigma^2) - R = {bias:+.2e})")
@@ -222,13 +232,7 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
     ok = centre_error < 1e-3 and abs(radius_error - bias) < 1e-3
     if not ok:
         raise SystemExit("the fit is off the known sphere")
-    return {"read": t_read, "fit": t_fit, "ratio": ratio, "sample": t_sample, "pass": t_pass}
-
-
-def _timed(fn) -> float:
-    start = time.perf_counter()
-    fn()
-    return time.perf_counter() - start
+    return {"ratio": ratio, **wall}
 
 
 def main(argv: list[str] | None = None) -> None:
