@@ -109,3 +109,32 @@ def test_optimize_and_count_operations():
     assert_same(g, best)
     counts = passes.count_operations(best)
     assert counts["square roots"] == 1 and counts["multiplications"] == 3 and "divisions" in counts
+
+
+def _same_bits(before, after, v):
+    """The two graphs give the same IEEE values, signed zeros included (a NaN's sign means nothing)."""
+    for a, b in zip(before.evaluate(v), after.evaluate(v)):
+        a, b = np.broadcast_to(a, np.shape(a)), np.broadcast_to(b, np.shape(a))
+        assert np.array_equal(a, b, equal_nan=True)
+        numbers = ~np.isnan(a)
+        assert np.array_equal(np.signbit(a[numbers]), np.signbit(b[numbers]))
+
+
+@pytest.mark.parametrize("fn, left", [
+    (lambda x, y, z: x + -y, {"sub"}),
+    (lambda x, y, z: -x + y, {"sub"}),
+    (lambda x, y, z: x - -y, {"add"}),
+    (lambda x, y, z: -x - -y, {"sub"}),
+    (lambda x, y, z: (-x) * y + z, {"mul", "sub"}),
+    (lambda x, y, z: (-x) * (-y) - z, {"mul", "sub"}),
+    (lambda x, y, z: z - (-x) ** 2, {"square", "sub"}),
+    (lambda x, y, z: -x - y, {"neg", "sub"}),  # kept: -(x + y) is -0 where x + y cancels, -x - y is +0
+])
+def test_absorb_negations_keeps_every_bit(fn, left):
+    g = passes.eliminate_dead(passes.reduce_strength(passes.eliminate_dead(raw_graph(fn))))
+    absorbed = passes.eliminate_dead(passes.absorb_negations(g))
+    assert set(ops(absorbed)) == left
+    zeros = np.array([0.0, -0.0, 1.0, -1.0, 2.5, np.inf, -np.inf, np.nan])  # every pairing, cancellations too
+    x, y, z = np.meshgrid(zeros, zeros, zeros, indexing="ij")
+    _same_bits(g, absorbed, {"x0": x.ravel(), "x1": y.ravel(), "x2": z.ravel()})
+    _same_bits(g, absorbed, values())

@@ -9,6 +9,7 @@
   coefficient, where that is not more work than the original.
 * :func:`reduce_strength`: ``x**n`` to products, ``2*x`` to ``x + x``, shared divisors to one reciprocal,
   ``1/sqrt(x)`` to ``rsqrt``, negations moved out of products.
+* :func:`absorb_negations`: ``a + -b`` to ``a - b`` and the like.
 
 :func:`optimize` runs them in order; :func:`count_operations` counts what a solve costs.
 """
@@ -266,15 +267,44 @@ def reduce_strength(graph: Graph) -> Graph:
     return rebuild(graph, Builder(share=True), rewrite)
 
 
+def absorb_negations(graph: Graph) -> Graph:
+    """Negations taken into the sum or difference that uses them (``a + -b`` is ``a - b``, ``-a + b`` is
+    ``b - a``, ``a - -b`` is ``a + b``), moved out of products and selects toward a use that takes them (``-a * b``
+    is ``-(a b)``, ``select(c, -a, -b)`` is ``-select(c, a, b)``), or dropped (``(-a)**2``, ``-a * -b``). Each is
+    the same IEEE value, signed zeros included (x - y is x + (-y); a product's sign is its factors'). A negation
+    nothing else uses is then dead: the arm IK's 40 negations become 13."""
+
+    def rewrite(builder: Builder, node: Node, args: tuple[int, ...]) -> int | None:
+        negated = [builder.nodes[a].op == "neg" for a in args]
+        if node.op == "mul" and any(negated):
+            inner = builder.op("mul", *(builder.nodes[a].args[0] if n else a for a, n in zip(args, negated)))
+            return inner if all(negated) else builder.op("neg", inner)
+        if node.op == "square" and negated[0]:
+            return builder.op("square", builder.nodes[args[0]].args[0])
+        if node.op == "select" and negated[1] and negated[2]:  # (one negation out, for the next use to take)
+            return builder.op("neg", builder.op("select", args[0], *(builder.nodes[a].args[0] for a in args[1:])))
+        if node.op not in ("add", "sub") or not any(negated):
+            return None
+        # s_a A + s_b B, A and B without their negations: a + b, a - b or b - a. (Not -(a + b) for -a - b: where
+        # a + b cancels exactly that is -0 against the +0 of -a - b, and atan2 of the two differs by 2 pi.)
+        (a, s_a), (b, s_b) = ((builder.nodes[x].args[0], -1) if n else (x, 1) for x, n in zip(args, negated))
+        s_b = -s_b if node.op == "sub" else s_b
+        if s_a < 0 and s_b < 0:
+            return None
+        return builder.op("add", a, b) if s_a == s_b else builder.op("sub", *((a, b) if s_a > 0 else (b, a)))
+
+    return rebuild(graph, Builder(share=True), rewrite)
+
+
 #: the passes :func:`optimize` runs, in order
 PIPELINE: tuple[Callable[[Graph], Graph], ...] = (
     fold_constants, eliminate_zeros, eliminate_common, eliminate_dead, simplify_polynomials, reduce_strength,
-    eliminate_common, eliminate_dead)
+    absorb_negations, eliminate_common, eliminate_dead)
 
 
 def optimize(graph: Graph, check: Callable[[], None] | None = None) -> Graph:
     """All passes of :data:`PIPELINE`, in order: fold, zeros, common subexpressions, dead code, polynomials,
-    strength, then common subexpressions and dead code again. ``check`` is called after each pass (a caller's
+    strength, negations, then common subexpressions and dead code again. ``check`` is called after each pass (a caller's
     deadline: it raises to stop; each pass is about linear in the graph)."""
     for compiler_pass in PIPELINE:
         graph = compiler_pass(graph)
