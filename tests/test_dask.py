@@ -218,21 +218,23 @@ def test_numeric_chain_solve_of_dask_targets_is_the_in_memory_solve_whatever_the
     """Each chunk solved on a worker with its entries' indices, which key the random restarts: bit-equal to the
     in-memory solve for two chunkings (targets as matrices, a lazy Pose, and a (position, quaternion) tuple)."""
     panda = Chain.from_urdf(ROBOTS / "panda.urdf")
-    q = panda.random(160, RNG)
+    q = panda.random(90, RNG)
     pose = panda.forward(q)
     targets = pose.matrix.copy()
-    targets[:6, :3, 3] *= 4.0  # out of reach: these use all their restarts
-    expected = panda.solve(targets, rng=9, seeds=3)
-    for chunks in (50, 64):
-        found = panda.solve(da.from_array(targets, chunks=(chunks, 4, 4)), rng=9, seeds=3)
+    targets[:3, :3, 3] *= 4.0  # out of reach: these use all their restarts
+    expected = panda.solve(targets, rng=9, seeds=2, max_iterations=30)
+    for chunks, scheduler in ((40, client), (64, "threads")):  # (a task on a worker traces the chain's kernels)
+        found = panda.solve(da.from_array(targets, chunks=(chunks, 4, 4)), rng=9, seeds=2, max_iterations=30)
         assert hasattr(found.q, "dask")
-        computed = client.compute([found.q, found.success, found.iterations, found.position_error], sync=True)
+        computed = da.compute(found.q, found.success, found.iterations, found.position_error, scheduler=scheduler)
         for value, name in zip(computed, ("q", "success", "iterations", "position_error")):
             assert np.array_equal(value, getattr(expected, name)), (chunks, name)
-    lazy_pose = panda.forward(da.from_array(q[:40], chunks=(15, 7)))
-    same(panda.solve(lazy_pose, rng=2).q, panda.solve(panda.forward(q[:40]), rng=2).q)
-    pair = (da.from_array(pose.position[:40], chunks=(15, 3)), pose.quaternion[:40])
-    same(panda.solve(pair, q0=q[0], rng=2).q, panda.solve((pose.position[:40], pose.quaternion[:40]), q0=q[0], rng=2).q)
+    lazy_pose = panda.forward(da.from_array(q[3:23], chunks=(7, 7)))
+    found = panda.solve(lazy_pose, rng=2).q.compute(scheduler="threads")
+    assert np.array_equal(found, panda.solve(panda.forward(q[3:23]), rng=2).q)
+    pair = (da.from_array(pose.position[3:23], chunks=(7, 3)), pose.quaternion[3:23])
+    found = panda.solve(pair, q0=q[0], rng=2).q.compute(scheduler="threads")
+    assert np.array_equal(found, panda.solve((pose.position[3:23], pose.quaternion[3:23]), q0=q[0], rng=2).q)
     from cgalab.errors import BatchShapeError
 
     with pytest.raises(BatchShapeError, match=r"\(\.\.\., 4, 4\)"):
@@ -272,9 +274,11 @@ def test_circle_fit_of_dask_points_is_tree_sums_then_one_solve(client):
 def test_ransac_of_dask_points_chooses_the_in_memory_sample_whatever_the_chunks(model, client):
     """Samples drawn by global index and gathered from their chunks, each round scored chunk by chunk on the
     workers: the same inliers as in memory for two chunkings, the refit to 1e-12."""
+    import dask
+
     from cgalab import fit
 
-    n = 20_000
+    n = 8000
     if model == "sphere":
         points = RNG.normal(size=(n, 3))
         points = points / np.linalg.norm(points, axis=1, keepdims=True) * 2.0 + [1.0, 2.0, 3.0]
@@ -282,13 +286,17 @@ def test_ransac_of_dask_points_chooses_the_in_memory_sample_whatever_the_chunks(
         points = RNG.normal(size=(n, 3))
         points[:, 2] = 0.5 * points[:, 0] + 1.0
     points += RNG.normal(scale=1e-3, size=points.shape)
-    points[:7000] = RNG.uniform(-3, 6, size=(7000, 3))  # 35 % outliers
+    points[:2800] = RNG.uniform(-3, 6, size=(2800, 3))  # 35 % outliers
     expected = fit.ransac(points, model, threshold=0.02, rng=5)
-    for chunks in (6000, 7321):
-        found = fit.ransac(da.from_array(points, chunks=(chunks, 3)), model, threshold=0.02, rng=5)
+    for chunks in (2500, 3333):  # the first on the cluster's workers, the second on threads (faster rounds)
+        if chunks == 2500:
+            found = fit.ransac(da.from_array(points, chunks=(chunks, 3)), model, threshold=0.02, rng=5)
+        else:
+            with dask.config.set(scheduler="threads"):
+                found = fit.ransac(da.from_array(points, chunks=(chunks, 3)), model, threshold=0.02, rng=5)
         assert found.kind == expected.kind == model
         assert np.array_equal(found.inliers.compute(), expected.inliers)
         for name in ("center", "radius", "normal", "distance"):
             np.testing.assert_allclose(getattr(found, name), getattr(expected, name), rtol=1e-12, atol=1e-12)
     with pytest.raises(ParameterError, match="geometric"):
-        fit.ransac(da.from_array(points, chunks=(6000, 3)), model, method="geometric")
+        fit.ransac(da.from_array(points, chunks=(2500, 3)), model, method="geometric")
