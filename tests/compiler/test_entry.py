@@ -124,7 +124,31 @@ def test_without_the_headers_there_is_no_entry_point_and_calls_still_work(monkey
     f = compile(lambda x: x * 3.0, inputs={"x": "vector"}, backend="c", name="entry_headless")
     assert f.entry() is None
     assert np.array_equal(f(np.array([1.0, 2.0, 3.0])), [3.0, 6.0, 9.0])
+    assert np.array_equal(f(np.ones((70, 3))), np.full((70, 3), 3.0))  # the loops through ctypes
     assert "Python.h" not in f.runner.library_source()
+
+
+def test_the_loops_part_function_refuses_arrays_it_could_overrun(kernel):
+    """``part`` (how the runner calls every batch) checks what it is given: no misuse writes out of bounds."""
+    module = kernel.runner._module(frozenset(), "batch")
+    x, s, m = np.ones((4, 3)), np.ones(4), np.ones((4, 3, 3))
+    outputs = [np.empty((4, 3)), np.empty(4), np.empty(4), np.empty((4, 3)), np.empty((4, 3))]
+    module.part(0, 4, x, s, m, *outputs)
+    assert np.array_equal(outputs[0], x)
+    for bad in ([np.ones((3, 3)), s, m, *outputs],  # too short for stop = 4
+                [x.astype(np.float32), s, m, *outputs],  # not float64
+                [np.ones((4, 6))[:, ::2], s, m, *outputs],  # not contiguous
+                [x, s, m, *outputs[:-1], np.empty((4, 3))[::-1]]):  # a reversed output
+        with pytest.raises(ValueError, match="part: an array"):
+            module.part(0, 4, *bad)
+    readonly = np.empty((4, 3))
+    readonly.flags.writeable = False
+    with pytest.raises(ValueError, match="writable"):
+        module.part(0, 4, x, s, m, *outputs[:-1], readonly)
+    with pytest.raises(TypeError, match="arguments"):
+        module.part(0, 4, x)
+    with pytest.raises(ValueError, match="stop < start"):
+        module.part(3, 1, x, s, m, *outputs)
 
 
 def test_the_numpy_backend_and_reductions_have_no_entry_point():

@@ -105,8 +105,10 @@ def test_a_library_that_passes_its_hash_but_lacks_the_function_is_a_compiler_err
     forged = _foreign_library(tmp_path)
     library.write_bytes(forged)  # both files replaced together: not something cgalab does
     library.with_name(library.name + ".sha256").write_bytes(hashlib.sha256(forged).hexdigest().encode())
+    with pytest.raises(CompilerError, match="has no function (forged_kernel_batch|PyInit_cgalab_entry_forged)"):
+        f(np.arange(3.0))  # (its loop is called through the library's extension module where Python.h exists)
     with pytest.raises(CompilerError, match="has no function forged_kernel_batch"):
-        f(np.arange(3.0))
+        f.c_function()
 
 
 FALLBACK = """

@@ -1,29 +1,36 @@
-"""CPython emitter: a kernel's one-entry call as a function of an extension module (issue 17's single calls).
+"""CPython emitter: a kernel's loops as functions of an extension module (issue 17's small batches and single calls).
 
-One target per call through ctypes costs microseconds before the kernel starts (an address per array, argument
-conversion, the outputs allocated and wrapped in Python); the kernel itself takes tens of nanoseconds. This
-emitter wraps the batch loop ``NAME_batch`` (:mod:`~cgalab.compiler.emit_c`) of the same file in a module with
-two ``METH_FASTCALL`` functions::
+Through ctypes a call costs microseconds before the kernel starts (an ``ndarray.ctypes`` object per array, argument
+conversion, in Python the outputs allocated and wrapped); the kernel itself takes nanoseconds an entry. This emitter
+wraps a loop of :mod:`~cgalab.compiler.emit_c` (``NAME_batch``, ``NAME_rows`` or ``NAME_iterate``) in a module of
+the same file with ``METH_FASTCALL`` functions::
 
-    entry(*inputs)    -> tuple of outputs, or None
+    part(start, stop, [stride | steps,] *arrays)   the loop on entries [start, stop), the GIL released
+    entry(*inputs)    -> tuple of outputs, or None     (the batch loop without uniform inputs)
     checked(*inputs)  -> the same, and None where an input is NaN or infinite
 
-Each input is a Python or NumPy float (an input of one number) or a float64 NumPy array of exactly the entry's
-shape, C-contiguous, aligned and in native byte order; the kernel reads the array where it lies. Anything else
-(a batch, a list, another dtype, a multivector) answers None, and the caller takes its general path, which
+``part`` is how the C runner calls every batch: the arrays it has made (inputs then outputs, float64 and
+C-contiguous; a misfit is a ValueError, never a write out of bounds), each moved by ``start`` entries, so that a
+thread runs one part while the others run theirs.
+
+``entry``: each input is a Python or NumPy float (an input of one number) or a float64 NumPy array of exactly the
+entry's shape, C-contiguous, aligned and in native byte order; the kernel reads the array where it lies. Anything
+else (a batch, a list, another dtype, a multivector) answers None, and the caller takes its general path, which
 broadcasts, converts or raises the error that names the problem: the entry point is only ever a shortcut, never
 a second set of rules. Outputs are new arrays of the entry's shape (float64, or bool for a boolean output) and
 NumPy scalars for outputs of one number, as the general path returns them. ``NAME_batch(1, ...)`` computes the
-entry, so a single call gives the bits a batch gives for that entry's position in a block.
+entry (padded, as any last group: :data:`cgalab.compiler.emit_c.PAD`), so a single call gives the bits a batch
+gives.
 
-The module is built into the same library as the batch loop (one compile) with the interpreter's and NumPy's
-headers (:func:`cgalab.compiler.jit.python_includes`).
+The module is built into the same library as its loop (one compile) with the interpreter's and NumPy's headers
+(:func:`cgalab.compiler.jit.python_includes`); without them the runner calls the loops through ctypes.
 """
 
 from __future__ import annotations
 
 import hashlib
 import platform
+from collections.abc import Iterable
 
 from cgalab.compiler.emit_c import entry_size
 from cgalab.compiler.graph import Graph, Leaf
@@ -35,14 +42,24 @@ def module_name(name: str, source: str) -> str:
     return f"cgalab_entry_{name}_{hashlib.sha256(source.encode()).hexdigest()[:16]}"
 
 
-def emit(graph: Graph, name: str, batch_source: str) -> tuple[str, str]:
-    """(the C source of the extension module around ``batch_source``, which defines ``NAME_batch``, its module
-    name). The Python and NumPy versions are in the text, so the library's cache key changes with their ABI."""
+def emit(graph: Graph, name: str, loop_source: str, variant: str = "batch", uniform: Iterable[str] = ()
+         ) -> tuple[str, str]:
+    """(the C source of the extension module around ``loop_source``, which defines ``NAME_<variant>`` for the
+    ``uniform`` inputs, its module name). The module has ``part`` (:func:`_part`) and, for the batch loop without
+    uniform inputs, ``entry`` and ``checked``. The Python and NumPy versions are in the text, so the library's
+    cache key changes with their ABI."""
     import numpy
 
-    module = module_name(name, batch_source)
+    module = module_name(name, loop_source)
+    single = variant == "batch" and not set(uniform)
+    methods = [('"part"', "cgalab_part", "part(start, stop, [stride | steps,] *arrays): the loop on entries "
+                                         "[start, stop) of the runner's checked arrays, the GIL released")]
+    if single:
+        methods += [('"entry"', "cgalab_call",
+                     "entry(*inputs): the outputs of one entry, or None where the inputs are not one entry of float64"),
+                    ('"checked"', "cgalab_checked", "checked(*inputs): entry(), and None where an input is not finite")]
     lines = [
-        f"/* {module}: the one-entry call of {name} as a CPython function (cgalab.compiler.emit_cpython),",
+        f"/* {module}: {name}_{variant} as CPython functions (cgalab.compiler.emit_cpython),",
         f" * built for CPython {platform.python_version()} and NumPy {numpy.__version__}. */",
         "#define PY_SSIZE_T_CLEAN",
         "#include <Python.h>",
@@ -50,19 +67,23 @@ def emit(graph: Graph, name: str, batch_source: str) -> tuple[str, str]:
         "#include <numpy/arrayobject.h>",
         "#include <numpy/arrayscalars.h>",
         "",
-        batch_source,
+        loop_source,
         "",
-        *_READERS,
-        *_entry(graph, name),
-        "static PyObject *cgalab_call(PyObject *module, PyObject *const *args, Py_ssize_t nargs)",
-        "{", "    (void) module;", "    return cgalab_run(args, nargs, 0);", "}", "",
-        "static PyObject *cgalab_checked(PyObject *module, PyObject *const *args, Py_ssize_t nargs)",
-        "{", "    (void) module;", "    return cgalab_run(args, nargs, 1);", "}", "",
-        "static PyMethodDef cgalab_methods[] = {",
-        '    {"entry", (PyCFunction) (void (*)(void)) cgalab_call, METH_FASTCALL,',
-        '     "entry(*inputs): the outputs of one entry, or None where the inputs are not one entry of float64"},',
-        '    {"checked", (PyCFunction) (void (*)(void)) cgalab_checked, METH_FASTCALL,',
-        '     "checked(*inputs): entry(), and None where an input is not finite"},',
+        *_part(graph, name, variant, set(uniform)),
+    ]
+    if single:
+        lines += [
+            *_READERS,
+            *_entry(graph, name),
+            "static PyObject *cgalab_call(PyObject *module, PyObject *const *args, Py_ssize_t nargs)",
+            "{", "    (void) module;", "    return cgalab_run(args, nargs, 0);", "}", "",
+            "static PyObject *cgalab_checked(PyObject *module, PyObject *const *args, Py_ssize_t nargs)",
+            "{", "    (void) module;", "    return cgalab_run(args, nargs, 1);", "}", "",
+        ]
+    lines += ["static PyMethodDef cgalab_methods[] = {"]
+    lines += [f'    {{{key}, (PyCFunction) (void (*)(void)) {function}, METH_FASTCALL, "{doc}"}},'
+              for key, function, doc in methods]
+    lines += [
         "    {NULL, NULL, 0, NULL}",
         "};", "",
         f'static struct PyModuleDef cgalab_module = {{PyModuleDef_HEAD_INIT, "{module}", NULL, -1, cgalab_methods,',
@@ -71,6 +92,54 @@ def emit(graph: Graph, name: str, batch_source: str) -> tuple[str, str]:
         "{", "    import_array();", "    return PyModule_Create(&cgalab_module);", "}", "",
     ]
     return "\n".join(lines), module
+
+
+def _part(graph: Graph, name: str, variant: str, uniform: set[str]) -> list[str]:
+    """``cgalab_part``: ``NAME_<variant>`` on entries [start, stop) of arrays the runner has made (float64,
+    C-contiguous; outputs writable), each address moved by ``start`` entries, with the GIL released. ctypes would
+    cost an ``ndarray.ctypes`` object per array per call (microseconds each): the price of a small batch. Arrays
+    that are not float64, contiguous or long enough are a ValueError, so that no misuse writes out of bounds."""
+    extra = {"rows": "stride", "iterate": "steps"}.get(variant)
+    leaves = [(leaf, "in") for leaf in graph.inputs] + [(leaf, "out") for leaf in graph.outputs]
+    count = 2 + (extra is not None) + len(leaves)
+    lines = ["static int cgalab_operand(PyObject *value, int writable, size_t doubles, double **into)", "{",
+             "    if (!PyArray_Check(value) || PyArray_TYPE((PyArrayObject *) value) != NPY_DOUBLE",
+             "        || !PyArray_IS_C_CONTIGUOUS((PyArrayObject *) value)",
+             "        || (writable && !PyArray_ISWRITEABLE((PyArrayObject *) value))",
+             "        || (size_t) PyArray_NBYTES((PyArrayObject *) value) < doubles * sizeof(double)) {",
+             '        PyErr_SetString(PyExc_ValueError, "part: an array is not float64, contiguous, writable or long '
+             'enough");',
+             "        return 0;", "    }",
+             "    *into = (double *) PyArray_DATA((PyArrayObject *) value);", "    return 1;", "}", "",
+             "static PyObject *cgalab_part(PyObject *module, PyObject *const *args, Py_ssize_t nargs)", "{",
+             "    (void) module;",
+             f"    if (nargs != {count}) {{",
+             f'        PyErr_SetString(PyExc_TypeError, "part takes {count} arguments");', "        return NULL;",
+             "    }",
+             "    const size_t start = PyLong_AsSize_t(args[0]), stop = PyLong_AsSize_t(args[1]);",
+             f"    const size_t extra = {'PyLong_AsSize_t(args[2])' if extra else '0'};",
+             "    if (PyErr_Occurred()) return NULL;",
+             "    if (stop < start) {",
+             '        PyErr_SetString(PyExc_ValueError, "part: stop < start");', "        return NULL;", "    }",
+             "    (void) extra;"]
+    first = 3 if extra else 2
+    for k, (leaf, side) in enumerate(leaves):
+        size = entry_size(leaf.shape)
+        if side == "in" and leaf.name in uniform:
+            doubles, offset = f"{size}", "0"
+        elif variant == "rows" and leaf.kind == "multivector":  # blade-first rows of length stride
+            doubles, offset = f"{size} * extra", "start"
+        else:
+            doubles, offset = f"stop * {size}", f"start * {size}"
+        lines += [f"    double *a{k};",
+                  f"    if (!cgalab_operand(args[{first + k}], {int(side == 'out')}, {doubles}, &a{k})) return NULL;",
+                  f"    a{k} += {offset};"]
+    arguments = ", ".join(["stop - start"] + (["extra"] if extra else []) + [f"a{k}" for k in range(len(leaves))])
+    lines += ["    Py_BEGIN_ALLOW_THREADS",
+              f"    {name}_{variant}({arguments});",
+              "    Py_END_ALLOW_THREADS",
+              "    Py_RETURN_NONE;", "}", ""]
+    return lines
 
 
 # The argument readers: 1 with the entry's numbers in place (``*into`` pointing at them), 0 for "not one entry of

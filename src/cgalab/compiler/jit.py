@@ -325,8 +325,9 @@ def load_module(source: str, module: str, compiler: str | None = None) -> Any:
             try:
                 found = importlib.util.module_from_spec(spec)
                 loader.exec_module(found)
-            except ImportError as error:
-                raise CompilerError(f"the compiled entry point {path} cannot be imported: {error}") from None
+            except ImportError as error:  # it passed its hash: both files were replaced together, not by cgalab
+                raise CompilerError(f"the cached library {path} has no function PyInit_{module} ({error}); delete "
+                                    "it and its .sha256 file to rebuild it") from None
             _MODULES[key] = found
         return found
 

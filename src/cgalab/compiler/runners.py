@@ -133,6 +133,7 @@ class CRunner:
         self._single = threading.local()  # cache: per thread, the buffers of one-entry calls (_run_single)
         self._entries: Any = _UNSET  # cache: (entry, checked) of the CPython entry point, or None
         self._sources: dict[tuple[frozenset[str], str], tuple[str, str | None]] = {}  # cache: emitted C
+        self._modules: dict[tuple[frozenset[str], str], Any] = {}  # cache: the loops' extension modules
 
     # ------------------------------------------------------------------ building
     def library_source(self, uniform: frozenset[str] = frozenset(), variant: str = "batch") -> str:
@@ -146,9 +147,19 @@ class CRunner:
         found = self._sources.get(key)
         if found is None:
             source, module = self.program.source("c", tuple(sorted(uniform)), variant), None
-            if variant == "batch" and not uniform and jit.python_includes() is not None:
-                source, module = emit_cpython.emit(self.program.graph, self.program.name, source)
+            if variant != "reduce" and jit.python_includes() is not None:
+                source, module = emit_cpython.emit(self.program.graph, self.program.name, source, variant, uniform)
             found = self._sources[key] = (source, module)
+        return found
+
+    def _module(self, uniform: frozenset[str], variant: str) -> Any:
+        """The extension module of one loop's library (:mod:`~cgalab.compiler.emit_cpython`), or None where it
+        has none (no headers, or a reduction): loaded once."""
+        key = (uniform, variant)
+        found = self._modules.get(key, _UNSET)
+        if found is _UNSET:
+            source, name = self._source(uniform, variant)
+            found = self._modules[key] = None if name is None else jit.load_module(source, name)
         return found
 
     def function(self, uniform: frozenset[str] = frozenset(), variant: str = "batch") -> Any:
@@ -171,12 +182,8 @@ class CRunner:
         built with the batch loop on first use; None where Python's or NumPy's headers are missing, or the
         program sums (a reduction has no entry of its own)."""
         if self._entries is _UNSET:
-            found = None
-            source, name = self._source(frozenset(), "batch")
-            if name is not None and not self.program.reduce:
-                module = jit.load_module(source, name)
-                found = (module.entry, module.checked)
-            self._entries = found
+            module = None if self.program.reduce else self._module(frozenset(), "batch")
+            self._entries = None if module is None else (module.entry, module.checked)
         return None if self._entries is None else self._entries[checked]
 
     # ------------------------------------------------------------------ calls
@@ -187,7 +194,6 @@ class CRunner:
         graph = self.program.graph
         uniform = frozenset(leaf.name for leaf, b in zip(graph.inputs, batches) if b == () and batch != ())
         rows = self.program.rows
-        function = self.function(uniform, "rows" if rows else "batch")
         inputs = []
         for leaf, array, b in zip(graph.inputs, arrays, batches):
             if b != batch and leaf.name not in uniform:
@@ -200,7 +206,7 @@ class CRunner:
                    for leaf in graph.outputs]
         n = math.prod(batch)
         if n:
-            self._parts(function, (n,) if rows else (), n, inputs, outputs, uniform, rows)
+            self._parts("rows" if rows else "batch", uniform, (n,) if rows else (), n, inputs, outputs, rows)
         if out is not None:
             for leaf, o in zip(graph.outputs, outputs):
                 if leaf.dtype == "b":
@@ -273,13 +279,12 @@ class CRunner:
         fed = set(self.program.carry.values())
         uniform = frozenset(leaf.name for leaf, b in zip(graph.inputs, batches)
                             if b == () and batch != () and leaf.name not in fed)
-        function = self.function(uniform, "iterate")
         inputs = [np.ascontiguousarray(a if leaf.name in uniform else np.broadcast_to(a, batch + leaf.shape),
                                        dtype=float) for leaf, a in zip(graph.inputs, arrays)]
         outputs = [np.empty(batch + leaf.shape) for leaf in graph.outputs]
         n = math.prod(batch)
         if n:
-            self._parts(function, (steps,), n, inputs, outputs, uniform)
+            self._parts("iterate", uniform, (steps,), n, inputs, outputs)
         return [o != 0 if leaf.dtype == "b" else o for leaf, o in zip(graph.outputs, outputs)]
 
     def entries(self, arrays: list[np.ndarray], steps: int | None = None,
@@ -292,25 +297,34 @@ class CRunner:
             return self._run_single(arrays, variant, sizes, batch)
         outputs = [np.empty(batch + leaf.shape) for leaf in graph.outputs] if out is None else out
         if n:
-            self._parts(self.function(frozenset(), variant), sizes[1:], n, arrays, outputs, frozenset())
+            self._parts(variant, frozenset(), sizes[1:], n, arrays, outputs)
         return outputs
 
-    def _parts(self, function: Any, extra: tuple[int, ...], n: int, inputs: list[np.ndarray],
-               outputs: list[np.ndarray], uniform: frozenset[str], rows: bool = False) -> None:
-        """``function(n, *extra, inputs..., outputs...)``, the n entries split into parts that run on
-        :mod:`~cgalab.compiler.threads` (each part the same loop on a range of entries: its arrays' addresses moved
-        by its first entry, one number for a multivector's coefficient rows with ``rows``; uniform inputs stay)."""
+    def _parts(self, variant: str, uniform: frozenset[str], extra: tuple[int, ...], n: int,
+               inputs: list[np.ndarray], outputs: list[np.ndarray], rows: bool = False) -> None:
+        """``NAME_<variant>(n, *extra, inputs..., outputs...)``, the n entries split into parts that run on
+        :mod:`~cgalab.compiler.threads` (each part the same loop on a range of entries, its arrays moved by its
+        first entry: one number for a multivector's coefficient rows with ``rows``; uniform inputs stay): through
+        the loop's extension module (``part``), or ctypes where it has none."""
+        module = self._module(uniform, variant)
+        if module is not None:
+            part, arrays = module.part, inputs + outputs
 
-        def size(leaf: Leaf) -> int:
-            return 8 if rows and leaf.kind == "multivector" else 8 * emit_c.entry_size(leaf.shape)
+            def call(start: int, stop: int) -> None:
+                part(start, stop, *extra, *arrays)
+        else:
+            function = self.function(uniform, variant)
+            graph = self.program.graph
 
-        graph = self.program.graph
-        addresses = [a.ctypes.data for a in inputs + outputs]
-        strides = [0 if leaf.name in uniform else size(leaf) for leaf in graph.inputs]
-        strides += [size(leaf) for leaf in graph.outputs]
+            def size(leaf: Leaf) -> int:
+                return 8 if rows and leaf.kind == "multivector" else 8 * emit_c.entry_size(leaf.shape)
 
-        def call(start: int, stop: int) -> None:
-            function(stop - start, *extra, *(a + start * stride for a, stride in zip(addresses, strides)))
+            addresses = [a.ctypes.data for a in inputs + outputs]
+            strides = [0 if leaf.name in uniform else size(leaf) for leaf in graph.inputs]
+            strides += [size(leaf) for leaf in graph.outputs]
+
+            def call(start: int, stop: int) -> None:
+                function(stop - start, *extra, *(a + start * stride for a, stride in zip(addresses, strides)))
 
         threads.run(call, n)
 

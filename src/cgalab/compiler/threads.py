@@ -91,7 +91,7 @@ def parts(n: int, k: int) -> list[tuple[int, int]]:
 def run(call: Callable[[int, int], None], n: int, grain: int = GRAIN) -> None:
     """``call(start, stop)`` over [0, n): one call on this thread, or the ranges of :func:`parts` on the pool
     (the first on this thread), as :func:`count` and ``grain`` allow; an exception of a part is raised here."""
-    k = min(count(), n // max(grain, 1))
+    k = 1 if n < 2 * grain else min(count(), n // max(grain, 1))  # (a small batch: no thread count to read)
     if k <= 1:
         call(0, n)
         return
