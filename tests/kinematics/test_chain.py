@@ -334,3 +334,13 @@ def jit_headers_missing() -> bool:
     from cgalab.compiler import jit
 
     return jit.python_includes() is None
+
+
+def test_solve_all_writes_into_an_earlier_answer():
+    """Chain.solve_all(out=) hands out= to the analytic solver (whose own tests check its checks)."""
+    chain = Chain.from_urdf(ROBOTS / "puma560.urdf")
+    targets = chain.forward(chain.random(50, 4), backend="c").matrix
+    earlier = chain.solve_all(targets[::-1], backend="c")
+    again = chain.solve_all(targets, backend="c", out=earlier)
+    assert again is earlier
+    assert np.array_equal(again.q, chain.solve_all(targets, backend="c").q, equal_nan=True)

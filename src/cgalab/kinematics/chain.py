@@ -408,6 +408,10 @@ class Chain:
         configurations up to ``seeds`` times (:mod:`cgalab.kinematics.ik`). An entry succeeds when its position
         error (metres) and orientation error (radians) are at most ``tolerance``; ``position_only`` asks for the
         position alone. An unreachable target gives ``success`` False and the best configuration found.
+        Each entry draws its random starts from ``rng``'s seed and its index in the batch
+        (:func:`~cgalab.kinematics.ik.starts`), so a target of dask arrays (matrices, a Pose of them, a tuple;
+        ``q0`` too) is solved chunk by chunk into an IKResult of dask arrays equal to the in-memory one to the
+        last bit, whatever the chunks.
 
         >>> arm = Chain.from_dh([(1.0, 0, 0, 0), (1.0, 0, 0, 0)])
         >>> result = arm.solve(arm.forward([0.3, 0.5]), rng=0)
@@ -428,7 +432,8 @@ class Chain:
         except analytic.NotAnalyticError:
             return None
 
-    def solve_all(self, target: Any, swivel: Any = None, backend: str = "auto") -> analytic.AnalyticIK:
+    def solve_all(self, target: Any, swivel: Any = None, backend: str = "auto",
+                  out: analytic.AnalyticIK | None = None) -> analytic.AnalyticIK:
         """Every branch of the analytic inverse kinematics of ``target`` (:mod:`cgalab.kinematics.analytic`): an
         :class:`~cgalab.kinematics.analytic.AnalyticIK` with ``q`` (..., 8, dof), ``reachable`` and ``valid``
         (..., 8), for the chain's :attr:`family` (else a :class:`~cgalab.kinematics.analytic.NotAnalyticError`).
@@ -436,7 +441,8 @@ class Chain:
         ``target`` as :meth:`solve` takes it; ``swivel`` (...): the swivel angle of an ``"srs"`` chain (default
         0: the elbow in the plane of the shoulder-wrist line and the first joint's axis), given for no other
         family. Branch k = 4 s + 2 e + w for the shoulder, elbow and wrist choices (``AnalyticIK.branches``).
-        ``backend``: as :meth:`forward` (the compiled kernel computes all branches in one pass).
+        ``backend``: as :meth:`forward` (the compiled kernel computes all branches in one pass). ``out``: an
+        earlier AnalyticIK of the same batch whose arrays the kernel writes instead of new ones (it is returned).
 
         >>> import numpy as np
         >>> arm = Chain.from_dh([(0, np.pi / 2, 0.3, 0), (0.4, 0, 0, 0), (0, np.pi / 2, 0, 0),
@@ -448,7 +454,7 @@ class Chain:
         >>> bool(np.any(np.all(np.abs(solutions.q - q) < 1e-9, axis=-1)))
         True
         """
-        return analytic.solve_all(self, target, swivel, backend)
+        return analytic.solve_all(self, target, swivel, backend, out=out)
 
     def swivel_intervals(self, target: Any) -> list[list[tuple[float, float]]]:
         """The swivel angles at which each branch of :meth:`solve_all` reaches one ``target`` pose within the
