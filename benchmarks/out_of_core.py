@@ -7,7 +7,12 @@ chunks). Then, interleaved, a median of ``--repeats`` runs each:
 
 - read: ``da.from_zarr(store).sum().compute()``, the store read once;
 - fit: ``cgalab.fit.sphere(da.from_zarr(store))``, the public call (a strided sample for the local frame, then
-  the tree sum of the chunks' 5x5 accumulators, one solve on the client).
+  the tree sum of the chunks' 5x5 accumulators, one solve on the client);
+- the fit's two parts alone, as it runs them (the private ``fit.accumulate._DaskPoints``; left out where that
+  class has changed): the sample, and one pass.
+
+Each with its wall time and the workers' CPU seconds (``time.process_time``: steadier than wall time on a shared
+machine).
 
 Target: fit <= 1.3 x read. Also printed: the fit's error against the known sphere, which of the store's chunks
 each part of the fit reads (from the cluster's task stream), the peak memory of each worker process
@@ -156,11 +161,14 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
 
             # the fit's parts, as fit.sphere runs them (accumulate.local_accumulator): the strided sample of
             # the local frame, and one pass of the chunks' accumulators about the sample's mean
-            step = max(1, points // accumulate.FRAME_SAMPLE)
-            source = accumulate._DaskPoints(da.from_zarr(path), "auto")
-            origin = np.mean(source.sample(step), axis=0)
-            runs = {"read": read, "fit": fitted, "sample": lambda: source.sample(step),
-                    "pass": lambda: source.accumulate(origin, 1.0)}
+            runs = {"read": read, "fit": fitted}
+            n_chunks = da.from_zarr(path).numblocks[0]
+            points_class = getattr(accumulate, "_DaskPoints", None)
+            if all(hasattr(points_class, a) for a in ("sample", "accumulate")) and hasattr(accumulate, "FRAME_SAMPLE"):
+                step = max(1, points // accumulate.FRAME_SAMPLE)
+                source = points_class(da.from_zarr(path), "auto")
+                origin = np.mean(source.sample(step), axis=0)
+                runs.update(sample=lambda: source.sample(step), accumulation=lambda: source.accumulate(origin, 1.0))
             results, tasks = {}, {}
             for name, fn in runs.items():  # (also the warm-up: page cache, imports, kernels)
                 results[name], tasks[name] = chunk_reads(client, fn)
@@ -180,7 +188,6 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
             wall = {name: statistics.median(v) for name, v in times.items()}
             work = {name: statistics.median(v) for name, v in cpu.items()}
             pairs = statistics.median(f / r for f, r in zip(times["fit"], times["read"]))
-            n_chunks = source.x.numblocks[0]
 
             peaks = peak_rss(client)
             warnings = memory_warnings(client)
@@ -197,11 +204,11 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
     # the algebraic fits' radius bias under isotropic noise, about: E|x - c|^2 = R^2 + 3 sigma^2
     bias = np.sqrt(RADIUS**2 + 3 * NOISE**2) - RADIUS
     labels = {"read": "read: da.from_zarr(store).sum().compute()", "fit": "fit: fit.sphere(da.from_zarr(store))",
-              "sample": "  the fit's strided sample (64 points)", "pass": "  the fit's accumulation pass"}
+              "sample": "  the fit's strided sample (64 points)", "accumulation": "  the fit's accumulation pass"}
     print(f"\nmedians of {repeats} interleaved runs; CPU: the workers' CPU seconds (time.process_time)\n")
     print(f"| {'what':<42} | {'wall s':>6} | {'points/s':>8} | {'CPU s':>6} | {'chunks read':>11} |")
     print(f"|{'-' * 44}|{'-' * 8}|{'-' * 10}|{'-' * 8}|{'-' * 13}|")
-    for name, label in labels.items():
+    for name, label in ((k, v) for k, v in labels.items() if k in wall):
         # the tasks that load a chunk: the chunk-level "sum" into which dask fuses the zarr read (and the
         # accumulator), and the sample's "from-zarr-getitem"
         reads = tasks[name].get("sum", 0) + tasks[name].get("from-zarr-getitem", 0)
@@ -210,15 +217,17 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
               f"{work[name]:>6.1f} | {reads:>11} |")
     print(f"\nfit / read = {ratio:.2f} (target <= {TARGET}): {'met' if ratio <= TARGET else 'NOT met'}; "
           f"median of each run's own fit / read {pairs:.2f}; CPU seconds fit / read {work['fit'] / work['read']:.2f}")
-    print(f"sample + pass = {wall['sample'] + wall['pass']:.2f} s (the fit: {wall['fit']:.2f} s); "
-          f"one pass / read = {wall['pass'] / wall['read']:.2f} (CPU {work['pass'] / work['read']:.2f})")
+    if "sample" in wall:
+        print(f"sample + pass = {wall['sample'] + wall['accumulation']:.2f} s (the fit: {wall['fit']:.2f} s); "
+              f"one pass / read = {wall['accumulation'] / wall['read']:.2f} "
+              f"(CPU {work['accumulation'] / work['read']:.2f})")
     for name in runs:
         print(f"  {name} runs: " + ", ".join(f"{t:.2f}" for t in times[name]) + " s; CPU "
               + ", ".join(f"{t:.1f}" for t in cpu[name]) + " s")
     print(f"read {total:.6g} (check); the fit: {points / wall['fit'] / 2:.3g} points/s per worker (1 core each)")
     print(f"chunks in the store: {n_chunks}; tasks run by kind:")
     for name, kinds in tasks.items():
-        print(f"  {name:<7} " + ", ".join(f"{k} {v}" for k, v in sorted(kinds.items())))
+        print(f"  {name:<12} " + ", ".join(f"{k} {v}" for k, v in sorted(kinds.items())))
     print(f"fit: centre {np.array2string(found.center, precision=7)}, radius {found.radius:.7f}; "
           f"|centre error| {centre_error:.2e}, radius error {radius_error:+.2e} "
           f"(the expected algebraic bias sqrt(R^2 + 3 sigma^2) - R = {bias:+.2e})")
