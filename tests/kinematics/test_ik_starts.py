@@ -47,7 +47,7 @@ def test_starts_are_uniform_in_the_limits_and_keyed_by_entry_and_start():
 
 
 def test_an_entry_is_solved_the_same_alone_or_in_any_batch():
-    """Restarts keyed by the entry's index, the compiled steps padded to full blocks: a part of the batch solved
+    """Restarts keyed by the entry's index (and the runner pads a last partial group): a part of the batch solved
     on its own (as a dask chunk is) gives the whole batch's result to the last bit."""
     panda = Chain.from_urdf(ROBOTS / "panda.urdf")
     rng = np.random.default_rng(8)

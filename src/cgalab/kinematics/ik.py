@@ -38,7 +38,6 @@ import numpy as np
 from cgalab.algebra import CGA, numeric
 from cgalab.algebra.numeric import as_float
 from cgalab.compiler import lazy
-from cgalab.compiler.threads import ALIGN
 from cgalab.cga.quaternions import from_matrix, to_quaternion
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics.products import MOTOR, ROTOR, choose, forward_kernel, jacobian_rows, pose_matrix
@@ -186,8 +185,9 @@ class _Steps:
 
     def run(self, steps: int, q: np.ndarray, e: np.ndarray, lam: np.ndarray, position: np.ndarray,
             rotor: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        if self.backend != "interpreted":  # (the outputs q, e, lam in the traced dict's order)
-            return tuple(_unpadded(self.kernel.run_entries(_padded([q, e, lam, position, rotor]), steps), len(q)))
+        if self.backend != "interpreted":
+            return tuple(self.kernel.run_entries([np.ascontiguousarray(a) for a in (q, e, lam, position, rotor)],
+                                                 steps))  # the outputs q, e, lam in the traced dict's order
         columns = [list(a.T) for a in (q, e, position, rotor)]
         qs, es, ps, rs = columns
         for _ in range(steps):
@@ -197,25 +197,9 @@ class _Steps:
 
     def errors(self, q: np.ndarray, position: np.ndarray, rotor: np.ndarray) -> np.ndarray:
         if self.backend != "interpreted":
-            return _unpadded(self.error.run_entries(_padded([q, position, rotor])), len(q))[0]
+            return self.error.run_entries([np.ascontiguousarray(a) for a in (q, position, rotor)])[0]
         e = pose_error(self.chain, list(q.T), list(position.T), list(rotor.T))
         return np.stack(np.broadcast_arrays(*e), axis=-1)
-
-
-def _padded(arrays: list[np.ndarray]) -> list[np.ndarray]:
-    """The entries (n, ...) of each array, the last repeated up to a multiple of the C loops' blocks
-    (:data:`cgalab.compiler.threads.ALIGN`), contiguous: every entry then runs in a full block's SIMD lanes. An
-    entry of a last, partial block may run in a scalar remainder loop instead, whose transcendental functions
-    and contractions round differently (~1e-16 a step), so that its result would depend on how many entries were
-    solved together; padded, each entry's result is its own, whatever the batch or the dask chunk."""
-    extra = -len(arrays[0]) % ALIGN
-    return [np.ascontiguousarray(np.concatenate([a, np.repeat(a[-1:], extra, axis=0)]) if extra and len(a) else a)
-            for a in arrays]
-
-
-def _unpadded(outputs: list[np.ndarray], n: int) -> list[np.ndarray]:
-    """The first n entries of each output of a :func:`_padded` call."""
-    return [o[:n] for o in outputs]
 
 
 def _traced_step(chain: Chain, q: Any, e: Any, lam: Any, position: Any, rotor: Any, position_only: bool) -> Any:
