@@ -23,54 +23,15 @@ import math
 from collections.abc import Iterable
 
 from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
-from cgalab.errors import NotSupportedError, ParameterError
+from cgalab.compiler.targets import C
+from cgalab.errors import ParameterError
 
 #: math functions with vector variants in glibc's libmvec (declared for ``omp simd`` when CGALAB_LIBMVEC)
 VECTOR_MATH = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "pow")
 
-_BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
-_COMPARE = {"lt": "<", "le": "<=", "gt": ">", "ge": ">=", "eq": "==", "ne": "!="}
-
-
-def _literal(value: float) -> str:
-    if value != value:
-        return "(0.0/0.0)"
-    if value in (float("inf"), float("-inf")):
-        return "(1.0/0.0)" if value > 0 else "(-1.0/0.0)"
-    text = repr(float(value))
-    return f"({text})" if text.startswith("-") else text
-
-
-# Booleans are doubles 0.0/1.0 and every choice is a conditional expression between doubles: mixing in C's
-# int-valued comparisons (a & b of two tests) keeps gcc from vectorising the loop.
-_FORMS = {
-    "neg": "-{0}", "recip": "1.0 / {0}", "square": "{0} * {0}", "rsqrt": "1.0 / sqrt({0})", "abs": "fabs({0})",
-    "floor": "floor({0})",
-    "sign": "({0} > 0.0) ? 1.0 : (({0} < 0.0) ? -1.0 : 0.0)",
-    "isfinite": "(fabs({0}) <= DBL_MAX) ? 1.0 : 0.0", "not": "1.0 - {0}",
-    "and": "({0} != 0.0) ? {1} : 0.0", "or": "({0} != 0.0) ? 1.0 : {1}",
-    "min": "({0} != {0}) ? {0} : (({0} < {1}) ? {0} : {1})",  # NaN propagates, as np.minimum
-    "max": "({0} != {0}) ? {0} : (({0} > {1}) ? {0} : {1})",
-    "select": "({0} != 0.0) ? {1} : {2}",
-}
-
-
-def expression(op: str, a: list[str]) -> str:
-    """The C expression of one node over its argument names."""
-    if op in _BINARY:
-        return f"{a[0]} {_BINARY[op]} {a[1]}"
-    if op in _COMPARE:
-        return f"({a[0]} {_COMPARE[op]} {a[1]}) ? 1.0 : 0.0"
-    if op in _FORMS:
-        return _FORMS[op].format(*a)
-    if op in ("sqrt", *VECTOR_MATH):
-        return f"{op}({', '.join(a)})"
-    raise NotSupportedError(f"the C emitter has no form for operation {op!r}")
-
-
 def body(graph: Graph, indent: str = "    ") -> list[str]:
     """Straight-line statements computing every node into ``t<k>``, then the output stores."""
-    sides = graph.straight_line(lambda leaf, index, flat: f"in_{leaf.name}[{flat}]", _literal, expression)
+    sides = C.sides(graph)
     lines = [f"{indent}const double t{k} = {side};" for k, side in enumerate(sides)]
     for leaf in graph.outputs:
         for position, k in enumerate(leaf.nodes):
@@ -115,7 +76,7 @@ def reduction(graph: Graph, name: str, items: set[str], uniform: set[str]) -> li
     def load(leaf, index, flat):
         return f"p_{leaf.name}[{sizes[leaf.name]}*i + {flat}]" if leaf.name in items else f"p_{leaf.name}[{flat}]"
 
-    sides = graph.straight_line(load, _literal, expression)
+    sides = C.sides(graph, load)
     sums = [k for leaf in graph.outputs for k in leaf.nodes]
     totals = ", ".join(f"r{j} = 0.0" for j in range(len(sums)))
     partial = ", ".join(f"a{j} = 0.0" for j in range(len(sums)))
@@ -202,8 +163,7 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
                 "column": f"{prefix}_{leaf_name}[s + i]",
                 "block": f"b{prefix}_{leaf_name}[{flat}][i]"}[kind]
 
-    sides = graph.straight_line(lambda leaf, index, flat: reach(kinds[leaf.name], "in", leaf.name, flat),
-                                _literal, expression)
+    sides = C.sides(graph, lambda leaf, index, flat: reach(kinds[leaf.name], "in", leaf.name, flat))
     params = _parameters(graph)
     function = f"{name}_{'iterate' if iterate else 'rows' if rows_layout else 'batch'}"
     blocks = f"{function}_blocks"
@@ -285,17 +245,18 @@ def _padded(graph: Graph, function: str, blocks: str, params: list[str], kinds: 
              "    const size_t r = n - full;"]
 
     def at(leaf: Leaf, prefix: str, size: int, entry: str, padded: bool) -> str:
+        array = f"p{prefix}_{leaf.name}" if padded else f"{prefix}_{leaf.name}"
         if rows_layout and leaf.kind == "multivector":
-            return f"p{prefix}_{leaf.name}[k*CGALAB_PAD + {entry}]" if padded else f"{prefix}_{leaf.name}[k*stride + ({entry})]"
-        return f"p{prefix}_{leaf.name}[{size}*({entry}) + k]" if padded else f"{prefix}_{leaf.name}[{size}*({entry}) + k]"
+            return f"{array}[k*CGALAB_PAD + {entry}]" if padded else f"{array}[k*stride + ({entry})]"
+        return f"{array}[{size}*({entry}) + k]"
 
     for leaf, prefix, size in sizes:
         lines.append(f"    double p{prefix}_{leaf.name}[CGALAB_PAD * {size}];")
     for leaf, prefix, size in sizes:
         if prefix == "in":
             lines += ["    for (size_t i = 0; i < CGALAB_PAD; i++)",
-                      f"        for (size_t k = 0; k < {size}; k++) "
-                      f"{at(leaf, 'in', size, 'i', True)} = {at(leaf, 'in', size, 'full + (i < r ? i : r - 1)', False)};"]
+                      f"        for (size_t k = 0; k < {size}; k++) {at(leaf, 'in', size, 'i', True)} = "
+                      f"{at(leaf, 'in', size, 'full + (i < r ? i : r - 1)', False)};"]
     arguments = [f"pin_{leaf.name}" if kinds[leaf.name] != "uniform" else f"in_{leaf.name}" for leaf in graph.inputs]
     arguments += [f"pout_{leaf.name}" for leaf in graph.outputs]
     lines.append(f"    {blocks}(CGALAB_PAD, {'steps, ' if iterate else 'CGALAB_PAD, ' if rows_layout else ''}"

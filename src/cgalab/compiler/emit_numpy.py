@@ -11,38 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
-from cgalab.errors import NotSupportedError
-
-_BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
-_FORMS = {
-    "neg": "-{0}", "recip": "1.0 / {0}", "square": "{0} * {0}", "rsqrt": "1.0 / np.sqrt({0})",
-    "sqrt": "np.sqrt({0})", "sin": "np.sin({0})", "cos": "np.cos({0})", "tan": "np.tan({0})",
-    "asin": "np.arcsin({0})", "acos": "np.arccos({0})", "atan": "np.arctan({0})", "atan2": "np.arctan2({0}, {1})",
-    "exp": "np.exp({0})", "log": "np.log({0})", "pow": "np.power({0}, {1})", "abs": "np.abs({0})",
-    "floor": "np.floor({0})",
-    "sign": "np.sign({0})", "min": "np.minimum({0}, {1})", "max": "np.maximum({0}, {1})",
-    "lt": "np.less({0}, {1})", "le": "np.less_equal({0}, {1})", "gt": "np.greater({0}, {1})",
-    "ge": "np.greater_equal({0}, {1})", "eq": "np.equal({0}, {1})", "ne": "np.not_equal({0}, {1})",
-    "and": "np.logical_and({0}, {1})", "or": "np.logical_or({0}, {1})", "not": "np.logical_not({0})",
-    "isfinite": "np.isfinite({0})", "select": "np.where({0}, {1}, {2})",
-}
-
-
-def _literal(value: float) -> str:
-    if value != value:
-        return "np.nan"
-    if value in (float("inf"), float("-inf")):
-        return "np.inf" if value > 0 else "-np.inf"
-    return repr(float(value))
-
-
-def expression(op: str, a: list[str]) -> str:
-    if op in _BINARY:
-        return f"{a[0]} {_BINARY[op]} {a[1]}"
-    if op in _FORMS:
-        return _FORMS[op].format(*a)
-    raise NotSupportedError(f"the NumPy emitter has no form for operation {op!r}")
-
+from cgalab.compiler.targets import NUMPY
 
 def emit(graph: Graph, name: str | None = None) -> str:
     """The source of ``def NAME(in_x, ...) -> tuple of output arrays``.
@@ -66,9 +35,7 @@ def emit(graph: Graph, name: str | None = None) -> str:
     batch = ", ".join(f"in_{leaf.name}.shape[:in_{leaf.name}.ndim - {len(leaf.shape)}]" for leaf in graph.inputs)
     lines.append(f"    batch = np.broadcast_shapes({batch})")
     lines.append("    with np.errstate(all='ignore'):")
-    sides = graph.straight_line(
-        lambda leaf, index, flat: f"in_{leaf.name}[..., {', '.join(map(str, index))}]" if index else f"in_{leaf.name}",
-        lambda value: f"np.float64({_literal(value)})", expression)
+    sides = NUMPY.sides(graph)
     lines += [f"        t{k} = {side}" for k, side in enumerate(sides)]
     for leaf in graph.outputs:
         lines += _filled(leaf)

@@ -22,6 +22,7 @@ import keyword
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
@@ -77,18 +78,32 @@ def check_leaf_name(name: object) -> str:
     return name  # type: ignore[return-value]
 
 
-#: op -> (arity, dtype of the result, dtypes of the arguments)
-OPS: dict[str, tuple[int, str]] = {
-    "input": (0, "f"), "const": (0, "f"),
-    "add": (2, "f"), "sub": (2, "f"), "mul": (2, "f"), "div": (2, "f"), "neg": (1, "f"),
-    "recip": (1, "f"), "square": (1, "f"), "pow": (2, "f"),
-    "sqrt": (1, "f"), "rsqrt": (1, "f"), "sin": (1, "f"), "cos": (1, "f"), "tan": (1, "f"),
-    "asin": (1, "f"), "acos": (1, "f"), "atan": (1, "f"), "atan2": (2, "f"), "exp": (1, "f"), "log": (1, "f"),
-    "abs": (1, "f"), "floor": (1, "f"), "sign": (1, "f"), "min": (2, "f"), "max": (2, "f"),
-    "lt": (2, "b"), "le": (2, "b"), "gt": (2, "b"), "ge": (2, "b"), "eq": (2, "b"), "ne": (2, "b"),
-    "and": (2, "b"), "or": (2, "b"), "not": (1, "b"), "isfinite": (1, "b"),
-    "select": (3, "f"),
-}
+class Op(StrEnum):
+    """An operation of the graph, with its arity and the dtype of its result ("f" a float, "b" a boolean). Its
+    value is its name (an Op is the str it names: nodes, emitters and passes compare and key by name)."""
+
+    INPUT = "input", 0, "f"
+    CONST = "const", 0, "f"
+    ADD, SUB, MUL, DIV = ("add", 2, "f"), ("sub", 2, "f"), ("mul", 2, "f"), ("div", 2, "f")
+    NEG, RECIP, SQUARE, POW = ("neg", 1, "f"), ("recip", 1, "f"), ("square", 1, "f"), ("pow", 2, "f")
+    SQRT, RSQRT, SIN, COS, TAN = ("sqrt", 1, "f"), ("rsqrt", 1, "f"), ("sin", 1, "f"), ("cos", 1, "f"), ("tan", 1, "f")
+    ASIN, ACOS, ATAN, ATAN2 = ("asin", 1, "f"), ("acos", 1, "f"), ("atan", 1, "f"), ("atan2", 2, "f")
+    EXP, LOG, ABS, FLOOR, SIGN = ("exp", 1, "f"), ("log", 1, "f"), ("abs", 1, "f"), ("floor", 1, "f"), ("sign", 1, "f")
+    MIN, MAX = ("min", 2, "f"), ("max", 2, "f")
+    LT, LE, GT, GE = ("lt", 2, "b"), ("le", 2, "b"), ("gt", 2, "b"), ("ge", 2, "b")
+    EQ, NE = ("eq", 2, "b"), ("ne", 2, "b")
+    AND, OR, NOT, ISFINITE = ("and", 2, "b"), ("or", 2, "b"), ("not", 1, "b"), ("isfinite", 1, "b")
+    SELECT = "select", 3, "f"
+
+    def __new__(cls, name: str, arity: int, dtype: str) -> Op:
+        member = str.__new__(cls, name)
+        member._value_ = name
+        member.arity, member.dtype = arity, dtype
+        return member
+
+
+#: op name -> (arity, dtype of the result): :class:`Op` as a table
+OPS: dict[str, tuple[int, str]] = {op.value: (op.arity, op.dtype) for op in Op}
 COMMUTATIVE = frozenset({"add", "mul", "min", "max", "eq", "ne", "and", "or"})
 
 _NUMPY = {
