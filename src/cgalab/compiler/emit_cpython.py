@@ -213,7 +213,8 @@ def _entry(graph: Graph, name: str) -> list[str]:
         lines.append(f"    const double *in{k};")
         if leaf.shape:
             lines += [f"    static const npy_intp shape_in{k}[] = {_dims(leaf)};",
-                      f"    if (!cgalab_array(args[{k}], {len(leaf.shape)}, shape_in{k}, &in{k}, finite)) Py_RETURN_NONE;"]
+                      f"    if (!cgalab_array(args[{k}], {len(leaf.shape)}, shape_in{k}, &in{k}, finite))",
+                      "        Py_RETURN_NONE;"]
         else:
             lines += [f"    double scratch_in{k};",
                       f"    if (!cgalab_number(args[{k}], &scratch_in{k}, &in{k}, finite)) Py_RETURN_NONE;"]
