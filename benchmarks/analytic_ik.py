@@ -37,7 +37,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 from baselines import robot_libraries  # noqa: E402
-from common import interleaved_medians, print_header, print_machine  # noqa: E402
+from common import call_times, interleaved_medians, print_header, print_machine  # noqa: E402
 from robot_models import ROBOTS  # noqa: E402
 
 FAMILIES = {"iiwa14": "srs", "puma560": "spherical_wrist", "ur5": "ur"}
@@ -81,16 +81,6 @@ def residual(chain, result, targets: np.ndarray) -> tuple[float, float]:
             errors.append(pose_error(chain, q[reach], rows))
     errors = np.concatenate(errors) if errors else np.zeros(1)
     return float(errors.max()), float(np.quantile(errors, 0.9999))
-
-
-def call_times(fn, args: list) -> float:
-    """Median wall time of ``fn(*a)`` over the argument tuples ``args``, each call timed alone."""
-    times = []
-    for a in args:
-        start = time.perf_counter()
-        fn(*a)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def swivel_of(chain, q: np.ndarray):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import platform
 import statistics
 import time
+import timeit
 from importlib.metadata import version
 
 
@@ -15,6 +16,29 @@ def median_time(fn, runs: int) -> float:
     for _ in range(runs):
         start = time.perf_counter()
         fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def median_seconds(fn, repeats: int = 7, budget: float = 0.05) -> float:
+    """Median time of one call of a fast ``fn``, over ``repeats`` runs of a loop sized to about ``budget``
+    seconds (for calls too short to time one by one)."""
+    fn()
+    number = 1
+    while True:
+        elapsed = timeit.timeit(fn, number=number)
+        if elapsed >= budget or number >= 1 << 20:
+            break
+        number *= 2
+    return statistics.median(timeit.repeat(fn, number=number, repeat=repeats)) / number
+
+
+def call_times(fn, args: list) -> float:
+    """Median wall time of ``fn(*a)`` over the argument tuples ``args``, each call timed alone."""
+    times = []
+    for a in args:
+        start = time.perf_counter()
+        fn(*a)
         times.append(time.perf_counter() - start)
     return statistics.median(times)
 

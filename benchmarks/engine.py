@@ -16,27 +16,14 @@ import statistics
 import subprocess
 import sys
 import textwrap
-import timeit
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import fmt, print_header, print_machine  # noqa: E402
+from common import fmt, median_seconds, print_header, print_machine  # noqa: E402
 
 RNG = np.random.default_rng(0)
 BATCH = 10**6
-
-
-def median_seconds(fn, repeats: int = 7, budget: float = 0.05) -> float:
-    """Median time of one call of ``fn``, over ``repeats`` runs of a loop sized to about ``budget`` seconds."""
-    fn()
-    number = 1
-    while True:
-        elapsed = timeit.timeit(fn, number=number)
-        if elapsed >= budget or number >= 1 << 20:
-            break
-        number *= 2
-    return statistics.median(timeit.repeat(fn, number=number, repeat=repeats)) / number
 
 
 def in_fresh_process(code: str, runs: int) -> float:
