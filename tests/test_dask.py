@@ -300,3 +300,23 @@ def test_ransac_of_dask_points_chooses_the_in_memory_sample_whatever_the_chunks(
             np.testing.assert_allclose(getattr(found, name), getattr(expected, name), rtol=1e-12, atol=1e-12)
     with pytest.raises(ParameterError, match="geometric"):
         fit.ransac(da.from_array(points, chunks=(2500, 3)), model, method="geometric")
+
+
+def test_inputs_with_entries_of_different_sizes_and_a_chain_unpickled_twice():
+    """map_entries names each input's entry axes apart (a (3,) and a (4,) entry are not one axis); a chain pickled
+    twice (as every task of a graph carries it) unpickles to one object, whose kernels a worker builds once."""
+    import pickle
+
+    from cgalab.compiler import lazy
+
+    def joined(p, q):
+        return [np.concatenate([p, q], axis=-1)]
+
+    p, q = RNG.normal(size=(50, 3)), RNG.normal(size=(50, 4))
+    (lazy_joined,) = lazy.map_entries(joined, [da.from_array(p, chunks=(16, 3)), q], [1, 1], [((7,), "f")])
+    assert np.array_equal(lazy_joined.compute(), np.concatenate([p, q], axis=-1))
+    panda = Chain.from_urdf(ROBOTS / "panda.urdf")
+    first, second = pickle.loads(pickle.dumps(panda)), pickle.loads(pickle.dumps(panda))
+    assert first is second and first is not panda and np.array_equal(first.origins, panda.origins)
+    first.forward(panda.random(5000, RNG), backend="c")
+    assert second._kernels  # the kernel built for one task serves the next

@@ -20,9 +20,6 @@ from typing import Any
 
 import numpy as np
 
-_BATCH = "abcdefghijklmnop"
-_ENTRY = "qrstuvwxyz"
-
 
 def is_dask(x: Any) -> bool:
     """Whether ``x`` is a dask array (without importing dask)."""
@@ -51,16 +48,17 @@ def map_entries(fn: Callable[..., Sequence[np.ndarray]], arrays: Sequence[Any], 
     chunks = tuple(lead.chunks[:lead.ndim - lead_entry])
     if len(chunks) < len(batch):  # (the dask array broadcasts along leading axes it lacks: one chunk each)
         chunks = tuple((n,) for n in batch[:len(batch) - len(chunks)]) + chunks
-    index = _BATCH[:len(batch)]
+    index = tuple(f"batch{k}" for k in range(len(batch)))
     arguments: list[Any] = []
-    for array, entries in zip(arrays, entry_ndims):
+    for number, (array, entries) in enumerate(zip(arrays, entry_ndims)):
         array = da.asarray(array)
         shape = batch + array.shape[array.ndim - entries:]
         array = da.broadcast_to(array, shape).rechunk(chunks + tuple((size,) for size in shape[len(batch):]))
-        arguments += [array, index + _ENTRY[:entries]]
+        # (each input's entry axes named apart: a position (3) and a quaternion (4) are not one axis to unify)
+        arguments += [array, index + tuple(f"entry{number}_{k}" for k in range(entries))]
     sizes = [int(np.prod(shape, dtype=np.int64)) for shape, _ in outputs]
-    packed = da.blockwise(functools.partial(_packed, fn, tuple(sizes), len(batch), static), index + "k", *arguments,
-                          new_axes={"k": sum(sizes)}, dtype=float, concatenate=True)
+    packed = da.blockwise(functools.partial(_packed, fn, tuple(sizes), len(batch), static), index + ("packed",),
+                          *arguments, new_axes={"packed": sum(sizes)}, dtype=float, concatenate=True)
     result, start = [], 0
     for (shape, kind), size in zip(outputs, sizes):
         piece = packed[..., start:start + size].reshape(batch + shape)

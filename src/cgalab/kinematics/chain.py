@@ -20,7 +20,9 @@ a prismatic joint's direction u einf) carried to the base by M_k is the twist of
 from __future__ import annotations
 
 import functools
+import hashlib
 import math
+import pickle
 from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -524,7 +526,20 @@ class Chain:
 
 
 def _chain_of(kind: type, values: dict[str, Any]) -> Chain:
-    return kind(**values)
+    """A pickled chain, unpickled: the one this process already made of the same numbers, with its compiled
+    kernels, where there is one (a Dask worker gets the chain with every task: each would trace its kernels
+    again, a second or more per task)."""
+    key = hashlib.sha256(pickle.dumps((kind.__module__, kind.__qualname__, values), protocol=4)).hexdigest()
+    found = _UNPICKLED.get(key)
+    if found is None:
+        found = kind(**values)
+        if len(_UNPICKLED) >= 64:  # (bounded: a process that unpickles many chains keeps the latest)
+            _UNPICKLED.pop(next(iter(_UNPICKLED)))
+        _UNPICKLED[key] = found
+    return found
+
+
+_UNPICKLED: dict[str, Chain] = {}  # cache: content digest -> the chain unpickled from it
 
 
 def _jacobian_chunk(q: np.ndarray, chain: Chain, frame: str, link: str | None, backend: str) -> list[np.ndarray]:
