@@ -6,10 +6,10 @@ The points (N, 3) float64, a noisy sphere of known centre and radius, are writte
 chunks). Then, interleaved, a median of ``--repeats`` runs each:
 
 - read: ``da.from_zarr(store).sum().compute()``, the store read once;
-- fit: ``cgalab.fit.sphere(da.from_zarr(store))``, the public call (a strided sample for the local frame, then
-  the tree sum of the chunks' 5x5 accumulators, one solve on the client);
-- the fit's two parts alone, as it runs them (the private ``fit.accumulate._DaskPoints``; left out where that
-  class has changed): the sample, and one pass.
+- fit: ``cgalab.fit.sphere(da.from_zarr(store))``, the public call (one pass: each chunk's 5x5 accumulator about
+  its own centroid, moved to the common centroid up the tree of their sum; one solve on the client);
+- the fit's two parts alone where the fit still has them (an older ``fit.accumulate._DaskPoints`` with a strided
+  sample for the local frame, then one pass): the sample, and the pass.
 
 Each with its wall time and the workers' CPU seconds (``time.process_time``: steadier than wall time on a shared
 machine).

@@ -320,3 +320,25 @@ def test_inputs_with_entries_of_different_sizes_and_a_chain_unpickled_twice():
     assert first is second and first is not panda and np.array_equal(first.origins, panda.origins)
     first.forward(panda.random(5000, RNG), backend="c")
     assert second._kernels  # the kernel built for one task serves the next
+
+
+def test_a_dask_sphere_fit_reads_each_chunk_once_even_when_the_chunks_lie_far_apart():
+    """One pass, no sample (a sample would decode most chunks of a compressed store): each chunk's B about its own
+    centroid, moved exactly to the common centroid up the tree; points sorted along x, so that no chunk's centroid
+    is near the data's, still give the in-memory fit."""
+    from cgalab import fit
+
+    directions = RNG.normal(size=(30000, 3))
+    points = directions / np.linalg.norm(directions, axis=1, keepdims=True) * 7.25 + [100.0, -3.0, 2.0]
+    points = points[np.argsort(points[:, 0])] + RNG.normal(scale=0.01, size=points.shape)
+    reads = []
+
+    def counted(block, block_info=None):
+        reads.append(block_info[0]["chunk-location"])
+        return block
+
+    lazy = da.from_array(points, chunks=(4000, 3)).map_blocks(counted, dtype=float)
+    found, expected = fit.sphere(lazy), fit.sphere(points)
+    assert sorted(reads) == [(k, 0) for k in range(8)]  # every chunk once
+    assert np.allclose(found.center, expected.center, rtol=1e-12, atol=0)
+    assert abs(found.radius - expected.radius) <= 1e-12 * expected.radius

@@ -20,6 +20,8 @@ summed by a compiled kernel (``cgalab.compile(..., reduce=...)``) or, interprete
 
 from __future__ import annotations
 
+import functools
+
 from functools import cache
 from typing import Any
 
@@ -193,15 +195,17 @@ def local_accumulator(x: Any, w: np.ndarray | None, backend: str = "auto"
     pass accumulates about the centroid. Non-finite points raise a :class:`CGAError` (B is finite exactly when
     they are) and coincident points a :class:`DegenerateError`.
 
-    ``x`` may be a dask array of points (N, 3), chunked along N (no weights): each pass is then a tree sum of
-    the chunks' accumulators (exact in the sense that B is a sum: each chunk's B as above, added), computed on
-    the dask scheduler; the sample is read first.
+    ``x`` may be a dask array of points (N, 3), chunked along N (no weights): then each chunk is read once, in one
+    pass with no sample (a sample would decode most chunks of a compressed store): each chunk's B about its own
+    centroid, and the tree that sums them moves its children's B to their common centroid exactly
+    (:func:`original_accumulator`, the translator's matrix) before adding them, so that the root's B is about
+    the data's centroid and no second pass follows.
     """
     source = _DaskPoints(x, backend) if lazy.is_dask(x) else _Points(x, w, backend)
-    step = max(1, x.shape[-2] // FRAME_SAMPLE)
-    origin = np.mean(source.sample(step), axis=-2)
+    origin, b = source.first_pass()
     for attempt in range(2):
-        b = source.accumulate(origin, 1.0)
+        if attempt:
+            b = source.accumulate(origin, 1.0)
         if not np.all(np.isfinite(b)):
             source.check_finite()  # raises for NaN or infinity; else the sums overflowed, about the wrong origin
             return source.exact_frame()
@@ -234,8 +238,11 @@ class _Points:
     def __init__(self, x: np.ndarray, w: np.ndarray | None, backend: str):
         self.x, self.w, self.backend = x, w, backend
 
-    def sample(self, step: int) -> np.ndarray:
-        return self.x[..., ::step, :][..., :FRAME_SAMPLE, :]
+    def first_pass(self) -> tuple[np.ndarray, np.ndarray]:
+        """(an origin near the centroid, B about it): the mean of a strided sample, then one pass."""
+        step = max(1, self.x.shape[-2] // FRAME_SAMPLE)
+        origin = np.mean(self.x[..., ::step, :][..., :FRAME_SAMPLE, :], axis=-2)
+        return origin, self.accumulate(origin, 1.0)
 
     def accumulate(self, origin: np.ndarray, scale: Any) -> np.ndarray:
         return accumulate(self.x, self.w, origin, scale, self.backend)
@@ -258,8 +265,17 @@ class _DaskPoints(_Points):
             raise BatchShapeError(f"a dask array of points has shape (N, 3), got {x.shape}")
         super().__init__(x.rechunk({1: x.shape[-1]}), None, backend)
 
-    def sample(self, step: int) -> np.ndarray:
-        return np.asarray(self.x[::step][:FRAME_SAMPLE].compute(), dtype=float)
+    def first_pass(self) -> tuple[np.ndarray, np.ndarray]:
+        """(the points' centroid, B about it) in one pass: each chunk's B about its own centroid
+        (:func:`_centred_chunk`), combined up a tree by :func:`_centred_sum`."""
+        import dask.array as da
+
+        d = self.x.shape[-1] + 2
+        packed = da.reduction(self.x, functools.partial(_centred_chunk, backend=self.backend), _centred_sum,
+                              combine=_centred_sum, axis=0, keepdims=False, concatenate=False, dtype=float,
+                              meta=np.empty((0, 0)), output_size=(d + 1) * d)
+        centred = np.asarray(packed.compute()).reshape(d + 1, d)
+        return centred[d, :d - 2], centred[:d]
 
     def accumulate(self, origin: np.ndarray, scale: Any) -> np.ndarray:
         d = self.x.shape[-1] + 2
@@ -279,6 +295,49 @@ class _DaskPoints(_Points):
         if spread == 0:
             raise DegenerateError("the points coincide: they determine no sphere, plane or circle")
         return self.accumulate(origin, 1.0 / spread), origin, np.asarray(spread)
+
+
+def _centred_chunk(x: np.ndarray, axis: Any = None, keepdims: bool = False, backend: str = "auto") -> np.ndarray:
+    """One chunk's B about its own centroid c, packed with c: ((d + 3) (d + 2),) numbers, B's rows then c (a
+    chunk of no points: zeros, which :func:`_centred_sum` skips)."""
+    x = np.asarray(x, dtype=float)
+    d = x.shape[-1] + 2
+    packed = np.zeros((d + 1, d))
+    if len(x):
+        centre = x.mean(axis=0)
+        packed[:d] = accumulate(x, None, centre, 1.0, backend)
+        packed[d, :d - 2] = centre
+    return packed.ravel()
+
+
+def _centred_sum(parts: Any, axis: Any = None, keepdims: bool = False) -> np.ndarray:
+    """Packed B's (of :func:`_centred_chunk`) about their own centroids, as one about their common centroid: each
+    moved there exactly (:func:`original_accumulator`) and added. The weights and centroids are B's own entries
+    (sum w = B[einf, einf], sum w (x - c) = -B[e_i, einf])."""
+    parts = [np.asarray(p, dtype=float) for p in (parts if isinstance(parts, list) else [parts])]
+    flat = np.stack([p.reshape(-1) for p in _leaves(parts)])
+    size = flat.shape[-1]
+    d = int(round((-1 + (1 + 4 * size) ** 0.5) / 2))  # size = (d + 1) d
+    packed = flat.reshape(-1, d + 1, d)
+    b, centre = packed[:, :d], packed[:, d, :d - 2]
+    total = b[:, d - 2, d - 2]
+    used = total > 0
+    result = np.zeros((d + 1, d))
+    if np.any(used):
+        b, centre, total = b[used], centre[used], total[used]
+        centroid = centre - b[:, :d - 2, d - 2] / total[:, None]  # each part's exact centroid
+        common = np.sum(total[:, None] * centroid, axis=0) / np.sum(total)
+        result[:d] = np.sum(original_accumulator(b, centre - common, 1.0), axis=0)
+        result[d, :d - 2] = common
+    return result.ravel()
+
+
+def _leaves(parts: list[Any]) -> list[np.ndarray]:
+    """The arrays of a (nested) list of dask's reduction parts."""
+    found: list[np.ndarray] = []
+    for p in parts:
+        found.extend(_leaves(list(p)) if isinstance(p, (list, tuple)) else [np.asarray(p)])
+    return found
 
 
 def _chunk_accumulator(x: np.ndarray, origin: np.ndarray, scale: float, backend: str) -> np.ndarray:
