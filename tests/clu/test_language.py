@@ -9,7 +9,7 @@ import pytest
 
 from cgalab import clu, cga
 from cgalab.algebra import CGA
-from cgalab.clu import ScriptError, parser, values
+from cgalab.clu import ScriptError, values
 from cgalab.clu.interpreter import unparse
 from cgalab.clu.parser import parse
 
@@ -35,9 +35,24 @@ def tree(expression: str) -> str:
     ("-a*b", "(-a * b)"),
     ("~a*b", "(~a * b)"),
     ("!a.b", "(!a.b)"),
-    ("-a^^2", "-(a ^^ 2)"),            # ... except for the power
-    ("a^^b^^c", "(a ^^ (b ^^ c))"),    # right-associative
+    ("-a^^2", "(-a ^^ 2)"),            # ... also than the power (CLUCalc: -2^^2 is 4)
+    ("a^^b^^c", "((a ^^ b) ^^ c)"),    # left-associative, as CLUCalc's
     ("a%b+c", "((a % b) + c)"),
+    ("a*b%c", "(a * (b % c))"),        # % binds tighter than * (2*3 % 4 is 6)
+    ("a^^b%c", "(a ^^ (b % c))"),      # ... and than ^^
+    ("!!a==b", "!!(a == b)"),          # logical not is looser than the comparisons
+    ("!!a&&b", "(!!a && b)"),          # ... and tighter than and
+    ("a&b|c", "((a & b) | c)"),        # meet and join: one level, between * and -
+    ("a*b&c", "((a * b) & c)"),
+    ("a&b-c", "((a & b) - c)"),      # tighter than -
+    ("a-b+c", "((a - b) + c)"),
+    ("a+b-c", "(a + (b - c))"),        # - binds tighter than + (the same value)
+    ("0~n+1", "(0 ~ (n + 1))"),        # the step list is looser than +
+    ("a<b~c", "(a < (b ~ c))"),
+    ("a||b<<c", "((a || b) << c)"),
+    ("a.*b+c", "((a .* b) + c)"),
+    ("a..b*c", "((a .. b) * c)"),
+    ("a.^b.b", "((a .^ b).b)"),
     ("a+b<c*d", "((a + b) < (c * d))"),
     ("a<b&&c>d||e", "(((a < b) && (c > d)) || e)"),
     ("a==b&&c!=d", "((a == b) && (c != d))"),
@@ -47,8 +62,12 @@ def test_precedence_and_associativity(expression, grouped):
 
 
 def test_each_operator_of_the_grammar_has_one_entry_in_the_operator_tables():
-    assert set(values.BINARY) == set(parser.BINARY) | {parser.POWER}
-    assert set(values.UNARY) == set(parser.UNARY)
+    from cgalab.clu import operators
+
+    plain = set(operators.BINARY) - set(operators.POINTWISE) - set(values.INTERPRETED)
+    assert set(values.BINARY) == plain
+    assert set(operators.POINTWISE.values()) - {"<<"} <= set(values.BINARY)
+    assert set(values.UNARY) == set(operators.PREFIX)
     with pytest.raises(values.OperandError, match="unknown operator '@'"):
         values.binary("@", 1.0, 2.0)
 
@@ -133,14 +152,14 @@ GOLDEN = [
     ("?b = a + c;", "line 1, column 6: unknown identifier 'a'\n    ?b = a + c;\n         ^"),
     ("x = 1;\ny = (x + ;", "line 2, column 10: expected an expression, found ';'\n    y = (x + ;\n             ^"),
     ("x = 1\ny = 2;", "line 2, column 1: expected ';' at the end of the statement, found 'y'\n    y = 2;\n    ^"),
-    ("p = VecN3(1, 2);", "line 1, column 5: VecN3 takes 3 arguments, got 2\n    p = VecN3(1, 2);\n        ^"),
+    ("p = atan2(1);", "line 1, column 5: atan2 takes 2 arguments, got 1\n    p = atan2(1);\n        ^"),
     ("?x = !einf;", "line 1, column 6: a multivector on (einf) has no inverse: <A ~A>_0 is zero (a null element "
                     "such as einf or a conformal point)\n    ?x = !einf;\n         ^"),
     ("x = 1 / 0;", "line 1, column 7: division by zero\n    x = 1 / 0;\n          ^"),
     ("x = e1 < 2;", "line 1, column 8: the comparison < needs a number, got a multivector of grade [1]"
                     "\n    x = e1 < 2;\n           ^"),
     ("x = 2 $ 3;", "line 1, column 7: unexpected character '$'\n    x = 2 $ 3;\n          ^"),
-    ("x = Foo(1);", "line 1, column 5: unknown function 'Foo'\n    x = Foo(1);\n        ^"),
+    ("x = Qzxw(1);", "line 1, column 5: unknown function 'Qzxw'\n    x = Qzxw(1);\n        ^"),
     ("break;", "line 1, column 1: break outside a loop\n    break;\n    ^"),
     ("x = sqrt(-1);", "line 1, column 5: sqrt(-1) is not defined\n    x = sqrt(-1);\n        ^"),
     ("/* open", "line 1, column 1: unterminated comment /* ... */\n    /* open\n    ^"),

@@ -90,10 +90,10 @@ def test_numpy_and_int_inputs_are_numbers():
 
 # ---------------------------------------------------------------------------------------------- memory
 @pytest.mark.parametrize("source", [
-    "a = [1]; loop { a = a + a; }",
+    "a = [1]; loop { a << a; }",
     's = "ab"; loop { s = s + s; }',
-    "a = [1, 2, 3, 4, 5, 6, 7, 8]; i = 0; l = []; loop { i = i + 1; a = a + a; l = l + [a]; }",
-    "D = { _P(1) + _P(1) }\na = [1];\nloop { a = D(a); }",
+    "a = [1, 2, 3, 4, 5, 6, 7, 8]; i = 0; l = []; loop { i = i + 1; b = a; a << b; l << [a]; }",
+    "D = { L = _P(1); L << L; L }\na = [1];\nloop { a = D(a); }",
 ])
 def test_values_that_double_end_in_a_script_error(source):
     started = time.perf_counter()
@@ -104,8 +104,8 @@ def test_values_that_double_end_in_a_script_error(source):
 
 def test_the_budget_counts_what_is_held_not_all_that_was_built():
     # 200 lists of 1 MB each, each dropped before the next: 200 MB built, 1-2 MB held at a time
-    source = "a = [1]; i = 0; loop { a = a + a; i = i + 1; if (i == 17) { break; } }\n" \
-             "k = 0; loop { b = a + []; k = k + 1; if (k == 200) { break; } }\n?n = k;"
+    source = "a = [1]; i = 0; loop { a << a; i = i + 1; if (i == 17) { break; } }\n" \
+             "k = 0; loop { b = a; k = k + 1; if (k == 200) { break; } }\n?n = k;"
     assert clu.run(source, max_bytes=8 << 20).prints == [("n", "200")]
 
 
@@ -170,5 +170,5 @@ def test_handles_measure_numbers_from_the_syntax_tree():
 
 
 def test_a_viewer_run_of_a_value_that_doubles_is_an_error_in_the_page():
-    response = evaluate("a = [1];\nloop { a = a + a; }", {}, 0.0, time_limit=5.0)
+    response = evaluate("a = [1];\nloop { a << a; }", {}, 0.0, time_limit=5.0)
     assert "exceed 256 MB" in response["error"]["message"] and response["error"]["line"] == 2

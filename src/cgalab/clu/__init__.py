@@ -23,14 +23,17 @@ from __future__ import annotations
 
 from typing import Any
 
+from cgalab.clu.dialects import resolve
 from cgalab.clu.errors import ScriptError
+from cgalab.clu.events import Event
 from cgalab.clu.interpreter import Interpreter, Result
 from cgalab.clu.limits import MAX_BYTES, MAX_STEPS, TIME_LIMIT, Budget
 from cgalab.clu.parser import parse
 
 
 def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, max_steps: int = MAX_STEPS,
-        time_limit: float = TIME_LIMIT, max_bytes: int = MAX_BYTES) -> Result:
+        time_limit: float = TIME_LIMIT, max_bytes: int = MAX_BYTES, *, dialect: str = "auto",
+        event: Event | None = None, state: dict[str, Any] | None = None) -> Result:
     """Parse and run a CLUScript.
 
     Parameters
@@ -44,21 +47,33 @@ def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, ma
     max_steps, time_limit, max_bytes : int, float, int
         Bounds on the work of the whole run (reading, running, printing and classifying what it draws) and on
         the size of the values it builds (:mod:`cgalab.clu.limits`); beyond them a :class:`ScriptError`.
+    dialect : str
+        "clucalc" (CLUCalc 4.3's meanings), "gaalop" (:mod:`cgalab.clu.dialects`) or "auto" (GAALOP's where a
+        line starts with ``#pragma`` or ``//#pragma``).
+    event : Event, optional
+        Why the script runs (:mod:`cgalab.clu.events`: ``ExecMode``, ``Time``, ``dTime``, ``ToolName``, the values
+        of its tools); by default its first run, ``EM_NEW`` at ``time``.
+    state : dict, optional
+        The variables a previous run left (its ``Result.variables``): CLUCalc keeps them from run to run.
 
     Every failure, of the script or of its limits, is a :class:`ScriptError` with a line and column.
     """
     budget = Budget(time_limit, max_steps, max_bytes)
-    return execute(parse(source, budget), source, inputs, time, budget=budget)
+    dialect = resolve(source, dialect)
+    return execute(parse(source, budget, dialect), source, inputs, time, budget=budget, dialect=dialect,
+                   event=event, state=state)
 
 
 def execute(program: tuple[Any, ...], source: str, inputs: dict[str, Any] | None = None, time: float = 0.0,
-            max_steps: int = MAX_STEPS, time_limit: float = TIME_LIMIT, budget: Budget | None = None) -> Result:
+            max_steps: int = MAX_STEPS, time_limit: float = TIME_LIMIT, budget: Budget | None = None, *,
+            dialect: str = "auto", event: Event | None = None, state: dict[str, Any] | None = None) -> Result:
     """Run an already parsed script (``parse(source)``): a script re-run on every frame is parsed once.
     ``budget`` is the request's :class:`~cgalab.clu.limits.Budget` where parsing already spent part of it (else
-    a new one of ``max_steps`` and ``time_limit``)."""
+    a new one of ``max_steps`` and ``time_limit``); ``dialect``, ``event`` and ``state`` as in :func:`run`."""
     interpreter = None
     try:
-        interpreter = Interpreter(inputs, time, budget=budget or Budget(time_limit, max_steps))
+        interpreter = Interpreter(inputs, time, budget=budget or Budget(time_limit, max_steps), event=event,
+                                  state=state, dialect=resolve(source, dialect))
         return interpreter.run(program)
     except ScriptError as error:
         raise error.located(source) from None
@@ -68,4 +83,4 @@ def execute(program: tuple[Any, ...], source: str, inputs: dict[str, Any] | None
                           getattr(where, "line", 0), getattr(where, "column", 0)).located(source) from None
 
 
-__all__ = ["Result", "ScriptError", "execute", "parse", "run"]
+__all__ = ["Event", "Result", "ScriptError", "execute", "parse", "run"]

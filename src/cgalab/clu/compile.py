@@ -13,10 +13,14 @@ from typing import Any
 from cgalab.algebra import MultiVector
 from cgalab.clu import builtins, syntax as s
 from cgalab.clu.errors import ScriptError
+from cgalab.clu.events import Event
 from cgalab.clu.interpreter import Interpreter
 from cgalab.clu.limits import TIME_LIMIT, Budget
 from cgalab.clu.parser import parse
 from cgalab.compiler.graph import is_leaf_name
+
+#: the names every run predefines (the event's, ``true``, ``false``): never free variables
+PREDEFINED = frozenset(Event().names()) | {"true", "false", "_P"}
 
 
 def free_variables(program: tuple[Any, ...]) -> list[str]:
@@ -28,7 +32,7 @@ def free_variables(program: tuple[Any, ...]) -> list[str]:
     def visit(node: Any, local: set[str] | None) -> None:
         if isinstance(node, s.Name):
             known = assigned | (local or set())
-            if (node.name not in known and node.name not in builtins.CONSTANTS and node.name != "Time"
+            if (node.name not in known and node.name not in builtins.CONSTANTS and node.name not in PREDEFINED
                     and node.name not in macros and node.name not in found):
                 found.append(node.name)
         elif isinstance(node, s.Assign):
@@ -50,23 +54,7 @@ def free_variables(program: tuple[Any, ...]) -> list[str]:
 
 
 def _children(node: Any) -> list[Any]:
-    if isinstance(node, s.Unary):
-        return [node.operand]
-    if isinstance(node, s.Binary):
-        return [node.left, node.right]
-    if isinstance(node, s.Call):
-        return list(node.arguments)
-    if isinstance(node, s.ListLiteral):
-        return list(node.items)
-    if isinstance(node, s.Show):
-        return [node.statement]
-    if isinstance(node, s.ExpressionStatement):
-        return [node.expression]
-    if isinstance(node, s.If):
-        return [node.condition, *node.then, *node.otherwise]
-    if isinstance(node, s.Loop):
-        return list(node.body)
-    return []
+    return s.children(node)
 
 
 def compile_script(source: str, name: str = "script", backend: str = "auto", time: float = 0.0) -> Any:

@@ -2,9 +2,15 @@
 
 A script runs in one pass over its statements. Variables are global, except that assignments inside a macro
 are local to the call (``::name = ...`` assigns the script's variable); reading a name looks in the macro's
-locals, then the script's variables, then the inputs (the free variables, given by ``--set`` or the viewer),
-then the predefined names of :mod:`cgalab.clu.builtins`. A macro ``Name = { ... }`` is called as ``Name(a, b)``,
-sees its arguments as ``_P(1)``, ``_P(2)``, and returns the value of its last statement.
+locals, then the script's variables, then the run's event (``ExecMode``, ``Time``, ``dTime``, ``ToolName`` and
+the ``EM_`` flags, :mod:`cgalab.clu.events`), then the inputs (the free variables, given by ``--set`` or the
+viewer), then the predefined names of :mod:`cgalab.clu.builtins`. A macro ``Name = { ... }`` is called as
+``Name(a, b)`` (``::Name(a)`` the script's), sees its arguments as ``_P(1)``, ``_P(2)`` (by reference: ``a ->
+_P(1); a = 2;`` assigns the caller's variable), and returns the value of its last statement; a macro is also a
+value (``f = _P(1); f(x)``, ``L(2) = { ... }``). ``break`` outside a loop ends the macro.
+
+Lists are values that scripts change in place (``L << x``, ``L(2) = v``, ``L("key") = v``); an assignment from
+a variable copies the list, as CLUCalc's ``=`` copies. The tools (``Slider`` ...) are :mod:`cgalab.clu.widgets`.
 
 Every step (statement or expression) counts against the run's :class:`~cgalab.clu.limits.Budget`: a step
 limit, a deadline and a size budget for the lists, strings and batches it builds, so a script can neither hang
@@ -20,8 +26,9 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra.numeric import is_symbolic
-from cgalab.clu import builtins, syntax as s, values
+from cgalab.clu import builtins, syntax as s, values, widgets
 from cgalab.clu.errors import ScriptError
+from cgalab.clu.events import Event
 from cgalab.clu.limits import MAX_STEPS, TIME_LIMIT, Budget, HeldList, flat_size
 from cgalab.clu.scene import Draw, drawables
 from cgalab.errors import CGAError
@@ -40,10 +47,18 @@ class Result:
     values: list[tuple[str, Any]] = field(default_factory=list)  # what was printed, as values
     variables: dict[str, Any] = field(default_factory=dict)
     animate: bool = False
+    widgets: list[widgets.Widget] = field(default_factory=list)  # the tools it made (Slider ...), in order
 
     def to_json(self) -> dict[str, Any]:
-        """``{"prints": [[name, text], ...], "scene": [...], "animate": bool}``: plain JSON types only."""
-        return {"prints": [list(p) for p in self.prints], "scene": self.scene, "animate": self.animate}
+        """``{"prints": [[name, text], ...], "scene": [...], "animate": bool, "widgets": [{...}, ...]}``: plain
+        JSON types only (a widget's value as text where it is not a number or a string)."""
+        return {"prints": [list(p) for p in self.prints], "scene": self.scene, "animate": self.animate,
+                "widgets": [_plain(w.to_json()) for w in self.widgets]}
+
+
+def _plain(record: dict[str, Any]) -> dict[str, Any]:
+    return {k: v if v is None or isinstance(v, (str, float, int, list)) else values.as_text(v)
+            for k, v in record.items()}
 
 
 class _Break(Exception):
@@ -51,8 +66,40 @@ class _Break(Exception):
 
 
 class _Frame:
-    def __init__(self, name: str, arguments: list[Any]):
-        self.name, self.arguments, self.variables = name, arguments, {}
+    def __init__(self, name: str, arguments: list[Any], places: list[Any]):
+        self.name, self.arguments, self.places, self.variables = name, arguments, places, {}
+
+
+class _Ref:
+    """A reference (``b -> a``): the slot ``key`` of ``container``, a scope (dict) or a list."""
+
+    __slots__ = ("container", "key")
+
+    def __init__(self, container: Any, key: Any):
+        self.container, self.key = container, key
+
+    def get(self) -> Any:
+        try:
+            value = self.container[self.key]
+        except (KeyError, IndexError):
+            return 0.0  # CLUCalc: a reference to what no longer exists reads 0
+        return value.get() if isinstance(value, _Ref) else value
+
+    def set(self, value: Any) -> None:
+        _put(self.container, self.key, value)
+
+
+def _put(container: Any, key: Any, value: Any) -> None:
+    """Store ``value`` in a slot, through the reference the slot holds, if any."""
+    present = container.get(key) if isinstance(container, dict) else container[key]
+    if isinstance(present, _Ref):
+        present.set(value)
+    else:
+        container[key] = value
+
+
+def _deref(value: Any) -> Any:
+    return value.get() if isinstance(value, _Ref) else value
 
 
 def unparse(node: Any) -> str:
@@ -66,27 +113,45 @@ def unparse(node: Any) -> str:
     if isinstance(node, s.Unary):
         return node.op + unparse(node.operand)
     if isinstance(node, s.Binary):
-        return f"({unparse(node.left)} {node.op} {unparse(node.right)})" if node.op not in "^." else \
+        return f"({unparse(node.left)} {node.op} {unparse(node.right)})" if node.op not in ("^", ".") else \
             f"({unparse(node.left)}{node.op}{unparse(node.right)})"
     if isinstance(node, s.Call):
-        return f"{node.name}({', '.join(unparse(a) for a in node.arguments)})"
+        return f"{'::' if node.is_global else ''}{node.name}({', '.join(unparse(a) for a in node.arguments)})"
+    if isinstance(node, s.Index):
+        return f"{unparse(node.target)}({', '.join(unparse(a) for a in node.arguments)})"
     if isinstance(node, s.ListLiteral):
         return "[" + ", ".join(unparse(a) for a in node.items) + "]"
+    if isinstance(node, s.Store):
+        return f"{unparse(node.target)} {node.op} {unparse(node.value)}"
+    if isinstance(node, s.MacroLiteral):
+        return "{...}"
     return "?"
 
 
 class Interpreter:
+    """Runs a parsed script (:meth:`run`): ``inputs`` (free variables), the ``event`` that runs it (else
+    ``EM_NEW`` at ``time``), the ``state`` (variables) a previous run left, the ``dialect`` ("clucalc" or
+    "gaalop", :mod:`cgalab.clu.dialects`); ``tracing`` is the compiler's symbolic run (no drawing)."""
+
     def __init__(self, inputs: dict[str, Any] | None = None, time: float = 0.0, max_steps: int = MAX_STEPS,
-                 time_limit: float = TIME_LIMIT, tracing: bool = False, budget: Budget | None = None):
+                 time_limit: float = TIME_LIMIT, tracing: bool = False, budget: Budget | None = None,
+                 event: Event | None = None, state: dict[str, Any] | None = None, dialect: str = "clucalc"):
         self.tracing = tracing  # compiling (cgalab.clu.compile): no drawing
         self.budget = budget or Budget(time_limit, max_steps)
         self.last: Any = None  # the node being run: where a RecursionError is reported
         self.inputs = {name: _input_value(name, value) for name, value in (inputs or {}).items()}
-        self.time = time if is_symbolic(time) else values.number(time, "Time")  # symbolic: compiling
-        self.variables: dict[str, Any] = {}
-        self.macros: dict[str, tuple[Any, ...]] = {}
+        event = event or Event(time=time)
+        self.time = event.time if is_symbolic(event.time) else values.number(event.time, "Time")  # symbolic: compiling
+        self.event = event
+        self.predefined = event.names()
+        self.predefined.update(Time=self.time, true=1.0, false=0.0)
+        self.gaalop = dialect == "gaalop"
+        self.variables: dict[str, Any] = dict(state or {})
+        self.macros: dict[str, values.Macro] = {}
+        self.overloads: dict[str, dict[int, values.Macro]] = {}  # GAALOP: macros by their number of arguments
         self.frames: list[_Frame] = []
         self.result = Result()
+        self.tools = widgets.Tools(dict(event.tools))
         self.colour = DEFAULT_COLOUR
         self.representation, self.style, self.imaginary = "IPNS", "SOLID", "SHOW"
         self.draws: list[Draw] = []
@@ -97,11 +162,12 @@ class Interpreter:
         with np.errstate(all="ignore"):
             for statement in program:
                 self.execute(statement)
-        self.result.variables = dict(self.variables)
+        self.result.variables = {k: _deref(v) for k, v in self.variables.items()}
+        self.result.widgets = list(self.tools.widgets.values())
         if not self.tracing:
             with np.errstate(all="ignore"):
                 self.result.scene = drawables(self.draws, self.budget)
-        animate = self.variables.get("_DoAnimate", 0.0)
+        animate = _deref(self.variables.get("_DoAnimate", 0.0))
         self.result.animate = isinstance(animate, float) and animate != 0
         return self.result
 
@@ -122,17 +188,20 @@ class Interpreter:
     def execute(self, node: Any) -> Any:
         self._tick(node)
         if isinstance(node, s.Assign):
-            value = self.evaluate(node.value)
+            value = self._owned(self.evaluate(node.value), node.value)
             if value is None:
                 raise ScriptError(f"the right-hand side of {node.name} = ... has no value", node.line, node.column)
-            (self.variables if node.is_global else self._scope())[node.name] = value
+            _put(self.variables if node.is_global else self._scope(), node.name, value)
             return value
         if isinstance(node, s.ExpressionStatement):
             return self.evaluate(node.expression)
         if isinstance(node, s.Show):
             return self._show(node)
+        if isinstance(node, s.Sequence):
+            values_ = [self.execute(part) for part in reversed(node.parts)]
+            return values_[-1]
         if isinstance(node, s.MacroDefinition):
-            self.macros[node.name] = node.body
+            self._define(node)
             return None
         if isinstance(node, s.If):
             if self.tracing:
@@ -154,10 +223,16 @@ class Interpreter:
             finally:
                 self.loops -= 1
         if isinstance(node, s.Break):
-            if not self.loops:
+            if not self.loops and not self.frames:
                 raise ScriptError("break outside a loop", node.line, node.column)
             raise _Break
         raise ScriptError(f"cannot run {type(node).__name__}", node.line, node.column)
+
+    def _define(self, node: s.MacroDefinition) -> None:
+        macro = values.Macro(node.name, node.body, _highest_argument(node.body) if self.gaalop else -1)
+        self.macros[node.name] = macro
+        if self.gaalop:
+            self.overloads.setdefault(node.name, {})[macro.arity] = macro
 
     def _select(self, node: s.If, condition: Any) -> None:
         """Compiling, an ``if`` on the inputs runs both branches and selects each variable they assign per entry
@@ -204,6 +279,8 @@ class Interpreter:
             name = inner.name
         else:
             expression = inner.expression
+            if isinstance(expression, s.Store):
+                expression = expression.target
             name = expression.name if isinstance(expression, s.Name) else unparse(expression)
         if node.mode == "?":
             text = values.as_text(value, self.budget) if value is not None else "(no value)"
@@ -211,14 +288,22 @@ class Interpreter:
             if value is not None:
                 self.result.values.append((name, value))
             return value
+        self._draw(value, name, node)
+        return value
+
+    def _draw(self, value: Any, name: str, node: Any) -> None:
+        """``:value``: a colour or a mode switches, a list draws its entries, anything else is drawn."""
         if isinstance(value, values.Colour):
             self.colour = value
         elif isinstance(value, values.Mode):
             self._set_mode(value)
-        elif value is not None:
+        elif isinstance(value, list):
+            for entry in value:
+                self.budget.pace(node.line, node.column)
+                self._draw(entry, name, node)
+        elif value is not None and not isinstance(value, (str, values.Macro)):
             self.draws.append(Draw(value, name, node.line, self.colour.rgba(), self.representation, self.style,
                                    self.imaginary))
-        return value
 
     def _set_mode(self, mode: values.Mode) -> None:
         if mode.name in ("IPNS", "OPNS"):
@@ -228,23 +313,52 @@ class Interpreter:
         else:
             self.imaginary = mode.name.removesuffix("_IMAG")
 
-    # ------------------------------------------------------------------------------------------------ values
+    # ------------------------------------------------------------------------------------------------ names
+    def _home(self, name: str, is_global: bool) -> dict[str, Any] | None:
+        """The scope that holds the variable ``name`` (the macro's, else the script's), or None."""
+        if self.frames and not is_global and name in self.frames[-1].variables:
+            return self.frames[-1].variables
+        if name in self.variables:
+            return self.variables
+        return None
+
     def lookup(self, node: s.Name) -> Any:
         name = node.name
-        if self.frames and not node.is_global and name in self.frames[-1].variables:
-            return self.frames[-1].variables[name]
-        if name in self.variables:
-            return self.variables[name]
-        if name == "Time":
-            return self.time
+        home = self._home(name, node.is_global)
+        if home is not None:
+            return _deref(home[name])
+        if name == "_P" and self.frames:
+            return HeldList(self.frames[-1].arguments)
+        if name in self.predefined:
+            return self.predefined[name]
         if name in self.inputs:
             return self.inputs[name]
         if name in builtins.CONSTANTS:
             return builtins.CONSTANTS[name]
-        if name in self.macros or name in builtins.FUNCTIONS:
+        if name in self.macros:
+            return self.macros[name]
+        if name in builtins.FUNCTIONS or name in widgets.NAMES:
             raise ScriptError(f"{name} is a function: call it as {name}(...)", node.line, node.column)
         raise ScriptError(f"unknown identifier {name!r}", node.line, node.column)
 
+    def _owned(self, value: Any, node: Any) -> Any:
+        """``value`` to store: a list read from a variable or an entry is copied (CLUCalc's ``=`` copies), so
+        that changing one variable's list in place does not change another's."""
+        if isinstance(value, list) and self._stored(node):
+            self.budget.reserve(values.list_size("+", value, 0.0), node.line, node.column)
+            return self._built(_copy(value), node)
+        return value
+
+    def _stored(self, node: Any) -> bool:
+        """Whether ``node`` reads a value that lives in a variable (a name, an entry, an argument): not a new one."""
+        if isinstance(node, (s.Name, s.Index)):
+            return True
+        if isinstance(node, s.Call):
+            home = self._home(node.name, node.is_global)
+            return node.name == "_P" or (home is not None and isinstance(_deref(home[node.name]), list))
+        return isinstance(node, s.Store)
+
+    # ------------------------------------------------------------------------------------------------ values
     def evaluate(self, node: Any) -> Any:
         self._tick(node)
         if isinstance(node, s.Number):
@@ -258,23 +372,52 @@ class Interpreter:
             return self._built(HeldList([self._operand(item) for item in node.items]), node)
         if isinstance(node, s.Call):
             return self._call(node)
+        if isinstance(node, s.MacroLiteral):
+            return values.Macro("", node.body)
         try:
+            if isinstance(node, s.Index):
+                target = self._operand(node.target)
+                if isinstance(target, values.Macro):
+                    return self._call_macro(target, node, node.arguments)
+                return self._entries(target, node.arguments, node)
+            if isinstance(node, s.Store):
+                return self._store(node)
             if isinstance(node, s.Unary):
                 return self._built(values.unary(node.op, self._operand(node.operand)), node)
             if isinstance(node, s.Binary):
-                if node.op == "&&":
-                    return float(self._truth(node.left) and self._truth(node.right))
-                if node.op == "||":
-                    return float(self._truth(node.left) or self._truth(node.right))
-                left, right = self._operand(node.left), self._operand(node.right)
-                if node.op == "+":
-                    self.budget.reserve(flat_size(left) + flat_size(right), node.line, node.column)
-                return self._built(values.binary(node.op, left, right), node)
+                return self._binary(node)
         except ScriptError:
             raise
         except (CGAError, ArithmeticError) as error:  # ArithmeticError: a number out of Python's range
             raise ScriptError(_message(error), node.line, node.column) from None
         raise ScriptError(f"cannot evaluate {type(node).__name__}", node.line, node.column)
+
+    def _binary(self, node: s.Binary) -> Any:
+        if node.op == "&&":
+            return float(self._truth(node.left) and self._truth(node.right))
+        if node.op == "||":
+            return float(self._truth(node.left) or self._truth(node.right))
+        left, right = self._operand(node.left), self._operand(node.right)
+        if node.op == "<<":
+            return self._append(node, left, right)
+        if node.op == ".<<":
+            self.budget.reserve(flat_size(left) + flat_size(right), node.line, node.column)
+            return self._built(values.append_pointwise(left, right), node)
+        if node.op == "+":
+            self.budget.reserve(flat_size(left) + flat_size(right), node.line, node.column)
+        self.budget.reserve(values.list_size(node.op, left, right), node.line, node.column)
+        return self._built(values.binary(node.op, left, right), node)
+
+    def _append(self, node: s.Binary, left: Any, right: Any) -> Any:
+        """``L << x``: appended to the list in place; to a string, the longer string stored where it came from."""
+        if isinstance(left, list):
+            self.budget.grow(left, flat_size(right) if isinstance(right, list) else 8, node.line, node.column)
+            return values.append(left, right)
+        self.budget.reserve(flat_size(left) + flat_size(right) + 8, node.line, node.column)
+        result = values.append(left, right)
+        if isinstance(node.left, (s.Name, s.Call, s.Index)):
+            self._assign(node.left, result)
+        return self._built(result, node)
 
     def _operand(self, node: Any) -> Any:
         value = self.evaluate(node)
@@ -282,12 +425,166 @@ class Interpreter:
             raise ScriptError(f"{unparse(node)} has no value", node.line, node.column)
         return value
 
+    # ------------------------------------------------------------------------------------------------ places
+    def _store(self, node: s.Store) -> Any:
+        """``target = value`` or ``target -> value`` inside an expression; its value is the value stored."""
+        if node.op == "->":
+            return self._reference(node)
+        value = self._owned(self._operand(node.value), node.value)
+        self._assign(node.target, value)
+        return value
+
+    def _assign(self, target: Any, value: Any) -> None:
+        if isinstance(target, s.ListLiteral):  # [A, B] = [1, 2]
+            if not isinstance(value, list) or len(value) != len(target.items):
+                raise ScriptError(f"[...] = needs a list of {len(target.items)} entries, got "
+                                  f"{values.describe(value)}" + (f" of {len(value)}" if isinstance(value, list)
+                                                                 else ""), target.line, target.column)
+            for item, entry in zip(target.items, value):
+                self._assign(item, entry)
+            return
+        container, key = self._place(target)
+        _put(container, key, value)
+
+    def _place(self, node: Any) -> tuple[Any, Any]:
+        """Where ``node`` (a variable, an entry ``L(2)``, ``L("key")``, ``L(2)(1)``, ``_P(1)``) is stored:
+        (a scope or a list, the key)."""
+        if isinstance(node, s.Name):
+            home = self._home(node.name, node.is_global)
+            if home is None:
+                home = self.variables if node.is_global else self._scope()
+            return home, node.name
+        if isinstance(node, s.Call) and node.name == "_P" and not node.is_global and self.frames:
+            frame = self.frames[-1]
+            k = self._index(node.arguments, node, len(frame.arguments)) if len(node.arguments) == 1 else None
+            if k is None:
+                raise ScriptError("_P(k) takes one argument", node.line, node.column)
+            return frame.places[k] if frame.places[k] is not None else (frame.arguments, k)
+        if isinstance(node, s.Call):
+            name_node = s.Name(node.line, node.column, node.name, node.is_global)
+            container = self._entry_container(self._operand(name_node), node)
+            return self._entry_place(container, node.arguments, node)
+        if isinstance(node, s.Index):
+            return self._entry_place(self._operand(node.target), node.arguments, node)
+        raise ScriptError("this cannot be assigned to", node.line, node.column)
+
+    def _entry_container(self, value: Any, node: Any) -> list[Any]:
+        if not isinstance(value, list):
+            raise ScriptError(f"{unparse(node)} = ...: only entries of a list can be assigned, "
+                              f"not of {values.describe(value)}", node.line, node.column)
+        return value
+
+    def _entry_place(self, container: Any, arguments: tuple[Any, ...], node: Any) -> tuple[Any, Any]:
+        """The place of the entry ``container(a1)(a2)...``: the last argument picks the key."""
+        keys = [self._operand(a) for a in arguments]
+        if not keys:
+            raise ScriptError(f"{unparse(node)}: an entry needs an index", node.line, node.column)
+        for key in keys[:-1]:
+            container = self._entry_container(self._entry(container, key, node), node)
+        container = self._entry_container(container, node)
+        key = keys[-1]
+        if isinstance(key, str):  # L("key") = v: the named entry, made where it is missing
+            for pair in container:
+                if isinstance(pair, list) and len(pair) == 2 and pair[0] == key:
+                    return pair, 1
+            container.append(HeldList([key, 0.0]))
+            return container[-1], 1
+        return container, self._position(key, len(container), node)
+
+    def _position(self, key: Any, size: int, node: Any) -> int:
+        if not isinstance(key, float) or not key.is_integer() or not 1 <= key <= size:
+            raise ScriptError(f"{_label(node, key)}: index {values.as_text(key)} is not a whole number 1 .. {size}",
+                              node.line, node.column)
+        return int(key) - 1
+
+    def _index(self, arguments: tuple[Any, ...], node: Any, size: int) -> int:
+        return self._position(self._operand(arguments[0]), size, node)
+
+    def _reference(self, node: s.Store) -> Any:
+        """``name -> x``: ``name`` refers to the variable or entry ``x`` (where x is one), else takes its value."""
+        if not isinstance(node.target, s.Name):
+            raise ScriptError("the left side of '->' must be a variable", node.line, node.column)
+        source = node.value
+        place = None
+        if isinstance(source, s.Name) and self._home(source.name, source.is_global) is not None:
+            place = self._place(source)
+        elif isinstance(source, (s.Call, s.Index)) and not (isinstance(source, s.Call) and (
+                source.name in self.macros or source.name in builtins.FUNCTIONS)):
+            try:
+                place = self._place(source)
+            except ScriptError:
+                place = None
+        home = self._home(node.target.name, node.target.is_global)
+        if home is None:
+            home = self.variables if node.target.is_global else self._scope()
+        if place is None:
+            value = self._operand(source)
+            home[node.target.name] = value
+            return value
+        container, key = place
+        present = container[key] if not isinstance(container, dict) else container.get(key)
+        reference = present if isinstance(present, _Ref) else _Ref(container, key)
+        home[node.target.name] = reference
+        return reference.get()
+
+    # ------------------------------------------------------------------------------------------------ calls
     def _call(self, node: s.Call) -> Any:
         name, arguments = node.name, node.arguments
-        if name == "DefVarsN3":
+        if not node.is_global:
+            special = self._special(node)
+            if special is not _NOTHING:
+                return special
+        home = self._home(name, node.is_global)
+        variable = _deref(home[name]) if home is not None else None
+        if isinstance(variable, values.Macro):
+            return self._call_macro(variable, node, arguments)
+        if isinstance(variable, (list, str)):  # L(2), s(3): entries
+            try:
+                return self._entries(variable, arguments, node)
+            except (CGAError, ArithmeticError) as error:
+                raise ScriptError(_message(error), node.line, node.column) from None
+        macro = self._macro(name, len(arguments))
+        if macro is not None:
+            return self._call_macro(macro, node, arguments)
+        if name in widgets.NAMES:
+            evaluated = [self._operand(a) for a in arguments]
+            try:
+                return self._built(self.tools.call(name, evaluated, node.line), node)
+            except values.OperandError as error:
+                raise ScriptError(str(error), node.line, node.column) from None
+        if self.gaalop:
+            from cgalab.clu import dialects
+
+            function = dialects.GAALOP_FUNCTIONS.get(name)
+            if function is not None:
+                return self._apply(node, function, dialects.GAALOP_ARITIES[name])
+        builtin = builtins.FUNCTIONS.get(name)
+        if builtin is None:
+            explain = getattr(builtins, "unknown_function", None)  # names CLUCalc's unsupported ones
+            raise ScriptError(explain(name) if explain else f"unknown function {name!r}", node.line, node.column)
+        if getattr(builtin, "needs_interpreter", False):  # a built-in that reads or changes the run's state
+            return self._apply(node, lambda *a: builtin.function(self, *a), builtin.arities,
+                               builtin.describe_arity())
+        return self._apply(node, builtin.function, builtin.arities, builtin.describe_arity())
+
+    def _apply(self, node: s.Call, function: Any, arities: tuple[int, ...], text: str | None = None) -> Any:
+        self._arity(node, arities, text)
+        evaluated = [self._operand(a) for a in node.arguments]
+        try:
+            result = function(*evaluated)
+        except values.OperandError as error:  # names the function already
+            raise ScriptError(str(error), node.line, node.column) from None
+        except (CGAError, ArithmeticError) as error:  # from the library: say which function it came from
+            raise ScriptError(f"{node.name}: {_message(error)}", node.line, node.column) from None
+        return self._built(result, node)
+
+    def _special(self, node: s.Call) -> Any:
+        """The functions the interpreter runs itself (they read or change its state); else ``_NOTHING``."""
+        name, arguments = node.name, node.arguments
+        if name == "DefVarsN3" and self._home(name, False) is None:
             self._arity(node, (0,))
             return None
-        if name == "SetMode":
+        if name == "SetMode" and self._home(name, False) is None:
             for argument in arguments:
                 mode = self._operand(argument)
                 if not isinstance(mode, values.Mode):
@@ -296,51 +593,130 @@ class Interpreter:
                 self._set_mode(mode)
             return None
         if name == "_P":
-            self._arity(node, (1,))
             if not self.frames:
                 raise ScriptError("_P(k) is a macro's k-th argument: it is only defined inside a macro", node.line,
                                   node.column)
-            given = self.frames[-1].arguments
-            return self._nth(node, given, lambda k: f"_P({k}): the macro {self.frames[-1].name} was called with "
-                                                    f"{len(given)} argument(s)")
-        if name in self.macros:
-            if len(self.frames) >= MAX_CALL_DEPTH:
-                raise ScriptError(f"macro calls nest deeper than {MAX_CALL_DEPTH} (endless recursion?)", node.line,
-                                  node.column)
-            frame = _Frame(name, [self._operand(a) for a in arguments])
-            self.frames.append(frame)
-            try:
-                return self.block(self.macros[name])
-            finally:
-                self.frames.pop()
-        variable = self._scope().get(name, self.variables.get(name))
-        if isinstance(variable, list):  # list(k): the k-th entry, from 1
             self._arity(node, (1,))
-            return self._nth(node, variable, lambda k: f"{name}({k}): the list has {len(variable)} entries")
-        builtin = builtins.FUNCTIONS.get(name)
-        if builtin is None:
-            raise ScriptError(f"unknown function {name!r}", node.line, node.column)
-        self._arity(node, builtin.arities, builtin.describe_arity())
-        evaluated = [self._operand(a) for a in arguments]
-        try:
-            result = builtin.function(*evaluated)
-        except values.OperandError as error:  # names the function already
-            raise ScriptError(str(error), node.line, node.column) from None
-        except (CGAError, ArithmeticError) as error:  # from the library: say which function it came from
-            raise ScriptError(f"{name}: {_message(error)}", node.line, node.column) from None
-        return self._built(result, node)
+            given = self.frames[-1].arguments
+            index = self._operand(arguments[0])
+            if not isinstance(index, float) or not index.is_integer() or not 1 <= index <= len(given):
+                raise ScriptError(f"_P({values.as_text(index)}): the macro {self.frames[-1].name} was called with "
+                                  f"{len(given)} argument(s)", node.line, node.column)
+            return _deref(given[int(index) - 1])
+        return _NOTHING
 
-    def _nth(self, node: s.Call, items: list[Any], problem: Any) -> Any:
-        """The k-th of ``items`` (k from 1) for the call's one argument, or the error ``problem(k)`` describes."""
-        index = self._operand(node.arguments[0])
-        if not isinstance(index, float) or not index.is_integer() or not 1 <= index <= len(items):
-            raise ScriptError(problem(values.as_text(index)), node.line, node.column)
-        return items[int(index) - 1]
+    def _macro(self, name: str, count: int) -> values.Macro | None:
+        """The macro ``name`` for a call with ``count`` arguments (GAALOP: the overload that reads ``count``)."""
+        if self.gaalop and name in self.overloads:
+            overloads = self.overloads[name]
+            return overloads.get(count, self.macros[name])
+        return self.macros.get(name)
+
+    def _call_macro(self, macro: values.Macro, node: Any, arguments: tuple[Any, ...]) -> Any:
+        if len(self.frames) >= MAX_CALL_DEPTH:
+            raise ScriptError(f"macro calls nest deeper than {MAX_CALL_DEPTH} (endless recursion?)", node.line,
+                              node.column)
+        evaluated = [self._operand(a) for a in arguments]
+        places = [self._argument_place(a) for a in arguments]
+        frame = _Frame(macro.name or "(a macro literal)", evaluated, places)
+        loops, self.loops = self.loops, 0
+        self.frames.append(frame)
+        try:
+            return self.block(macro.body)
+        except _Break:  # break outside a loop: the macro ends (without a value)
+            return None
+        finally:
+            self.frames.pop()
+            self.loops = loops
+
+    def _argument_place(self, node: Any) -> tuple[Any, Any] | None:
+        """Where a macro's argument lives, for ``a -> _P(k)``: a variable of the caller, else None."""
+        if isinstance(node, s.Name):
+            home = self._home(node.name, node.is_global)
+            if home is not None:
+                return home, node.name
+        return None
+
+    def _entries(self, value: Any, arguments: tuple[Any, ...], node: Any) -> Any:
+        """``value(a1, a2, ...)``: entries of a list (by number from 1, by name, by an index list), characters or
+        positions of a string."""
+        if not arguments:
+            raise ScriptError(f"{unparse(node)}: an entry needs an index", node.line, node.column)
+        for argument in arguments:
+            value = self._entry(value, self._operand(argument), node)
+        return value
+
+    def _entry(self, value: Any, key: Any, node: Any) -> Any:
+        if isinstance(value, list):
+            if isinstance(key, str):
+                for pair in value:
+                    if isinstance(pair, list) and len(pair) == 2 and pair[0] == key:
+                        return _deref(pair[1])
+                raise ScriptError(f"{unparse(node)}: the list has no entry named {key!r}", node.line, node.column)
+            if isinstance(key, list):  # an index list: [2, 1] is L(2)(1); [[2], [1]] is [L(2), L(1)]
+                if key and all(isinstance(k, list) for k in key):
+                    self.budget.reserve(8 * len(key), node.line, node.column)
+                    return self._built(HeldList(self._path(value, k, node) for k in key), node)
+                return self._path(value, key, node)
+            if not isinstance(key, float) or not key.is_integer() or not 1 <= key <= len(value):
+                raise ScriptError(f"{_label(node, key)}: index {values.as_text(key)} is not a whole number 1 .. "
+                                  f"{len(value)} (the list has {len(value)} entries)", node.line, node.column)
+            return _deref(value[int(key) - 1])
+        if isinstance(value, str):
+            if isinstance(key, str):
+                found = [float(k + 1) for k in range(len(value)) if value.startswith(key, k)] if key else []
+                return self._built(HeldList(found), node)
+            if isinstance(key, float) and key.is_integer() and 1 <= key <= len(value):
+                return value[int(key) - 1]
+            if isinstance(key, list):
+                return "".join(self._entry(value, k[0] if isinstance(k, list) and k else k, node) for k in key)
+            raise ScriptError(f"{unparse(node)}: the string has {len(value)} characters", node.line, node.column)
+        if isinstance(value, values.Macro):
+            raise ScriptError(f"{unparse(node)}: call a macro with its arguments", node.line, node.column)
+        raise ScriptError(f"{unparse(node)}: {values.describe(value)} has no entries", node.line, node.column)
+
+    def _path(self, value: Any, path: list[Any], node: Any) -> Any:
+        for key in path:
+            self.budget.pace(node.line, node.column)
+            value = self._entry(value, key, node)
+        return value
 
     def _arity(self, node: s.Call, arities: tuple[int, ...], text: str | None = None) -> None:
         if len(node.arguments) not in arities:
             wanted = text or " or ".join(map(str, arities)) + " arguments"
             raise ScriptError(f"{node.name} takes {wanted}, got {len(node.arguments)}", node.line, node.column)
+
+
+_NOTHING = object()
+
+
+def _label(node: Any, key: Any) -> str:
+    """``L(k)`` for the entry ``key`` of the call or index ``node``, for its errors."""
+    target = node.name if isinstance(node, s.Call) else unparse(getattr(node, "target", node))
+    return f"{target}({values.as_text(key)})"
+
+
+def _copy(value: Any) -> Any:
+    """A copy of a list and the lists in it (other values are not changed in place: shared)."""
+    if isinstance(value, list):
+        if not any(issubclass(kind, (list, _Ref)) for kind in set(map(type, value))):
+            return HeldList(value)  # flat: one copy in C
+        return HeldList(_copy(_deref(x)) for x in value)
+    return value
+
+
+def _highest_argument(body: tuple[Any, ...]) -> int:
+    """The highest k of the ``_P(k)`` a macro's body reads (its number of arguments, for GAALOP's overloading)."""
+    highest = 0
+    stack = list(body)
+    while stack:
+        node = stack.pop()
+        if isinstance(node, s.Call) and node.name == "_P" and len(node.arguments) == 1 and isinstance(
+                node.arguments[0], s.Number):
+            highest = max(highest, int(node.arguments[0].value))
+        if not isinstance(node, s.MacroDefinition):
+            stack.extend(s.children(node))
+    return highest
 
 
 def _message(error: Exception) -> str:

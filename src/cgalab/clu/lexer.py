@@ -10,9 +10,13 @@ from cgalab.clu.limits import Budget
 #: characters read between two looks at the request's deadline
 PACE = 4096
 
-#: operators, longest first so that ``^^`` is not read as two ``^``
-OPERATORS = ("::", "^^", "==", "!=", "<=", ">=", "&&", "||", "+", "-", "*", "/", "^", ".", "~", "!", "%", "<",
-             ">", "=", "(", ")", "{", "}", "[", "]", ",", ";", ":", "?")
+#: operators, longest first so that ``^^`` is not read as two ``^`` (those of :mod:`cgalab.clu.operators` and the
+#: punctuation)
+OPERATORS = (".&&", ".||", ".==", ".!=", ".<=", ".>=", ".<<", "::", "->", "^^", "==", "!=", "<=", ">=", "&&", "||",
+             "!!", "<<", "..", ".*", "./", ".^", ".-", ".+", ".<", ".>", "+", "-", "*", "/", "^", ".", "~", "!", "%",
+             "<", ">", "=", "&", "|", "'", "(", ")", "{", "}", "[", "]", ",", ";", ":", "?")
+#: the escapes of a string (CLUCalc 2.3 on); any other backslash stays as it is (LaTeX in old scripts)
+ESCAPES = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
 KEYWORDS = frozenset({"if", "else", "loop", "break"})
 
 
@@ -85,11 +89,8 @@ def tokenize(source: str, budget: Budget | None = None) -> list[Token]:
             tokens.append(Token("keyword" if word in KEYWORDS else "name", word, line, column))
             i = j
         elif c == '"':
-            j = source.find('"', i + 1)
-            if j < 0 or "\n" in source[i:j]:
-                raise ScriptError("unterminated string", line, column)
-            tokens.append(Token("string", source[i + 1:j], line, column))
-            i = j + 1
+            text, i = _string(source, i, line, column)
+            tokens.append(Token("string", text, line, column))
         else:
             for op in OPERATORS:
                 if source.startswith(op, i):
@@ -100,3 +101,21 @@ def tokenize(source: str, budget: Budget | None = None) -> list[Token]:
                 raise ScriptError(f"unexpected character {c!r}", line, column)
     tokens.append(Token("end", "", line, i - start_of_line + 1))
     return tokens
+
+
+def _string(source: str, start: int, line: int, column: int) -> tuple[str, int]:
+    """The text of the string that opens at ``start`` (its escapes read) and the index after its closing quote."""
+    parts = []
+    i, n = start + 1, len(source)
+    while True:
+        j = i
+        while j < n and source[j] not in '"\\\n':
+            j += 1
+        parts.append(source[i:j])
+        if j >= n or source[j] == "\n":
+            raise ScriptError("unterminated string", line, column)
+        if source[j] == '"':
+            return "".join(parts), j + 1
+        escaped = source[j + 1:j + 2]
+        parts.append(ESCAPES.get(escaped, "\\" + escaped))
+        i = j + 2

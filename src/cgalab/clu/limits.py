@@ -97,6 +97,22 @@ class Budget:
         weakref.finalize(target, self._release, nbytes)
         return value
 
+    def grow(self, value: Any, nbytes: int, line: int, column: int) -> None:
+        """``value``, a list the script changes in place (``L << x``), grew by ``nbytes``: refused past the budget,
+        else counted as held until the list is freed (a plain list, which cannot be followed, only checked)."""
+        self.reserve(nbytes, line, column)
+        if not isinstance(value, HeldList):
+            return
+        cell = getattr(value, "_held_cell", None)
+        if cell is None:
+            cell = value._held_cell = [0]
+            weakref.finalize(value, self._release_cell, cell)
+        cell[0] += nbytes
+        self.held += nbytes
+
+    def _release_cell(self, cell: list[int]) -> None:
+        self.held -= cell[0]
+
     def _release(self, nbytes: int) -> None:
         self.held -= nbytes
 

@@ -1,25 +1,17 @@
-"""A recursive-descent parser for CLUScript with CLUCalc's precedence table (thesis sec. 2.13.1).
+"""A recursive-descent parser for CLUScript with CLUCalc 4.3's precedence table (thesis sec. 2.13.1).
 
-Precedence, loosest first (all binary operators are left-associative except ``^^``):
+The operators, their levels and grouping are :data:`cgalab.clu.operators.TABLE` (CLUCalc's ``ParseBase.h``; lower
+levels bind tighter): ``-2^^2`` is ``(-2)^^2``, ``2*3 % 4`` is ``2*(3 % 4)``, ``a^b.c`` is ``(a^b).c``,
+``!!a == b`` is ``!!(a == b)``, and ``a = b = 0`` assigns right to left. A prefix operator takes the operand of
+its own level (``*a^b`` is ``(*a)^b``).
 
-=====  ==========================  =========================================
-level  operators                   meaning
-=====  ==========================  =========================================
-1      ``||``                      or
-2      ``&&``                      and
-3      ``== != < > <= >=``         comparisons (of scalars)
-4      ``+ -``                     sum, difference
-5      ``* / %``                   geometric product, division, modulo
-6      ``.``                       inner product (Hestenes)
-7      ``^``                       outer product
-8      unary ``- + * ~ !``         negation, dual, reverse, inverse
-9      ``^^``                      power (right-associative)
-=====  ==========================  =========================================
+Statements end with ``;`` (optional before a closing ``}`` and after one); ``:`` before a statement draws it,
+``?`` prints it, and several of them in one statement run from the last to the first (``:X = e :Red;`` sets
+the colour, then draws X). ``Name = { ... }`` defines a macro whose value is its last expression; ``if (c)`` and
+``else`` take a block or one statement, ``loop`` a block or one statement.
 
-so ``a^b.c`` is ``(a^b).c``, ``e1.einf^e1`` is ``e1.(einf^e1)`` (both are -einf), ``a.b*c`` is ``(a.b)*c``
-and ``*a^b`` is ``(*a)^b``. Statements end with ``;``
-(optional before a closing ``}``); ``:`` before a statement draws it, ``?`` prints it;
-``Name = { ... }`` defines a macro whose value is its last expression.
+The GAALOP dialect (``dialect="gaalop"``) also ends a statement at the end of its line where the ``;`` is
+missing, and reads ``!x = e;`` as an output ``?x = e;``.
 """
 
 from __future__ import annotations
@@ -30,21 +22,23 @@ from cgalab.clu import syntax as s
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.lexer import Token, tokenize
 from cgalab.clu.limits import PACE, Budget
+from cgalab.clu.operators import ASSIGNING, BINARY, PREFIX, RIGHT_TO_LEFT
 
-BINARY = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 3, ">": 3, "<=": 3, ">=": 3, "+": 4, "-": 4, "*": 5, "/": 5,
-          "%": 5, ".": 6, "^": 7}
-UNARY = ("-", "+", "*", "~", "!")
-UNARY_LEVEL = 8
-POWER = "^^"
+#: the loosest level of an expression: everything but the draw and print prefixes
+EXPRESSION = max(BINARY.values())
 #: the depth of the syntax tree beyond which a script is refused, so that no walk over the tree (running,
 #: compiling, printing names) overflows Python's stack. Every level of the tree counts: blocks, unary operators,
 #: each operand of a chain ``a + b + c`` (a left-deep tree) and each ``else if``; a parenthesis counts twice (the
 #: parser needs twice the stack for it), so 100 nested parentheses are the most.
 MAX_DEPTH = 200
+DIALECTS = ("clucalc", "gaalop")
 
 
 class Parser:
-    def __init__(self, source: str, budget: Budget | None = None):
+    def __init__(self, source: str, budget: Budget | None = None, dialect: str = "clucalc"):
+        if dialect not in DIALECTS:
+            raise ScriptError(f"unknown dialect {dialect!r}: one of {', '.join(DIALECTS)}")
+        self.gaalop = dialect == "gaalop"
         self.budget = budget
         self.tokens = tokenize(source, budget)
         self.position = 0
@@ -111,7 +105,18 @@ class Parser:
     def _end_of_statement(self, in_block: bool) -> None:
         if in_block and self._at("}"):
             return  # the last statement of a block: its value is the block's value
+        previous = self.tokens[self.position - 1] if self.position else None
+        if self._after_brace():
+            return  # after a macro or block as a value: the line ends with its brace
+        if self.gaalop and (self.token.kind == "end" or (previous is not None and
+                                                          self.token.line > previous.line)):
+            return  # GAALOP: the end of a line (or of the script) ends a statement
         self._expect(";", " at the end of the statement")
+
+    def _after_brace(self) -> bool:
+        """Whether the last token was a ``}`` (which ends a line in CLUCalc, as ``;`` does)."""
+        previous = self.tokens[self.position - 1] if self.position else None
+        return previous is not None and previous.kind == "op" and previous.text == "}"
 
     def statement(self, in_block: bool) -> Any:
         token = self.token
@@ -119,99 +124,131 @@ class Parser:
             self._advance()
             return None
         if self._at("if"):
-            return self._if()
+            return self._if(in_block)
         if self._at("loop"):
             self._advance()
-            return s.Loop(token.line, token.column, self.block())
+            return s.Loop(token.line, token.column, self._body(in_block))
         if self._at("break"):
             self._advance()
             self._end_of_statement(in_block)
             return s.Break(token.line, token.column)
-        if self._at(":") or self._at("?"):
-            mode = self._advance().text
+        parts = [self._part()]
+        while (self._at(":") or self._at("?")) and not self._after_brace():
+            parts.append(self._part())
+        if isinstance(parts[-1], s.MacroDefinition):
+            if len(parts) > 1:
+                raise self._error("a macro definition cannot be drawn or printed", token)
+            return parts[0]
+        self._end_of_statement(in_block)
+        return parts[0] if len(parts) == 1 else s.Sequence(token.line, token.column, tuple(parts))
+
+    def _part(self) -> Any:
+        """One statement of a sequence: ``:`` or ``?`` and a statement, or a statement."""
+        token = self.token
+        gaalop_output = (self.gaalop and self._at("!") and self.tokens[self.position + 1].kind == "name"
+                         and self.tokens[self.position + 2].text == "=")
+        if self._at(":") or self._at("?") or gaalop_output:
+            mode = "?" if gaalop_output else self.token.text
+            self._advance()
             inner = self._simple()
             if isinstance(inner, s.MacroDefinition):
                 raise self._error("a macro definition cannot be drawn or printed", token)
-            self._end_of_statement(in_block)
             return s.Show(token.line, token.column, mode, inner)
-        statement = self._simple()
-        if not isinstance(statement, s.MacroDefinition):
-            self._end_of_statement(in_block)
-        return statement
+        return self._simple()
 
-    def _if(self) -> s.If:
+    def _body(self, in_block: bool) -> tuple[Any, ...]:
+        """The body of an ``if``, ``else`` or ``loop``: a block, or one statement."""
+        if self._at("{"):
+            return self.block()
+        self._nested()
+        statement = self.statement(in_block)
+        self.depth -= 1
+        return () if statement is None else (statement,)
+
+    def _if(self, in_block: bool) -> s.If:
         token = self._advance()
         self._nested(token)  # an else-if is an if inside the else: one level per link of the chain
         self._expect("(", " after 'if'")
         condition = self.expression()
         self._expect(")", " after the condition")
-        then = self.block()
+        then = self._body(in_block)
         otherwise: tuple[Any, ...] = ()
         if self._at("else"):
             self._advance()
-            otherwise = (self._if(),) if self._at("if") else self.block()
+            otherwise = (self._if(in_block),) if self._at("if") else self._body(in_block)
         self.depth -= 1
         return s.If(token.line, token.column, condition, then, otherwise)
 
     def _simple(self) -> Any:
-        """An assignment ``name = value``, ``::name = value``, a macro definition, or an expression."""
+        """An assignment ``name = value`` or ``::name = value``, a macro definition ``Name = { ... }``, or an
+        expression (which may assign entries, ``L(2) = v``, or chain, ``a = b = 0``)."""
         token = self.token
-        is_global = False
-        if self._at("::") and self.tokens[self.position + 1].kind == "name" and \
-                self.tokens[self.position + 2].text == "=":
-            self._advance()
-            is_global = True
-        if self.token.kind == "name" and self.tokens[self.position + 1].text == "=" \
-                and self.tokens[self.position + 1].kind == "op":
-            name = self._advance()
-            self._advance()
-            if self._at("{"):
-                if is_global:
+        expression = self.expression()
+        if isinstance(expression, s.Store) and expression.op == "=" and isinstance(expression.target, s.Name):
+            target = expression.target
+            if isinstance(expression.value, s.MacroLiteral):
+                if target.is_global:
                     raise self._error("a macro is defined without '::'", token)
-                return s.MacroDefinition(name.line, name.column, name.text, self.block())
-            return s.Assign(token.line, token.column, name.text, self.expression(), is_global)
-        return s.ExpressionStatement(token.line, token.column, self.expression())
+                return s.MacroDefinition(target.line, target.column, target.name, expression.value.body)
+            return s.Assign(token.line, token.column, target.name, expression.value, target.is_global)
+        return s.ExpressionStatement(token.line, token.column, expression)
 
     # -------------------------------------------------------------------------------------------- expressions
-    def expression(self, level: int = 1) -> Any:
+    def expression(self, limit: int = EXPRESSION) -> Any:
+        """An expression whose operators all have a level up to ``limit`` (:mod:`cgalab.clu.operators`)."""
         self._nested()
         entered = self.depth
-        left = self._unary() if level <= UNARY_LEVEL else self._power()
-        while self.token.kind == "op" and BINARY.get(self.token.text, 0) >= level:
+        left = self._prefix(limit)
+        while self.token.kind == "op" and BINARY.get(self.token.text, limit + 1) <= limit:
             op = self._advance()
+            level = BINARY[op.text]
             self._nested(op)  # left-associative: each operator puts the chain so far one level deeper
-            right = self.expression(BINARY[op.text] + 1)
-            left = s.Binary(op.line, op.column, op.text, left, right)
+            right = self.expression(level if level in RIGHT_TO_LEFT else level - 1)
+            if op.text in ASSIGNING:
+                self._place(left, op)
+                left = s.Store(op.line, op.column, op.text, left, right)
+            else:
+                left = s.Binary(op.line, op.column, op.text, left, right)
         self.depth = entered - 1
         return left
 
-    def _unary(self) -> Any:
-        if self.token.kind == "op" and self.token.text in UNARY:
-            op = self._advance()
-            self._nested()
-            operand = self._unary()
-            self.depth -= 1
-            return s.Unary(op.line, op.column, op.text, operand)
-        return self._power()
+    def _place(self, node: Any, op: Token) -> None:
+        """That ``node`` can be assigned to: a variable, an entry ``L(2)``, or a list of those."""
+        if isinstance(node, (s.Name, s.Call, s.Index)):
+            return
+        if isinstance(node, s.ListLiteral) and op.text == "=":
+            for item in node.items:
+                self._place(item, op)
+            return
+        raise self._error(f"the left side of {op.text!r} must be a variable, an entry such as L(2), or a list of "
+                          "them", op)
 
-    def _power(self) -> Any:
-        base = self._postfix()
-        if self._at(POWER):
+    def _prefix(self, limit: int) -> Any:
+        if self.token.kind == "op" and self.token.text in PREFIX:
             op = self._advance()
-            self._nested(op)
-            exponent = self._unary()  # right-associative: a^^b^^c = a^^(b^^c); a^^-1 allowed
-            self.depth -= 1
-            return s.Binary(op.line, op.column, POWER, base, exponent)
-        return base
+            operand = self.expression(min(PREFIX[op.text], limit))  # (one level deeper: the expression's)
+            return s.Unary(op.line, op.column, op.text, operand)
+        return self._postfix()
 
     def _postfix(self) -> Any:
         token = self.token
         node = self._primary()
-        if isinstance(node, s.Name) and not node.is_global and self._at("("):
+        if isinstance(node, s.Name) and self._at("("):
             self._advance()
             arguments = self._expressions(")", " to close the argument list")
-            return s.Call(token.line, token.column, node.name, arguments)
+            node = s.Call(token.line, token.column, node.name, arguments, node.is_global)
+        while self._at("(") and self._adjacent():  # L(2)(1), _P(1)("key"), [1, 2](2)
+            opening = self._advance()
+            self._nested(opening)
+            arguments = self._expressions(")", " to close the argument list")
+            node = s.Index(opening.line, opening.column, node, arguments)
         return node
+
+    def _adjacent(self) -> bool:
+        """Whether the ``(`` here follows a ``)`` or ``]`` with nothing between (CLUCalc's rule for a call)."""
+        previous = self.tokens[self.position - 1]
+        return (previous.kind == "op" and previous.text in (")", "]") and previous.line == self.token.line
+                and previous.column + 1 == self.token.column)
 
     def _expressions(self, close: str, after: str) -> tuple[Any, ...]:
         """Comma-separated expressions up to ``close`` (consumed): arguments, list items."""
@@ -251,17 +288,23 @@ class Parser:
         if self._at("["):
             self._advance()
             return s.ListLiteral(token.line, token.column, self._expressions("]", " to close the list"))
+        if self._at("{"):
+            return s.MacroLiteral(token.line, token.column, self.block())
         if token.kind == "end":
             raise self._error("expected an expression, found the end of the script")
         raise self._error(f"expected an expression, found {token.text!r}")
 
 
-def parse(source: str, budget: Budget | None = None) -> tuple[Any, ...]:
+def parse(source: str, budget: Budget | None = None, dialect: str = "clucalc") -> tuple[Any, ...]:
     """The statements of a script, or a :class:`ScriptError` with the line and column of the problem; ``budget``
-    (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading it may take."""
+    (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading it may take; ``dialect`` is "clucalc",
+    "gaalop" or "auto" (:func:`cgalab.clu.dialects.detect`)."""
+    from cgalab.clu import dialects
+
     parser = None
     try:
-        parser = Parser(source, budget)
+        dialect = dialects.resolve(source, dialect)
+        parser = Parser(dialects.prepare(source, dialect), budget, dialect)
         return parser.program()
     except ScriptError as error:
         raise error.located(source) from None

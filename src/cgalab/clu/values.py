@@ -42,6 +42,17 @@ class Mode:
     name: str
 
 
+@dataclass(frozen=True, eq=False)
+class Macro:
+    """A macro as a value (``f = { ... }``, passed to another macro, kept in a list): its ``name`` (the one it
+    was defined with, "" for a literal), its ``body`` and, in GAALOP's dialect, the number of arguments it reads
+    (its highest ``_P(k)``, for overloading)."""
+
+    name: str
+    body: tuple[Any, ...]
+    arity: int = -1
+
+
 class OperandError(CGAError):
     """An operator met values it is not defined on (the interpreter adds the position)."""
 
@@ -65,6 +76,8 @@ def describe(value: Any) -> str:
         return "a colour"
     if isinstance(value, Mode):
         return f"the mode {value.name}"
+    if isinstance(value, Macro):
+        return f"the macro {value.name}" if value.name else "a macro"
     if isinstance(value, str):
         return "a string"
     if isinstance(value, list):
@@ -140,8 +153,33 @@ _COMPARISONS = {"==": operator.eq, "!=": operator.ne, "<": operator.lt, ">": ope
                 ">=": operator.ge}
 
 
+def _equal(a: Any, b: Any) -> bool | None:
+    """Whether two values that are not both numbers are equal (strings, multivectors, colours ...); None where
+    they are numbers (the comparison of numbers decides)."""
+    if _numbers(a, b) or (is_symbolic(a) or is_symbolic(b)):
+        return None
+    if isinstance(a, MultiVector) or isinstance(b, MultiVector):
+        if isinstance(a, str) or isinstance(b, str):
+            return False
+        try:
+            x, y = multivector(a, "=="), multivector(b, "==")
+        except OperandError:
+            return False
+        if is_symbolic(x.values) or is_symbolic(y.values):
+            return None
+        difference = float((x - y).coefficient_norm())
+        return difference <= 1e-12 * max(1.0, float(x.coefficient_norm()), float(y.coefficient_norm()))
+    if isinstance(a, (float, bool)) or isinstance(b, (float, bool)):
+        return False if type(a) is not type(b) else None
+    return bool(a == b)
+
+
 def _compare(op: str, a: Any, b: Any) -> Any:
     """1.0 or 0.0; compiling, a comparison node (for an if's select)."""
+    if op in ("==", "!="):
+        same = _equal(a, b)
+        if same is not None:
+            return float(same == (op == "=="))
     x, y = scalar(a, f"the comparison {op}"), scalar(b, f"the comparison {op}")
     result = _COMPARISONS[op](x, y)
     return result if is_symbolic(x) or is_symbolic(y) else float(result)
@@ -161,6 +199,13 @@ def _modulo(op: str, a: Any, b: Any) -> Any:
 
 
 def _power(op: str, a: Any, b: Any) -> Any:
+    if isinstance(a, MultiVector) and not (a.grades <= {0}):
+        k = integer(b, "the power of a multivector ^^", -64, 64)
+        base = a if k >= 0 else a.inverse()
+        result = a.algebra.scalar(1.0)
+        for _ in range(abs(k)):
+            result = result * base
+        return simplify(result)
     x, y = scalar(a, "the power ^^"), scalar(b, "the power ^^")
     if is_symbolic(x) or is_symbolic(y):
         return x**y
@@ -177,11 +222,11 @@ _ADDITIVE = {"+": operator.add, "-": operator.sub}
 
 
 def _add(op: str, a: Any, b: Any) -> Any:
-    """``+`` and ``-``: of numbers, of multivectors; ``+`` also joins two strings or two lists."""
-    if isinstance(a, (str, list)) or isinstance(b, (str, list)):
-        if op == "+" and (isinstance(a, str) and isinstance(b, str) or isinstance(a, list) and isinstance(b, list)):
-            return _concatenate(a, b)
-        raise OperandError(f"cannot {'add' if op == '+' else 'subtract'} {describe(a)} and {describe(b)}")
+    """``+`` and ``-``: of numbers, of multivectors; ``+`` with a string on either side joins the texts."""
+    if isinstance(a, str) or isinstance(b, str):
+        if op == "+":
+            return _concatenate(a if isinstance(a, str) else as_text(a), b if isinstance(b, str) else as_text(b))
+        raise OperandError(f"cannot subtract {describe(a)} and {describe(b)}")
     combine = _ADDITIVE[op]
     if _numbers(a, b):
         return combine(a, b)
@@ -220,20 +265,107 @@ def _inner(op: str, a: Any, b: Any) -> Any:
     return simplify(multivector(a, "the inner product .").hestenes_inner(multivector(b, "the inner product .")))
 
 
-#: the binary operators of CLUScript: operator -> function(op, a, b)
+def _whole(value: Any) -> bool:
+    return isinstance(value, float) and value.is_integer() and abs(value) < 2**53
+
+
+def _subspace(op: str, a: Any, b: Any) -> Any:
+    """``&`` and ``|``: bitwise and, or of two whole numbers (``ExecMode & EM_CHANGE``); else the meet and the
+    join of two blades (:mod:`cgalab.algebra.subspaces`)."""
+    from cgalab.algebra import subspaces
+
+    if _whole(a) and _whole(b):
+        return float(int(a) & int(b) if op == "&" else int(a) | int(b))
+    what = "the meet &" if op == "&" else "the join |"
+    x, y = multivector(a, what), multivector(b, what)
+    if is_symbolic(x.values) or is_symbolic(y.values):
+        raise OperandError(f"{what} of values that depend on the inputs cannot be compiled")
+    if x.algebra is not y.algebra:
+        raise OperandError(f"{what} of multivectors of two algebras")
+    return simplify((subspaces.meet if op == "&" else subspaces.join)(x, y))
+
+
+#: the most entries of a step list a ~ b
+MAX_STEPS_LIST = 10_000_000
+
+
+def _steps(op: str, a: Any, b: Any) -> Any:
+    """``a ~ b``: the index list [[a], [a + 1], ..., [b]] of whole numbers (empty where b < a)."""
+    first, last = integer(a, "the step list ~", -2**53, 2**53), integer(b, "the step list ~", -2**53, 2**53)
+    if last - first >= MAX_STEPS_LIST:
+        raise OperandError(f"the step list {first} ~ {last} has more than {MAX_STEPS_LIST} entries")
+    return HeldList(HeldList([float(k)]) for k in range(first, last + 1))
+
+
+#: the binary operators of CLUScript: operator -> function(op, a, b) (on entries: lists are taken apart first)
 BINARY: dict[str, Callable[[str, Any, Any], Any]] = {
     "&&": _short_circuit, "||": _short_circuit,
     "==": _compare, "!=": _compare, "<": _compare, ">": _compare, "<=": _compare, ">=": _compare,
     "%": _modulo, "^^": _power, "+": _add, "-": _add, "*": _product, "^": _product, "/": _divide, ".": _inner,
+    "&": _subspace, "|": _subspace, "~": _steps,
 }
+#: the operators the interpreter applies itself (they need the variable on the left, or evaluate lazily)
+INTERPRETED = ("=", "->", "<<", ".<<")
 
 
 def binary(op: str, a: Any, b: Any) -> Any:
-    """``a op b`` for the binary operators of CLUScript (:data:`BINARY`)."""
+    """``a op b`` for the binary operators of CLUScript (:data:`BINARY`, their point-wise forms, on lists entry
+    by entry)."""
+    from cgalab.clu.operators import POINTWISE
+
+    if op in POINTWISE and op not in INTERPRETED:
+        plain = POINTWISE[op]
+        if isinstance(a, list) and isinstance(b, list):
+            if len(a) != len(b):
+                raise OperandError(f"the point-wise {op} needs two lists of one length, got {len(a)} and {len(b)}")
+            return HeldList(binary(plain, x, y) for x, y in zip(a, b))
+        return binary(plain, a, b)
     function = BINARY.get(op)
     if function is None:
         raise OperandError(f"unknown operator {op!r}")
+    if op != "~" and (isinstance(a, list) or isinstance(b, list)):
+        if isinstance(a, list) and isinstance(b, list):
+            return HeldList(HeldList(binary(op, x, y) for x in a) for y in b)
+        if isinstance(a, list):
+            return HeldList(binary(op, x, b) for x in a)
+        return HeldList(binary(op, a, y) for y in b)
     return function(op, a, b)
+
+
+def list_size(op: str, a: Any, b: Any) -> int:
+    """The bytes of the list ``a op b`` builds (what the interpreter reserves before building it)."""
+    from cgalab.clu.operators import POINTWISE
+
+    if op == "~" and is_number(a) and is_number(b) and not (is_symbolic(a) or is_symbolic(b)):
+        span = b - a + 1
+        return int(16 * min(max(span, 0), 2 * MAX_STEPS_LIST)) if math.isfinite(span) else 0
+    left, right = len(a) if isinstance(a, list) else 1, len(b) if isinstance(b, list) else 1
+    if op in POINTWISE:
+        return 8 * max(left, right)
+    return 8 * (left * right + right) if isinstance(a, list) or isinstance(b, list) else 0
+
+
+def append(a: Any, b: Any) -> Any:
+    """``a << b``: ``b`` (the entries of a list ``b``) appended to the list ``a`` in place; to a string ``a``, the
+    text of ``b`` (a new string). Returns the list or the new string."""
+    if isinstance(a, list):
+        if isinstance(b, list):
+            a.extend(b)
+        else:
+            a.append(b)
+        return a
+    if isinstance(a, str):
+        return _concatenate(a, b if isinstance(b, str) else as_text(b))
+    raise OperandError(f"<< appends to a list or a string, got {describe(a)}")
+
+
+def append_pointwise(a: Any, b: Any) -> Any:
+    """``a .<< b``: two lists of lists of one length joined entry by entry; other lists joined end to end."""
+    if not (isinstance(a, list) and isinstance(b, list)):
+        raise OperandError(f".<< joins two lists, got {describe(a)} and {describe(b)}")
+    if len(a) == len(b) and all(isinstance(x, list) for x in a) and all(isinstance(y, list) for y in b):
+        return HeldList(HeldList([*x, *y]) for x, y in zip(a, b))
+    return _concatenate(a, b)
 
 
 def _concatenate(a: Any, b: Any) -> Any:
@@ -263,6 +395,14 @@ def _reverse(a: Any) -> Any:
     return a if is_number(a) else multivector(a, "the reverse ~").reverse()
 
 
+def _involute(a: Any) -> Any:
+    return a if is_number(a) else multivector(a, "the involution '").involution()
+
+
+def _not(a: Any) -> Any:
+    return 0.0 if truth(a) else 1.0
+
+
 def _invert(a: Any) -> Any:
     if is_symbolic(a):
         return 1.0 / a
@@ -274,14 +414,17 @@ def _invert(a: Any) -> Any:
 
 
 #: the prefix operators: operator -> function(a)
-UNARY: dict[str, Callable[[Any], Any]] = {"-": _negate, "+": _plus, "*": _dual, "~": _reverse, "!": _invert}
+UNARY: dict[str, Callable[[Any], Any]] = {"-": _negate, "+": _plus, "*": _dual, "~": _reverse, "!": _invert,
+                                          "'": _involute, "!!": _not}
 
 
 def unary(op: str, a: Any) -> Any:
-    """``op a`` for the prefix operators (:data:`UNARY`)."""
+    """``op a`` for the prefix operators (:data:`UNARY`; on a list, on every entry)."""
     function = UNARY.get(op)
     if function is None:
         raise OperandError(f"unknown operator {op!r}")
+    if isinstance(a, list):
+        return HeldList(unary(op, x) for x in a)
     return function(a)
 
 
@@ -353,6 +496,8 @@ def _atom_text(value: Any) -> str:
         return f"Color({value.red:g}, {value.green:g}, {value.blue:g}, {value.alpha:g})"
     if isinstance(value, Mode):
         return value.name
+    if isinstance(value, Macro):
+        return f"{{macro {value.name}}}" if value.name else "{macro}"
     if isinstance(value, str):
         return value
     return repr(value)
