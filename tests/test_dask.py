@@ -337,8 +337,12 @@ def test_a_dask_sphere_fit_reads_each_chunk_once_even_when_the_chunks_lie_far_ap
         reads.append(block_info[0]["chunk-location"])
         return block
 
+    import dask
+
     lazy = da.from_array(points, chunks=(4000, 3)).map_blocks(counted, dtype=float)
-    found, expected = fit.sphere(lazy), fit.sphere(points)
+    with dask.config.set(scheduler="threads"):  # (in this process, whatever client an earlier test made)
+        found = fit.sphere(lazy)
+    expected = fit.sphere(points)
     assert sorted(reads) == [(k, 0) for k in range(8)]  # every chunk once
     assert np.allclose(found.center, expected.center, rtol=1e-12, atol=0)
     assert abs(found.radius - expected.radius) <= 1e-12 * expected.radius

@@ -196,8 +196,9 @@ def local_accumulator(x: Any, w: np.ndarray | None, backend: str = "auto"
     they are) and coincident points a :class:`DegenerateError`.
 
     ``x`` may be a dask array of points (N, 3), chunked along N (no weights): then each chunk is read once, in one
-    pass with no sample (a sample would decode most chunks of a compressed store): each chunk's B about its own
-    centroid, and the tree that sums them moves its children's B to their common centroid exactly
+    pass with no sample of the whole (that would decode most chunks of a compressed store): each chunk's B about
+    the mean of a sample of its own rows, and the tree that sums them moves its children's B to their common
+    centroid (read off each B) exactly
     (:func:`original_accumulator`, the translator's matrix) before adding them, so that the root's B is about
     the data's centroid and no second pass follows.
     """
@@ -266,7 +267,7 @@ class _DaskPoints(_Points):
         super().__init__(x.rechunk({1: x.shape[-1]}), None, backend)
 
     def first_pass(self) -> tuple[np.ndarray, np.ndarray]:
-        """(the points' centroid, B about it) in one pass: each chunk's B about its own centroid
+        """(the points' centroid, B about it) in one pass: each chunk's B about a point near its own centroid
         (:func:`_centred_chunk`), combined up a tree by :func:`_centred_sum`."""
         import dask.array as da
 
@@ -298,13 +299,14 @@ class _DaskPoints(_Points):
 
 
 def _centred_chunk(x: np.ndarray, axis: Any = None, keepdims: bool = False, backend: str = "auto") -> np.ndarray:
-    """One chunk's B about its own centroid c, packed with c: ((d + 3) (d + 2),) numbers, B's rows then c (a
-    chunk of no points: zeros, which :func:`_centred_sum` skips)."""
+    """One chunk's B about a point c near its centroid (the mean of a strided sample of its rows, as in memory:
+    a mean of the whole chunk would be a second pass over it), packed with c: ((d + 3) (d + 2),) numbers, B's rows
+    then c (a chunk of no points: zeros, which :func:`_centred_sum` skips)."""
     x = np.asarray(x, dtype=float)
     d = x.shape[-1] + 2
     packed = np.zeros((d + 1, d))
     if len(x):
-        centre = x.mean(axis=0)
+        centre = x[::max(1, len(x) // FRAME_SAMPLE)][:FRAME_SAMPLE].mean(axis=0)
         packed[:d] = accumulate(x, None, centre, 1.0, backend)
         packed[d, :d - 2] = centre
     return packed.ravel()
