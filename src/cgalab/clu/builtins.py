@@ -1,22 +1,41 @@
-"""The predefined names and functions of CLUScript's conformal space N3 (CLUCalc's ``DefVarsN3()``).
+"""CLUScript's predefined names and built-in functions: one table, :data:`FUNCTIONS` (name -> :class:`Builtin`).
 
-Constants: ``e1 e2 e3 e0 einf`` (also ``e`` and ``n`` for einf, ``nb`` for e0), ``ep em`` (e+ and e-, with
-einf = e- + e+ and e0 = (e- - e+)/2, eq. 2.14), ``I`` (the pseudoscalar), ``id`` (1), ``Pi``, ``RadPerDeg``,
-``Time`` (the animation time in seconds), the colours (``Red``, ``Green``, ... and ``Color(r, g, b[, a])``), and
-the drawing switches ``IPNS``, ``OPNS``, ``N3_IPNS``, ``N3_OPNS``, ``N3_SOLID``, ``N3_WIRE``, ``N3_SHOW_IMAG``,
-``N3_HIDE_IMAG``.
+Constants (:data:`CONSTANTS`): the names of N3 (CLUCalc's ``DefVarsN3()``, the default): ``e1 e2 e3 e0 einf``
+(also ``e``, ``n``, ``ni`` for einf, ``nb``, ``no`` for e0), ``ep em`` (e+ and e-, with einf = e- + e+ and e0 =
+(e- - e+)/2, eq. 2.14), ``I`` (the pseudoscalar), ``id`` (1); ``DefVarsE3()`` and ``DefVarsP3()`` switch e1, e2,
+... to E3's and P3's (:mod:`cgalab.clu.builtins_spaces`). ``Pi``, ``RadPerDeg``; CLUCalc's colours with their
+values (``Red``, ``MRed`` (0.6), ``DRed`` (0.3) ... ``Orange`` (1, 0.7, 0), ``Alpha``/``MAlpha``/``DAlpha``: alpha
+-0.2, -0.4, -0.7, to be added to a colour; cgalab's ``Gray``/``Grey`` too) and ``Color(r, g, b[, a])``; the
+modes ``IPNS``, ``OPNS``, ``N3_IPNS``, ``N3_OPNS``, ``N3_SOLID``, ``N3_WIRE``, ``N3_SHOW_IMAG``, ``N3_HIDE_IMAG``
+(:class:`~cgalab.clu.values.Mode`) and ``E3_DRAW_VEC_AS_LINE/ARROW/POINT``, ``E3_DRAW_PLANE_AS_DISK/RECT``,
+``DRAW_POINT_AS_DOT/SPHERE`` (:class:`~cgalab.clu.scene.DrawMode`, drawn with ``:``); CLUCalc's numbers
+``MVOP_GEO`` ... ``MVOP_INVOLUTE``, ``GA_E3`` ``GA_P3`` ``GA_N3`` ``GA_C2``, ``POINTS`` ``CONNECTED``, the
+``FONT_...`` names and ``LinkData``. (``ExecMode``, the ``EM_`` flags, ``Time``, ``dTime``, ``ToolName``, ``true``
+and ``false`` are the run's, :mod:`cgalab.clu.events`.)
 
-Functions take numbers or multivectors: ``VecN3(x, y, z)`` the conformal point (eq. 2.20), ``SphereN3(x, y, z, r)``
-or ``SphereN3(P, r)`` (eq. 2.24), ``RotorN3(x, y, z, angle)`` (a rotation by ``angle`` about the axis (x, y, z)
-through the origin, right-handed), ``TranslatorN3(x, y, z)`` (eq. 2.38), ``DissectFirst(*Pp)``/``DissectSecond(*Pp)``
-(the points of the point pair Pp, eq. 6.11, in the order of ``cga.dissect(Pp)``), ``abs`` (of a number, or the norm
-sqrt(|<A ~A>_0|)), ``sqrt exp sin cos tan asin acos atan atan2`` (``exp`` of a multivector is the versor
-exponential), ``Scalar`` (the scalar part), ``Grade(A, k)``, ``Normalize(A)`` (A / abs(A)), ``SetMode(...)``,
-``DefVarsN3()``.
+The functions, by concern (each module states the CLUCalc semantics it follows):
+
+- N3's constructors here: ``VecN3``, ``SphereN3(x, y, z, r)`` or ``SphereN3(P, r)`` (eq. 2.24), ``RotorN3(x, y, z,
+  angle)`` (right-handed about the axis through the origin), ``TranslatorN3(x, y, z)`` (eq. 2.38),
+  ``DissectFirst(*Pp)``/``DissectSecond(*Pp)`` (the points of the point pair Pp, eq. 6.11, in the order of
+  ``cga.dissect(Pp)``), ``abs`` (of a number, or the norm sqrt(|<A ~A>_0|)), ``sqrt exp sin cos tan asin acos atan
+  atan2`` (``exp`` of a multivector is the versor exponential), ``Scalar``, ``Grade(A, k)``, ``Normalize(A)``,
+  ``Color``;
+- the spaces (:mod:`~cgalab.clu.builtins_spaces`): ``DefVarsE3``, ``DefVarsP3``, ``VecE3``, ``RotorE3``,
+  ``VecP3``, ``DirVecP3``, ``AffineVecP3``, ``RotorP3``, ``DirVecN3``, ``DilatorN3``;
+- lists, strings and numbers (:mod:`~cgalab.clu.builtins_lists`); matrices (:mod:`~cgalab.clu.builtins_matrices`);
+  multivector operations (:mod:`~cgalab.clu.builtins_mv`); drawing (:mod:`~cgalab.clu.builtins_draw`); images
+  (:mod:`~cgalab.clu.builtins_images`).
+
+A name of CLUCalc's registry (:data:`CLUCALC_REGISTRY`) that is not implemented is in the table too: calling it
+is the error "CLUCalc's X is not supported yet", with the nearest names that are (:func:`unknown_function` gives
+the message for any other name). A built-in with ``needs_interpreter`` is called with the interpreter first (it
+reads or changes the run's state, :mod:`cgalab.clu.builtins_session`).
 """
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -28,10 +47,23 @@ from cgalab import cga
 from cgalab.algebra import MultiVector
 from cgalab.algebra.exponential import exp as mv_exp
 from cgalab.algebra.numeric import is_symbolic
+from cgalab.clu import (
+    builtins_draw as draw,
+    builtins_images as images,
+    builtins_lists as lists,
+    builtins_matrices as matrices,
+    builtins_mv as mv,
+    builtins_spaces as spaces,
+)
+from cgalab.clu.builtins_session import is_interpreter, session_of, with_session
+from cgalab.clu.builtins_spaces import SPACE_CONSTANTS
+from cgalab.clu.limits import HeldStr
+from cgalab.clu.scene import DrawMode
 from cgalab.clu.values import (
     Colour,
     Mode,
     OperandError,
+    binary,
     describe,
     integer,
     multivector,
@@ -39,29 +71,56 @@ from cgalab.clu.values import (
     simplify,
 )
 
-COLOURS = {
-    "Red": Colour(1, 0, 0), "Green": Colour(0, 1, 0), "Blue": Colour(0, 0, 1), "Yellow": Colour(1, 1, 0),
-    "Cyan": Colour(0, 1, 1), "Magenta": Colour(1, 0, 1), "Orange": Colour(1, 0.5, 0), "White": Colour(1, 1, 1),
-    "Black": Colour(0, 0, 0), "Gray": Colour(0.5, 0.5, 0.5), "Grey": Colour(0.5, 0.5, 0.5),
-    "DRed": Colour(0.5, 0, 0), "DGreen": Colour(0, 0.5, 0), "DBlue": Colour(0, 0, 0.5),
-    "DYellow": Colour(0.5, 0.5, 0), "DCyan": Colour(0, 0.5, 0.5), "DMagenta": Colour(0.5, 0, 0.5),
-    "DGray": Colour(0.25, 0.25, 0.25), "MRed": Colour(0.75, 0, 0), "MGreen": Colour(0, 0.75, 0),
-    "MBlue": Colour(0, 0, 0.75), "MGray": Colour(0.75, 0.75, 0.75),
-}
+def _colours() -> dict[str, Colour]:
+    """CLUCalc 4.3's colours (CLUParse's DefineColor): full, M (0.6) and D (0.3) shades, the Alpha offsets."""
+    full = {"Red": (1, 0, 0), "Green": (0, 1, 0), "Blue": (0, 0, 1), "Cyan": (0, 1, 1), "Yellow": (1, 1, 0),
+            "Magenta": (1, 0, 1)}
+    colours = {name: Colour(*rgb) for name, rgb in full.items()}
+    for prefix, level in (("M", 0.6), ("D", 0.3)):
+        colours.update({prefix + name: Colour(*(level * c for c in rgb)) for name, rgb in full.items()})
+        colours[prefix + "Gray"] = colours[prefix + "White"] = Colour(level, level, level)
+    colours.update(Orange=Colour(1, 0.7, 0), MOrange=Colour(0.6, 0.1, 0), DOrange=Colour(0.3, 0.1, 0),
+                   White=Colour(1, 1, 1), Black=Colour(0, 0, 0), Gray=Colour(0.5, 0.5, 0.5),
+                   Grey=Colour(0.5, 0.5, 0.5), Alpha=Colour(0, 0, 0, -0.2), MAlpha=Colour(0, 0, 0, -0.4),
+                   DAlpha=Colour(0, 0, 0, -0.7))
+    return colours
+
+
+COLOURS = _colours()
 
 MODES = {"IPNS": Mode("IPNS"), "OPNS": Mode("OPNS"), "N3_IPNS": Mode("IPNS"), "N3_OPNS": Mode("OPNS"),
          "N3_SOLID": Mode("SOLID"), "N3_WIRE": Mode("WIRE"), "N3_SHOW_IMAG": Mode("SHOW_IMAG"),
          "N3_HIDE_IMAG": Mode("HIDE_IMAG")}
 
+#: the drawing modes that the scene reads (drawn with ``:``)
+DRAW_MODES = {
+    "E3_DRAW_VEC_AS_LINE": DrawMode("E3_DRAW_VEC_AS_LINE", "e3_vector", "line"),
+    "E3_DRAW_VEC_AS_ARROW": DrawMode("E3_DRAW_VEC_AS_ARROW", "e3_vector", "arrow"),
+    "E3_DRAW_VEC_AS_POINT": DrawMode("E3_DRAW_VEC_AS_POINT", "e3_vector", "point"),
+    "E3_DRAW_PLANE_AS_DISK": DrawMode("E3_DRAW_PLANE_AS_DISK", "e3_plane", "disk"),
+    "E3_DRAW_PLANE_AS_RECT": DrawMode("E3_DRAW_PLANE_AS_RECT", "e3_plane", "rect"),
+    "DRAW_POINT_AS_DOT": DrawMode("DRAW_POINT_AS_DOT", "point_as", "dot"),
+    "DRAW_POINT_AS_SPHERE": DrawMode("DRAW_POINT_AS_SPHERE", "point_as", "sphere"),
+}
+
+#: CLUCalc's numeric constants (CLUParse's DefineInt; the GA_ ids of its algebras, its font ids)
+NUMBERS = {
+    "MVOP_GEO": 0.0, "MVOP_INNER": 1.0, "MVOP_OUTER": 2.0, "MVOP_ADD": 3.0, "MVOP_SUB": 4.0, "MVOP_DUAL": 5.0,
+    "MVOP_REVERSE": 6.0, "MVOP_INVOLUTE": 7.0, "GA_P3": 2.0, "GA_E3": 3.0, "GA_N3": 5.0, "GA_C2": 6.0,
+    "POINTS": 1.0, "CONNECTED": 2.0,
+    **{name: float(k) for k, name in enumerate(
+        ("FONT_FixedSys_Std_9", "FONT_FixedSys_Bold_9", "FONT_Times_Std_12", "FONT_Sylfaen_Bold_24",
+         "FONT_Symbol_Std_12", "FONT_Symbol_Bold_12", "FONT_Symbol_Std_24", "FONT_T2_Std_12", "FONT_T2_Std_24"))},
+}
+
 
 def _constants() -> dict[str, Any]:
-    ep, em = 0.5 * cga.einf - cga.e0, 0.5 * cga.einf + cga.e0
-    values: dict[str, Any] = {
-        "e1": cga.e1, "e2": cga.e2, "e3": cga.e3, "e0": cga.e0, "einf": cga.einf, "e": cga.einf, "n": cga.einf,
-        "nb": cga.e0, "ep": ep, "em": em, "I": cga.I, "id": 1.0, "Pi": math.pi, "RadPerDeg": math.pi / 180,
-    }
+    values: dict[str, Any] = dict(SPACE_CONSTANTS["N3"])
+    values.update(Pi=math.pi, RadPerDeg=math.pi / 180, LinkData=HeldStr("None"))
     values.update(COLOURS)
     values.update(MODES)
+    values.update(DRAW_MODES)
+    values.update(NUMBERS)
     return values
 
 
@@ -70,14 +129,23 @@ CONSTANTS = _constants()
 
 @dataclass(frozen=True)
 class Builtin:
+    """A built-in: ``function`` of the evaluated arguments, the numbers of arguments it takes (``arities``, a
+    tuple or a range), and whether the interpreter passes itself first (``needs_interpreter``)."""
+
     function: Callable[..., Any]
-    arities: tuple[int, ...]  # the numbers of arguments it takes
+    arities: Any  # tuple[int, ...] or range: the numbers of arguments it takes
+    needs_interpreter: bool = False
 
     def describe_arity(self) -> str:
-        if len(self.arities) == 1:
-            n = self.arities[0]
+        arities = self.arities
+        if isinstance(arities, range):
+            if arities.stop > 100:
+                return f"{arities.start} or more arguments"
+            arities = tuple(arities)
+        if len(arities) == 1:
+            n = arities[0]
             return f"{n} argument{'s' * (n != 1)}"
-        return " or ".join(map(str, self.arities)) + " arguments"
+        return " or ".join(map(str, arities)) + " arguments"
 
 
 def _numbers(args: tuple[Any, ...], name: str) -> list[float]:
@@ -184,29 +252,251 @@ def _normalize(a: Any) -> Any:
     return simplify(a / size)
 
 
+def _ok(function: Callable[..., Any], name: str) -> Callable[..., Any]:
+    """``function`` with NumPy's and Python's value errors (a singular matrix, a NaN where an integer is needed)
+    as the :class:`OperandError` that names the built-in."""
+    def call(*args: Any) -> Any:
+        try:
+            return function(*args)
+        except (ValueError, OverflowError, np.linalg.LinAlgError) as error:
+            raise OperandError(f"{name}: {error}") from None
+
+    call.__doc__ = function.__doc__
+    return call
+
+
+def _pure(name: str, function: Callable[..., Any], arities: Any) -> Builtin:
+    return Builtin(_ok(function, name), arities)
+
+
+def _session(name: str, function: Callable[..., Any], arities: Any) -> Builtin:
+    """A built-in of the run's session: ``function(session, *arguments)``."""
+    return Builtin(_ok(with_session(name, function), name), arities, needs_interpreter=True)
+
+
+def _mouse_aware(name: str, function: Callable[..., Any], arities: Any) -> Builtin:
+    """VecE3/VecP3/VecN3/DirVecP3: ``function(*arguments, mouse=...)`` with the positions of the mouse objects
+    (called without the interpreter first: with the mouse objects at rest)."""
+    def call(*args: Any) -> Any:
+        if args and is_interpreter(args[0]):
+            return function(*args[1:], mouse=session_of(args[0]).mouse)
+        return function(*args)
+
+    return Builtin(_ok(call, name), arities, needs_interpreter=True)
+
+
+ANY = range(0, 1 << 16)
+
 FUNCTIONS: dict[str, Builtin] = {
-    "VecN3": Builtin(_vec, (3,)),
-    "SphereN3": Builtin(_sphere, (2, 4)),
-    "RotorN3": Builtin(_rotor, (4,)),
-    "TranslatorN3": Builtin(_translator, (3,)),
-    "DissectFirst": Builtin(_dissect(0), (1,)),
-    "DissectSecond": Builtin(_dissect(1), (1,)),
-    "abs": Builtin(_abs, (1,)),
-    "sqrt": Builtin(_math("sqrt", math.sqrt, np.sqrt), (1,)),
-    "exp": Builtin(_exp, (1,)),
-    "sin": Builtin(_math("sin", math.sin, np.sin), (1,)),
-    "cos": Builtin(_math("cos", math.cos, np.cos), (1,)),
-    "tan": Builtin(_math("tan", math.tan, np.tan), (1,)),
-    "asin": Builtin(_math("asin", math.asin, np.arcsin), (1,)),
-    "acos": Builtin(_math("acos", math.acos, np.arccos), (1,)),
-    "atan": Builtin(_math("atan", math.atan, np.arctan), (1,)),
-    "atan2": Builtin(_math("atan2", math.atan2, np.arctan2), (2,)),
-    "Scalar": Builtin(lambda a: simplify(multivector(a, "Scalar").grade(0)) if not is_symbolic(a) else a, (1,)),
-    "Grade": Builtin(_grade, (2,)),
-    "Normalize": Builtin(_normalize, (1,)),
-    "Color": Builtin(_colour, (3, 4)),
+    # N3 (CGA)
+    "VecN3": _mouse_aware("VecN3", spaces.vec_n3, (1, 2, 3)),
+    "SphereN3": _pure("SphereN3", _sphere, (2, 4)),
+    "RotorN3": _pure("RotorN3", _rotor, (4,)),
+    "TranslatorN3": _pure("TranslatorN3", _translator, (3,)),
+    "DilatorN3": _pure("DilatorN3", spaces.dilator_n3, (1,)),
+    "DirVecN3": _pure("DirVecN3", spaces.dir_vec_n3, (3,)),
+    "DissectFirst": _pure("DissectFirst", _dissect(0), (1,)),
+    "DissectSecond": _pure("DissectSecond", _dissect(1), (1,)),
+    # E3 and P3
+    "DefVarsE3": _session("DefVarsE3", spaces.def_vars("E3"), (0,)),
+    "DefVarsP3": _session("DefVarsP3", spaces.def_vars("P3"), (0,)),
+    "DefVarsN3": _session("DefVarsN3", spaces.def_vars("N3"), (0,)),
+    "VecE3": _mouse_aware("VecE3", spaces.vec_e3, (1, 2, 3)),
+    "RotorE3": _pure("RotorE3", spaces.rotor_e3, (2, 4)),
+    "VecP3": _mouse_aware("VecP3", spaces.vec_p3, (1, 2, 3, 4)),
+    "DirVecP3": _mouse_aware("DirVecP3", spaces.dir_vec_p3, (1, 3)),
+    "AffineVecP3": _pure("AffineVecP3", spaces.affine_vec_p3, range(1, 1 << 16)),
+    "RotorP3": _pure("RotorP3", spaces.rotor_p3, (2, 4)),
+    # numbers and functions of multivectors
+    "abs": _pure("abs", _abs, (1,)),
+    "sqrt": _pure("sqrt", _math("sqrt", math.sqrt, np.sqrt), (1,)),
+    "exp": _pure("exp", _exp, (1,)),
+    "log": _pure("log", _math("log", math.log, np.log), (1,)),
+    "sin": _pure("sin", _math("sin", math.sin, np.sin), (1,)),
+    "cos": _pure("cos", _math("cos", math.cos, np.cos), (1,)),
+    "tan": _pure("tan", _math("tan", math.tan, np.tan), (1,)),
+    "asin": _pure("asin", _math("asin", math.asin, np.arcsin), (1,)),
+    "acos": _pure("acos", _math("acos", math.acos, np.arccos), (1,)),
+    "atan": _pure("atan", _math("atan", math.atan, np.arctan), (1,)),
+    "atan2": _pure("atan2", _math("atan2", math.atan2, np.arctan2), (2,)),
+    "floor": _pure("floor", lists.elementwise("floor", math.floor), (1,)),
+    "ceil": _pure("ceil", lists.elementwise("ceil", math.ceil), (1,)),
+    "round": _pure("round", lists.rounded, (1, 2)),
+    "sign": _pure("sign", lists.sign, (1,)),
+    "pow": _pure("pow", lists.power, (2,)),
+    "fact": _pure("fact", lists.factorial, (1,)),
+    "Ran": _session("Ran", lists.ran, (0,)),
+    "SetRanSeed": _session("SetRanSeed", lists.set_ran_seed, (1,)),
+    "Gauss": _session("Gauss", lists.gauss, (0,)),
+    "SetGaussPars": _session("SetGaussPars", lists.set_gauss_pars, (2,)),
+    "Scalar": _pure("Scalar", lambda a: simplify(multivector(a, "Scalar").grade(0)) if not is_symbolic(a) else a,
+                    (1,)),
+    "Grade": _pure("Grade", _grade, (2,)),
+    "Normalize": _pure("Normalize", _normalize, (1,)),
+    "Color": _pure("Color", _colour, (3, 4)),
+    "proj": _pure("proj", mv.proj, (2,)),
+    "rej": _pure("rej", mv.rej, (2,)),
+    "cp": _pure("cp", mv.commutator, (2,)),
+    "acp": _pure("acp", mv.anticommutator, (2,)),
+    "iprod": _pure("iprod", lambda a, b: binary(".", a, b), (2,)),
+    "oprod": _pure("oprod", lambda a, b: binary("^", a, b), (2,)),
+    "GradeList": _pure("GradeList", mv.grade_list, (1,)),
+    "BladeIdxList": _pure("BladeIdxList", mv.blade_indices, (1,)),
+    "MV2Mask": _pure("MV2Mask", mv.mask, (1,)),
+    "FactorizeBlade": _pure("FactorizeBlade", mv.factorize_blade, (1,)),
+    # lists and strings
+    "Size": _pure("Size", lists.size, (1,)),
+    "Len": _pure("Len", lists.length, (1,)),
+    "List": _pure("List", lists.make_list, (1, 2)),
+    "SubList": _pure("SubList", lists.sub_list, (2, 3)),
+    "RemList": _pure("RemList", lists.rem_list, (2,)),
+    "InsList": _session("InsList", lists.ins_list, (3,)),
+    "sort": _pure("sort", lists.sort_list, (1, 2)),
+    "sum": _pure("sum", lists.sum_list, (1,)),
+    "sub": _pure("sub", mv.sub_list, (1,)),
+    "prod": _pure("prod", lists.prod_list, (1,)),
+    "min": _pure("min", lists.minimum, (1,)),
+    "max": _pure("max", lists.maximum, (1,)),
+    "argmin": _pure("argmin", lists.argmin, (1,)),
+    "argmax": _pure("argmax", lists.argmax, (1,)),
+    "argtrue": _pure("argtrue", lists.argtrue, (1, 2)),
+    "Str": _pure("Str", lists.to_string, (1, 2)),
+    "String": _pure("String", lists.to_string, (1, 2)),
+    "Type": _pure("Type", lists.type_name, (1,)),
+    # matrices
+    "Matrix": _pure("Matrix", matrices.make_matrix, (1, 2)),
+    "IdMatrix": _pure("IdMatrix", matrices.id_matrix, (1,)),
+    "ReshapeMatrix": _pure("ReshapeMatrix", matrices.reshape_matrix, (3,)),
+    "ResizeMatrix": _pure("ResizeMatrix", matrices.resize_matrix, (3,)),
+    "AddRows": _pure("AddRows", matrices.add_rows, (2,)),
+    "AddCols": _pure("AddCols", matrices.add_cols, (2,)),
+    "GetRows": _pure("GetRows", matrices.get_rows, (3,)),
+    "det": _pure("det", matrices.det, (1,)),
+    "inv": _pure("inv", matrices.inverse, (1,)),
+    "SVD": _pure("SVD", matrices.svd, (1,)),
+    "Eigen": _pure("Eigen", matrices.eigen, (1,)),
+    "EigenValues": _pure("EigenValues", matrices.eigen_values, (1,)),
+    "DiagToRow": _pure("DiagToRow", matrices.diag_to_row, (1,)),
+    "Diag2Row": _pure("Diag2Row", matrices.diag_to_row, (1,)),
+    "RowToDiag": _pure("RowToDiag", matrices.row_to_diag, (1,)),
+    "Row2Diag": _pure("Row2Diag", matrices.row_to_diag, (1,)),
+    "MV2Matrix": _pure("MV2Matrix", matrices.mv_to_matrix, (1, 2)),
+    "Matrix2MV": _pure("Matrix2MV", matrices.matrix_to_mv, (1, 2)),
+    "GetMVProductMatrix": _pure("GetMVProductMatrix", matrices.mv_product_matrix, (2, 3)),
+    # drawing
+    "DrawPoint": _session("DrawPoint", draw.draw_point, (1, 3)),
+    "DrawLine": _session("DrawLine", draw.draw_line, (2, 6)),
+    "DrawArrow": _session("DrawArrow", draw.draw_arrow, (2, 6)),
+    "DrawPlane": _session("DrawPlane", draw.draw_plane, (3, 4, 9, 10)),
+    "DrawBox": _session("DrawBox", draw.draw_box, (4, 10)),
+    "DrawTriangle": _session("DrawTriangle", draw.draw_triangle, (3, 9)),
+    "DrawSphere": _session("DrawSphere", draw.draw_sphere, (2,)),
+    "DrawCircle": _session("DrawCircle", draw.draw_circle, (3,)),
+    "DrawCone": _session("DrawCone", draw.draw_cone, (3,)),
+    "DrawCylinder": _session("DrawCylinder", draw.draw_cylinder, (3, 4, 5)),
+    "DrawArc": _session("DrawArc", draw.draw_arc, (4, 5)),
+    "DrawDisk": _session("DrawDisk", draw.draw_disk, (4, 5)),
+    "DrawEllipse": _session("DrawEllipse", draw.draw_ellipse, (3,)),
+    "DrawPointList": _session("DrawPointList", draw.draw_point_list, (1, 2, 3, 4, 5)),
+    "DrawCircleSurface": _session("DrawCircleSurface", draw.draw_circle_surface, (1, 2, 3)),
+    "DrawText": _session("DrawText", draw.draw_text, (2, 4)),
+    "DrawLatex": _session("DrawLatex", draw.draw_latex, (2, 3, 4, 5)),
+    "SetLatexAlign": _session("SetLatexAlign", draw.set_latex_align, (2,)),
+    "SetLatexMagStep": _session("SetLatexMagStep", draw.set_latex_mag_step, (1,)),
+    "TranslateFrame": _session("TranslateFrame", draw.translate_frame, (1, 3)),
+    "RotateFrame": _session("RotateFrame", draw.rotate_frame, (1,)),
+    "PushFrame": _session("PushFrame", draw.push_frame, (0,)),
+    "PopFrame": _session("PopFrame", draw.pop_frame, (0,)),
+    "SetPointSize": _session("SetPointSize", draw.set_point_size, (1,)),
+    "SetLineWidth": _session("SetLineWidth", draw.set_line_width, (1,)),
+    "GetPointSize": _session("GetPointSize", draw.get_point_size, (0,)),
+    "GetLineWidth": _session("GetLineWidth", draw.get_line_width, (0,)),
+    "StartOverlay": _session("StartOverlay", draw.start_overlay, (0,)),
+    "EndOverlay": _session("EndOverlay", draw.end_overlay, (0,)),
+    **{name: _session(name, draw.recorded(name), arities) for name, arities in draw.SETTINGS.items()},
+    # images
+    "ReadImg": _session("ReadImg", images.read_img, (1,)),
+    "DrawImg": _session("DrawImg", images.draw_img, (2, 4)),
+    "SetImgPos": _session("SetImgPos", images.set_img_pos, (1, 3)),
+    "SetImgAlign": _session("SetImgAlign", images.set_img_align, (2,)),
+    "SetImgScale": _session("SetImgScale", images.set_img_scale, (1,)),
+    "GetImgCoords": _session("GetImgCoords", images.get_img_coords, (1,)),
 }
 
 #: functions the interpreter handles itself (they read or change its state)
 SPECIAL = ("DefVarsN3", "SetMode", "_P")
 
+#: CLUCalc 4.3's registry of built-in functions (CLUParse's AddFunc), 247 names
+CLUCALC_REGISTRY = frozenset("""
+AddCols AddFrameOrigin AddFrameRotor AddRows AffineVecP3 AnalyzeMV BladeIdxList Button CheckBox Choice Col2Sym
+Color CombIdxList CopyImg DefVarsC2 DefVarsE3 DefVarsN3 DefVarsP3 DegConic Diag2Row DiagToRow DilatorN3 DirVecN3
+DirVecP3 DrawArc DrawArrow DrawBox DrawCircle DrawCircleSurface DrawCone DrawCylinder DrawDisk DrawEllipse
+DrawEllipsoid DrawIcosahedron DrawImg DrawLatex DrawLine DrawLineSurface DrawPlane DrawPoint DrawPointGrid
+DrawPointList DrawPointSurface DrawQuantumFractal DrawSphere DrawText DrawTriangle EPCCVecN3 EPOp EPPrjVecN3ToE3
+EPVecC2 EPVecN3 EPinv EPmul EPsqrt Eigen EigenValues EnableAbsTexCoords EnableAnimate EnableFog
+EnableImgTransparency EnableLight EnableLightFixed EnableRenderLatex EnableSmoothLine EnableSmoothPoint
+EnableSmoothPolygon EndOverlay EndView FactorizeBlade FileChooser FindAllDegConics FindMainNRows GAOpTensor Gauss
+GetImgCoords GetLatexImg GetLineWidth GetMVProductMatrix GetMouseMode GetMouseSens GetMouseValue GetPointSize
+GetRows GetTime GradeList IdMatrix Image Img2Matrix Input InputText InsList InsertImg IsSmoothLine IsSmoothPoint
+IsSmoothPolygon Latex Len List MV2Mask MV2Matrix MV2Tensor Matrix Matrix2Img Matrix2MV Mouse Offset OpenSP
+PermIdxList Plot PopFrame PushFrame Ran ReadData ReadImg ReadMatrix ReadSP ReadText ReadVar ReadXML ReflectorC2
+RemList Repeat ResetLight ReshapeImg ReshapeMatrix ResizeImg ResizeMatrix RotateFrame RotateImg RotateView
+RotorC2 RotorE3 RotorN3 RotorP3 Row2Diag RowSpace RowToDiag SVD SaveScreen Scalar SetAmbientLight
+SetAnimateTimeStep SetArrowShape SetEvalPrec SetFogColor SetFogDensity SetFont SetFontScale SetFrameOrigin
+SetFrameRotor SetGaussPars SetImgAlign SetImgPos SetImgScale SetImgTransparentColor SetInfoText SetInfoWidth
+SetLatexAlign SetLatexMagStep SetLightAmbientCol SetLightAttenuation SetLightDiffuseCol SetLightPos
+SetLightSpecularCol SetLightSpotCutOff SetLightSpotDir SetLightSpotExp SetLineWidth SetMode SetMouseMode
+SetMouseSens SetMouseValue SetPlotMode SetPointSize SetRanSeed SetTextPrec SetTextSize SetTexture
+SetTextureRepeat SetViewAngle SetVisPrec SetVisWinSize ShowFile Size Slider SphereN3 StartOverlay StartView
+Stepper Str String SubList Sym2Col Tensor Tensor2MV TransList TranslateFrame TranslateView TranslatorN3 Type VecC2
+VecE3 VecN3 VecP3 WriteData WriteImg WriteSP WriteText WriteVar _AddScriptToList _ClearScriptList abs acos acp
+arg argmax argmin argtrue asin atan ceil cos cp det exp fact floor inv iprod log max min oprod pow prod proj rej
+round sign sin sort sqrt sub sum tan
+""".split())
+
+#: names the interpreter or its tools implement (cgalab.clu.interpreter, cgalab.clu.widgets)
+ELSEWHERE = frozenset(("SetMode", "Slider", "Stepper", "CheckBox", "Button", "Choice", "Input", "InputText",
+                       "Mouse", "GetMouseValue", "SetMouseMode", "GetMouseMode", "SetMouseSens", "GetMouseSens",
+                       "SetMouseValue"))
+
+#: why some of CLUCalc's functions are left out (the rest: not yet)
+REASONS = {name: "it reads or writes files, ports or the screen, which a script may not"
+           for name in ("ReadData", "ReadMatrix", "ReadText", "ReadVar", "ReadXML", "WriteData", "WriteImg",
+                        "WriteText", "WriteVar", "OpenSP", "ReadSP", "WriteSP", "FileChooser", "ShowFile",
+                        "SaveScreen", "_AddScriptToList", "_ClearScriptList")}
+
+
+def nearest(name: str, count: int = 3) -> list[str]:
+    """The implemented names nearest to ``name`` (difflib's ratio), best first."""
+    known = sorted(n for n, b in FUNCTIONS.items() if not getattr(b.function, "unsupported", False))
+    found = difflib.get_close_matches(name, known, n=count, cutoff=0.6)
+    if not found:
+        lower = {n.lower(): n for n in known}
+        found = [lower[n] for n in difflib.get_close_matches(name.lower(), list(lower), n=count, cutoff=0.8)]
+    return found
+
+
+def _suggest(name: str) -> str:
+    found = nearest(name)
+    return f" (did you mean {', '.join(found)}?)" if found else ""
+
+
+def unknown_function(name: str) -> str:
+    """The error for calling ``name`` that is no built-in: CLUCalc's functions that cgalab lacks say so."""
+    if name in CLUCALC_REGISTRY:
+        reason = REASONS.get(name)
+        if reason:
+            return f"CLUCalc's {name} is not supported: {reason}{_suggest(name)}"
+        return f"CLUCalc's {name} is not supported yet{_suggest(name)}"
+    return f"unknown function {name!r}{_suggest(name)}"
+
+
+def _unsupported(name: str) -> Builtin:
+    def refuse(*args: Any) -> Any:
+        raise OperandError(unknown_function(name))
+
+    refuse.unsupported = True  # type: ignore[attr-defined]
+    return Builtin(refuse, ANY)
+
+
+FUNCTIONS.update({name: _unsupported(name) for name in sorted(CLUCALC_REGISTRY - set(FUNCTIONS) - ELSEWHERE)})

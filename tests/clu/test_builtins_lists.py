@@ -1,0 +1,101 @@
+"""The list, string and number built-ins against Python's own (CLUCalc's semantics: indices from 1, RemList and
+InsList change the list, sort returns where each entry came from, argmax gives index lists)."""
+
+from __future__ import annotations
+
+import math
+import random
+
+import pytest
+
+from cgalab import clu, cga
+from cgalab.clu import ScriptError
+
+
+def values(source: str) -> dict:
+    return dict(clu.run(source).values)
+
+
+def test_size_len_list_and_type():
+    got = values('?a = Size([1, 2, 3]); ?b = Size("abcd"); ?c = Size(e1); ?d = Size(Matrix([[1, 2, 3], [4, 5, 6]]));'
+                 '?f = Len([1, [2, 3]]); ?g = Len(5); ?h = List(3); ?i = List(2, "x"); ?j = List(e1 + 2*e2);'
+                 '?k = Type(1); ?l = Type(1.5); ?m = Type(e1); ?n = Type("s"); ?o = Type([1]);')
+    assert (got["a"], got["b"], got["c"], got["d"]) == (3, 4, 32, [2, 3])
+    assert (got["f"], got["g"], got["h"], got["i"]) == (2, 1, [0, 0, 0], ["x", "x"])
+    assert got["j"] == [0, 1, 2] + [0] * 29
+    assert [got[k] for k in "klmno"] == ["counter", "scalar", "multivector", "string", "list"]
+
+
+def test_sub_rem_ins_list():
+    got = values("L = [10, 20, 30, 40]; ?a = SubList(L, [4, 1]); ?b = SubList(L, 2, 2);"
+                 "N = [[1, 2], [3, 4]]; ?c = SubList(N, [[2, 1], 1]);"
+                 "R = [1, 2, 3, 4, 5]; RemList(R, 2); ?r1 = R; RemList(R, [1, 4]); ?r2 = R;"
+                 "I = [1, 2]; InsList(I, 2, 2); ?i1 = I; InsList(I, 5, [7, 8]); ?i2 = I;")
+    assert got["a"] == [40, 10] and got["b"] == [20, 30] and got["c"] == [3, [1, 2]]
+    assert got["r1"] == [1, 3, 4, 5] and got["r2"] == [3, 4]
+    assert got["i1"] == [1, 0, 0, 2] and got["i2"] == [1, 0, 0, 2, 7, 8]
+
+
+def test_sort_sorts_in_place_and_returns_the_origins():
+    rng = random.Random(3)
+    numbers = [rng.uniform(-5, 5) for _ in range(12)]
+    text = ", ".join(repr(x) for x in numbers)
+    got = values(f"L = [{text}]; ?order = sort(L); ?L; M = [{text}]; sort(M, 0); ?M;")
+    assert got["L"] == sorted(numbers)
+    assert [numbers[int(i[0]) - 1] for i in got["order"]] == sorted(numbers)
+    assert got["M"] == sorted(numbers, reverse=True)
+
+
+def test_sum_prod_min_max_and_args():
+    got = values("?a = sum([1, 2, 3.5]); ?b = prod([2, 3, 4]); ?c = sum([[1, 2], [3, 4]]); ?d = min([3, -1, 2]);"
+                 "?f = max([3, -1, 2]); ?g = argmax([3, -1, 7, 2]); ?h = argmin([[4, 1], [0, 9]]);"
+                 "?i = argtrue([0, 1, 0, 2]); ?j = sum([e1, e2]); ?k = prod([e1, e2]); ?l = sub([10, 1, 2]);")
+    assert (got["a"], got["b"], got["c"], got["d"], got["f"]) == (6.5, 24, [3, 7], -1, 3)
+    assert got["g"] == [[3]] and got["h"] == [[1, 2], [2, 1]] and got["i"] == [[2], [4]]
+    assert got["j"] == cga.e1 + cga.e2 and got["k"] == cga.e1 * cga.e2 and got["l"] == 7
+
+
+def test_strings():
+    got = values('?a = Str(1.5); ?b = String([1, 2, 3], ", "); ?c = String("x") + "y"; ?d = Str(e1);')
+    assert (got["a"], got["b"], got["c"], got["d"]) == ("1.5", "1, 2, 3", "xy", "e1")
+
+
+@pytest.mark.parametrize("x", [-2.5, -0.4, 0.0, 0.5, 1.5, 2.7])
+def test_number_functions(x):
+    got = values(f"?f = floor({x}); ?c = ceil({x}); ?r = round({x}, 0); ?s = sign({x}); ?p = pow(2, {x});"
+                 f"?l = floor([{x}, 1.5]); ?m = round({x} + 0.123456, 3);")
+    assert got["f"] == math.floor(x) and got["c"] == math.ceil(x)
+    assert got["r"] == math.copysign(math.floor(abs(x) + 0.500001), x) + 0.0
+    assert got["s"] == (1 if x >= 0 else -1) and math.isclose(got["p"], 2**x)
+    assert got["l"] == [math.floor(x), 1] and math.isclose(got["m"], round(x + 0.123456, 3), abs_tol=1e-12)
+
+
+def test_fact_and_multivector_power():
+    got = values("?a = fact(5); ?b = fact(0); ?c = pow(e1 + e2, 2); ?d = log(1);")
+    assert (got["a"], got["b"], got["c"], got["d"]) == (120, 1, 2, 0)
+    with pytest.raises(ScriptError, match="0 .. 170"):
+        clu.run("fact(171);")
+
+
+def test_random_numbers_are_reproducible_per_seed():
+    first = values("SetRanSeed(7); ?a = [Ran(), Ran(), Ran()];")["a"]
+    again = values("SetRanSeed(7); ?a = [Ran(), Ran(), Ran()];")["a"]
+    other = values("SetRanSeed(8); ?a = [Ran(), Ran(), Ran()];")["a"]
+    fresh = values("?a = Ran();")["a"]
+    assert first == again != other and all(0 <= x < 1 for x in first)
+    assert fresh == values("?a = Ran();")["a"]  # every run starts from the same seed
+    rng = random.Random(7)
+    assert first == [rng.random() for _ in range(3)]
+
+
+@pytest.mark.parametrize("source, words", [
+    ("SubList([1, 2], [3]);", "1 .. 2"),
+    ("RemList([1, 2], 0);", "1 .. 2"),
+    ('sort(["a", 1]);', "number"),
+    ("min([]);", "empty"),
+    ("List(-1);", "List's length"),
+    ("SetRanSeed(-1);", "seed"),
+])
+def test_bad_arguments(source, words):
+    with pytest.raises(ScriptError, match=words):
+        clu.run(source)
