@@ -150,3 +150,12 @@ def test_alpha_colours_are_clamped_and_the_palette_is_clucalcs():
 def test_bad_drawing_arguments(source, words):
     with pytest.raises(ScriptError, match=words):
         clu.run(source)
+
+
+def test_box_colours_and_one_setting_per_light():
+    entries = scene("DrawBox(VecE3(0, 0, 0), VecE3(1, 0, 0), VecE3(0, 1, 0), 1, [Red, MBlue]);"
+                    "EnableLight(0, 0); EnableLight(1, 1); SetLightPos(1, VecE3(1, 2, 3)); EnableLight(1, 0);")
+    box, *settings = entries
+    assert box["colors"] == [[1, 0, 0, 1], [0, 0, 0.6, 1]]
+    assert [(s["setting"], s["arguments"]) for s in settings] == [
+        ("EnableLight", [0, 0]), ("SetLightPos", [1, {"e1": 1, "e2": 2, "e3": 3}]), ("EnableLight", [1, 0])]

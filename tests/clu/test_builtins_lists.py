@@ -99,3 +99,12 @@ def test_random_numbers_are_reproducible_per_seed():
 def test_bad_arguments(source, words):
     with pytest.raises(ScriptError, match=words):
         clu.run(source)
+
+
+def test_more_argument_forms():
+    got = values("L = [3, 1, 2]; ?o = sort(L, 1, 0); ?L; ?a = abs([-1, e1]); ?p = pow([2, 3], 2);"
+                 "?v = VecE3([[1, 2], [0]]); ?s = SphereN3(VecE3(1, 0, 0), 2);")
+    assert got["o"] == [[2], [3], [1]] and got["L"] == [3, 1, 2]  # execute 0: L stays
+    assert got["a"] == [1, 1] and got["p"] == [4, 9]
+    assert [v.algebra.name for v in got["v"]] == ["G3", "G3"]
+    assert (got["s"] - cga.sphere([1.0, 0.0, 0.0], 2.0)).coefficient_norm() < 1e-12

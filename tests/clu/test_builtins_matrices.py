@@ -113,3 +113,11 @@ def test_n3_projection_against_the_engine():
 def test_bad_matrix_arguments(source, words):
     with pytest.raises(ScriptError, match=words):
         clu.run(source)
+
+
+def test_right_product_matrices():
+    got = values("DefVarsE3(); A = e1 + e1^e2; X = e2 + I; ?P = GetMVProductMatrix(A, MVOP_GEO, 0); ?x = MV2Matrix(X);"
+                 "?Q = GetMVProductMatrix(A, MVOP_GP, 1);")
+    a, x = G3.e1 + (G3.e1 ^ G3.e2), G3.e2 + G3.I
+    assert (matrix_to_mv(binary("*", got["P"], got["x"])) - x * a).coefficient_norm() < 1e-12
+    assert (matrix_to_mv(binary("*", got["Q"], got["x"])) - a * x).coefficient_norm() < 1e-12

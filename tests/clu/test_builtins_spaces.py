@@ -101,7 +101,7 @@ def test_euclidean_cast_of_each_space():
     ("RotorE3(0, 0, 0, 1);", "non-zero axis"),
     ("VecE3(12);", "mouse object"),
     ("VecE3(\"a\");", "VecE3"),
-    ("VecP3([1]);", "coordinates"),
+    ("VecP3([1, 2, 3, 4, 5]);", "coordinates"),
     ("AffineVecP3(VecE3(1, 2, 3));", "P3 vectors"),
 ])
 def test_wrong_arguments_are_script_errors(source, words):

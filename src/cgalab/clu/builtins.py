@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from cgalab import cga
-from cgalab.algebra import MultiVector
+from cgalab.algebra import CGA as CGA_ALGEBRA, MultiVector
 from cgalab.algebra.exponential import exp as mv_exp
 from cgalab.algebra.numeric import is_symbolic
 from cgalab.clu import (
@@ -57,7 +57,7 @@ from cgalab.clu import (
 )
 from cgalab.clu.builtins_session import is_interpreter, session_of, with_session
 from cgalab.clu.builtins_spaces import SPACE_CONSTANTS
-from cgalab.clu.limits import HeldStr
+from cgalab.clu.limits import HeldList, HeldStr
 from cgalab.clu.scene import DrawMode
 from cgalab.clu.values import (
     Colour,
@@ -106,7 +106,7 @@ DRAW_MODES = {
 #: CLUCalc's numeric constants (CLUParse's DefineInt; the GA_ ids of its algebras, its font ids)
 NUMBERS = {
     "MVOP_GEO": 0.0, "MVOP_INNER": 1.0, "MVOP_OUTER": 2.0, "MVOP_ADD": 3.0, "MVOP_SUB": 4.0, "MVOP_DUAL": 5.0,
-    "MVOP_REVERSE": 6.0, "MVOP_INVOLUTE": 7.0, "GA_P3": 2.0, "GA_E3": 3.0, "GA_N3": 5.0, "GA_C2": 6.0,
+    "MVOP_REVERSE": 6.0, "MVOP_INVOLUTE": 7.0, "MVOP_GP": 0.0,  # (MVOP_GP: an older CLUCalc's name, in its scripts) "GA_P3": 2.0, "GA_E3": 3.0, "GA_N3": 5.0, "GA_C2": 6.0,
     "POINTS": 1.0, "CONNECTED": 2.0,
     **{name: float(k) for k, name in enumerate(
         ("FONT_FixedSys_Std_9", "FONT_FixedSys_Bold_9", "FONT_Times_Std_12", "FONT_Sylfaen_Bold_24",
@@ -152,15 +152,14 @@ def _numbers(args: tuple[Any, ...], name: str) -> list[float]:
     return [scalar(a, f"{name}'s argument") for a in args]
 
 
-def _vec(*args: Any) -> MultiVector:
-    values = _numbers(args, "VecN3")
-    return cga.point(np.array(values, dtype=object if any(is_symbolic(v) for v in values) else float))
-
-
 def _sphere(*args: Any) -> MultiVector:
-    """S = P - r^2/2 einf (eq. 2.24), P the centre: a conformal point, or three coordinates."""
+    """S = P - r^2/2 einf (eq. 2.24), P the centre: a conformal point (an E3 or P3 point is cast to one), or three
+    coordinates."""
     if len(args) == 2:
-        center = multivector(args[0], "SphereN3's centre")
+        center = args[0]
+        if isinstance(center, MultiVector) and center.algebra is not CGA_ALGEBRA:
+            center = cga.point(spaces.euclidean(center, "SphereN3's centre"))
+        center = multivector(center, "SphereN3's centre")
         if not center.grades <= {1}:
             raise OperandError(f"SphereN3's centre must be a point, got {describe(center)}")
         center = center if is_symbolic(center.values) else center / center["e0"]
@@ -207,6 +206,9 @@ def _blade(x: MultiVector, grade: int, what: str) -> MultiVector:
 
 
 def _abs(a: Any) -> Any:
+    """abs of a number, the norm of a multivector, element-wise of a list (CLUCalc's)."""
+    if isinstance(a, list):
+        return HeldList([_abs(v) for v in a])
     if isinstance(a, float) or is_symbolic(a):
         return abs(a)
     return simplify(abs(multivector(a, "abs")))
@@ -351,7 +353,7 @@ FUNCTIONS: dict[str, Builtin] = {
     "SubList": _pure("SubList", lists.sub_list, (2, 3)),
     "RemList": _pure("RemList", lists.rem_list, (2,)),
     "InsList": _session("InsList", lists.ins_list, (3,)),
-    "sort": _pure("sort", lists.sort_list, (1, 2)),
+    "sort": _pure("sort", lists.sort_list, (1, 2, 3)),
     "sum": _pure("sum", lists.sum_list, (1,)),
     "sub": _pure("sub", mv.sub_list, (1,)),
     "prod": _pure("prod", lists.prod_list, (1,)),
@@ -382,13 +384,13 @@ FUNCTIONS: dict[str, Builtin] = {
     "Row2Diag": _pure("Row2Diag", matrices.row_to_diag, (1,)),
     "MV2Matrix": _pure("MV2Matrix", matrices.mv_to_matrix, (1, 2)),
     "Matrix2MV": _pure("Matrix2MV", matrices.matrix_to_mv, (1, 2)),
-    "GetMVProductMatrix": _pure("GetMVProductMatrix", matrices.mv_product_matrix, (2, 3)),
+    "GetMVProductMatrix": _pure("GetMVProductMatrix", matrices.mv_product_matrix, (2, 3, 4)),
     # drawing
     "DrawPoint": _session("DrawPoint", draw.draw_point, (1, 3)),
     "DrawLine": _session("DrawLine", draw.draw_line, (2, 6)),
     "DrawArrow": _session("DrawArrow", draw.draw_arrow, (2, 6)),
     "DrawPlane": _session("DrawPlane", draw.draw_plane, (3, 4, 9, 10)),
-    "DrawBox": _session("DrawBox", draw.draw_box, (4, 10)),
+    "DrawBox": _session("DrawBox", draw.draw_box, (4, 5, 10)),
     "DrawTriangle": _session("DrawTriangle", draw.draw_triangle, (3, 9)),
     "DrawSphere": _session("DrawSphere", draw.draw_sphere, (2,)),
     "DrawCircle": _session("DrawCircle", draw.draw_circle, (3,)),

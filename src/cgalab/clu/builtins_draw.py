@@ -106,7 +106,13 @@ def draw_plane(session: Session, *args: Any) -> None:
 
 def draw_box(session: Session, *args: Any) -> None:
     """DrawBox(P, A, B, w), DrawBox(P, A, B, C) or ten numbers (P, A, B, w): a box about P with edges A, B and
-    w along A x B (or C)."""
+    w along A x B (or C); DrawBox(P, A, B, w, colours): a list of colours for its faces (``colors``)."""
+    colours = None
+    if len(args) == 5:
+        colours = args[4]
+        if not isinstance(colours, list) or not all(hasattr(c, "rgba") for c in colours):
+            raise OperandError(f"DrawBox's fifth argument is a list of colours, got {describe(colours)}")
+        args = args[:4]
     if len(args) == 10:
         p, a, b = _points(args[:9], 3, "DrawBox")
         third: Any = args[9]
@@ -119,7 +125,11 @@ def draw_box(session: Session, *args: Any) -> None:
         c = _normal(a, b, "DrawBox") * _positive(third, "DrawBox's width")
     else:
         c = euclidean(third, "DrawBox")
-    session.shape("box", "DrawBox", center=p, axes=[a, b, c])
+    if colours is None:
+        session.shape("box", "DrawBox", center=p, axes=[a, b, c])
+    else:
+        session.shape("box", "DrawBox", center=p, axes=[a, b, c],
+                      colors=[[min(max(float(v), 0.0), 1.0) for v in c.rgba()] for c in colours])
 
 
 def draw_triangle(session: Session, *args: Any) -> None:
@@ -360,20 +370,17 @@ def recorded_flag(name: str) -> Any:
     return record
 
 
-#: the settings recorded for the viewer (see the module), with the numbers of arguments CLUCalc takes
-SETTINGS: dict[str, tuple[int, ...]] = {
-    "SetFrameOrigin": (3,), "SetFrameRotor": (1,), "AddFrameOrigin": (3,), "AddFrameRotor": (1,),
-    "TranslateView": (1, 3), "RotateView": (1,), "SetViewAngle": (1,), "StartView": (0, 1, 4), "EndView": (0,),
-    "SetAmbientLight": (1, 3, 4), "EnableLight": (2,), "EnableLightFixed": (2,), "SetLightPos": (4, 5),
-    "SetLightAmbientCol": (2, 4, 5), "SetLightDiffuseCol": (2, 4, 5), "SetLightSpecularCol": (2, 4, 5),
-    "SetLightAttenuation": (4,), "SetLightSpotDir": (4,), "SetLightSpotExp": (2,), "SetLightSpotCutOff": (2,),
-    "ResetLight": (0, 1), "SetTexture": (0, 1), "SetTextureRepeat": (1,), "EnableAbsTexCoords": (1,),
-    "EnableSmoothLine": (1,), "EnableSmoothPoint": (1,), "EnableSmoothPolygon": (1,), "EnableFog": (1,),
-    "SetFogColor": (1, 3, 4), "SetFogDensity": (1,), "SetArrowShape": (2,), "EnableRenderLatex": (1,),
-    "SetTextSize": (1,), "SetTextPrec": (1,), "SetEvalPrec": (1,), "SetVisPrec": (1,), "SetVisWinSize": (2,),
-    "SetInfoText": (1,), "SetInfoWidth": (1,), "SetAnimateTimeStep": (1,), "EnableAnimate": (1,),
-    "SetPlotMode": (1,), "SetImgTransparentColor": (1, 3, 4), "EnableImgTransparency": (1,),
-}
+#: the settings recorded for the viewer (see the module); any number of arguments (their forms vary in CLUCalc)
+SETTINGS: dict[str, range] = {name: range(0, 17) for name in (
+    "SetFrameOrigin", "SetFrameRotor", "AddFrameOrigin", "AddFrameRotor", "TranslateView", "RotateView",
+    "SetViewAngle", "StartView", "EndView", "SetAmbientLight", "EnableLight", "EnableLightFixed", "SetLightPos",
+    "SetLightAmbientCol", "SetLightDiffuseCol", "SetLightSpecularCol", "SetLightAttenuation", "SetLightSpotDir",
+    "SetLightSpotExp", "SetLightSpotCutOff", "ResetLight", "SetTexture", "SetTextureRepeat", "EnableAbsTexCoords",
+    "EnableSmoothLine", "EnableSmoothPoint", "EnableSmoothPolygon", "EnableFog", "SetFogColor", "SetFogDensity",
+    "SetArrowShape", "EnableRenderLatex", "SetTextSize", "SetTextPrec", "SetEvalPrec", "SetVisPrec", "SetVisWinSize",
+    "SetInfoText", "SetInfoWidth", "SetAnimateTimeStep", "EnableAnimate", "SetPlotMode", "SetImgTransparentColor",
+    "EnableImgTransparency",
+)}
 
 
 def draw_circle_surface(session: Session, circles: Any, *rest: Any) -> None:

@@ -146,16 +146,20 @@ def _key(value: Any, what: str) -> float:
     return float(result)
 
 
-def sort_list(items: Any, ascending: Any = 1.0) -> Any:
-    """sort(L[, ascending]): sorts L itself (numbers, or strings), returns [[i1], [i2], ...], where each came from."""
+def sort_list(items: Any, ascending: Any = 1.0, execute: Any = 1.0) -> Any:
+    """sort(L[, ascending[, execute]]): sorts L itself (numbers, or strings; not where execute is 0), returns
+    [[i1], [i2], ...], where each entry of the sorted list came from. (CLUCalc's sort by a macro is not here.)"""
     items = _list(items, "sort")
+    if not is_number(ascending):
+        raise OperandError("sort(L, order): the order is a number (sorting by a macro is not supported yet)")
     up = number(ascending, "sort's order") > 0
     if all(isinstance(v, str) for v in items):
         keys: list[Any] = list(items)
     else:
         keys = [_key(v, f"sort's entry {k}") for k, v in enumerate(items, 1)]
     order = sorted(range(len(items)), key=lambda k: keys[k], reverse=not up)
-    items[:] = [items[k] for k in order]
+    if number(execute, "sort's execute") != 0:
+        items[:] = [items[k] for k in order]
     return _new_list([_new_list([float(k + 1)]) for k in order])
 
 
@@ -322,7 +326,9 @@ def sign(value: Any) -> float:
 
 
 def power(base: Any, exponent: Any) -> Any:
-    """pow(x, y) = x ^^ y (of numbers), or the integer power of a multivector."""
+    """pow(x, y) = x ^^ y (of numbers; element-wise of a list), or the integer power of a multivector."""
+    if isinstance(base, list):
+        return _new_list([power(b, exponent) for b in base])
     if isinstance(base, MultiVector):
         n = integer(exponent, "pow's exponent of a multivector", 0, 1000)
         result: Any = base.algebra.scalar(1.0)

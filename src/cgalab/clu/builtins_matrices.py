@@ -300,18 +300,21 @@ def matrix_to_mv(m: Any, mask: Any = None) -> Any:
     return columns[0] if len(columns) == 1 else HeldList(columns)
 
 
-def mv_product_matrix(a: Any, op: Any, mask: Any = None, *rest: Any) -> Matrix:
-    """GetMVProductMatrix(A, op[, mask]): P with MV2Matrix(A op X) = P MV2Matrix(X) (rows of a list stacked)."""
+def mv_product_matrix(a: Any, op: Any, mask: Any = None, side: Any = 1.0) -> Matrix:
+    """GetMVProductMatrix(A, op[, mask[, left]]): P with MV2Matrix(A op X) = P MV2Matrix(X) (left 0: of X op A;
+    the rows of a list of A stacked)."""
     items = _multivectors(a, "GetMVProductMatrix")
     algebra = items[0].algebra
     which = integer(op, "GetMVProductMatrix's operation", 0, 7)
     products = {0: lambda x, y: x * y, 1: lambda x, y: x.hestenes_inner(y), 2: lambda x, y: x ^ y}
     if which not in products:
         raise OperandError("GetMVProductMatrix takes MVOP_GEO, MVOP_INNER or MVOP_OUTER")
-    if isinstance(mask, (float, int)) and not rest:  # (A, op, left/right) forms are not supported
-        raise OperandError("GetMVProductMatrix(A, op, mask): the mask must be a list")
+    if is_number(mask):  # (A, op, left)
+        mask, side = None, mask
     keep = _mask(mask, algebra, "GetMVProductMatrix")
     product = products[which]
+    if number(side, "GetMVProductMatrix's side") == 0:
+        product = (lambda f: lambda x, y: f(y, x))(product)
     columns = []
     for k in keep:
         blade = algebra.blade(algebra.blade_names[k]) if k else algebra.scalar(1.0)

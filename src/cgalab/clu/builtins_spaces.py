@@ -118,10 +118,10 @@ def _vector_from(args: tuple[Any, ...], name: str, make: Any, convert: Any, leng
     if len(args) == 1:
         (x,) = args
         if _is_list(x):
-            if x and all(is_number(v) for v in x):
-                if len(x) not in lengths:
+            if x and all(is_number(v) for v in x):  # the list's numbers as the arguments (one: a mouse object)
+                if len(x) != 1 and len(x) not in lengths:
                     raise OperandError(f"{name} takes {' or '.join(map(str, lengths))} coordinates, got {len(x)}")
-                return make(_coordinates(tuple(x), name))
+                return _vector_from(tuple(x), name, make, convert, lengths, mouse)
             return [_vector_from((item,), name, make, convert, lengths, mouse) for item in x]
         if is_number(x):
             k = scalar(x, name)

@@ -31,7 +31,7 @@ The drawing built-ins (:mod:`cgalab.clu.builtins_draw`) add shapes of further ki
 ``text``, ``latex``, ``align``, ``scale``), ``image`` (``position``, ``width``, ``height``, ``align``, ``scale``,
 ``data``: a PNG data URL), ``circle_surface`` (``centers``, ``normals``, ``radii``: the surface through those
 circles, DrawCircleSurface) and ``setting`` entries (``setting``, ``arguments``): a rendering setting the script made
-(lights, textures, the view), the last call of each, at the end of the scene, for the viewer to apply or ignore.
+(lights, textures, the view), the last call of each (of each light), at the end of the scene, for the viewer to apply or ignore.
 
 The draws list of a run is a log in the script's order: besides the values drawn it holds :class:`Shape` (what a
 drawing built-in drew), :class:`State` (a change of the drawing frame, point size, line width or draw mode, from
@@ -175,8 +175,11 @@ def drawables(draws: list[Draw], budget: Budget | None = None) -> list[dict[str,
             state = {**state, value.key: value.setting}
             continue
         if isinstance(value, Setting):
-            settings.pop(value.name, None)
-            settings[value.name] = (draw, value)
+            key = value.name
+            if value.name.startswith(("SetLight", "EnableLight")) and value.arguments:
+                key = f"{value.name}({value.arguments[0]})"  # one per light
+            settings.pop(key, None)
+            settings[key] = (draw, value)
             continue
         states[k] = state
         pace(draw.line, 1)
