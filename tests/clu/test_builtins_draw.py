@@ -159,3 +159,15 @@ def test_box_colours_and_one_setting_per_light():
     assert box["colors"] == [[1, 0, 0, 1], [0, 0, 0.6, 1]]
     assert [(s["setting"], s["arguments"]) for s in settings] == [
         ("EnableLight", [0, 0]), ("SetLightPos", [1, {"e1": 1, "e2": 2, "e3": 3}]), ("EnableLight", [1, 0])]
+
+
+def test_offset_draws_a_line_as_a_segment_and_a_plane_as_a_square():
+    entries = scene(":OPNS; Offset(VecN3(0, 0, 0)^VecN3(1, 0, 0)^einf, VecE3(0, 1, 0), 2); :IPNS;"
+                    "Offset(e3 + 2*einf, VecE3(0, 0, 2), 4); DefVarsP3(); Offset(VecP3(0, 0, 0)^VecP3(0, 0, 1), VecE3(1, 1, 1));")
+    line, plane, p3 = entries
+    assert line["kind"] == "segment" and np.allclose(line["start"], [0, 1, 0])
+    assert np.allclose(np.abs(np.subtract(line["end"], line["start"])), [2, 0, 0])
+    square = np.array(plane["vertices"])
+    assert plane["kind"] == "polygon" and np.allclose(square[:, 2], 2)
+    assert np.allclose(np.linalg.norm(square - [0, 0, 2], axis=1), 2 * np.sqrt(2))
+    assert np.allclose(p3["end"], [1, 1, 2])

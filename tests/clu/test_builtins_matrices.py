@@ -121,3 +121,14 @@ def test_right_product_matrices():
     a, x = G3.e1 + (G3.e1 ^ G3.e2), G3.e2 + G3.I
     assert (matrix_to_mv(binary("*", got["P"], got["x"])) - x * a).coefficient_norm() < 1e-12
     assert (matrix_to_mv(binary("*", got["Q"], got["x"])) - a * x).coefficient_norm() < 1e-12
+
+
+def test_matrix_unary_operators_and_element_wise_comparisons():
+    from cgalab.clu.builtins_matrices import unary
+
+    a = Matrix(A)
+    np.testing.assert_array_equal(unary("~", a).array, np.array(A).T)
+    np.testing.assert_array_equal(unary("-", a).array, -np.array(A))
+    np.testing.assert_allclose(unary("!", a).array, np.linalg.inv(A))
+    np.testing.assert_array_equal(binary(">", a, 0.6).array, (np.array(A) > 0.6).astype(float))
+    np.testing.assert_array_equal(binary("<=", 1.0, a).array, (1.0 <= np.array(A)).astype(float))

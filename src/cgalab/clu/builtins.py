@@ -400,6 +400,7 @@ FUNCTIONS: dict[str, Builtin] = {
     "DrawDisk": _session("DrawDisk", draw.draw_disk, (4, 5)),
     "DrawEllipse": _session("DrawEllipse", draw.draw_ellipse, (3,)),
     "DrawPointList": _session("DrawPointList", draw.draw_point_list, (1, 2, 3, 4, 5)),
+    "Offset": _session("Offset", draw.offset, (2, 3)),
     "DrawCircleSurface": _session("DrawCircleSurface", draw.draw_circle_surface, (1, 2, 3)),
     "DrawText": _session("DrawText", draw.draw_text, (2, 4)),
     "DrawLatex": _session("DrawLatex", draw.draw_latex, (2, 3, 4, 5)),

@@ -13,7 +13,8 @@ frame and gives no value.
   r, apex P + D); ``DrawCylinder(P, D, r)`` (from P to P + D); ``DrawArc(P, A, B, r[, short])`` (the arc of
   radius r about P from the direction of A - P to that of B - P, the short way unless short is 0);
   ``DrawDisk(P, A, B, r[, short])`` (that sector, filled); ``DrawEllipse(C, A, B)`` (C + cos t A + sin t B);
-  ``DrawPointList(L)`` (a list of points); ``DrawCircleSurface(L)`` (the surface through a list of N3 circles).
+  ``DrawPointList(L)`` (a list of points); ``DrawCircleSurface(L)`` (the surface through a list of N3 circles);
+  ``Offset(X, P[, s])`` (the line X as a segment of length s from P, the plane X as a square about P).
 - ``DrawText(P, text)``, ``DrawLatex(P, latex[, name])`` (a ``text`` entry marked ``latex``: the page renders it;
   ``SetLatexAlign(h, v)`` and ``SetLatexMagStep(s)`` set its alignment and size), and the forms with x, y, z.
 - Frames (OpenGL's matrix stack): ``TranslateFrame(x, y, z)`` / ``TranslateFrame(V)`` and ``RotateFrame(R)`` (an
@@ -411,3 +412,41 @@ def draw_circle_surface(session: Session, circles: Any, *rest: Any) -> None:
         normals.append(np.asarray(found.normal, dtype=float))
         radii.append(float(found.radius))
     session.shape("circle_surface", "DrawCircleSurface", centers=centers, normals=normals, radii=radii)
+
+
+def offset(session: Session, x: Any, place: Any, size: Any = None) -> None:
+    """Offset(X, P[, s]): draws the line X as the segment from P along X's direction, s long (CLUCalc's default:
+    the line's own length, here 1), or the plane X as a square of side s (1) about P in X's plane; X of N3 (read
+    as the representation in effect) or P3."""
+    from cgalab import cga
+    from cgalab.algebra import CGA, P3
+    from cgalab.clu.scene import _p3
+
+    if not isinstance(x, MultiVector) or x.batch_shape != () or x.algebra not in (CGA, P3):
+        raise OperandError(f"Offset needs a line or plane of N3 or P3, got {describe(x)}")
+    p = euclidean(place, "Offset")
+    length = 1.0 if size is None else _positive(size, "Offset's length")
+    if x.algebra is CGA:
+        reading = "standard" if getattr(session.interpreter, "representation", "IPNS") == "IPNS" else "direct"
+        found = cga.classify(x, reading)
+        kind, direction, normal = str(found.kind), found.direction, found.normal
+    else:
+        entries = _p3(x)
+        kind = entries[0][0] if entries else "none"
+        direction = entries[0][1].get("direction") if entries else None
+        normal = entries[0][1].get("normal") if entries else None
+    if kind == "line":
+        d = np.asarray(direction, dtype=float)
+        session.shape("segment", "Offset", start=p, end=p + length * d / np.linalg.norm(d))
+    elif kind == "plane":
+        u, v = _basis(np.asarray(normal, dtype=float))
+        corners = [p + length / 2 * (su * u + sv * v) for su, sv in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+        session.shape("polygon", "Offset", vertices=corners, normal=np.asarray(normal, dtype=float))
+    else:
+        raise OperandError(f"Offset draws lines and planes, got a {kind}")
+
+
+def _basis(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    from cgalab.clu.scene import _plane_basis
+
+    return _plane_basis(normal / np.linalg.norm(normal))

@@ -329,6 +329,8 @@ def power(base: Any, exponent: Any) -> Any:
     """pow(x, y) = x ^^ y (of numbers; element-wise of a list), or the integer power of a multivector."""
     if isinstance(base, list):
         return _new_list([power(b, exponent) for b in base])
+    if isinstance(exponent, list):
+        return _new_list([power(base, e) for e in exponent])
     if isinstance(base, MultiVector):
         n = integer(exponent, "pow's exponent of a multivector", 0, 1000)
         result: Any = base.algebra.scalar(1.0)

@@ -15,8 +15,9 @@
   ``MVOP_GEO``, ``MVOP_INNER``, ``MVOP_OUTER`` (A a list: the rows of each stacked). The blades are in cgalab's
   order (``algebra.blade_names``), not CLUCalc's; a mask is a list over the blades, 0 to leave one out.
 
-A matrix prints as its rows; ``M(i, j)`` is an entry and ``M + N``, ``M * N``, ``M * s``, ``M + s`` the matrix
-operations through :func:`binary` (the interpreter's operators route matrices here).
+A matrix prints as its rows; ``M(i, j)`` is an entry (:func:`index`) and ``M + N``, ``M * N``, ``M * s``,
+``M + s``, ``M > s`` (element-wise, 1 and 0) the matrix operations of :func:`binary`, ``-M``, ``~M`` (the
+transpose), ``!M`` those of :func:`unary` (the interpreter's operators route matrices here).
 """
 
 from __future__ import annotations
@@ -350,7 +351,27 @@ def binary(op: str, a: Any, b: Any) -> Any:
     if op in ("==", "!=") and x is not None and y is not None:
         same = x.shape == y.shape and bool(np.all(x == y))
         return float(same if op == "==" else not same)
+    if op in _COMPARE:  # with a number: element-wise, a matrix of 1 and 0 (CLUCalc's)
+        if x is not None and y is not None and x.shape != y.shape:
+            raise OperandError(f"{op} of matrices of different shapes")
+        return Matrix(_COMPARE[op](left, right).astype(float))
     raise OperandError(f"the operator {op} is not defined on {describe(a)} and {describe(b)}")
+
+
+_COMPARE = {"<": np.less, ">": np.greater, "<=": np.less_equal, ">=": np.greater_equal, "==": np.equal,
+            "!=": np.not_equal}
+
+
+def unary(op: str, m: Any) -> Any:
+    """``op M`` of a matrix: ``-`` negates, ``~`` transposes (CLUCalc's), ``!`` inverts."""
+    m = _matrix(m, f"the operator {op}")
+    if op == "-":
+        return Matrix(-m.array)
+    if op == "~":
+        return Matrix(m.array.T.copy())
+    if op == "!":
+        return inverse(m)
+    raise OperandError(f"the operator {op} is not defined on a matrix")
 
 
 def index(m: Any, row: Any, col: Any = None) -> Any:
