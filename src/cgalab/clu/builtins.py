@@ -106,7 +106,8 @@ DRAW_MODES = {
 #: CLUCalc's numeric constants (CLUParse's DefineInt; the GA_ ids of its algebras, its font ids)
 NUMBERS = {
     "MVOP_GEO": 0.0, "MVOP_INNER": 1.0, "MVOP_OUTER": 2.0, "MVOP_ADD": 3.0, "MVOP_SUB": 4.0, "MVOP_DUAL": 5.0,
-    "MVOP_REVERSE": 6.0, "MVOP_INVOLUTE": 7.0, "MVOP_GP": 0.0,  # (MVOP_GP: an older CLUCalc's name, in its scripts) "GA_P3": 2.0, "GA_E3": 3.0, "GA_N3": 5.0, "GA_C2": 6.0,
+    "MVOP_REVERSE": 6.0, "MVOP_INVOLUTE": 7.0, "MVOP_GP": 0.0,  # MVOP_GP: an older CLUCalc's name, in its scripts
+    "GA_P3": 2.0, "GA_E3": 3.0, "GA_N3": 5.0, "GA_C2": 6.0,
     "POINTS": 1.0, "CONNECTED": 2.0,
     **{name: float(k) for k, name in enumerate(
         ("FONT_FixedSys_Std_9", "FONT_FixedSys_Bold_9", "FONT_Times_Std_12", "FONT_Sylfaen_Bold_24",
@@ -141,6 +142,8 @@ class Builtin:
         if isinstance(arities, range):
             if arities.stop > 100:
                 return f"{arities.start} or more arguments"
+            if len(arities) > 3:
+                return f"{arities.start} to {arities.stop - 1} arguments"
             arities = tuple(arities)
         if len(arities) == 1:
             n = arities[0]
@@ -470,13 +473,14 @@ REASONS = {name: "it reads or writes files, ports or the screen, which a script 
 
 
 def nearest(name: str, count: int = 3) -> list[str]:
-    """The implemented names nearest to ``name`` (difflib's ratio), best first."""
+    """The implemented names nearest to ``name`` (difflib's ratio; those that differ in case only first)."""
     known = sorted(n for n, b in FUNCTIONS.items() if not getattr(b.function, "unsupported", False))
-    found = difflib.get_close_matches(name, known, n=count, cutoff=0.6)
-    if not found:
-        lower = {n.lower(): n for n in known}
-        found = [lower[n] for n in difflib.get_close_matches(name.lower(), list(lower), n=count, cutoff=0.8)]
-    return found
+    lower = {n.lower(): n for n in known}
+    found = [lower[n] for n in difflib.get_close_matches(name.lower(), list(lower), n=count, cutoff=0.8)]
+    for n in difflib.get_close_matches(name, known, n=count, cutoff=0.6):
+        if n not in found:
+            found.append(n)
+    return found[:count]
 
 
 def _suggest(name: str) -> str:
