@@ -123,16 +123,21 @@ def _kernel_of(file: str, function: str | None):
                          "--function" if kernels else f"{file} defines no function made with cgalab.compile")
 
 
-def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool) -> int:
-    """``cgalab run FILE``: run a CLUScript; print its ``?`` values and its scene (or both as JSON)."""
+def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool, dialect: str = "auto",
+                exec_mode: int = 1, dtime: float = 0.0, tools: dict[str, str] | None = None,
+                tool_name: str = "") -> int:
+    """``cgalab run FILE``: run a CLUScript; print its ``?`` values and its scene (or both as JSON). The run is
+    the event ``exec_mode`` (CLUCalc's ExecMode, EM_NEW by default) at ``time``, with the ``tools`` (sliders,
+    check boxes ... by name) set to the values given, the others at their initial values."""
     import json
     import sys
 
     from cgalab import clu
 
     source = read_script(file)
+    event = clu.Event(exec_mode, time, dtime, tool_name, tuple((tools or {}).items()))
     try:
-        result = clu.run(source, inputs=inputs, time=time)
+        result = clu.run(source, inputs=inputs, time=time, dialect=dialect, event=event)
     except clu.ScriptError as error:
         print(f"{file}: {error}", file=sys.stderr)
         return 1
@@ -144,7 +149,10 @@ def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool) -
     for entry in result.scene:
         where = entry.get("center") or entry.get("support") or ""
         print(f"draw {entry['kind']:<10} {entry['name']:<12} line {entry['line']:<4} "
-              f"{'' if entry['real'] else '(imaginary) '}{where}")
+              f"{'' if entry.get('real', True) else '(imaginary) '}{where}")
+    for widget in result.widgets:
+        value = "" if widget.value is None else clu.values.as_text(widget.value)
+        print(f"tool {widget.kind:<10} {widget.name!r} = {value}")
     return 0
 
 
@@ -182,6 +190,24 @@ def _setting(text: str) -> tuple[str, str]:
     return name.strip(), value
 
 
+def _tool_setting(text: str) -> tuple[str, str]:
+    """``--tool NAME=VALUE`` of ``cgalab run``: a tool's name (any text without '=') and its value."""
+    name, equals, value = text.rpartition("=")
+    if not equals or not name.strip():
+        raise argparse.ArgumentTypeError(f"takes NAME=VALUE, got {text!r}")
+    return name.strip(), value
+
+
+def _exec_mode(text: str) -> int:
+    """``--exec-mode FLAGS`` of ``cgalab run``: CLUCalc's ExecMode flags by name or number."""
+    from cgalab.clu.events import exec_mode
+
+    try:
+        return exec_mode(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
 def _number_setting(text: str) -> tuple[str, float]:
     """``--set NAME=NUMBER`` of ``cgalab view``: the starting value of a slider."""
     name, value = _setting(text)
@@ -207,7 +233,16 @@ def _parser() -> argparse.ArgumentParser:
                         help="a free variable of the script: a number or an expression such as "
                              "'VecN3(1,0,0)' (repeatable)")
     runner.add_argument("--time", type=float, default=0.0, help="the value of Time, for animated scripts")
-    runner.add_argument("--json", action="store_true", help='print {"prints": [...], "scene": [...]} as JSON')
+    runner.add_argument("--json", action="store_true", help='print {"prints": [...], "scene": [...], "widgets": '
+                        '[...]} as JSON')
+    runner.add_argument("--dialect", choices=("auto", "clucalc", "gaalop"), default="auto",
+                        help="CLUCalc 4.3's meanings or GAALOP's (auto: GAALOP's where a line starts with #pragma)")
+    runner.add_argument("--exec-mode", type=_exec_mode, default=1, metavar="FLAGS",
+                        help="CLUCalc's ExecMode for this run, e.g. EM_CHANGE|EM_TOOL (default EM_NEW)")
+    runner.add_argument("--dtime", type=float, default=0.0, help="the value of dTime (seconds since the last frame)")
+    runner.add_argument("--tool", action="append", default=[], metavar="NAME=VALUE", type=_tool_setting,
+                        help="the value of a tool (Slider, CheckBox, Input ...) by its name (repeatable)")
+    runner.add_argument("--tool-name", default="", help="the value of ToolName (the tool that changed)")
     viewer = commands.add_parser("view", help="the editor, 3D view and output pane in the browser")
     viewer.add_argument("file", nargs="?", help="a CLUScript to open (default: a small example)")
     viewer.add_argument("--port", type=int, default=0, help="the port on 127.0.0.1 (default: a free one)")
@@ -245,7 +280,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             demo()
             return 0
         if args.command == "run":
-            return run_command(args.file, dict(args.set), args.time, args.json)
+            return run_command(args.file, dict(args.set), args.time, args.json, args.dialect, args.exec_mode,
+                               args.dtime, dict(args.tool), args.tool_name)
         if args.command == "compile":
             return compile_command(args.file, args.target, args.output, args.function)
         return view_command(args.file, args.port, not args.no_browser, dict(args.set), args.robot, args.base,

@@ -230,6 +230,9 @@ class Interpreter:
 
     def _define(self, node: s.MacroDefinition) -> None:
         macro = values.Macro(node.name, node.body, _highest_argument(node.body) if self.gaalop else -1)
+        if self.frames:  # a macro defined in a macro is the macro's (CLUCalc): ::Name() calls the script's
+            self.frames[-1].variables[node.name] = macro
+            return
         self.macros[node.name] = macro
         if self.gaalop:
             self.overloads.setdefault(node.name, {})[macro.arity] = macro
@@ -415,8 +418,11 @@ class Interpreter:
             return values.append(left, right)
         self.budget.reserve(flat_size(left) + flat_size(right) + 8, node.line, node.column)
         result = values.append(left, right)
-        if isinstance(node.left, (s.Name, s.Call, s.Index)):
-            self._assign(node.left, result)
+        place = node.left
+        while isinstance(place, s.Binary) and place.op == "<<":  # s << a << b: the string of s grows
+            place = place.left
+        if isinstance(place, (s.Name, s.Call, s.Index)):
+            self._assign(place, result)
         return self._built(result, node)
 
     def _operand(self, node: Any) -> Any:

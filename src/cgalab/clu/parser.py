@@ -113,6 +113,11 @@ class Parser:
             return  # GAALOP: the end of a line (or of the script) ends a statement
         self._expect(";", " at the end of the statement")
 
+    def _new_line(self) -> bool:
+        """GAALOP: whether this token starts a new line (where a statement without ``;`` ends)."""
+        previous = self.tokens[self.position - 1] if self.position else None
+        return self.gaalop and previous is not None and self.token.line > previous.line
+
     def _after_brace(self) -> bool:
         """Whether the last token was a ``}`` (which ends a line in CLUCalc, as ``;`` does)."""
         previous = self.tokens[self.position - 1] if self.position else None
@@ -133,7 +138,7 @@ class Parser:
             self._end_of_statement(in_block)
             return s.Break(token.line, token.column)
         parts = [self._part()]
-        while (self._at(":") or self._at("?")) and not self._after_brace():
+        while (self._at(":") or self._at("?")) and not self._after_brace() and not self._new_line():
             parts.append(self._part())
         if isinstance(parts[-1], s.MacroDefinition):
             if len(parts) > 1:
