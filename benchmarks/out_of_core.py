@@ -209,9 +209,10 @@ def run(points: int, chunk: int, repeats: int, directory: str | None, keep: bool
     print(f"| {'what':<42} | {'wall s':>6} | {'points/s':>8} | {'CPU s':>6} | {'chunks read':>11} |")
     print(f"|{'-' * 44}|{'-' * 8}|{'-' * 10}|{'-' * 8}|{'-' * 13}|")
     for name, label in ((k, v) for k, v in labels.items() if k in wall):
-        # the tasks that load a chunk: the chunk-level "sum" into which dask fuses the zarr read (and the
-        # accumulator), and the sample's "from-zarr-getitem"
-        reads = tasks[name].get("sum", 0) + tasks[name].get("from-zarr-getitem", 0)
+        # the tasks that load a chunk: the chunk-level task into which dask fuses the zarr read ("sum" for the
+        # read, "centred_chunk" for the fit's one pass, "map_blocks" tasks of older fits), and a sample's
+        # "from-zarr-getitem"
+        reads = sum(tasks[name].get(kind, 0) for kind in ("sum", "centred_chunk", "from-zarr-getitem"))
         rate = "" if name == "sample" else f"{points / wall[name]:.3g}"
         print(f"| {label:<42} | {wall[name]:>6.2f} | {rate:>8} | "
               f"{work[name]:>6.1f} | {reads:>11} |")
