@@ -346,3 +346,28 @@ def test_a_dask_sphere_fit_reads_each_chunk_once_even_when_the_chunks_lie_far_ap
     assert sorted(reads) == [(k, 0) for k in range(8)]  # every chunk once
     assert np.allclose(found.center, expected.center, rtol=1e-12, atol=0)
     assert abs(found.radius - expected.radius) <= 1e-12 * expected.radius
+
+
+def test_a_worker_without_a_c_compiler_runs_numpys_kernels(client):
+    """The client resolves backend="auto" to "c" for the whole batch; a worker that has no compiler (CC names no
+    program there) runs the chunk on the NumPy backend instead of failing, with the same results to rounding."""
+    import os
+
+    from cgalab import cga
+    from cgalab.compiler import jit
+
+    def set_compiler(value):  # (a closure travels by value: the worker's own os.environ is changed)
+        if value is None:
+            os.environ.pop("CC", None)
+        else:
+            os.environ["CC"] = value
+
+    client.run(set_compiler, "no-such-c-compiler-for-cgalab")
+    try:
+        assert all(found is None for found in client.run(jit.find_compiler).values())
+        x = RNG.normal(size=(9000, 3))
+        lazy_points = cga.point(da.from_array(x, chunks=(3000, 3)))
+        computed = client.compute(lazy_points.values, sync=True)
+        assert np.allclose(computed, cga.point(x).values, rtol=1e-14, atol=1e-14)
+    finally:
+        client.run(set_compiler, None)

@@ -4,7 +4,9 @@ A batched public function that is given a dask array answers dask arrays: :func:
 ``dask.array.blockwise`` task per chunk of the batch axes, which calls the function itself on that chunk's NumPy
 arrays. So a worker runs the library as a local call would: it traces and compiles a kernel the first time it
 needs it (or loads it from its own disk cache), falls back to NumPy without a C compiler, and needs no shared file
-system; a task carries only the function (by reference) and its arguments.
+system; a task carries only the function (by reference) and its arguments. A chunk asked to run on the C backend
+(a lazy call resolves ``"auto"`` for the whole batch on the client) runs on the NumPy backend where its worker has
+no C compiler.
 
 The outputs of one call travel packed: the chunk's results stacked on a last axis of floats, split again into
 one lazy dask array per output (a boolean output comes back as ``!= 0``).
@@ -19,6 +21,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
+
+from cgalab.compiler import jit
 
 
 def is_dask(x: Any) -> bool:
@@ -71,6 +75,8 @@ def _packed(fn: Callable[..., Sequence[np.ndarray]], sizes: tuple[int, ...], bat
             static: dict[str, Any], *chunks: np.ndarray) -> np.ndarray:
     """One chunk's outputs stacked on a last axis of floats (what a blockwise task returns)."""
     batch = chunks[0].shape[:batch_ndim]
+    if static.get("backend") == "c" and not jit.find_compiler():  # this worker has no C compiler: NumPy's kernels
+        static = {**static, "backend": "numpy"}  # (the same results to rounding), not a CompilerError
     results = fn(*chunks, **static)
     return np.concatenate([np.asarray(value, dtype=float).reshape(batch + (size,))
                            for value, size in zip(results, sizes)], axis=-1)
