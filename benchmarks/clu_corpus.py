@@ -18,21 +18,22 @@ import pathlib
 import re
 import subprocess
 import sys
+import tempfile
 
 
-def scripts(path: pathlib.Path) -> list[tuple[str, str]]:
-    """(name, source) of every ``.clu`` under ``path``: a folder, or a bare git directory (its HEAD)."""
+def scripts(path: pathlib.Path, work: pathlib.Path) -> list[tuple[str, str, pathlib.Path]]:
+    """(name, source, folder) of every ``.clu`` under ``path``: a folder, or a bare git directory (its HEAD's
+    folders that hold scripts are written under ``work`` first, with their images)."""
     if (path / "HEAD").is_file() and (path / "objects").is_dir():  # a git directory
         names = subprocess.run(["git", f"--git-dir={path}", "ls-tree", "-r", "HEAD", "--name-only"], check=True,
                                capture_output=True, text=True).stdout.split("\n")
-        found = []
-        for name in names:
-            if name.lower().endswith(".clu"):
-                data = subprocess.run(["git", f"--git-dir={path}", "show", f"HEAD:{name}"], check=True,
-                                      capture_output=True).stdout
-                found.append((name, data.decode("latin-1")))
-        return found
-    return [(str(p.relative_to(path)), p.read_bytes().decode("latin-1")) for p in sorted(path.rglob("*.clu"))]
+        folders = sorted({str(pathlib.PurePath(n).parent) for n in names if n.lower().endswith(".clu")})
+        archive = subprocess.run(["git", f"--git-dir={path}", "archive", "HEAD", *folders], check=True,
+                                 capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(work)], input=archive, check=True)
+        path = work
+    return [(str(p.relative_to(path)), p.read_bytes().decode("latin-1"), p.parent)
+            for p in sorted(path.rglob("*.clu"))]
 
 
 def cause(message: str) -> str:
@@ -54,20 +55,23 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--list", action="store_true", help="also list every failing script with its error")
     args = ap.parse_args()
-    corpus: list[tuple[str, str]] = []
+    corpus: list[tuple[str, str, pathlib.Path]] = []
+    work = tempfile.TemporaryDirectory()
     for path in args.paths:
         if not path.exists():
             print(f"(skipped: {path} does not exist)")
             continue
-        corpus += scripts(path)
+        target = pathlib.Path(work.name) / str(len(corpus))
+        target.mkdir()
+        corpus += scripts(path, target)
     if not corpus:
         print("no scripts found")
         return 0
     parsed = ran = 0
     failures: dict[str, list[str]] = collections.defaultdict(list)
     listed = []
-    options = {"dialect": args.dialect} if "dialect" in clu.run.__code__.co_varnames else {}
-    for name, source in corpus:
+    options = {"dialect": args.dialect}
+    for name, source, folder in corpus:
         try:
             clu.parse(source, Budget(args.seconds, args.steps), **options)
         except clu.ScriptError as error:
@@ -79,7 +83,7 @@ def main() -> int:
             continue
         parsed += 1
         try:
-            clu.run(source, max_steps=args.steps, time_limit=args.seconds, **options)
+            clu.run(source, max_steps=args.steps, time_limit=args.seconds, folder=str(folder), **options)
             ran += 1
         except clu.ScriptError as error:
             failures["run: " + cause(str(error))].append(name)

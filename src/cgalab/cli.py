@@ -124,12 +124,13 @@ def _kernel_of(file: str, function: str | None):
 
 
 def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool, dialect: str = "auto",
-                exec_mode: int = 1, dtime: float = 0.0, tools: dict[str, str] | None = None,
+                exec_mode: int = 3, dtime: float = 0.0, tools: dict[str, str] | None = None,
                 tool_name: str = "") -> int:
     """``cgalab run FILE``: run a CLUScript; print its ``?`` values and its scene (or both as JSON). The run is
-    the event ``exec_mode`` (CLUCalc's ExecMode, EM_NEW by default) at ``time``, with the ``tools`` (sliders,
+    the event ``exec_mode`` (CLUCalc's ExecMode, EM_NEW | EM_CHANGE by default: a first run) at ``time``, with the ``tools`` (sliders,
     check boxes ... by name) set to the values given, the others at their initial values."""
     import json
+    import pathlib
     import sys
 
     from cgalab import clu
@@ -137,7 +138,8 @@ def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool, d
     source = read_script(file)
     event = clu.Event(exec_mode, time, dtime, tool_name, tuple((tools or {}).items()))
     try:
-        result = clu.run(source, inputs=inputs, time=time, dialect=dialect, event=event)
+        result = clu.run(source, inputs=inputs, time=time, dialect=dialect, event=event,
+                         folder=str(pathlib.Path(file).resolve().parent))
     except clu.ScriptError as error:
         print(f"{file}: {error}", file=sys.stderr)
         return 1
@@ -237,8 +239,8 @@ def _parser() -> argparse.ArgumentParser:
                         '[...]} as JSON')
     runner.add_argument("--dialect", choices=("auto", "clucalc", "gaalop"), default="auto",
                         help="CLUCalc 4.3's meanings or GAALOP's (auto: GAALOP's where a line starts with #pragma)")
-    runner.add_argument("--exec-mode", type=_exec_mode, default=1, metavar="FLAGS",
-                        help="CLUCalc's ExecMode for this run, e.g. EM_CHANGE|EM_TOOL (default EM_NEW)")
+    runner.add_argument("--exec-mode", type=_exec_mode, default=3, metavar="FLAGS",
+                        help="CLUCalc's ExecMode for this run, e.g. EM_TOOL (default EM_NEW|EM_CHANGE, a first run)")
     runner.add_argument("--dtime", type=float, default=0.0, help="the value of dTime (seconds since the last frame)")
     runner.add_argument("--tool", action="append", default=[], metavar="NAME=VALUE", type=_tool_setting,
                         help="the value of a tool (Slider, CheckBox, Input ...) by its name (repeatable)")

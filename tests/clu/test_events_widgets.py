@@ -28,6 +28,7 @@ def test_the_flags_have_clucalcs_values():
     assert (events.EM_NEW, events.EM_CHANGE, events.EM_ANIMATE, events.EM_USER, events.EM_TOOL, events.EM_AGAIN,
             events.EM_KEYDOWN, events.EM_KEYUP, events.EM_RESHAPE, events.EM_LINK) == tuple(2**k for k in range(10))
     assert events.exec_mode("EM_CHANGE|tool") == 18 and events.exec_mode("5") == 5
+    assert clu.Event().exec_mode == events.EM_NEW | events.EM_CHANGE  # a first run, as CLUCalc's
     with pytest.raises(ValueError, match="unknown ExecMode flag"):
         events.exec_mode("EM_SOMETIMES")
 

@@ -20,7 +20,7 @@ def value(expression: str):
 @pytest.mark.parametrize("expression, expected", [
     ("!!(1)", 0.0), ("!!(0)", 1.0), ("!!1 == 2", 1.0),      # logical not, looser than ==
     ("2*3 % 4", 6.0), ("-2^^2", 4.0), ("2^^3^^2", 64.0),   # % before *, - before ^^, ^^ left to right
-    ("6 & 3", 2.0), ("6 | 3", 7.0), ("EM_NEW & ExecMode", 1.0), ("ExecMode & EM_CHANGE", 0.0),
+    ("6 & 3", 2.0), ("6 | 3", 7.0), ("EM_NEW & ExecMode", 1.0), ("ExecMode & EM_CHANGE", 2.0), ("ExecMode & EM_TOOL", 0.0),
     ("true + true", 2.0), ("false", 0.0), ("1 - 2 + 3", 2.0), ("8 / 2 * 2", 8.0),
 ])
 def test_operators_as_clucalc_evaluates_them(expression, expected):

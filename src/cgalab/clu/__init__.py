@@ -33,7 +33,7 @@ from cgalab.clu.parser import parse
 
 def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, max_steps: int = MAX_STEPS,
         time_limit: float = TIME_LIMIT, max_bytes: int = MAX_BYTES, *, dialect: str = "auto",
-        event: Event | None = None, state: dict[str, Any] | None = None) -> Result:
+        event: Event | None = None, state: dict[str, Any] | None = None, folder: str | None = None) -> Result:
     """Parse and run a CLUScript.
 
     Parameters
@@ -55,25 +55,30 @@ def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, ma
         of its tools); by default its first run, ``EM_NEW`` at ``time``.
     state : dict, optional
         The variables a previous run left (its ``Result.variables``): CLUCalc keeps them from run to run.
+    folder : str, optional
+        The script's folder: the only place its images (``ReadImg``) may be read from; None: no files at all.
 
     Every failure, of the script or of its limits, is a :class:`ScriptError` with a line and column.
     """
     budget = Budget(time_limit, max_steps, max_bytes)
     dialect = resolve(source, dialect)
     return execute(parse(source, budget, dialect), source, inputs, time, budget=budget, dialect=dialect,
-                   event=event, state=state)
+                   event=event, state=state, folder=folder)
 
 
 def execute(program: tuple[Any, ...], source: str, inputs: dict[str, Any] | None = None, time: float = 0.0,
             max_steps: int = MAX_STEPS, time_limit: float = TIME_LIMIT, budget: Budget | None = None, *,
-            dialect: str = "auto", event: Event | None = None, state: dict[str, Any] | None = None) -> Result:
+            dialect: str = "auto", event: Event | None = None, state: dict[str, Any] | None = None,
+            folder: str | None = None) -> Result:
     """Run an already parsed script (``parse(source)``): a script re-run on every frame is parsed once.
     ``budget`` is the request's :class:`~cgalab.clu.limits.Budget` where parsing already spent part of it (else
-    a new one of ``max_steps`` and ``time_limit``); ``dialect``, ``event`` and ``state`` as in :func:`run`."""
+    a new one of ``max_steps`` and ``time_limit``); ``dialect``, ``event``, ``state`` and ``folder`` as in
+    :func:`run`."""
     interpreter = None
     try:
         interpreter = Interpreter(inputs, time, budget=budget or Budget(time_limit, max_steps), event=event,
                                   state=state, dialect=resolve(source, dialect))
+        interpreter.folder = folder  # where the image built-ins may read (cgalab.clu.builtins_session)
         return interpreter.run(program)
     except ScriptError as error:
         raise error.located(source) from None

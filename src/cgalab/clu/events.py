@@ -8,7 +8,7 @@ changed size, ``EM_LINK`` a link in the info text. Scripts test them with ``&``:
 
 ``Time`` is the animation time in seconds, ``dTime`` the time since the last frame, ``ToolName`` the name of the
 tool that changed (``""`` otherwise). :class:`Event` carries them into a run; ``cgalab run`` is the first run of a
-script: ``EM_NEW`` at ``Time`` 0. Variables persist from one run to the next where a run is given the previous
+script: ``EM_NEW | EM_CHANGE`` (as CLUCalc's first run of a script it has just read) at ``Time`` 0. Variables persist from one run to the next where a run is given the previous
 one's (``Result.variables``) as its ``state``, as CLUCalc keeps them between executions.
 """
 
@@ -40,7 +40,7 @@ class Event:
     ``tool_name`` (the tool that changed), ``tools`` (the values of the script's tools by name: sliders,
     check boxes ... as the viewer has them; a tool not named here takes its initial value)."""
 
-    exec_mode: int = EM_NEW
+    exec_mode: int = EM_NEW | EM_CHANGE
     time: Any = 0.0
     dtime: float = 0.0
     tool_name: str = ""

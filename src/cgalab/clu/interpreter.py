@@ -415,7 +415,7 @@ class Interpreter:
         """``L << x``: appended to the list in place; to a string, the longer string stored where it came from."""
         if isinstance(left, list):
             self.budget.grow(left, flat_size(right) if isinstance(right, list) else 8, node.line, node.column)
-            return values.append(left, right)
+            return values.append(left, right)  # in place
         self.budget.reserve(flat_size(left) + flat_size(right) + 8, node.line, node.column)
         result = values.append(left, right)
         place = node.left
@@ -544,9 +544,14 @@ class Interpreter:
         variable = _deref(home[name]) if home is not None else None
         if isinstance(variable, values.Macro):
             return self._call_macro(variable, node, arguments)
+        matrices = values._matrices()
+        if matrices is not None and isinstance(variable, matrices.Matrix) and 1 <= len(arguments) <= 2:
+            return self._apply(node, lambda *keys: matrices.index(variable, *keys), (1, 2))  # M(i, j)
         if isinstance(variable, (list, str)):  # L(2), s(3): entries
             try:
                 return self._entries(variable, arguments, node)
+            except ScriptError:
+                raise
             except (CGAError, ArithmeticError) as error:
                 raise ScriptError(_message(error), node.line, node.column) from None
         macro = self._macro(name, len(arguments))
@@ -598,6 +603,8 @@ class Interpreter:
                                       f"N3_HIDE_IMAG, got {values.describe(mode)}", argument.line, argument.column)
                 self._set_mode(mode)
             return None
+        if name == "Plot" and self._home(name, False) is None and name not in self.macros:
+            return self._plot(node)
         if name == "_P":
             if not self.frames:
                 raise ScriptError("_P(k) is a macro's k-th argument: it is only defined inside a macro", node.line,
@@ -610,6 +617,42 @@ class Interpreter:
                                   f"{len(given)} argument(s)", node.line, node.column)
             return _deref(given[int(index) - 1])
         return _NOTHING
+
+    def _plot(self, node: s.Call) -> Any:
+        """CLUCalc's ``Plot(expr, [x, from, to, steps])`` (a curve) or with a second range (a surface): ``expr``
+        evaluated with ``x`` (and the second variable) set to each of the evenly spaced values, in the caller's
+        scope; the list of the values (a list of lists for a surface), which ``:`` draws entry by entry."""
+        if len(node.arguments) not in (2, 3):
+            raise ScriptError("Plot takes an expression and one or two ranges [x, from, to, steps]", node.line,
+                              node.column)
+        ranges = []
+        for argument in node.arguments[1:]:
+            if not (isinstance(argument, s.ListLiteral) and len(argument.items) == 4
+                    and isinstance(argument.items[0], s.Name)):
+                raise ScriptError("a range of Plot is [x, from, to, steps] with x a variable's name", argument.line,
+                                  argument.column)
+            first, last = (values.scalar(self._operand(a), "Plot's range") for a in argument.items[1:3])
+            steps = values.integer(self._operand(argument.items[3]), "Plot's steps", 1, 100_000)
+            ranges.append((argument.items[0].name, [first + (last - first) * k / steps for k in range(steps + 1)]))
+        if len(ranges) == 2:
+            self.budget.reserve(8 * len(ranges[0][1]) * len(ranges[1][1]), node.line, node.column)
+        scope = self._scope()
+        saved = {name: scope[name] for name, _ in ranges if name in scope}
+
+        def sweep(level: int) -> HeldList:
+            name, samples = ranges[level]
+            found = HeldList()
+            for sample in samples:
+                scope[name] = sample
+                found.append(sweep(level + 1) if level + 1 < len(ranges) else self._operand(node.arguments[0]))
+            return found
+
+        try:
+            return self._built(sweep(0), node)
+        finally:
+            for name, _ in ranges:
+                scope.pop(name, None)
+            scope.update(saved)
 
     def _macro(self, name: str, count: int) -> values.Macro | None:
         """The macro ``name`` for a call with ``count`` arguments (GAALOP: the overload that reads ``count``)."""
@@ -679,6 +722,9 @@ class Interpreter:
             raise ScriptError(f"{unparse(node)}: the string has {len(value)} characters", node.line, node.column)
         if isinstance(value, values.Macro):
             raise ScriptError(f"{unparse(node)}: call a macro with its arguments", node.line, node.column)
+        matrices = values._matrices()
+        if matrices is not None and isinstance(value, matrices.Matrix):
+            return matrices.index(value, key)
         raise ScriptError(f"{unparse(node)}: {values.describe(value)} has no entries", node.line, node.column)
 
     def _path(self, value: Any, path: list[Any], node: Any) -> Any:

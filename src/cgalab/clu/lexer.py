@@ -26,6 +26,7 @@ class Token:
     text: str
     line: int
     column: int
+    length: int = 0  # a string's: its characters in the source, quotes and escapes included
 
     def __repr__(self) -> str:
         return f"{self.kind}:{self.text!r}@{self.line}:{self.column}"
@@ -89,8 +90,12 @@ def tokenize(source: str, budget: Budget | None = None) -> list[Token]:
             tokens.append(Token("keyword" if word in KEYWORDS else "name", word, line, column))
             i = j
         elif c == '"':
-            text, i = _string(source, i, line, column)
-            tokens.append(Token("string", text, line, column))
+            text, j = _string(source, i, line, column)
+            tokens.append(Token("string", text, line, column, j - i))
+            if "\n" in source[i:j]:  # a string over several lines (CLUCalc allows them)
+                line += source.count("\n", i, j)
+                start_of_line = source.rfind("\n", i, j) + 1
+            i = j
         else:
             for op in OPERATORS:
                 if source.startswith(op, i):
@@ -109,10 +114,10 @@ def _string(source: str, start: int, line: int, column: int) -> tuple[str, int]:
     i, n = start + 1, len(source)
     while True:
         j = i
-        while j < n and source[j] not in '"\\\n':
+        while j < n and source[j] not in '"\\':
             j += 1
         parts.append(source[i:j])
-        if j >= n or source[j] == "\n":
+        if j >= n:
             raise ScriptError("unterminated string", line, column)
         if source[j] == '"':
             return "".join(parts), j + 1

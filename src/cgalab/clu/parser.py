@@ -252,6 +252,8 @@ class Parser:
     def _adjacent(self) -> bool:
         """Whether the ``(`` here follows a ``)`` or ``]`` with nothing between (CLUCalc's rule for a call)."""
         previous = self.tokens[self.position - 1]
+        if previous.kind == "string":  # "Hello"("l")
+            return previous.line == self.token.line and previous.column + previous.length == self.token.column
         return (previous.kind == "op" and previous.text in (")", "]") and previous.line == self.token.line
                 and previous.column + 1 == self.token.column)
 

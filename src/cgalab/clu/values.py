@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import operator
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -124,14 +125,21 @@ def scalar(value: Any, what: str = "this operation") -> float:
     raise OperandError(f"{what} needs a number, got {describe(value)}")
 
 
-def multivector(value: Any, what: str) -> MultiVector:
+def multivector(value: Any, what: str, algebra: Any = CGA) -> MultiVector:
+    """``value`` as a multivector: a number becomes a scalar of ``algebra`` (CGA unless said)."""
     if isinstance(value, MultiVector):
         return value
     if isinstance(value, (float, bool)):
-        return CGA.scalar(float(value))
+        return algebra.scalar(float(value))
     if is_symbolic(value):
-        return CGA.scalar(value)
+        return algebra.scalar(value)
     raise OperandError(f"{what} needs a number or a multivector, got {describe(value)}")
+
+
+def pair(a: Any, b: Any, what: str) -> tuple[MultiVector, MultiVector]:
+    """Both operands as multivectors of one algebra: a number joins the algebra of the other side (E3, P3, N3)."""
+    algebra = a.algebra if isinstance(a, MultiVector) else b.algebra if isinstance(b, MultiVector) else CGA
+    return multivector(a, what, algebra), multivector(b, what, algebra)
 
 
 def simplify(value: Any) -> Any:
@@ -162,7 +170,7 @@ def _equal(a: Any, b: Any) -> bool | None:
         if isinstance(a, str) or isinstance(b, str):
             return False
         try:
-            x, y = multivector(a, "=="), multivector(b, "==")
+            x, y = pair(a, b, "==")
         except OperandError:
             return False
         if is_symbolic(x.values) or is_symbolic(y.values):
@@ -230,7 +238,7 @@ def _add(op: str, a: Any, b: Any) -> Any:
     combine = _ADDITIVE[op]
     if _numbers(a, b):
         return combine(a, b)
-    x, y = multivector(a, f"the {op}"), multivector(b, f"the {op}")
+    x, y = pair(a, b, f"the {op}")
     return simplify(combine(x, y))
 
 
@@ -243,7 +251,7 @@ def _product(op: str, a: Any, b: Any) -> Any:
     if _numbers(a, b):
         return a * b
     what, product = _PRODUCTS[op]
-    return simplify(product(multivector(a, what), multivector(b, what)))
+    return simplify(product(*pair(a, b, what)))
 
 
 def _divide(op: str, a: Any, b: Any) -> Any:
@@ -255,7 +263,8 @@ def _divide(op: str, a: Any, b: Any) -> Any:
         if divisor == 0:
             raise OperandError("division by zero")
         return a / divisor if is_number(a) else simplify(multivector(a, "the division /") / divisor)
-    return simplify(multivector(a, "the division /") / multivector(b, "the division /"))
+    x, y = pair(a, b, "the division /")
+    return simplify(x / y)
 
 
 def _inner(op: str, a: Any, b: Any) -> Any:
@@ -277,7 +286,7 @@ def _subspace(op: str, a: Any, b: Any) -> Any:
     if _whole(a) and _whole(b):
         return float(int(a) & int(b) if op == "&" else int(a) | int(b))
     what = "the meet &" if op == "&" else "the join |"
-    x, y = multivector(a, what), multivector(b, what)
+    x, y = pair(a, b, what)
     if is_symbolic(x.values) or is_symbolic(y.values):
         raise OperandError(f"{what} of values that depend on the inputs cannot be compiled")
     if x.algebra is not y.algebra:
@@ -323,6 +332,11 @@ def binary(op: str, a: Any, b: Any) -> Any:
     function = BINARY.get(op)
     if function is None:
         raise OperandError(f"unknown operator {op!r}")
+    matrices = _matrices()
+    if matrices is not None and (isinstance(a, matrices.Matrix) or isinstance(b, matrices.Matrix)):
+        return matrices.binary(op, a, b)
+    if isinstance(a, Colour) or isinstance(b, Colour):
+        return _colour(op, a, b)
     if op != "~" and (isinstance(a, list) or isinstance(b, list)):
         if isinstance(a, list) and isinstance(b, list):
             return HeldList(HeldList(binary(op, x, y) for x in a) for y in b)
@@ -330,6 +344,29 @@ def binary(op: str, a: Any, b: Any) -> Any:
             return HeldList(binary(op, x, b) for x in a)
         return HeldList(binary(op, a, y) for y in b)
     return function(op, a, b)
+
+
+def _matrices() -> Any:
+    """The module of the matrix values (:mod:`cgalab.clu.builtins_matrices`) where it is loaded (a matrix exists
+    only then), else None: found, not imported, as the built-ins import this module."""
+    module = sys.modules.get("cgalab.clu.builtins_matrices")
+    return module if hasattr(module, "Matrix") else None
+
+
+def _colour(op: str, a: Any, b: Any) -> Colour:
+    """Colours add and subtract component by component (``Red + Alpha``) and scale by numbers."""
+    if isinstance(a, Colour) and isinstance(b, Colour) and op in ("+", "-"):
+        sign = 1.0 if op == "+" else -1.0
+        return Colour(*(x + sign * y for x, y in zip(a.rgba(), b.rgba())))
+    if op in ("*", "/") and (is_number(a) or is_number(b)):
+        colour, factor = (a, b) if isinstance(a, Colour) else (b, a)
+        if op == "/" and colour is b:
+            raise OperandError("a number cannot be divided by a colour")
+        factor = 1.0 / factor if op == "/" else factor
+        return Colour(*(x * factor for x in colour.rgba()))
+    if op in ("==", "!="):
+        return float((a == b) == (op == "=="))
+    raise OperandError(f"the operator {op} is not defined on {describe(a)} and {describe(b)}")
 
 
 def list_size(op: str, a: Any, b: Any) -> int:
@@ -347,7 +384,7 @@ def list_size(op: str, a: Any, b: Any) -> int:
 
 def append(a: Any, b: Any) -> Any:
     """``a << b``: ``b`` (the entries of a list ``b``) appended to the list ``a`` in place; to a string ``a``, the
-    text of ``b`` (a new string). Returns the list or the new string."""
+    text of ``b`` (a new string); to any other value, the new list ``[a, b]``. Returns the list or the string."""
     if isinstance(a, list):
         if isinstance(b, list):
             a.extend(b)
@@ -356,7 +393,7 @@ def append(a: Any, b: Any) -> Any:
         return a
     if isinstance(a, str):
         return _concatenate(a, b if isinstance(b, str) else as_text(b))
-    raise OperandError(f"<< appends to a list or a string, got {describe(a)}")
+    return HeldList([a, *b] if isinstance(b, list) else [a, b])  # a value: the list of it and b
 
 
 def append_pointwise(a: Any, b: Any) -> Any:
@@ -425,6 +462,9 @@ def unary(op: str, a: Any) -> Any:
         raise OperandError(f"unknown operator {op!r}")
     if isinstance(a, list):
         return HeldList(unary(op, x) for x in a)
+    matrices = _matrices()
+    if matrices is not None and isinstance(a, matrices.Matrix) and op in ("-", "~", "!"):
+        return matrices.unary(op, a)
     return function(a)
 
 

@@ -97,8 +97,9 @@ class Tools:
             raise OperandError(f"{function}'s first argument is the tool's name (a string), got "
                                f"{describe(arguments[0]) if arguments else 'nothing'}")
         name, rest = arguments[0], arguments[1:]
-        if not rest and name in self.widgets:  # Slider("Radius"): the value of the tool made before
-            return self.widgets[name].value
+        if not rest and kind != "button" and (name in self.widgets or required):
+            # Slider("Radius"): the value of the tool made before (0 where there is none yet)
+            return self.widgets[name].value if name in self.widgets else self.given.get(name, 0.0)
         if len(rest) < required or len(rest) > len(parameters):
             raise OperandError(f"{function} takes a name and {required}"
                                f"{'' if required == len(parameters) else f' to {len(parameters)}'} more arguments, "
