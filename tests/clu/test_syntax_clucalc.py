@@ -130,3 +130,22 @@ def test_the_docs_table_is_the_parsers_table():
 def test_errors_of_the_new_syntax(source, words):
     with pytest.raises(ScriptError, match=words.replace("(", r"\(").replace(")", r"\)")):
         clu.run(source)
+
+
+def test_more_of_clucalcs_forms():
+    source = '''
+    ?s = "two
+    lines"; ?c = "Hello"(2);
+    A = e1; A << e2; ?n = Size(A);
+    ?P = Plot(x*x, [x, 0, 2, 2]);
+    ?S = Plot(u + v, [u, 0, 1, 1], [v, 0, 1, 1]);
+    ?col = Red + Green; ?half = 0.5 * White;
+    '''
+    printed = prints(source)
+    assert printed["s"] == "two\n    lines" and printed["c"] == "e" and printed["n"] == "2"
+    assert printed["P"] == "[0, 1, 4]" and printed["S"] == "[[0, 1], [1, 2]]"
+    assert printed["col"] == "Color(1, 1, 0, 2)" and printed["half"] == "Color(0.5, 0.5, 0.5, 0.5)"
+    from cgalab.algebra import G3
+
+    e1 = clu.run("DefVarsE3(); ?x = 2*e1 + 1;").values[0][1]
+    assert e1.algebra is G3 and e1 == 2 * G3.e1 + 1.0  # a number joins E3, not CGA
