@@ -430,7 +430,7 @@ FUNCTIONS: dict[str, Builtin] = {
 }
 
 #: functions the interpreter handles itself (they read or change its state)
-SPECIAL = ("DefVarsN3", "SetMode", "_P")
+SPECIAL = ("SetMode", "_P")
 
 #: CLUCalc 4.3's registry of built-in functions (CLUParse's AddFunc), 247 names
 CLUCALC_REGISTRY = frozenset("""

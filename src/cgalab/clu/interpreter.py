@@ -592,9 +592,6 @@ class Interpreter:
     def _special(self, node: s.Call) -> Any:
         """The functions the interpreter runs itself (they read or change its state); else ``_NOTHING``."""
         name, arguments = node.name, node.arguments
-        if name == "DefVarsN3" and self._home(name, False) is None:
-            self._arity(node, (0,))
-            return None
         if name == "SetMode" and self._home(name, False) is None:
             for argument in arguments:
                 mode = self._operand(argument)
