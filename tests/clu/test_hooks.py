@@ -3,6 +3,8 @@ compiling a scene that draws E3 values."""
 
 from __future__ import annotations
 
+import json
+
 from cgalab import clu
 from cgalab.algebra import CGA
 
@@ -10,3 +12,12 @@ from cgalab.algebra import CGA
 def test_def_vars_n3_switches_the_names_back_to_cga():
     got = dict(clu.run("DefVarsE3(); DefVarsN3(); ?x = e1; ?y = einf;").values)
     assert got["x"].algebra is CGA and got["y"].algebra is CGA
+
+
+def test_set_mode_takes_a_draw_mode_as_the_colon_does():
+    def scene(source: str) -> str:
+        return json.dumps(clu.run(source).scene, sort_keys=True)
+
+    with_set_mode = scene("DefVarsE3(); SetMode(E3_DRAW_VEC_AS_POINT); :VecE3(1,0,0);")
+    assert with_set_mode == scene("DefVarsE3(); :E3_DRAW_VEC_AS_POINT; :VecE3(1,0,0);")
+    assert with_set_mode != scene("DefVarsE3(); :VecE3(1,0,0);")

@@ -30,7 +30,7 @@ from cgalab.clu import builtins, syntax as s, values, widgets
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.events import Event
 from cgalab.clu.limits import MAX_STEPS, TIME_LIMIT, Budget, HeldList, flat_size
-from cgalab.clu.scene import Draw, drawables
+from cgalab.clu.scene import Draw, DrawMode, drawables
 from cgalab.errors import CGAError
 
 MAX_CALL_DEPTH = 30
@@ -595,9 +595,13 @@ class Interpreter:
         if name == "SetMode" and self._home(name, False) is None:
             for argument in arguments:
                 mode = self._operand(argument)
+                if isinstance(mode, DrawMode):  # E3_DRAW_VEC_AS_POINT ...: as ``:E3_DRAW_VEC_AS_POINT;``
+                    self._draw(mode, mode.name, argument)
+                    continue
                 if not isinstance(mode, values.Mode):
-                    raise ScriptError(f"SetMode takes N3_IPNS, N3_OPNS, N3_SOLID, N3_WIRE, N3_SHOW_IMAG or "
-                                      f"N3_HIDE_IMAG, got {values.describe(mode)}", argument.line, argument.column)
+                    raise ScriptError(f"SetMode takes N3_IPNS, N3_OPNS, N3_SOLID, N3_WIRE, N3_SHOW_IMAG, "
+                                      f"N3_HIDE_IMAG or a draw mode (E3_DRAW_VEC_AS_POINT ...), got "
+                                      f"{values.describe(mode)}", argument.line, argument.column)
                 self._set_mode(mode)
             return None
         if name == "Plot" and self._home(name, False) is None and name not in self.macros:
