@@ -5,8 +5,14 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from cgalab import clu
 from cgalab.algebra import CGA
+from cgalab.clu.compile import compile_scene
+from cgalab.clu.errors import ScriptError
+from cgalab.errors import AlgebraMismatchError
+from cgalab.viewer.server import _scene_kernel
 
 
 def test_def_vars_n3_switches_the_names_back_to_cga():
@@ -21,3 +27,11 @@ def test_set_mode_takes_a_draw_mode_as_the_colon_does():
     with_set_mode = scene("DefVarsE3(); SetMode(E3_DRAW_VEC_AS_POINT); :VecE3(1,0,0);")
     assert with_set_mode == scene("DefVarsE3(); :E3_DRAW_VEC_AS_POINT; :VecE3(1,0,0);")
     assert with_set_mode != scene("DefVarsE3(); :VecE3(1,0,0);")
+
+
+def test_compile_scene_refuses_e3_draws_without_an_algebra_mismatch():
+    with pytest.raises(ScriptError, match="only N3") as caught:  # not compiled: the viewer runs the script
+        compile_scene("DefVarsE3(); :VecE3(1,0,0);")
+    assert not isinstance(caught.value, AlgebraMismatchError)
+    answer = _scene_kernel("DefVarsE3(); :VecE3(a,0,0);", (("a", 1.0),), 0.0, 10.0)
+    assert answer["kernel"] is None and "only N3" in answer["why"]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from cgalab.algebra import MultiVector
+from cgalab.algebra import CGA, MultiVector
 from cgalab.clu import builtins, syntax as s
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.events import Event
@@ -103,7 +103,8 @@ def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float
     The script runs once as given (``inputs``, ``time``): that fixes what it draws and each drawable's kind. It
     then runs traced, and for each drawable the kernel returns the parameters of that kind
     (:func:`cgalab.cga.classify.parameters`, branch-free): output ``d{k}_{name}`` for the k-th draw. Returns the
-    kernel and the layout: for each scene entry of the run, its draw ``k`` and parameter names. Scripts that run
+    kernel and the layout: for each scene entry of the run, its draw ``k`` and parameter names. A script that draws
+    an E3 or P3 value is not compiled (ScriptError: the viewer runs it on the server). Scripts that run
     more than ``max_steps`` steps (a loop drawing thousands of objects) are refused: their trace would be huge.
     ``budget`` (:class:`~cgalab.clu.limits.Budget`) is a deadline for all of it: both runs, the classification
     and the optimisation passes (the viewer's request limit).
@@ -125,6 +126,9 @@ def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float
         budget.pace(draw.line, 1)
         if not isinstance(draw.value, MultiVector) or draw.value.batch_shape != ():
             continue
+        if draw.value.algebra is not CGA:  # the page pairs the layout with the scene's entries one to one
+            raise ScriptError(f"a {draw.value.algebra.name} value is drawn ({draw.name}): only N3 (CGA) scenes "
+                              "are compiled", draw.line).located(source)
         reading = "standard" if draw.representation == "IPNS" else "direct"
         found = classify(draw.value, reading)  # as the scene classifies it (cgalab.clu.scene)
         if found.kind == "none":
