@@ -35,3 +35,15 @@ def test_compile_scene_refuses_e3_draws_without_an_algebra_mismatch():
     assert not isinstance(caught.value, AlgebraMismatchError)
     answer = _scene_kernel("DefVarsE3(); :VecE3(a,0,0);", (("a", 1.0),), 0.0, 10.0)
     assert answer["kernel"] is None and "only N3" in answer["why"]
+
+
+def test_pointwise_logical_operators_of_numbers_and_lists():
+    """``.&&`` / ``.||`` take both operands evaluated, pair by pair (a fuzzed ``_P.&&(4)`` reached an internal
+    assertion that only the lazy ``&&`` and ``||`` may)."""
+    from cgalab import clu
+
+    result = clu.run("a = [1, 0, 1] .&& [1, 1, 0]; b = [0, 0, 1] .|| [0, 1, 0]; c = 2 .&& 0; d = 0 .|| 3;")
+    variables = result.variables
+    assert [float(v) for v in variables["a"]] == [1.0, 0.0, 0.0]
+    assert [float(v) for v in variables["b"]] == [0.0, 1.0, 1.0]
+    assert float(variables["c"]) == 0.0 and float(variables["d"]) == 1.0

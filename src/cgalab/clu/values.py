@@ -153,8 +153,10 @@ def _numbers(a: Any, b: Any) -> bool:
     return is_number(a) and is_number(b)
 
 
-def _short_circuit(op: str, a: Any, b: Any) -> Any:
-    raise AssertionError("short-circuit operators are evaluated by the interpreter")
+def _logical(op: str, a: Any, b: Any) -> float:
+    """``a && b``, ``a || b`` of two evaluated operands (1 or 0): what the point-wise ``.&&`` and ``.||`` do on
+    each pair of entries. The plain ``&&`` and ``||`` never come here: the interpreter evaluates them lazily."""
+    return float(truth(a) and truth(b)) if op == "&&" else float(truth(a) or truth(b))
 
 
 _COMPARISONS = {"==": operator.eq, "!=": operator.ne, "<": operator.lt, ">": operator.gt, "<=": operator.le,
@@ -308,7 +310,7 @@ def _steps(op: str, a: Any, b: Any) -> Any:
 
 #: the binary operators of CLUScript: operator -> function(op, a, b) (on entries: lists are taken apart first)
 BINARY: dict[str, Callable[[str, Any, Any], Any]] = {
-    "&&": _short_circuit, "||": _short_circuit,
+    "&&": _logical, "||": _logical,
     "==": _compare, "!=": _compare, "<": _compare, ">": _compare, "<=": _compare, ">=": _compare,
     "%": _modulo, "^^": _power, "+": _add, "-": _add, "*": _product, "^": _product, "/": _divide, ".": _inner,
     "&": _subspace, "|": _subspace, "~": _steps,
