@@ -22,17 +22,17 @@ from __future__ import annotations
 import numpy as np
 
 from cgalab.algebra.multivector import MultiVector
-from cgalab.errors import CGAError
+from cgalab.errors import GradeError
 
 
 def _grade(x: MultiVector, tol: float) -> int:
-    """The one grade of a blade (parts below ``tol`` relative to its size ignored), else a :class:`CGAError`."""
+    """The one grade of a blade (parts below ``tol`` relative to its size ignored), else a :class:`GradeError`."""
     size = float(x.coefficient_norm())
     grades = [g for g in sorted(x.grades) if float(x.grade(g).coefficient_norm()) > tol * max(size, 1e-300)]
     if size == 0 or not grades:
         return -1  # zero
     if len(grades) > 1:
-        raise CGAError(f"join and meet take blades, got a multivector of grades {grades}")
+        raise GradeError(f"join and meet take blades, got a multivector of grades {grades}")
     return grades[0]
 
 
