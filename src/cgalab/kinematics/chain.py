@@ -281,11 +281,8 @@ class Chain:
         kernel writes instead of new ones; it is returned (a :class:`~cgalab.errors.BatchShapeError` for
         another shape)."""
         if out is None and asks_for_c(backend):  # one configuration, the kernel built: its CPython entry point
-            entry = self._kernels.get(("entry", "forward"))
-            found = None if entry is None else entry(q)
-            if found is not None:
-                pose = _new(Pose)  # (Pose.of, inlined: a call costs as much here as the kernel)
-                pose._motor, (pose._coefficients, pose._matrix) = None, found
+            pose = self._one_entry("forward", q)
+            if pose is not None:
                 return pose
         if lazy.is_dask(q):
             return self._lazy_pose(q, backend, "forward", out)
@@ -296,16 +293,24 @@ class Chain:
         """The poses of the link after every joint and of the tip: a Pose of batch shape (..., dof + 1); ``out``
         as :meth:`forward`."""
         if out is None and asks_for_c(backend):
-            entry = self._kernels.get(("entry", "frames"))
-            found = None if entry is None else entry(q)
-            if found is not None:
-                pose = _new(Pose)  # (Pose.of, inlined: a call costs as much here as the kernel)
-                pose._motor, (pose._coefficients, pose._matrix) = None, found
+            pose = self._one_entry("frames", q)
+            if pose is not None:
                 return pose
         if lazy.is_dask(q):
             return self._lazy_pose(q, backend, "frames", out)
         q, batch, backend = self._check(q, backend, "frames")
         return self._posed(q, batch, backend, "frames", batch + (self.dof + 1,), out)
+
+    def _one_entry(self, what: str, q: Any) -> Pose | None:
+        """The Pose of one configuration through the built C kernel's checked entry point, or None where there is
+        none yet or ``q`` is not one finite float64 configuration (the caller's general path answers then)."""
+        entry = self._kernels.get(("entry", what))
+        found = None if entry is None else entry(q)
+        if found is None:
+            return None
+        pose = _new(Pose)  # (Pose.of, inlined: a call costs as much here as the kernel)
+        pose._motor, (pose._coefficients, pose._matrix) = None, found
+        return pose
 
     def _lazy_pose(self, q: Any, backend: str, what: str, out: Pose | None) -> Pose:
         """:meth:`forward` or :meth:`frames` of a dask array: dask arrays of the coefficients and matrices, each
