@@ -190,7 +190,7 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
         for buffer, size in buffers:
             views.append(f"    double (*{buffer})[E] = (double (*)[E]) (work + {offset}*E);")
             offset += size
-        arguments = ", ".join([f"in_{leaf.name}" for leaf in graph.inputs] + [f"out_{leaf.name}" for leaf in graph.outputs])
+        arguments = ", ".join(_names(graph))
         body = []
         for c, part in enumerate(loops):
             parts += [f"static CGALAB_NOINLINE void {function}_{c}(size_t n, {stride}size_t s, size_t m, "
@@ -270,6 +270,7 @@ def _padded(graph: Graph, function: str, blocks: str, params: list[str], kinds: 
 
 
 def _names(graph: Graph) -> list[str]:
+    """The argument names of every function of the file, inputs then outputs (as :func:`_parameters` declares them)."""
     return [f"in_{leaf.name}" for leaf in graph.inputs] + [f"out_{leaf.name}" for leaf in graph.outputs]
 
 
