@@ -293,7 +293,7 @@ class CRunner:
         batch = arrays[0].shape[:arrays[0].ndim - len(graph.inputs[0].shape)]
         n = math.prod(batch)
         variant, sizes = ("batch", (n,)) if steps is None else ("iterate", (n, steps))
-        if n == 1 and out is None:
+        if n == 1 and out is None and self._module(frozenset(), variant) is None:  # (ctypes: addresses cached)
             return self._run_single(arrays, variant, sizes, batch)
         outputs = [np.empty(batch + leaf.shape) for leaf in graph.outputs] if out is None else out
         if n:
@@ -330,8 +330,9 @@ class CRunner:
 
     def _run_single(self, arrays: list[np.ndarray], variant: str, sizes: tuple[int, ...],
                     batch: tuple[int, ...]) -> list[np.ndarray]:
-        """One entry through buffers made once per thread, their addresses cached: an address costs more than
-        the kernel (``ndarray.ctypes`` builds an object), so the entry is copied in and the outputs out."""
+        """One entry through ctypes (where the loop has no extension module), via buffers made once per thread,
+        their addresses cached: an address costs more than the kernel (``ndarray.ctypes`` builds an object), so
+        the entry is copied in and the outputs out."""
         scratch = getattr(self._single, variant, None)
         graph = self.program.graph
         if scratch is None:
