@@ -92,9 +92,7 @@ steps_strategy = st.lists(st.tuples(st.sampled_from([o for o, _ in OPS]), st.int
 @given(steps_strategy)
 def test_random_graphs_agree_with_numpy(steps):
     fn = program(steps)
-    # quarters: sums and products of the inputs are exact, so a sign or select of two sums that the optimiser
-    # associated differently (x0 + x0 + x1 against 2 x0 + x1) does not flip on a rounding of the reference
-    x = RNG.integers(-8, 9, (64, 3)) / 4.0
+    x = RNG.uniform(-2, 2, (64, 3))
     with np.errstate(all="ignore"):
         expected = np.stack(np.broadcast_arrays(*[np.asarray(v, dtype=float) for v in _columns(fn, x)]), axis=-1)
     f = compile(fn, inputs={"x": "vector"}, backend="numpy", name="random_graph")
