@@ -173,6 +173,20 @@ def test_arm7_compiled_agrees_with_interpreted(backend):
 
 # ------------------------------------------------------------------ the C: standalone, warnings as errors
 @needs_cc
+@pytest.mark.skipif(not shutil.which("gcc"), reason="no gcc")
+def test_a_pad_that_is_not_a_power_of_two_dividing_a_block_is_refused_at_build(tmp_path):
+    """The blocks' entry counts are masked to whole groups of CGALAB_PAD (emit_c._WHOLE_GROUPS): a pad for which
+    the mask is wrong stops the build with a message, never computes wrong entries."""
+    f = compile(lambda x: x * 2.0, inputs={"x": "vector"}, name="pad_checked")
+    source = tmp_path / "pad.c"
+    source.write_text(f.source("c"))
+    for pad, builds in ((3, False), (16, True), (128, False), (4, True)):
+        done = subprocess.run(["gcc", "-std=c99", "-O0", f"-DCGALAB_PAD={pad}", "-c", str(source), "-o",
+                               str(tmp_path / "pad.o")], capture_output=True, text=True)
+        assert (done.returncode == 0) == builds, (pad, done.stderr)
+        assert builds or "power of two that divides" in done.stderr
+
+
 def test_emitted_c_is_strict_c99_and_runs_standalone(tmp_path):
     f = compile(lambda v: cga.apply(v, cga.e1), inputs={"v": multivector(CGA, QUATERNION)}, name="apply_versor")
     source = tmp_path / "apply_versor.c"

@@ -158,12 +158,34 @@ def test_the_numpy_backend_and_reductions_have_no_entry_point():
     assert np.array_equal(total(np.ones((4, 3))), [12.0, 12.0, 12.0])
 
 
-def test_the_emitted_module_is_a_named_extension_of_the_same_library(kernel):
+def test_kernel_libraries_are_plain_c_and_one_module_calls_them_all(kernel):
+    """The kernel's library has no Python.h (it builds as fast as plain C); one module, built once per interpreter
+    and NumPy, calls every kernel's loops through their packed form."""
     source = kernel.runner.library_source()
-    assert source.index("#include <Python.h>") < source.index("#include <math.h>")  # Python.h first, as required
-    assert "void entry_mixed_batch(size_t n" in source and "PyInit_cgalab_entry_entry_mixed_" in source
+    assert "Python.h" not in source and "numpy" not in source
+    assert "void entry_mixed_batch(size_t n" in source and "void entry_mixed_batch_packed(size_t n" in source
+    other = compile(lambda x: x * 2.0, inputs={"x": "vector"}, backend="c", name="entry_other")
+    assert np.array_equal(other(np.ones(3)), [2.0, 2.0, 2.0])
+    first, second = kernel.runner._module(frozenset(), "batch"), other.runner._module(frozenset(), "batch")
+    assert type(first) is type(second) and type(first).__name__ == "Loop"
     with pytest.raises(ParameterError, match="no C function"):
         compile(lambda x: x, inputs={"x": "scalar"}, backend="numpy").c_function()
+
+
+def test_a_loop_refuses_a_description_it_cannot_honour(kernel):
+    loop_type = type(kernel.runner._module(frozenset(), "batch"))
+    with pytest.raises(ValueError, match="null address"):
+        loop_type(0, False, 1, (((3,), 0, False),), True)
+    with pytest.raises(ValueError, match="more inputs than leaves"):
+        loop_type(1, False, 2, (((3,), 0, False),), True)
+    with pytest.raises(ValueError, match="too many axes or an unknown layout"):
+        loop_type(1, False, 1, (((3,), 7, False),), True)
+    with pytest.raises(ValueError, match="too many axes"):
+        loop_type(1, False, 1, (((1,) * 9, 0, False),), True)
+    with pytest.raises(ValueError, match="negative"):
+        loop_type(1, False, 1, (((-3,), 0, False),), True)
+    with pytest.raises(TypeError):
+        loop_type(1, False, 1, ([3], 0, False), True)  # a leaf that is no tuple
 
 
 @pytest.mark.parametrize("shape", ["tuple", "list", "dict", "bare", "multivector"])

@@ -68,17 +68,20 @@ def test_a_damaged_library_is_rebuilt_not_loaded(tmp_path, damage, hash_file):
     cache = tmp_path / "cache"
     first = _python(CALL, cache)
     assert first.returncode == 0, first.stderr
-    (library,) = _libraries(cache)
-    library.write_bytes(DAMAGE[damage](library.read_bytes(), _foreign_library(tmp_path)))
-    digest = library.with_name(library.name + ".sha256")
-    if hash_file == "deleted":
-        digest.unlink(missing_ok=True)
-    elif hash_file == "garbled":
-        digest.write_bytes(b"\xff\xfe not a hash")
+    libraries = _libraries(cache)  # the kernel's, and the module that calls the loops where Python.h exists
+    assert len(libraries) == (1 if jit.python_includes() is None else 2)
+    foreign = _foreign_library(tmp_path)
+    for library in libraries:
+        library.write_bytes(DAMAGE[damage](library.read_bytes(), foreign))
+        digest = library.with_name(library.name + ".sha256")
+        if hash_file == "deleted":
+            digest.unlink(missing_ok=True)
+        elif hash_file == "garbled":
+            digest.write_bytes(b"\xff\xfe not a hash")
     again = _python(CALL, cache)
     assert again.returncode == 0, f"exit {again.returncode}: {again.stderr}"
     assert again.stdout.strip() == "[1.0, 3.0, 5.0, 7.0]"
-    assert _libraries(cache) == [library] and _healthy(library)  # healed in place
+    assert _libraries(cache) == libraries and all(map(_healthy, libraries))  # healed in place
 
 
 @needs_gcc
@@ -105,8 +108,8 @@ def test_a_library_that_passes_its_hash_but_lacks_the_function_is_a_compiler_err
     forged = _foreign_library(tmp_path)
     library.write_bytes(forged)  # both files replaced together: not something cgalab does
     library.with_name(library.name + ".sha256").write_bytes(hashlib.sha256(forged).hexdigest().encode())
-    with pytest.raises(CompilerError, match="has no function (forged_kernel_batch|PyInit_cgalab_entry_forged)"):
-        f(np.arange(3.0))  # (its loop is called through the library's extension module where Python.h exists)
+    with pytest.raises(CompilerError, match="has no function forged_kernel_batch"):
+        f(np.arange(3.0))  # (forged_kernel_batch_packed where the loops module calls it)
     with pytest.raises(CompilerError, match="has no function forged_kernel_batch"):
         f.c_function()
 

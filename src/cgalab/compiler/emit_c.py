@@ -113,6 +113,10 @@ def reduction(graph: Graph, name: str, items: set[str], uniform: set[str]) -> li
 #: faster than the copy, but not a stride of 7 (a joint vector): that loop would run scalar, ~2.8x slower.
 ENTRIES = 64
 INTERLEAVED = 4
+#: a block's entries, m, are whole groups of CGALAB_PAD (``_padded`` calls the blocks so); said in the code as a
+#: mask, the vectoriser knows it and emits no scalar remainder of the simd loop. That remainder never ran, yet it
+#: was a second copy of each body to compile: a 4,000-line IK step built in 20 s, now in 5 s
+_WHOLE_GROUPS = "~(size_t) (CGALAB_PAD - 1)"
 #: a loop body of more than this many operations is cut into several simd loops over the same block, the values
 #: that cross a cut kept in a spill buffer (``spill[slot][i]``): gcc's register allocation grows faster than
 #: linearly with a body's size (a 9,000-operation IK step took 2 minutes to build in one piece)
@@ -195,12 +199,13 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
         for c, part in enumerate(loops):
             parts += [f"static CGALAB_NOINLINE void {function}_{c}(size_t n, {stride}size_t s, size_t m, "
                       f"double *restrict work, {', '.join(params)})", "{", *views, "    (void) n; (void) s;",
+                      f"    m &= {_WHOLE_GROUPS};  /* (m is: the vectoriser then emits no scalar remainder) */",
                       *(line[len(indent) - 4:] if line.startswith(indent) else line for line in part), "}", ""]
             body.append(f"{indent}{function}_{c}(n, {'stride, ' if rows_layout else ''}s, m, work, {arguments});")
         lines += ["    if (!n) return;", rows_of, f"    double *work = malloc(sizeof(double) * {offset} * E);",
                   "    if (!work) return;", *views[1:]]
     lines += [f"    for (size_t s = 0; s < n; s += {ENTRIES}) {{",
-              f"        const size_t m = n - s < {ENTRIES} ? n - s : {ENTRIES};"]
+              f"        const size_t m = (n - s < {ENTRIES} ? n - s : {ENTRIES}) & {_WHOLE_GROUPS};"]
     for leaf in graph.inputs:
         if kinds[leaf.name] == "block":
             size = sizes["in", leaf.name]
@@ -400,6 +405,9 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = (), red
         "/* a last group of fewer entries is computed padded to this many: the vector length, or a multiple */",
         "#ifndef CGALAB_PAD",
         f"#define CGALAB_PAD {PAD}",
+        "#endif",
+        f"#if CGALAB_PAD < 1 || (CGALAB_PAD & (CGALAB_PAD - 1)) || {ENTRIES} % CGALAB_PAD",
+        f"#error CGALAB_PAD is a power of two that divides {ENTRIES} (the entries of a block are whole groups of it)",
         "#endif",
         "",
         "#if defined(__GNUC__)",

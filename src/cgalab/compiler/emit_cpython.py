@@ -1,13 +1,25 @@
-"""CPython emitter: a kernel's loops as functions of an extension module (issue 17's small batches and single calls).
+"""CPython calls of the C loops: one extension module for every kernel (issue 17's small batches and single calls).
 
 Through ctypes a call costs microseconds before the kernel starts (an ``ndarray.ctypes`` object per array, argument
-conversion, in Python the outputs allocated and wrapped); the kernel itself takes nanoseconds an entry. This emitter
-wraps a loop of :mod:`~cgalab.compiler.emit_c` (``NAME_batch``, ``NAME_rows`` or ``NAME_iterate``) in a module of
-the same file with ``METH_FASTCALL`` functions::
+conversion, in Python the outputs allocated and wrapped); the kernel itself takes nanoseconds an entry. So the C
+runner calls its loops through :data:`MODULE`, an extension module compiled once per interpreter, NumPy and
+machine (:func:`source`; then cached like any kernel), whose type ``Loop`` wraps one loop of one kernel::
 
-    part(start, stop, [stride | steps,] *arrays)   the loop on entries [start, stop), the GIL released
-    entry(*inputs)    -> tuple of outputs, or None     (the batch loop without uniform inputs)
-    checked(*inputs)  -> the same, and None where an input is NaN or infinite
+    Loop(address, extra, inputs, leaves, entry)
+        address  the kernel library's NAME_<variant>_packed (:func:`packed`): void (size_t n, size_t extra,
+                 double *const *arrays), the inputs' then the outputs' addresses
+        extra    whether the loop takes a second size (rows: the rows' length; iterate: the steps)
+        inputs   how many of the arrays are inputs
+        leaves   per array (shape, layout, boolean): layout ENTRIES (entries one after another), UNIFORM (one
+                 entry for the whole batch) or ROWS (a multivector's coefficient rows, blade-first)
+        entry    whether it answers entry() and checked() (the batch loop without uniform inputs)
+
+    loop.part(start, stop, [stride | steps,] *arrays)   the loop on entries [start, stop), the GIL released
+    loop.entry(*inputs)    -> tuple of outputs, or None
+    loop.checked(*inputs)  -> the same, and None where an input is NaN or infinite
+
+The kernel libraries stay plain C99 (:mod:`~cgalab.compiler.emit_c` plus the few lines of :func:`packed`): they
+build as fast as they did before there was an entry point, and Python's and NumPy's headers are read once.
 
 ``part`` is how the C runner calls every batch: the arrays it has made (inputs then outputs, float64 and
 C-contiguous; a misfit is a ValueError, never a write out of bounds), each moved by ``start`` entries, so that a
@@ -22,230 +34,393 @@ NumPy scalars for outputs of one number, as the general path returns them. ``NAM
 entry (padded, as any last group: :data:`cgalab.compiler.emit_c.PAD`), so a single call gives the bits a batch
 gives.
 
-The module is built into the same library as its loop (one compile) with the interpreter's and NumPy's headers
-(:func:`cgalab.compiler.jit.python_includes`); without them the runner calls the loops through ctypes.
+Without Python's or NumPy's headers (:func:`cgalab.compiler.jit.python_includes`) the runner calls the loops
+through ctypes.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import platform
-from collections.abc import Iterable
+from enum import IntEnum
 
-from cgalab.compiler.emit_c import entry_size
 from cgalab.compiler.graph import Graph, Leaf
 
 
-def module_name(name: str, source: str) -> str:
-    """The extension module's name for kernel ``name`` of C ``source``: unique per source (two kernels of one
-    name in one process are two modules)."""
-    return f"cgalab_entry_{name}_{hashlib.sha256(source.encode()).hexdigest()[:16]}"
+class Layout(IntEnum):
+    """How an array of a loop's call lies (the ``Loop``'s per-array layout)."""
+
+    ENTRIES = 0  # an entry after another: a part starts ``start`` entries in and holds ``stop`` entries
+    UNIFORM = 1  # one entry for the whole batch
+    ROWS = 2  # blade-first rows of the call's stride: a part starts ``start`` numbers in
 
 
-def emit(graph: Graph, name: str, loop_source: str, variant: str = "batch", uniform: Iterable[str] = ()
-         ) -> tuple[str, str]:
-    """(the C source of the extension module around ``loop_source``, which defines ``NAME_<variant>`` for the
-    ``uniform`` inputs, its module name). The module has ``part`` (:func:`_part`) and, for the batch loop without
-    uniform inputs, ``entry`` and ``checked``. The Python and NumPy versions are in the text, so the library's
-    cache key changes with their ABI."""
+#: a leaf of more axes than this has no entry point (the general path serves it)
+MAX_DIMS = 8
+
+
+def packed(graph: Graph, name: str, variant: str) -> list[str]:
+    """``NAME_<variant>_packed(n, extra, arrays)``: ``NAME_<variant>`` with its array arguments in one array, the
+    one prototype the module calls every loop through (C lines, appended to the kernel's library)."""
+    count = len(graph.inputs) + len(graph.outputs)
+    extra = "extra, " if variant in ("rows", "iterate") else ""
+    arguments = ", ".join(f"a[{k}]" for k in range(count))
+    return [f"void {name}_{variant}_packed(size_t n, size_t extra, double *const *a)", "{",
+            "    (void) extra;", f"    {name}_{variant}(n, {extra}{arguments});", "}", ""]
+
+
+def leaves(graph: Graph, variant: str, uniform: frozenset[str]) -> tuple[tuple[tuple[int, ...], int, bool], ...]:
+    """The ``Loop``'s ``leaves`` for one loop: per input then output, (shape, :class:`Layout`, boolean)."""
+    def layout(leaf: Leaf, side: str) -> Layout:
+        if side == "in" and leaf.name in uniform:
+            return Layout.UNIFORM
+        return Layout.ROWS if variant == "rows" and leaf.kind == "multivector" else Layout.ENTRIES
+
+    return (tuple((leaf.shape, layout(leaf, "in"), False) for leaf in graph.inputs)
+            + tuple((leaf.shape, layout(leaf, "out"), leaf.dtype == "b") for leaf in graph.outputs))
+
+
+@functools.lru_cache(maxsize=1)
+def source() -> tuple[str, str]:
+    """(the C source of the module, its name): the Python and NumPy versions are in the text, so that its cache
+    key changes with their ABI."""
     import numpy
 
-    module = module_name(name, loop_source)
-    single = variant == "batch" and not set(uniform)
-    methods = [('"part"', "cgalab_part", "part(start, stop, [stride | steps,] *arrays): the loop on entries "
-                                         "[start, stop) of the runner's checked arrays, the GIL released")]
-    if single:
-        methods += [('"entry"', "cgalab_call",
-                     "entry(*inputs): the outputs of one entry, or None where the inputs are not one entry of float64"),
-                    ('"checked"', "cgalab_checked", "checked(*inputs): entry(), and None where an input is not finite")]
-    lines = [
-        f"/* {module}: {name}_{variant} as CPython functions (cgalab.compiler.emit_cpython),",
-        f" * built for CPython {platform.python_version()} and NumPy {numpy.__version__}. */",
-        "#define PY_SSIZE_T_CLEAN",
-        "#include <Python.h>",
-        "#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION",
-        "#include <numpy/arrayobject.h>",
-        "#include <numpy/arrayscalars.h>",
-        "",
-        loop_source,
-        "",
-        *_part(graph, name, variant, set(uniform)),
-    ]
-    if single:
-        lines += [
-            *_READERS,
-            *_entry(graph, name),
-            "static PyObject *cgalab_call(PyObject *module, PyObject *const *args, Py_ssize_t nargs)",
-            "{", "    (void) module;", "    return cgalab_run(args, nargs, 0);", "}", "",
-            "static PyObject *cgalab_checked(PyObject *module, PyObject *const *args, Py_ssize_t nargs)",
-            "{", "    (void) module;", "    return cgalab_run(args, nargs, 1);", "}", "",
-        ]
-    lines += ["static PyMethodDef cgalab_methods[] = {"]
-    lines += [f'    {{{key}, (PyCFunction) (void (*)(void)) {function}, METH_FASTCALL, "{doc}"}},'
-              for key, function, doc in methods]
-    lines += [
-        "    {NULL, NULL, 0, NULL}",
-        "};", "",
-        f'static struct PyModuleDef cgalab_module = {{PyModuleDef_HEAD_INIT, "{module}", NULL, -1, cgalab_methods,',
-        "                                            NULL, NULL, NULL, NULL};", "",
-        f"PyMODINIT_FUNC PyInit_{module}(void)",
-        "{", "    import_array();", "    return PyModule_Create(&cgalab_module);", "}", "",
-    ]
-    return "\n".join(lines), module
+    head = (f"/* cgalab.compiler.emit_cpython: the C loops of every kernel as CPython calls, built for CPython "
+            f"{platform.python_version()} and NumPy {numpy.__version__}. */\n")
+    name = "cgalab_loops_" + hashlib.sha256((head + _BODY).encode()).hexdigest()[:16]
+    return head + _BODY.replace("MODULE_NAME", name), name
 
 
-def _part(graph: Graph, name: str, variant: str, uniform: set[str]) -> list[str]:
-    """``cgalab_part``: ``NAME_<variant>`` on entries [start, stop) of arrays the runner has made (float64,
-    C-contiguous; outputs writable), each address moved by ``start`` entries, with the GIL released. ctypes would
-    cost an ``ndarray.ctypes`` object per array per call (microseconds each): the price of a small batch. Arrays
-    that are not float64, contiguous or long enough are a ValueError, so that no misuse writes out of bounds."""
-    extra = {"rows": "stride", "iterate": "steps"}.get(variant)
-    leaves = [(leaf, "in") for leaf in graph.inputs] + [(leaf, "out") for leaf in graph.outputs]
-    count = 2 + (extra is not None) + len(leaves)
-    lines = ["static int cgalab_operand(PyObject *value, int writable, size_t doubles, double **into)", "{",
-             "    if (!PyArray_Check(value) || PyArray_TYPE((PyArrayObject *) value) != NPY_DOUBLE",
-             "        || !PyArray_IS_C_CONTIGUOUS((PyArrayObject *) value)",
-             "        || (writable && !PyArray_ISWRITEABLE((PyArrayObject *) value))",
-             "        || (size_t) PyArray_NBYTES((PyArrayObject *) value) < doubles * sizeof(double)) {",
-             '        PyErr_SetString(PyExc_ValueError, "part: an array is not float64, contiguous, writable or long '
-             'enough");',
-             "        return 0;", "    }",
-             "    *into = (double *) PyArray_DATA((PyArrayObject *) value);", "    return 1;", "}", "",
-             "static PyObject *cgalab_part(PyObject *module, PyObject *const *args, Py_ssize_t nargs)", "{",
-             "    (void) module;",
-             f"    if (nargs != {count}) {{",
-             f'        PyErr_SetString(PyExc_TypeError, "part takes {count} arguments");', "        return NULL;",
-             "    }",
-             "    const size_t start = PyLong_AsSize_t(args[0]), stop = PyLong_AsSize_t(args[1]);",
-             f"    const size_t extra = {'PyLong_AsSize_t(args[2])' if extra else '0'};",
-             "    if (PyErr_Occurred()) return NULL;",
-             "    if (stop < start) {",
-             '        PyErr_SetString(PyExc_ValueError, "part: stop < start");', "        return NULL;", "    }",
-             "    (void) extra;"]
-    first = 3 if extra else 2
-    for k, (leaf, side) in enumerate(leaves):
-        size = entry_size(leaf.shape)
-        if side == "in" and leaf.name in uniform:
-            doubles, offset = f"{size}", "0"
-        elif variant == "rows" and leaf.kind == "multivector":  # blade-first rows of length stride
-            doubles, offset = f"{size} * extra", "start"
-        else:
-            doubles, offset = f"stop * {size}", f"start * {size}"
-        lines += [f"    double *a{k};",
-                  f"    if (!cgalab_operand(args[{first + k}], {int(side == 'out')}, {doubles}, &a{k})) return NULL;",
-                  f"    a{k} += {offset};"]
-    arguments = ", ".join(["stop - start"] + (["extra"] if extra else []) + [f"a{k}" for k in range(len(leaves))])
-    lines += ["    Py_BEGIN_ALLOW_THREADS",
-              f"    {name}_{variant}({arguments});",
-              "    Py_END_ALLOW_THREADS",
-              "    Py_RETURN_NONE;", "}", ""]
-    return lines
+_BODY = r"""
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+#include <numpy/arrayscalars.h>
+#include <float.h>
+#include <math.h>
+#include <stddef.h>
 
+#define MAX_DIMS 8
+#define ON_STACK 64   /* arrays or scratch numbers a call keeps on its stack; more are allocated */
+enum { ENTRIES = 0, UNIFORM = 1, ROWS = 2 };
 
-# The argument readers: 1 with the entry's numbers in place (``*into`` pointing at them), 0 for "not one entry of
-# float64" (no exception set: the caller goes its general way).
-_READERS = [
-    "static int cgalab_finite(const double *x, npy_intp size)",
-    "{",
-    "    for (npy_intp k = 0; k < size; k++)",
-    "        if (!(fabs(x[k]) <= DBL_MAX)) return 0;",
-    "    return 1;",
-    "}",
-    "",
-    "static int cgalab_number(PyObject *value, double *scratch, const double **into, int finite)",
-    "{",
-    "    if (PyFloat_Check(value)) {",
-    "        *scratch = PyFloat_AS_DOUBLE(value);",
-    "    } else if (PyLong_CheckExact(value)) {",
-    "        *scratch = PyLong_AsDouble(value);",
-    "        if (*scratch == -1.0 && PyErr_Occurred()) { PyErr_Clear(); return 0; }",
-    "    } else if (PyArray_CheckExact(value) && PyArray_NDIM((PyArrayObject *) value) == 0",
-    "               && PyArray_TYPE((PyArrayObject *) value) == NPY_DOUBLE",
-    "               && PyArray_ISNOTSWAPPED((PyArrayObject *) value)) {",
-    "        *scratch = *(const double *) PyArray_DATA((PyArrayObject *) value);",
-    "    } else {",
-    "        return 0;",
-    "    }",
-    "    *into = scratch;",
-    "    return !finite || cgalab_finite(scratch, 1);",
-    "}",
-    "",
-    "static int cgalab_array(PyObject *value, int ndim, const npy_intp *shape, const double **into, int finite)",
-    "{",
-    "    if (!PyArray_CheckExact(value)) return 0;",
-    "    PyArrayObject *array = (PyArrayObject *) value;",
-    "    if (PyArray_TYPE(array) != NPY_DOUBLE || PyArray_NDIM(array) != ndim || !PyArray_ISCARRAY_RO(array)",
-    "        || !PyArray_ISNOTSWAPPED(array)) return 0;",
-    "    npy_intp size = 1;",
-    "    for (int k = 0; k < ndim; k++) {",
-    "        if (PyArray_DIM(array, k) != shape[k]) return 0;",
-    "        size *= shape[k];",
-    "    }",
-    "    *into = (const double *) PyArray_DATA(array);",
-    "    return !finite || cgalab_finite(*into, size);",
-    "}",
-    "",
-    "static PyObject *cgalab_scalar(double value, int boolean)",
-    "{",
-    "    if (boolean) {",
-    "        PyObject *answer = value != 0.0 ? PyArrayScalar_True : PyArrayScalar_False;",
-    "        Py_INCREF(answer);",
-    "        return answer;",
-    "    }",
-    "    PyObject *answer = PyArrayScalar_New(Double);",
-    "    if (answer) PyArrayScalar_ASSIGN(answer, Double, value);",
-    "    return answer;",
-    "}",
-    "",
-]
+typedef void (*packed_loop)(size_t n, size_t extra, double *const *arrays);
 
+typedef struct {
+    int ndim;
+    npy_intp shape[MAX_DIMS];
+    size_t size;    /* doubles an entry */
+    int layout;
+    int boolean;
+} leaf;
 
-def _dims(leaf: Leaf) -> str:
-    return "{" + ", ".join(map(str, leaf.shape or (1,))) + "}"
+typedef struct {
+    PyObject_HEAD
+    packed_loop function;
+    int extra;
+    Py_ssize_t count, inputs;
+    int entry;
+    size_t scratch;   /* doubles entry() keeps aside: inputs of one number, outputs that are no float array */
+    leaf *leaves;
+} Loop;
 
+static void loop_dealloc(Loop *self)
+{
+    PyMem_Free(self->leaves);
+    Py_TYPE(self)->tp_free((PyObject *) self);
+}
 
-def _entry(graph: Graph, name: str) -> list[str]:
-    """``cgalab_run``: read the inputs, allocate the outputs, ``NAME_batch(1, ...)``, the outputs as a tuple."""
-    inputs, outputs = graph.inputs, graph.outputs
-    lines = ["static PyObject *cgalab_run(PyObject *const *args, Py_ssize_t nargs, int finite)", "{",
-             f"    if (nargs != {len(inputs)}) Py_RETURN_NONE;"]
-    for k, leaf in enumerate(inputs):
-        lines.append(f"    const double *in{k};")
-        if leaf.shape:
-            lines += [f"    static const npy_intp shape_in{k}[] = {_dims(leaf)};",
-                      f"    if (!cgalab_array(args[{k}], {len(leaf.shape)}, shape_in{k}, &in{k}, finite))",
-                      "        Py_RETURN_NONE;"]
-        else:
-            lines += [f"    double scratch_in{k};",
-                      f"    if (!cgalab_number(args[{k}], &scratch_in{k}, &in{k}, finite)) Py_RETURN_NONE;"]
-    # outputs: a float array's numbers are written where the new array holds them; a boolean or one-number
-    # output goes through doubles on the stack (the kernel's booleans are 0.0 / 1.0)
-    lines.append(f"    PyObject *made[{len(outputs)}] = {{NULL}};")
-    for k, leaf in enumerate(outputs):
-        if leaf.shape and leaf.dtype != "b":
-            lines += [f"    static npy_intp shape_out{k}[] = {_dims(leaf)};",
-                      f"    made[{k}] = PyArray_SimpleNew({len(leaf.shape)}, shape_out{k}, NPY_DOUBLE);",
-                      f"    if (!made[{k}]) goto fail;",
-                      f"    double *out{k} = (double *) PyArray_DATA((PyArrayObject *) made[{k}]);"]
-        else:
-            lines.append(f"    double out{k}[{entry_size(leaf.shape)}];")
-    arguments = ", ".join([f"in{k}" for k in range(len(inputs))] + [f"out{k}" for k in range(len(outputs))])
-    lines.append(f"    {name}_batch(1, {arguments});")
-    for k, leaf in enumerate(outputs):
-        if not leaf.shape:
-            lines += [f"    made[{k}] = cgalab_scalar(out{k}[0], {int(leaf.dtype == 'b')});",
-                      f"    if (!made[{k}]) goto fail;"]
-        elif leaf.dtype == "b":
-            lines += [f"    static npy_intp shape_out{k}[] = {_dims(leaf)};",
-                      f"    made[{k}] = PyArray_SimpleNew({len(leaf.shape)}, shape_out{k}, NPY_BOOL);",
-                      f"    if (!made[{k}]) goto fail;",
-                      f"    for (npy_intp i = 0; i < {entry_size(leaf.shape)}; i++)",
-                      f"        ((npy_bool *) PyArray_DATA((PyArrayObject *) made[{k}]))[i] = out{k}[i] != 0.0;"]
-    lines += [f"    PyObject *answer = PyTuple_New({len(outputs)});",
-              "    if (!answer) goto fail;",
-              f"    for (int k = 0; k < {len(outputs)}; k++) PyTuple_SET_ITEM(answer, k, made[k]);",
-              "    return answer;",
-              "fail:",
-              f"    for (int k = 0; k < {len(outputs)}; k++) Py_XDECREF(made[k]);",
-              "    return NULL;", "}", ""]
-    return lines
+static int read_leaf(PyObject *item, leaf *into)
+{
+    PyObject *shape;
+    int layout, boolean;
+    if (!PyTuple_Check(item)) {
+        PyErr_SetString(PyExc_TypeError, "Loop: a leaf is a tuple (shape, layout, boolean)");
+        return 0;
+    }
+    if (!PyArg_ParseTuple(item, "O!ip", &PyTuple_Type, &shape, &layout, &boolean)) return 0;
+    Py_ssize_t ndim = PyTuple_GET_SIZE(shape);
+    if (ndim > MAX_DIMS || layout < ENTRIES || layout > ROWS) {
+        PyErr_SetString(PyExc_ValueError, "Loop: a leaf has too many axes or an unknown layout");
+        return 0;
+    }
+    into->ndim = (int) ndim;
+    into->size = 1;
+    into->layout = layout;
+    into->boolean = boolean;
+    for (Py_ssize_t k = 0; k < ndim; k++) {
+        Py_ssize_t length = PyLong_AsSsize_t(PyTuple_GET_ITEM(shape, k));
+        if (length < 0) {
+            if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "Loop: a negative axis length");
+            return 0;
+        }
+        into->shape[k] = length;
+        into->size *= (size_t) length;
+    }
+    return 1;
+}
+
+static PyObject *loop_new(PyTypeObject *type, PyObject *args, PyObject *kwargs)
+{
+    PyObject *address, *leaves;
+    int extra, entry;
+    Py_ssize_t inputs;
+    (void) kwargs;
+    if (!PyArg_ParseTuple(args, "OpnO!p", &address, &extra, &inputs, &PyTuple_Type, &leaves, &entry)) return NULL;
+    void *function = PyLong_AsVoidPtr(address);
+    if (!function) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "Loop: a null address");
+        return NULL;
+    }
+    Py_ssize_t count = PyTuple_GET_SIZE(leaves);
+    if (inputs < 0 || inputs > count) {
+        PyErr_SetString(PyExc_ValueError, "Loop: more inputs than leaves");
+        return NULL;
+    }
+    Loop *self = (Loop *) type->tp_alloc(type, 0);
+    if (!self) return NULL;
+    self->leaves = PyMem_Calloc(count ? (size_t) count : 1, sizeof(leaf));
+    if (!self->leaves) {
+        Py_DECREF(self);
+        return PyErr_NoMemory();
+    }
+    *(void **) (&self->function) = function;
+    self->extra = extra;
+    self->count = count;
+    self->inputs = inputs;
+    self->entry = entry;
+    self->scratch = 0;
+    for (Py_ssize_t k = 0; k < count; k++) {
+        leaf *l = &self->leaves[k];
+        if (!read_leaf(PyTuple_GET_ITEM(leaves, k), l)) {
+            Py_DECREF(self);
+            return NULL;
+        }
+        if (k < inputs ? l->ndim == 0 : (l->ndim == 0 || l->boolean)) self->scratch += l->size;
+    }
+    return (PyObject *) self;
+}
+
+/* ------------------------------------------------------------------ part */
+static int operand(PyObject *value, int writable, size_t doubles, double **into)
+{
+    if (!PyArray_Check(value) || PyArray_TYPE((PyArrayObject *) value) != NPY_DOUBLE
+        || !PyArray_IS_C_CONTIGUOUS((PyArrayObject *) value)
+        || (writable && !PyArray_ISWRITEABLE((PyArrayObject *) value))
+        || (size_t) PyArray_NBYTES((PyArrayObject *) value) < doubles * sizeof(double)) {
+        PyErr_SetString(PyExc_ValueError, "part: an array is not float64, contiguous, writable or long enough");
+        return 0;
+    }
+    *into = (double *) PyArray_DATA((PyArrayObject *) value);
+    return 1;
+}
+
+static PyObject *loop_part(Loop *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    const Py_ssize_t first = 2 + self->extra;
+    if (nargs != first + self->count) {
+        PyErr_Format(PyExc_TypeError, "part takes %zd arguments, got %zd", first + self->count, nargs);
+        return NULL;
+    }
+    const size_t start = PyLong_AsSize_t(args[0]), stop = PyLong_AsSize_t(args[1]);
+    const size_t extra = self->extra ? PyLong_AsSize_t(args[2]) : 0;
+    if (PyErr_Occurred()) return NULL;
+    if (stop < start) {
+        PyErr_SetString(PyExc_ValueError, "part: stop < start");
+        return NULL;
+    }
+    double *stack[ON_STACK];
+    double **arrays = self->count <= ON_STACK ? stack : PyMem_Malloc(sizeof(double *) * (size_t) self->count);
+    if (!arrays) return PyErr_NoMemory();
+    for (Py_ssize_t k = 0; k < self->count; k++) {
+        const leaf *l = &self->leaves[k];
+        size_t doubles = stop * l->size, offset = start * l->size;
+        if (l->layout == UNIFORM) doubles = l->size, offset = 0;
+        else if (l->layout == ROWS) doubles = l->size * extra, offset = start;
+        if (!operand(args[first + k], k >= self->inputs, doubles, &arrays[k])) {
+            if (arrays != stack) PyMem_Free(arrays);
+            return NULL;
+        }
+        arrays[k] += offset;
+    }
+    Py_BEGIN_ALLOW_THREADS
+    self->function(stop - start, extra, arrays);
+    Py_END_ALLOW_THREADS
+    if (arrays != stack) PyMem_Free(arrays);
+    Py_RETURN_NONE;
+}
+
+/* ------------------------------------------------------------------ entry
+ * The readers: 1 with the entry's numbers in place (*into pointing at them), 0 for "not one entry of float64"
+ * (no exception set: the caller goes its general way). */
+static int all_finite(const double *x, size_t size)
+{
+    for (size_t k = 0; k < size; k++)
+        if (!(fabs(x[k]) <= DBL_MAX)) return 0;
+    return 1;
+}
+
+static int read_number(PyObject *value, double *scratch, int finite)
+{
+    if (PyFloat_Check(value)) {
+        *scratch = PyFloat_AS_DOUBLE(value);
+    } else if (PyLong_CheckExact(value)) {
+        *scratch = PyLong_AsDouble(value);
+        if (*scratch == -1.0 && PyErr_Occurred()) { PyErr_Clear(); return 0; }
+    } else if (PyArray_CheckExact(value) && PyArray_NDIM((PyArrayObject *) value) == 0
+               && PyArray_TYPE((PyArrayObject *) value) == NPY_DOUBLE
+               && PyArray_ISNOTSWAPPED((PyArrayObject *) value)) {
+        *scratch = *(const double *) PyArray_DATA((PyArrayObject *) value);
+    } else {
+        return 0;
+    }
+    return !finite || all_finite(scratch, 1);
+}
+
+static int read_array(PyObject *value, const leaf *l, double **into, int finite)
+{
+    if (!PyArray_CheckExact(value)) return 0;
+    PyArrayObject *array = (PyArrayObject *) value;
+    if (PyArray_TYPE(array) != NPY_DOUBLE || PyArray_NDIM(array) != l->ndim || !PyArray_ISCARRAY_RO(array)
+        || !PyArray_ISNOTSWAPPED(array)) return 0;
+    for (int k = 0; k < l->ndim; k++)
+        if (PyArray_DIM(array, k) != l->shape[k]) return 0;
+    *into = (double *) PyArray_DATA(array);  /* (the kernel only reads its inputs) */
+    return !finite || all_finite(*into, l->size);
+}
+
+static PyObject *scalar(double value, int boolean)
+{
+    if (boolean) {
+        PyObject *answer = value != 0.0 ? PyArrayScalar_True : PyArrayScalar_False;
+        Py_INCREF(answer);
+        return answer;
+    }
+    PyObject *answer = PyArrayScalar_New(Double);
+    if (answer) PyArrayScalar_ASSIGN(answer, Double, value);
+    return answer;
+}
+
+/* read the inputs, make the outputs, NAME_batch(1, ...), the outputs as a tuple (Py_None: not one entry) */
+static PyObject *run(Loop *self, PyObject *const *args, Py_ssize_t nargs, double **arrays, double *scratch,
+                     PyObject **made, int finite)
+{
+    const Py_ssize_t inputs = self->inputs, outputs = self->count - self->inputs;
+    for (Py_ssize_t k = 0; k < inputs; k++) {
+        const leaf *l = &self->leaves[k];
+        if (l->ndim == 0) {
+            arrays[k] = scratch++;
+            if (!read_number(args[k], arrays[k], finite)) Py_RETURN_NONE;
+        } else if (!read_array(args[k], l, &arrays[k], finite)) {
+            Py_RETURN_NONE;
+        }
+    }
+    (void) nargs;
+    /* a float array output is written where its new array holds it; a boolean or one-number output goes through
+     * scratch doubles (the kernel's booleans are 0.0 / 1.0) */
+    for (Py_ssize_t k = 0; k < outputs; k++) {
+        const leaf *l = &self->leaves[inputs + k];
+        if (l->ndim && !l->boolean) {
+            made[k] = PyArray_SimpleNew(l->ndim, (npy_intp *) l->shape, NPY_DOUBLE);
+            if (!made[k]) return NULL;
+            arrays[inputs + k] = (double *) PyArray_DATA((PyArrayObject *) made[k]);
+        } else {
+            arrays[inputs + k] = scratch;
+            scratch += l->size;
+        }
+    }
+    self->function(1, 0, arrays);
+    for (Py_ssize_t k = 0; k < outputs; k++) {
+        const leaf *l = &self->leaves[inputs + k];
+        const double *values = arrays[inputs + k];
+        if (l->ndim == 0) {
+            made[k] = scalar(values[0], l->boolean);
+            if (!made[k]) return NULL;
+        } else if (l->boolean) {
+            made[k] = PyArray_SimpleNew(l->ndim, (npy_intp *) l->shape, NPY_BOOL);
+            if (!made[k]) return NULL;
+            npy_bool *into = (npy_bool *) PyArray_DATA((PyArrayObject *) made[k]);
+            for (size_t i = 0; i < l->size; i++) into[i] = values[i] != 0.0;
+        }
+    }
+    PyObject *answer = PyTuple_New(outputs);
+    if (!answer) return NULL;
+    for (Py_ssize_t k = 0; k < outputs; k++) {
+        PyTuple_SET_ITEM(answer, k, made[k]);
+        made[k] = NULL;
+    }
+    return answer;
+}
+
+static PyObject *entry(Loop *self, PyObject *const *args, Py_ssize_t nargs, int finite)
+{
+    if (!self->entry || nargs != self->inputs) Py_RETURN_NONE;
+    double *stack[ON_STACK], numbers[ON_STACK];
+    PyObject *objects[ON_STACK] = {NULL};
+    const int small = self->count <= ON_STACK && self->scratch <= ON_STACK;
+    double **arrays = small ? stack : PyMem_Malloc(sizeof(double *) * (size_t) self->count);
+    double *scratch = small ? numbers : PyMem_Malloc(sizeof(double) * (self->scratch + 1));
+    PyObject **made = small ? objects : PyMem_Calloc((size_t) self->count, sizeof(PyObject *));
+    PyObject *answer = arrays && scratch && made ? run(self, args, nargs, arrays, scratch, made, finite)
+                                                 : PyErr_NoMemory();
+    for (Py_ssize_t k = 0; made && k < self->count - self->inputs; k++) Py_XDECREF(made[k]);
+    if (!small) {
+        PyMem_Free(arrays);
+        PyMem_Free(scratch);
+        PyMem_Free(made);
+    }
+    return answer;
+}
+
+static PyObject *loop_entry(Loop *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    return entry(self, args, nargs, 0);
+}
+
+static PyObject *loop_checked(Loop *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    return entry(self, args, nargs, 1);
+}
+
+static PyMethodDef loop_methods[] = {
+    {"part", (PyCFunction) (void (*)(void)) loop_part, METH_FASTCALL,
+     "part(start, stop, [stride | steps,] *arrays): the loop on entries [start, stop) of the runner's checked "
+     "arrays, the GIL released"},
+    {"entry", (PyCFunction) (void (*)(void)) loop_entry, METH_FASTCALL,
+     "entry(*inputs): the outputs of one entry, or None where the inputs are not one entry of float64"},
+    {"checked", (PyCFunction) (void (*)(void)) loop_checked, METH_FASTCALL,
+     "checked(*inputs): entry(), and None where an input is not finite"},
+    {NULL, NULL, 0, NULL}
+};
+
+static PyTypeObject LoopType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "MODULE_NAME.Loop",
+    .tp_basicsize = sizeof(Loop),
+    .tp_dealloc = (destructor) loop_dealloc,
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "One C loop of one kernel (cgalab.compiler.emit_cpython).",
+    .tp_methods = loop_methods,
+    .tp_new = loop_new,
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "MODULE_NAME", NULL, -1, NULL, NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit_MODULE_NAME(void)
+{
+    import_array();
+    if (PyType_Ready(&LoopType) < 0) return NULL;
+    PyObject *m = PyModule_Create(&module);
+    if (!m) return NULL;
+    Py_INCREF(&LoopType);
+    if (PyModule_AddObject(m, "Loop", (PyObject *) &LoopType) < 0) {
+        Py_DECREF(&LoopType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}
+"""

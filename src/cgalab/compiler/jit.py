@@ -18,11 +18,10 @@ read-only disk), the process warns once, naming that folder, the reason and the 
 temporary folder, for the rest of the process (removed at exit). Verified libraries already in an unwritable
 folder are still used.
 
-Python entry points. A library whose source includes ``Python.h`` (:mod:`~cgalab.compiler.emit_cpython`: the
-one-entry call of a kernel as a CPython function) is built with the interpreter's and NumPy's headers
-(:func:`python_includes`) and is also an extension module: :func:`load_module` imports it from the same cached
-file that ctypes opens. Where the headers are missing (no python3-dev), there is no entry point and the kernels
-run through ctypes alone.
+Extension modules. A source that includes ``Python.h`` is built with the interpreter's and NumPy's headers
+(:func:`python_includes`), and :func:`load_module` imports it from its cached file: there is one such module,
+:mod:`~cgalab.compiler.emit_cpython`'s, which calls every kernel's loops (the kernels stay plain C: they build
+fast). Where the headers are missing (no python3-dev), the kernels run through ctypes alone.
 
 Compiler. ``$CC`` is a compiler command, as make treats it: ``CC="gcc -O0"`` or ``CC="ccache gcc"`` is split
 with :func:`shlex.split`, its first word looked up on the PATH and the build's flags put after its own words;

@@ -132,34 +132,40 @@ class CRunner:
         self._functions: dict[tuple[frozenset[str], str], Any] = {}
         self._single = threading.local()  # cache: per thread, the buffers of one-entry calls (_run_single)
         self._entries: Any = _UNSET  # cache: (entry, checked) of the CPython entry point, or None
-        self._sources: dict[tuple[frozenset[str], str], tuple[str, str | None]] = {}  # cache: emitted C
-        self._modules: dict[tuple[frozenset[str], str], Any] = {}  # cache: the loops' extension modules
+        self._sources: dict[tuple[frozenset[str], str], str] = {}  # cache: emitted C
+        self._modules: dict[tuple[frozenset[str], str], Any] = {}  # cache: the loops' Loop objects
 
     # ------------------------------------------------------------------ building
     def library_source(self, uniform: frozenset[str] = frozenset(), variant: str = "batch") -> str:
-        """The C text that is built for one loop (the batch loop without uniform inputs with its entry point)."""
-        return self._source(uniform, variant)[0]
+        """The C text that is built for one loop: plain C99, the loop and its packed form (:func:`emit_cpython.packed`)."""
+        return self._source(uniform, variant)
 
-    def _source(self, uniform: frozenset[str], variant: str) -> tuple[str, str | None]:
-        """(the C of one loop, the name of the extension module it also is, or None): the batch loop without
-        uniform inputs carries the entry point where the headers exist (one build serves both)."""
+    def _source(self, uniform: frozenset[str], variant: str) -> str:
         key = (uniform, variant)
         found = self._sources.get(key)
         if found is None:
-            source, module = self.program.source("c", tuple(sorted(uniform)), variant), None
-            if variant != "reduce" and jit.python_includes() is not None:
-                source, module = emit_cpython.emit(self.program.graph, self.program.name, source, variant, uniform)
-            found = self._sources[key] = (source, module)
+            found = self.program.source("c", tuple(sorted(uniform)), variant)
+            if variant != "reduce":
+                found += "\n" + "\n".join(emit_cpython.packed(self.program.graph, self.program.name, variant))
+            self._sources[key] = found
         return found
 
     def _module(self, uniform: frozenset[str], variant: str) -> Any:
-        """The extension module of one loop's library (:mod:`~cgalab.compiler.emit_cpython`), or None where it
-        has none (no headers, or a reduction): loaded once."""
+        """The ``Loop`` of :mod:`~cgalab.compiler.emit_cpython` that calls one loop (made once), or None where
+        there is none: no headers, a reduction, or a leaf of more axes than the module reads."""
         key = (uniform, variant)
         found = self._modules.get(key, _UNSET)
         if found is _UNSET:
-            source, name = self._source(uniform, variant)
-            found = self._modules[key] = None if name is None else jit.load_module(source, name)
+            graph = self.program.graph
+            found = None
+            if (variant != "reduce" and jit.python_includes() is not None
+                    and all(len(leaf.shape) <= emit_cpython.MAX_DIMS for leaf in (*graph.inputs, *graph.outputs))):
+                packed = jit.function(self._source(uniform, variant), f"{self.program.name}_{variant}_packed")
+                address = ctypes.cast(packed, ctypes.c_void_p)
+                found = jit.load_module(*emit_cpython.source()).Loop(
+                    address.value, variant in ("rows", "iterate"), len(graph.inputs),
+                    emit_cpython.leaves(graph, variant, uniform), variant == "batch" and not uniform)
+            self._modules[key] = found
         return found
 
     def function(self, uniform: frozenset[str] = frozenset(), variant: str = "batch") -> Any:
@@ -170,7 +176,7 @@ class CRunner:
         found = self._functions.get(key)
         if found is None:
             graph = self.program.graph
-            found = jit.function(self._source(uniform, variant)[0], f"{self.program.name}_{variant}")
+            found = jit.function(self._source(uniform, variant), f"{self.program.name}_{variant}")
             found.argtypes = ([ctypes.c_size_t] * (2 if variant in ("reduce", "iterate", "rows") else 1)
                               + [ctypes.c_void_p] * (len(graph.inputs) + len(graph.outputs)))
             found.restype = None
