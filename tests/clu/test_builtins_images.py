@@ -80,8 +80,8 @@ def test_without_a_folder_images_cannot_be_read():
 
 
 def test_large_files_are_refused(folder, monkeypatch):
-    from cgalab.clu import builtins_images
+    from cgalab.clu import script_files
 
-    monkeypatch.setattr(builtins_images, "MAX_FILE_BYTES", 10)
+    monkeypatch.setattr(script_files, "MAX_FILE_BYTES", 10)
     with pytest.raises(ScriptError, match="more than the 10 allowed"):
         run_in(folder, 'ReadImg("red.png");')

@@ -427,6 +427,15 @@ FUNCTIONS: dict[str, Builtin] = {
     "SetImgAlign": _session("SetImgAlign", images.set_img_align, (2,)),
     "SetImgScale": _session("SetImgScale", images.set_img_scale, (1,)),
     "GetImgCoords": _session("GetImgCoords", images.get_img_coords, (1,)),
+    "Image": _session("Image", images.new_image, (2, 3)),
+    "CopyImg": _session("CopyImg", images.copy_img, (1,)),
+    "ResizeImg": _session("ResizeImg", images.resize_img, (3,)),
+    "ReshapeImg": _session("ReshapeImg", images.reshape_img, (3, 4)),
+    "InsertImg": _session("InsertImg", images.insert_img, (4, 6)),
+    "Img2Matrix": _session("Img2Matrix", images.img_to_matrix, (1, 2)),
+    "Matrix2Img": _session("Matrix2Img", images.matrix_to_img, (1, 2)),
+    "WriteImg": _session("WriteImg", images.write_img, (2,)),
+    "GetLatexImg": _session("GetLatexImg", images.get_latex_img, (2,)),
 }
 
 #: functions the interpreter handles itself (they read or change its state)
@@ -467,7 +476,7 @@ ELSEWHERE = frozenset(("SetMode", "Slider", "Stepper", "CheckBox", "Button", "Ch
 
 #: why some of CLUCalc's functions are left out (the rest: not yet)
 REASONS = {name: "it reads or writes files, ports or the screen, which a script may not"
-           for name in ("ReadData", "ReadMatrix", "ReadText", "ReadVar", "ReadXML", "WriteData", "WriteImg",
+           for name in ("ReadData", "ReadMatrix", "ReadText", "ReadVar", "ReadXML", "WriteData",
                         "WriteText", "WriteVar", "OpenSP", "ReadSP", "WriteSP", "FileChooser", "ShowFile",
                         "SaveScreen", "_AddScriptToList", "_ClearScriptList")}
 

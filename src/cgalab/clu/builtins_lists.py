@@ -1,9 +1,10 @@
 """CLUCalc's built-ins of lists, strings and numbers, with CLUCalc 4.3's semantics (indices count from 1).
 
 Lists: ``Size(x)`` (entries of a list, characters of a string, blades of a multivector's algebra, ``[rows, cols]``
-of a matrix, 1 for a number), ``Len(x)`` (entries or characters; 1 otherwise), ``List(n)`` (n zeros),
-``List(n, v)`` (n copies of v), ``List(X)`` (a multivector's coefficients over all blades, a matrix's rows),
-``SubList(L, [i, j, ...])`` (those entries; an entry of the index list that is a list indexes into nested lists),
+of a matrix, ``[width, height]`` of an image, 1 for a number), ``Len(x)`` (entries or characters; 1 otherwise),
+``List(n)`` (n zeros), ``List(n, v)`` (n copies of v), ``List(X)`` (a multivector's coefficients over all blades,
+a matrix's rows), ``SubList(L, [i, j, ...])`` (those entries; an entry of the index list that is a list indexes
+into nested lists),
 ``SubList(L, first, count)``, ``RemList(L, i)`` / ``RemList(L, [i, ...])`` and ``InsList(L, pos, n | list)``
 (change L itself, as CLUCalc does, and give no value), ``sort(L[, ascending])`` (sorts L itself, returns the index
 list ``[[i1], [i2], ...]`` of where each entry came from; ``ascending`` 0 sorts descending), ``sum(L)`` and
@@ -33,6 +34,7 @@ from cgalab.algebra.numeric import is_symbolic
 from cgalab.clu import builtins_session
 from cgalab.clu.builtins_session import number
 from cgalab.clu.limits import HeldList, HeldStr
+from cgalab.clu.scene import Image
 from cgalab.clu.values import Colour, OperandError, as_text, binary, describe, integer, is_number, simplify
 
 
@@ -59,6 +61,8 @@ def size(x: Any) -> Any:
     shape = getattr(x, "shape", None)
     if shape is not None and hasattr(x, "array"):  # a Matrix
         return _new_list([float(shape[0]), float(shape[1])])
+    if isinstance(x, Image):  # CLUCalc's SizeFunc: [width, height] in pixels
+        return _new_list([float(x.width), float(x.height)])
     return 1.0
 
 

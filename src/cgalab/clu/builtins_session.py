@@ -2,9 +2,10 @@
 
 CLUCalc's built-ins are not pure: ``DefVarsE3()`` switches what ``e1`` means, ``TranslateFrame`` moves what is
 drawn next, ``DrawPoint`` draws, ``SetRanSeed`` restarts the random numbers, ``ReadImg`` reads a file next to the
-script. A :class:`Session` holds that state for one run: the built-ins that need it are marked
-``needs_interpreter`` in :data:`cgalab.clu.builtins.FUNCTIONS`, the interpreter calls them with itself first, and
-:func:`session_of` gives the run's session (made on first use, kept on the interpreter: one per run).
+script (the session counts what the run read and wrote, :mod:`cgalab.clu.script_files`). A :class:`Session`
+holds that state for one run: the built-ins that need it are marked ``needs_interpreter`` in
+:data:`cgalab.clu.builtins.FUNCTIONS`, the interpreter calls them with itself first, and :func:`session_of` gives
+the run's session (made on first use, kept on the interpreter: one per run).
 
 What the built-ins draw goes into the interpreter's own list of draws (``interpreter.draws``), in order with what
 ``:`` draws, so that the scene keeps the script's order: shapes (:class:`cgalab.clu.scene.Shape`) and markers of
@@ -33,7 +34,8 @@ MAX_ENTRIES = 1 << 22
 class Session:
     """One run's built-in state. ``interpreter`` gives the draws list, the current colour and drawing modes and
     the budget (for the line of the call and the size of what a built-in builds); ``folder`` is the script's
-    folder (the only place ``ReadImg`` reads from; None: images cannot be read)."""
+    folder (the only place its files are read from and written to, :mod:`cgalab.clu.script_files`; None: no
+    files)."""
 
     interpreter: Any = None
     folder: pathlib.Path | None = None
@@ -43,7 +45,10 @@ class Session:
     rng: random.Random = field(default_factory=lambda: random.Random(0))
     settings: dict[str, Any] = field(default_factory=dict)
     images: dict[str, Any] = field(default_factory=dict)  # ReadImg's images by file name
-    image_bytes: int = 0  # the bytes of the images read so far
+    read_bytes: int = 0  # the bytes of the files read so far (cgalab.clu.script_files)
+    written_bytes: int = 0  # ... and written, in how many files
+    written_files: int = 0
+    pixel_bytes: int = 0  # the bytes of the images' pixels made so far (cgalab.clu.builtins_images)
     mouse: dict[int, tuple[float, float, float]] = field(default_factory=dict)  # mouse objects the viewer moved
     gauss: tuple[float, float] = (0.0, 1.0)
     latex_align: tuple[float, float] = (0.0, 0.0)
