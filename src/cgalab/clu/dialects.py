@@ -6,8 +6,13 @@ GAALOP (a compiler of geometric algebra scripts) reads CLUScripts with a few dif
 - ``#pragma`` lines (GAALOP's directives, e.g. ``#pragma output x``) are ignored, with or without ``//``;
 - a statement may end at the end of its line without ``;`` (macro bodies written one statement a line, the last
   statement of a script);
-- ``!x = e;`` marks an output as ``?x = e;`` does;
+- ``!x = e;`` is the assignment ``x = e;``: GAALOP's mark of a value it computes in full (``onlyEvaluate``),
+  not an output (its tests: a macro's ``?k`` is an output, its ``!k`` is not);
 - ``coefficient(m, blade)`` is the coefficient of a basis blade (``coefficient(X, e1^e2)``);
+- the math functions ``abs acos asin atan ceil cos exp fact floor log sin sqrt tan`` and ``coefficient`` in any
+  case (``COS(x)``, as GAALOP's ``Inliner`` matches its ``MathFunction`` names);
+- the functions of GAALOP's cga ``macros.clu`` that CLUCalc lacks: ``createPoint(x, y, z)`` (VecN3's point) and
+  ``Dual(X)`` (``*X``);
 - macros are overloaded by the number of arguments: ``F = {... _P(2) ...}`` and ``F = {... _P(4) ...}`` are
   two macros, and a call takes the one whose highest ``_P(k)`` is its number of arguments;
 - GAALOP's own meanings of CGA's built-ins where they differ from CLUCalc's: ``SphereN3`` is the dual sphere
@@ -107,12 +112,71 @@ def _coefficient(x: Any, blade: Any) -> Any:
     return simplify(own / float(sign)) if isinstance(own, MultiVector) else own / float(sign)
 
 
-#: GAALOP's functions where they differ from CLUCalc's (or CLUCalc lacks them), and their numbers of arguments
-GAALOP_FUNCTIONS: dict[str, Callable[..., Any]] = {
-    "SphereN3": _sphere, "Normalize": _normalize, "ExtractFirstPoint": _extract(1.0),
-    "ExtractSecondPoint": _extract(-1.0), "coefficient": _coefficient,
+def _create_point(x: Any, y: Any, z: Any) -> Any:
+    """GAALOP's createPoint(x, y, z) (its cga ``macros.clu``): the point x e1 + y e2 + z e3 + |x|^2/2 einf + e0,
+    what VecN3 gives."""
+    coordinates = [scalar(a, "createPoint's coordinate") for a in (x, y, z)]
+    kind = object if any(map(is_symbolic, coordinates)) else float
+    return simplify(cga.point(np.array(coordinates, dtype=kind)))
+
+
+def _dual(x: Any) -> Any:
+    """GAALOP's Dual(X) = X (-e1^e2^e3^einf^e0) (its cga ``macros.clu``; ``*X`` is the same macro), which is
+    cgalab's dual X I^-1 (I = e1^e2^e3^einf^e0, I^2 = -1)."""
+    return simplify(multivector(x, "Dual").dual())
+
+
+#: GAALOP's functions where they differ from CLUCalc's (or CLUCalc lacks them)
+_OWN: dict[str, tuple[Callable[..., Any], tuple[int, ...]]] = {
+    "SphereN3": (_sphere, (2, 4)), "Normalize": (_normalize, (1,)), "ExtractFirstPoint": (_extract(1.0), (1,)),
+    "ExtractSecondPoint": (_extract(-1.0), (1,)), "createPoint": (_create_point, (3,)), "Dual": (_dual, (1,)),
 }
-GAALOP_ARITIES: dict[str, tuple[int, ...]] = {
-    "SphereN3": (2, 4), "Normalize": (1,), "ExtractFirstPoint": (1,), "ExtractSecondPoint": (1,),
-    "coefficient": (2,),
-}
+#: the names GAALOP reads whatever their case (its ``Inliner``): its ``MathFunction`` names and ``coefficient``;
+#: lower-cased, each is the CLUCalc built-in of that name (``COS(x)`` is ``cos(x)``) or GAALOP's own
+_ANY_CASE: frozenset[str] = frozenset(
+    ("abs", "acos", "asin", "atan", "ceil", "cos", "exp", "fact", "floor", "log", "sin", "sqrt", "tan",
+     "coefficient"))
+
+
+def gaalop_function(name: str) -> tuple[Callable[..., Any], tuple[int, ...]] | None:
+    """GAALOP's meaning of the function ``name`` and its numbers of arguments where it has its own (else None:
+    the CLUCalc built-in of that name): :data:`_OWN`, ``coefficient`` and the math functions in any case."""
+    if name in _OWN:
+        return _OWN[name]
+    lower = name.lower()
+    if lower not in _ANY_CASE:
+        return None
+    if lower == "coefficient":
+        return _coefficient, (2,)
+    if name == lower:
+        return None  # the CLUCalc built-in itself
+    from cgalab.clu import builtins
+
+    builtin = builtins.FUNCTIONS[lower]
+    return builtin.function, builtin.arities
+
+
+class _Table:
+    """A read-only view of :func:`gaalop_function` as the interpreter asks it: ``GAALOP_FUNCTIONS.get(name)``
+    and ``GAALOP_ARITIES[name]``."""
+
+    def __init__(self, part: int):
+        self.part = part
+
+    def get(self, name: str, default: Any = None) -> Any:
+        found = gaalop_function(name)
+        return default if found is None else found[self.part]
+
+    def __getitem__(self, name: str) -> Any:
+        found = gaalop_function(name)
+        if found is None:
+            raise KeyError(name)
+        return found[self.part]
+
+    def __contains__(self, name: object) -> bool:
+        return isinstance(name, str) and gaalop_function(name) is not None
+
+
+#: GAALOP's functions (name -> function) and their numbers of arguments (name -> arities)
+GAALOP_FUNCTIONS = _Table(0)
+GAALOP_ARITIES = _Table(1)

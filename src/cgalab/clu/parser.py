@@ -11,7 +11,7 @@ the colour, then draws X). ``Name = { ... }`` defines a macro whose value is its
 ``else`` take a block or one statement, ``loop`` a block or one statement.
 
 The GAALOP dialect (``dialect="gaalop"``) also ends a statement at the end of its line where the ``;`` is
-missing, and reads ``!x = e;`` as an output ``?x = e;``.
+missing, and reads ``!x = e;`` as ``x = e;`` (GAALOP's mark of a value it computes in full; not an output).
 """
 
 from __future__ import annotations
@@ -150,10 +150,12 @@ class Parser:
     def _part(self) -> Any:
         """One statement of a sequence: ``:`` or ``?`` and a statement, or a statement."""
         token = self.token
-        gaalop_output = (self.gaalop and self._at("!") and self.tokens[self.position + 1].kind == "name"
-                         and self.tokens[self.position + 2].text == "=")
-        if self._at(":") or self._at("?") or gaalop_output:
-            mode = "?" if gaalop_output else self.token.text
+        if (self.gaalop and self._at("!") and self.tokens[self.position + 1].kind == "name"
+                and self.tokens[self.position + 2].text == "="):
+            self._advance()  # GAALOP's !x = e: x is computed in full (its "onlyEvaluate"), not an output
+            return self._simple()
+        if self._at(":") or self._at("?"):
+            mode = self.token.text
             self._advance()
             inner = self._simple()
             if isinstance(inner, s.MacroDefinition):
