@@ -10,13 +10,24 @@ API (JSON in, JSON out):
 
 * ``GET /api/script`` -> ``{"source", "path", "inputs"}``: the script the server was started on (or last saved)
   and the inputs given with ``--set``;
-* ``POST /api/run`` ``{"source", "inputs", "time"}`` -> ``{"prints", "scene", "animate", "free", "handles",
-  "error"}``: ``error`` is null or ``{"message", "line", "column"}``; ``free`` lists the free variables;
-  ``handles`` the points that can be dragged (see :func:`handles`);
+* ``POST /api/run`` ``{"source", "inputs", "time", "event", "session"}`` -> ``{"prints", "scene", "animate",
+  "widgets", "free", "handles", "events", "error"}``: ``error`` is null or ``{"message", "line", "column"}``;
+  ``free`` lists the free variables; ``handles`` the points that can be dragged (see :func:`handles`);
+  ``widgets`` the script's tools (:class:`cgalab.clu.widgets.Widget` records: sliders, check boxes, buttons,
+  choices, inputs, text inputs), which the page shows as controls; ``events`` whether the script reads its
+  event or makes tools (:func:`~cgalab.viewer.sessions.reacts_to_events`). ``event`` says why the script runs,
+  as CLUCalc tells a script (:mod:`cgalab.clu.events`): ``{"exec_mode", "dtime", "tool_name", "tools"}``, the
+  ``ExecMode`` flags (EM_CHANGE after an edit, EM_ANIMATE per animation frame, EM_TOOL with ``tool_name`` when a
+  widget changed, EM_KEYDOWN/EM_KEYUP with the key as ``tool_name``, EM_USER for a drag), the seconds since the
+  last frame and the values of the script's tools by name; without it a run is a first run (EM_NEW |
+  EM_CHANGE). ``session``, an id the page makes, keeps the script's variables from one run of a text to the
+  next, as CLUCalc does (:mod:`cgalab.viewer.sessions`); a run with no variables kept is a first run after
+  reading the script, and its ExecMode has EM_CHANGE whatever the page sent;
 * ``POST /api/kernel`` ``{"source", "inputs", "time"}`` -> ``{"kernel": {"name", "js", "inputs", "layout"}}``
   or ``{"kernel": null, "why"}``: the script's scene compiled to JavaScript
   (:func:`cgalab.clu.compile.compile_scene`), so that the page animates it and follows its sliders without a
-  run on the server per frame;
+  run on the server per frame (none for a script that reads its event or makes tools: its scene depends on its
+  runs before);
 * ``POST /api/save`` ``{"source"}`` -> ``{"saved": path}``: writes the script back to its file (below).
 
 Started on a robot (``cgalab view --robot FILE.urdf``, :class:`~cgalab.viewer.robot.Robot`), the server serves
@@ -36,7 +47,11 @@ the robot's page at ``/`` and (otherwise 404):
 
 A POST body is one JSON object of at most :data:`MAX_BODY` bytes, sent with a ``Content-Length`` (no chunked
 bodies). For the script routes: ``source`` a string (required; valid Unicode, it is stored as UTF-8), ``inputs`` an
-object of finite numbers and ``time`` a finite number (both optional); for the robot's: ``q`` and ``q0`` arrays of
+object of finite numbers and ``time`` a finite number (both optional); ``event`` an object with ``exec_mode`` an
+integer of the ``EM_`` flags (0 .. 1023), ``dtime`` a finite number from 0, ``tool_name`` a string of at most
+:data:`MAX_NAME` characters and ``tools`` an object of at most :data:`MAX_TOOLS` values (finite numbers or strings
+of at most :data:`MAX_TOOL_TEXT` characters), each optional; ``session`` a string of 1 to 64 letters, digits,
+``-`` and ``_`` (optional); for the robot's: ``q`` and ``q0`` arrays of
 one finite number per joint, within its limits, ``position`` 3 and ``quaternion`` (w, x, y, z) 4 finite numbers,
 ``position_only`` a boolean (optional); for the analytic route ``swivel`` a finite number, ``branch`` an integer
 from 0 and ``q`` the current joint values, each optional (or null). Every failure, of the request or of the server,
@@ -55,6 +70,7 @@ naming the path; the file is then left as it was. The server's ``source`` change
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import io
 import json
@@ -80,7 +96,9 @@ from cgalab.clu.limits import Budget
 from cgalab.clu.parser import parse
 from cgalab.errors import CGAError
 from cgalab.files import remove_stale_partials, write_atomic
+from cgalab.clu.events import EM_CHANGE, EM_NEW, MODES, Event
 from cgalab.viewer.robot import MESH_ROUTE, Robot
+from cgalab.viewer.sessions import Sessions, StateTooLarge, reacts_to_events
 
 STATIC = pathlib.Path(__file__).resolve().parent / "static"
 PAGE = pathlib.Path(__file__).resolve().parent / "web" / "index.html"
@@ -88,6 +106,10 @@ ROBOT_PAGE = PAGE.with_name("robot.html")
 MAX_BODY = 1 << 20
 RUN_TIME_LIMIT = 2.0  # seconds per run: the page re-runs on every edit
 REQUEST_TIMEOUT = 5.0  # seconds a connection may stay idle or take to send a request
+MAX_TOOLS = 256  # tools' values in one run's event
+MAX_NAME = 256  # characters of a tool's name, of ToolName
+MAX_TOOL_TEXT = 1 << 16  # characters of a text tool's value
+ALL_MODES = sum(MODES.values())  # every ExecMode flag
 LOCAL_NAMES = ("127.0.0.1", "localhost")  # the names the server answers to, with its port
 TYPES = {".js": "text/javascript", ".css": "text/css", ".map": "application/json", ".html": "text/html"}
 DEFAULT_SOURCE = """// cgalab view: edit the script, the view follows (CLUScript, docs/clu.md)
@@ -143,20 +165,27 @@ def handles(source: str, program: tuple[Any, ...] | None = None, budget: Budget 
     return found
 
 
-def evaluate(source: str, inputs: dict[str, Any], time_: float, time_limit: float = RUN_TIME_LIMIT
+def evaluate(source: str, inputs: dict[str, Any], time_: float, time_limit: float = RUN_TIME_LIMIT,
+             event: Event | None = None, state: dict[str, Any] | None = None, folder: str | None = None
              ) -> dict[str, Any]:
-    """One run of a script for the page: its result, or its error with line and column."""
+    """One run of a script for the page: its result, or its error with line and column. ``event`` why it runs
+    (else its first run at ``time_``), ``state`` the variables its last run left, ``folder`` where its images
+    may be read (the script's folder). The variables this run leaves are under the key ``"variables"`` (not
+    JSON: the caller keeps them and takes them out), absent where it failed."""
     started = time.perf_counter()
-    response: dict[str, Any] = {"prints": [], "scene": [], "animate": False, "error": None, "free": [],
-                                "handles": []}
+    response: dict[str, Any] = {"prints": [], "scene": [], "animate": False, "widgets": [], "error": None,
+                                "free": [], "handles": [], "events": False}
     budget = Budget(time_limit)  # one deadline for all the work of the request
     try:
         program = parse(source, budget)
         response["free"] = free_variables(program)
         response["handles"] = handles(source, program, budget)
+        response["events"] = reacts_to_events(program)
         result = clu.execute(program, source, inputs={k: v for k, v in inputs.items() if k in response["free"]},
-                             time=time_, budget=budget)
+                             time=time_, budget=budget, event=event or Event(time=time_), state=state,
+                             folder=folder)
         response.update(result.to_json())
+        response["variables"] = result.variables
     except clu.ScriptError as error:
         response["error"] = {"message": error.message, "line": error.line, "column": error.column,
                              "text": str(error)}
@@ -186,6 +215,9 @@ def _scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: flo
 
     budget = Budget(time_limit)
     try:
+        if reacts_to_events(parse(source, budget)):
+            return {"kernel": None, "why": "the script reads its event (ExecMode, dTime, ToolName) or makes tools: "
+                                           "the server runs it on each event"}
         kernel, layout = compile_scene(source, dict(inputs), time_, budget=budget)
         js = kernel.source("js")
     except CGAError as error:
@@ -210,11 +242,14 @@ class RequestError(Exception):
 
 @dataclass(frozen=True)
 class ScriptRequest:
-    """The body of every POST, checked: the script's text, its inputs and the animation time."""
+    """The body of every script POST, checked: the script's text, its inputs, the animation time, why it runs
+    (None: a first run) and the page's session (None: no variables kept)."""
 
     source: str
     inputs: dict[str, float]
     time: float
+    event: Event | None = None
+    session: str | None = None
 
 
 @dataclass(frozen=True)
@@ -273,8 +308,49 @@ def parse_request(body: bytes) -> ScriptRequest:
     inputs = value.get("inputs", {})
     if not isinstance(inputs, dict):
         raise RequestError(HTTPStatus.BAD_REQUEST, f"'inputs' must be an object, not {_kind(inputs)}")
-    return ScriptRequest(source, {name: _finite(f"inputs[{name!r}]", v) for name, v in inputs.items()},
-                         _finite("'time'", value.get("time", 0.0)))
+    time_ = _finite("'time'", value.get("time", 0.0))
+    event = None if value.get("event") is None else _event(value["event"], time_)
+    session = value.get("session")
+    if session is not None and not (isinstance(session, str) and 0 < len(session) <= 64 and session.isascii()
+                                    and session.replace("-", "").replace("_", "").isalnum()):
+        raise RequestError(HTTPStatus.BAD_REQUEST, "'session' must be 1 to 64 letters, digits, '-' or '_'")
+    return ScriptRequest(source, {name: _finite(f"inputs[{name!r}]", v) for name, v in inputs.items()}, time_,
+                         event, session)
+
+
+def _event(value: Any, time_: float) -> Event:
+    """A run's ``event`` object as a :class:`cgalab.clu.events.Event` at ``time_``; :class:`RequestError` (400)."""
+    if not isinstance(value, dict):
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"'event' must be an object, not {_kind(value)}")
+    mode = value.get("exec_mode", EM_NEW | EM_CHANGE)
+    if isinstance(mode, bool) or not isinstance(mode, int) or not 0 <= mode <= ALL_MODES:
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"'exec_mode' must be an integer of the EM_ flags, 0 to "
+                                                   f"{ALL_MODES}, not {_shown(repr(mode))}")
+    dtime = _finite("'dtime'", value.get("dtime", 0.0))
+    if dtime < 0:
+        raise RequestError(HTTPStatus.BAD_REQUEST, "'dtime' must not be negative")
+    tool_name = value.get("tool_name", "")
+    if not isinstance(tool_name, str) or len(tool_name) > MAX_NAME:
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"'tool_name' must be a string of at most {MAX_NAME} characters")
+    tools = value.get("tools", {})
+    if not isinstance(tools, dict) or len(tools) > MAX_TOOLS:
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"'tools' must be an object of at most {MAX_TOOLS} values")
+    checked: dict[str, Any] = {}
+    for name, tool in tools.items():
+        if len(name) > MAX_NAME:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"a tool's name has at most {MAX_NAME} characters")
+        if isinstance(tool, str):
+            if len(tool) > MAX_TOOL_TEXT:
+                raise RequestError(HTTPStatus.BAD_REQUEST, f"tools[{_shown(name)}] has over {MAX_TOOL_TEXT} characters")
+            checked[name] = tool
+        else:
+            checked[name] = _finite(f"tools[{_shown(name)}]", tool)
+    for text in [tool_name, *checked, *(t for t in checked.values() if isinstance(t, str))]:
+        try:
+            text.encode("utf-8")
+        except UnicodeEncodeError as error:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"the event's text is not valid Unicode ({error.reason})") from None
+    return Event(mode, time_, dtime, tool_name, tuple(checked.items()))
 
 
 def parse_pose(body: bytes) -> PoseRequest:
@@ -365,6 +441,7 @@ class ViewerServer(ThreadingHTTPServer):
         self.time_limit = time_limit
         self.request_timeout = request_timeout
         self.save_lock = threading.Lock()
+        self.sessions = Sessions()  # the variables each page's last run left
         super().__init__(("127.0.0.1", port), _Handler)
 
     @property
@@ -412,7 +489,22 @@ class ViewerServer(ThreadingHTTPServer):
 
 
 def _run(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:
-    return evaluate(request.source, request.inputs, request.time, server.time_limit)
+    """A run for the page: with the variables its session's last run of this text left (and EM_CHANGE where
+    there are none: the first run after reading the script), keeping what this one leaves."""
+    event, state = request.event, None
+    if request.session is not None:
+        state = server.sessions.take(request.session, request.source)
+        if state is None and event is not None:
+            event = dataclasses.replace(event, exec_mode=event.exec_mode | EM_CHANGE)
+    folder = str(server.target.parent) if server.target else None
+    response = evaluate(request.source, request.inputs, request.time, server.time_limit, event, state, folder)
+    variables = response.pop("variables", None)
+    if request.session is not None and variables is not None:
+        try:
+            server.sessions.keep(request.session, request.source, variables)
+        except StateTooLarge as error:
+            response["error"] = {"message": str(error), "line": 0, "column": 0, "text": str(error)}
+    return response
 
 
 def _kernel(server: ViewerServer, request: ScriptRequest) -> dict[str, Any]:

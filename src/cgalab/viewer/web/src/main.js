@@ -1,5 +1,10 @@
 // cgalab view: the editor, the 3D view and the output pane of CLUCalc (thesis sec. 2.13.1, Fig. 2.5).
-// The server runs the script (POST /api/run); this page edits it, draws its scene and prints its output.
+// The server runs the script (POST /api/run); this page edits it, draws its scene and prints its output, shows
+// the script's tools (Slider, CheckBox, Button, Choice, Input, InputText: cgalab.clu.widgets) as controls and
+// sends CLUCalc's events (cgalab.clu.events): ExecMode EM_CHANGE on an edit, EM_ANIMATE with Time and dTime per
+// animation frame while the script sets _DoAnimate, EM_TOOL with ToolName when a tool changes, EM_KEYDOWN and
+// EM_KEYUP with the key as ToolName (keys pressed over the view), EM_USER when a drag moves a free variable. The
+// page names a session, so the server keeps the script's variables from one run to the next as CLUCalc does.
 import * as THREE from "three";
 import { EditorView, basicSetup } from "codemirror";
 import { lintGutter, setDiagnostics } from "@codemirror/lint";
@@ -14,8 +19,14 @@ const TOKEN = document.querySelector('meta[name="cgalab-token"]').content;
 
 const hook = (window.cgalab = {
   ready: false, scene: [], prints: [], error: null, runs: 0, frames: 0, time: 0, animate: false, continuous: false,
-  latencies: [], inputs: {}, compiled: false, localRuns: 0,
+  latencies: [], inputs: {}, compiled: false, localRuns: 0, tools: {}, widgets: [], events: [], drawn: 0, kinds: [],
 });
+
+// CLUCalc's ExecMode flags (CLUCodeBase.h, as cgalab.clu.events has them)
+const EM = { NEW: 0x1, CHANGE: 0x2, ANIMATE: 0x4, USER: 0x8, TOOL: 0x10, KEYDOWN: 0x40, KEYUP: 0x80 };
+hook.EM = EM;
+// this page's session: the server keeps the script's variables between its runs (cgalab.viewer.sessions)
+const SESSION = Array.from(crypto.getRandomValues(new Uint8Array(12)), (b) => b.toString(16).padStart(2, "0")).join("");
 
 const api = client(TOKEN);
 
@@ -27,6 +38,13 @@ const { renderer, world, camera, controls } = stage;
 let objects = new THREE.Group();
 world.add(objects);
 let anchors = [];
+let texts = [];  // the text entries' labels: {text, at, align, scale, color, overlay}
+// what is drawn in screen coordinates (StartOverlay ... EndOverlay): 0 .. 100, y down, over the view
+const overlay = new THREE.Scene();
+overlay.add(new THREE.AmbientLight(0xffffff, 1.5));
+const overlayCamera = new THREE.OrthographicCamera(0, 100, 0, 100, -100, 100);
+let overlaid = new THREE.Group();
+overlay.add(overlaid);
 
 function fitAll() {
   // lines, planes and directions are drawn as large as the view: frame the finite objects where there are any
@@ -45,7 +63,7 @@ new ResizeObserver(resize).observe(view);
 const project = (x, y, z) => stage.project(new THREE.Vector3(x, y, z));
 
 function drawLabels() {
-  labels.replaceChildren(...anchors.map(({ name, anchor }) => {
+  const names = anchors.map(({ name, anchor }) => {
     const span = document.createElement("span");
     const at = project(anchor.x, anchor.y, anchor.z);
     span.textContent = name;
@@ -53,7 +71,23 @@ function drawLabels() {
     span.style.top = `${at.y}px`;
     span.style.display = at.visible ? "" : "none";
     return span;
-  }));
+  });
+  // DrawText and DrawLatex: `align` is the point of the text's box at its position (0 .. 1, x right, y up)
+  const written = texts.map(({ text, at, align, scale, color, overlay: onScreen, latex }) => {
+    const span = document.createElement("span");
+    span.className = latex ? "text latex" : "text";
+    span.textContent = text;
+    const where = onScreen ? { x: (at.x / 100) * view.clientWidth, y: (at.y / 100) * view.clientHeight, visible: true }
+      : project(at.x, at.y, at.z);
+    span.style.left = `${where.x}px`;
+    span.style.top = `${where.y}px`;
+    span.style.transform = `translate(${-100 * align[0]}%, ${-100 * (1 - align[1])}%)`;
+    span.style.fontSize = `${Math.max(6, Math.min(96, 14 * scale))}px`;
+    span.style.color = `rgba(${color.slice(0, 3).map((c) => Math.round(255 * c)).join(",")},${color[3]})`;
+    span.style.display = where.visible ? "" : "none";
+    return span;
+  });
+  labels.replaceChildren(...names, ...written);
 }
 
 let pendingFrame = null;  // the edit time of a result that has not been drawn yet
@@ -71,6 +105,12 @@ function draw() {
   needsRender = false;
   const frameStart = performance.now();
   stage.draw();
+  if (overlaid.children.length) {
+    renderer.autoClear = false;
+    renderer.clearDepth();
+    renderer.render(overlay, overlayCamera);
+    renderer.autoClear = true;
+  }
   drawLabels();
   hook.frames = stage.frames;
   if (pendingFrame !== null) {
@@ -88,7 +128,7 @@ function instance(root) {
   root.updateMatrixWorld(true);
   const buckets = new Map();
   root.traverse((o) => {
-    if (o.isMesh && shared.has(o.geometry)) {
+    if (o.isMesh && shared.has(o.geometry) && !Array.isArray(o.material)) {
       const key = o.geometry.uuid + o.material.uuid;
       if (!buckets.has(key)) buckets.set(key, []);
       buckets.get(key).push(o);
@@ -102,30 +142,49 @@ function instance(root) {
   }
 }
 
+// The scene's entries as objects: those marked `overlay` on the screen's layer, the rest in the world;
+// hook.drawn counts the entries that drew something (settings draw nothing: the page applies none of them yet),
+// hook.kinds lists their kinds.
 function showScene(scene) {
   world.remove(objects);
-  objects.traverse((o) => { if (!shared.has(o.geometry)) o.geometry?.dispose(); });  // materials are cached
+  for (const root of [objects, overlaid]) {
+    root.traverse((o) => { if (!shared.has(o.geometry)) o.geometry?.dispose(); });  // materials are cached
+  }
+  overlay.remove(overlaid);
   objects = new THREE.Group();
+  overlaid = new THREE.Group();
   anchors = [];
+  texts = [];
+  const context = { images: new Map(), redraw };
+  let drawn = 0;
+  const kinds = [];
   for (const entry of scene) {
-    const { object, anchor } = build(entry);
-    objects.add(object);
+    const { object, anchor, drawn: made } = build(entry, context);
+    (entry.overlay ? overlaid : objects).add(object);
     if (anchor) anchors.push({ name: entry.name, anchor });
+    if (object.userData.text) texts.push({ ...object.userData.text, overlay: !!entry.overlay });
+    if (made) { drawn += 1; kinds.push(entry.kind); }
   }
   if (scene.length > INSTANCE_FROM) instance(objects);
   if (anchors.length > INSTANCE_FROM) anchors = [];  // a thousand labels hide the scene
   world.add(objects);
+  overlay.add(overlaid);
   hook.scene = scene;
+  hook.drawn = drawn;
+  hook.kinds = kinds;
   redraw();
 }
+
 
 // ------------------------------------------------------------------------------------------------ output
 const output = document.getElementById("output");
 const status = document.getElementById("status");
 
+// The output pane holds the printed values and the error; with neither it folds away (no empty box).
 function showOutput(result) {
   const lines = result.prints.map(([name, text]) => `${name} = ${text}`);
   output.replaceChildren(document.createTextNode(lines.join("\n")));
+  document.getElementById("app").classList.toggle("quiet", !lines.length && !result.error);
   if (result.error) {
     const span = document.createElement("span");
     span.className = "error";
@@ -195,8 +254,27 @@ let inFlight = false;
 let queued = false;
 let editedAt = null;
 let handles = [];
+let scriptEvents = false;  // whether the script reads its event or makes tools (no compiled kernel then)
+
+// The event of the next run: the flags of everything that happened since the last one (an edit and a tool
+// change while a run is on its way make one run with both), ToolName the last tool or key named.
+let pendingEvent = { exec_mode: EM.NEW | EM.CHANGE, tool_name: "" };
+let lastRunTime = 0;
+function happened(mode, toolName = "") {
+  pendingEvent = pendingEvent
+    ? { exec_mode: pendingEvent.exec_mode | mode, tool_name: toolName || pendingEvent.tool_name }
+    : { exec_mode: mode, tool_name: toolName };
+}
+function takeEvent() {
+  const event = pendingEvent;
+  pendingEvent = null;
+  const dtime = event.exec_mode & EM.ANIMATE ? Math.max(hook.time - lastRunTime, 0) : 0;
+  lastRunTime = hook.time;
+  return { ...event, dtime, tools: hook.tools };
+}
 
 async function run() {
+  if (pendingEvent === null) return;  // nothing has happened since the last run
   if (inFlight) { queued = true; return; }
   inFlight = true;
   const source = editor.state.doc.toString();
@@ -204,12 +282,17 @@ async function run() {
   editedAt = null;
   try {
     const asked = performance.now();
-    const result = await api("/api/run", { source, inputs: hook.inputs, time: hook.time });
+    const event = takeEvent();
+    hook.events.push(event.exec_mode);
+    if (hook.events.length > 200) hook.events.splice(0, 100);
+    const result = await api("/api/run", { source, inputs: hook.inputs, time: hook.time, event, session: SESSION });
     const answered = performance.now();
     hook.runs += 1;
     hook.error = result.error;
     handles = result.handles || [];
+    scriptEvents = !!result.events;
     updateSliders(result.free || []);
+    if (!result.error) updateTools(result.widgets || []);
     if (result.error) {
       const { line, column, message } = result.error;
       const doc = editor.state.doc;
@@ -222,7 +305,7 @@ async function run() {
       editor.dispatch(setDiagnostics(editor.state, []));
       hook.prints = result.prints;
       hook.animate = result.animate;
-      const local = kernel !== null && kernel.source === source;
+      const local = kernel !== null && kernel.source === source && !scriptEvents;
       if (!local) showScene(result.scene);  // with a kernel the page's own scene is newer
       showOutput(result);
       if (!local) scheduleKernel(source, result);
@@ -248,8 +331,9 @@ async function run() {
 
 // Debounced by the run in flight: an edit while the server runs the script queues one more run, with the text
 // as it is when that run starts, so a burst of keystrokes costs at most two runs and an edit waits for no timer.
-function scheduleRun() {
+function scheduleRun(mode = EM.CHANGE, toolName = "") {
   editedAt ??= performance.now();
+  happened(mode, toolName);
   run();
 }
 
@@ -259,11 +343,12 @@ function animate() {
   if (kernel !== null && kernel.source === source) {
     hook.time = (performance.now() - clockStart) / 1000;
     showLocal();
-    if (!inFlight) run();  // the printed values, at the server's pace
+    if (!inFlight) { happened(EM.ANIMATE); run(); }  // the printed values, at the server's pace
     return;
   }
   if (inFlight) return;
   hook.time = (performance.now() - clockStart) / 1000;
+  happened(EM.ANIMATE);
   run();
 }
 
@@ -281,6 +366,73 @@ function updateSliders(free) {
     if (!(name in hook.inputs)) hook.inputs[name] = 1.0;
     sliders.set(name, gui.add(hook.inputs, name, -5, 5, 0.01).onChange(inputChanged));
   }
+}
+
+// ------------------------------------------------------------------------------------------------ tools
+// The script's tools as controls (cgalab.clu.widgets.Widget): a slider, a number box (Input, Stepper), a check
+// box, a button, a choice (its entries, the value their index from 1) or a text box. Their values live in
+// hook.tools, sent with every run; a change runs the script with EM_TOOL and the tool's name as ToolName. The
+// controls are rebuilt only when the tools themselves change (kinds, names, ranges, entries), not their values.
+const toolsGui = new GUI({ container: document.getElementById("gui"), title: "tools" });
+toolsGui.domElement.style.display = "none";
+const shown = {};  // what the controls show: hook.tools' values, a check box's as a boolean
+const asShown = (widget, value) => (widget.kind === "checkbox" ? !!value : value);
+let toolsKey = "";
+function updateTools(widgets) {
+  hook.widgets = widgets;
+  toolsGui.domElement.style.display = widgets.length ? "" : "none";
+  for (const widget of widgets) {
+    if (widget.kind === "button") continue;
+    hook.tools[widget.name] = widget.value;  // as the run read it (clamped to its range)
+    shown[widget.name] = asShown(widget, widget.value);
+  }
+  const key = JSON.stringify(widgets.map(({ kind, name, minimum, maximum, step, options }) => [kind, name, minimum, maximum, step, options]));
+  if (key !== toolsKey) {
+    toolsKey = key;
+    toolsGui.controllersRecursive().forEach((controller) => controller.destroy());
+    for (const widget of widgets) addTool(widget);
+  }
+  toolsGui.controllersRecursive().forEach((controller) => controller.updateDisplay());
+}
+
+function addTool(widget) {
+  const { kind, name } = widget;
+  const changed = (value) => {
+    if (kind !== "button") hook.tools[name] = kind === "checkbox" ? (value ? 1 : 0) : value;
+    scheduleRun(EM.TOOL, name);
+  };
+  let controller;
+  if (kind === "button") {
+    controller = toolsGui.add({ [name]: changed }, name);
+  } else if (kind === "choice") {
+    controller = toolsGui.add(shown, name, Object.fromEntries(widget.options.map((label, k) => [label, k + 1])));
+  } else if (kind === "checkbox" || kind === "text") {
+    controller = toolsGui.add(shown, name);
+  } else {
+    const ranged = kind === "slider" && widget.minimum !== null && widget.maximum !== null;
+    controller = ranged ? toolsGui.add(shown, name, widget.minimum, widget.maximum, widget.step || undefined)
+      : toolsGui.add(shown, name);
+    if (!ranged && widget.step) controller.step(widget.step);
+    if (!ranged && widget.minimum !== null) controller.min(widget.minimum);
+    if (!ranged && widget.maximum !== null) controller.max(widget.maximum);
+  }
+  if (kind === "text") controller.onFinishChange(changed);
+  else if (kind !== "button") controller.onChange(changed);
+  if (widget.tooltip) controller.domElement.title = widget.tooltip;
+  controller.domElement.dataset.tool = name;
+  return controller;
+}
+
+// ------------------------------------------------------------------------------------------------ keys
+// Keys pressed while the view has the focus (click it first) run the script with EM_KEYDOWN / EM_KEYUP and the
+// key as ToolName, as CLUCalc's key events do ("a", "w" ...).
+view.tabIndex = 0;
+view.addEventListener("pointerdown", () => view.focus());
+for (const [type, mode] of [["keydown", EM.KEYDOWN], ["keyup", EM.KEYUP]]) {
+  view.addEventListener(type, (event) => {
+    if (event.repeat || event.ctrlKey || event.metaKey || event.altKey) return;
+    scheduleRun(mode, event.key);
+  });
 }
 
 // ------------------------------------------------------------------------------------------------ dragging
@@ -332,12 +484,12 @@ function moveHandle(handle, xyz) {
   });
   if (changes.length) editor.dispatch({ changes });
   else inputChanged();
-  if (changes.length) scheduleRun();
+  if (changes.length) scheduleRun(EM.CHANGE);
 }
 
 function inputChanged() {
-  if (kernel !== null && kernel.source === editor.state.doc.toString()) showLocal();
-  scheduleRun();
+  if (kernel !== null && kernel.source === editor.state.doc.toString() && !scriptEvents) showLocal();
+  scheduleRun(EM.USER);
 }
 hook.drag = (name, xyz) => { const handle = handles.find((h) => h.name === name); if (handle) moveHandle(handle, xyz); return !!handle; };
 
@@ -345,7 +497,7 @@ hook.drag = (name, xyz) => { const handle = handles.find((h) => h.name === name)
 const editor = new EditorView({
   parent: document.getElementById("editor"),
   extensions: [basicSetup, oneDark, cluscript, lintGutter(), EditorView.updateListener.of((update) => {
-    if (update.docChanged) scheduleRun();
+    if (update.docChanged) scheduleRun(EM.CHANGE);
   })],
 });
 
@@ -362,6 +514,27 @@ hook.pixel = (x, y) => {
   return Array.from(data);
 };
 hook.fitAll = () => { fitAll(); redraw(); };
+// the share of the view's pixels (sampled on a grid) that differ from the background: whether it drew anything
+hook.coverage = (step = 4) => {
+  renderer.render(world, camera);
+  const gl = renderer.getContext();
+  const [w, h] = [gl.drawingBufferWidth, gl.drawingBufferHeight];
+  const data = new Uint8Array(w * h * 4);
+  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, data);
+  const background = renderer.getClearColor(new THREE.Color());
+  const bg = [background.r, background.g, background.b].map((c) => Math.round(255 * c));
+  let differ = 0, total = 0;
+  for (let y = 0; y < h; y += step) {
+    for (let x = 0; x < w; x += step) {
+      const k = 4 * (y * w + x);
+      total += 1;
+      if (Math.abs(data[k] - bg[0]) + Math.abs(data[k + 1] - bg[1]) + Math.abs(data[k + 2] - bg[2]) > 24) differ += 1;
+    }
+  }
+  return differ / total;
+};
+hook.press = (name) => scheduleRun(EM.TOOL, name);  // a tool's change, as its control makes it
+hook.setTool = (name, value) => { hook.tools[name] = value; scheduleRun(EM.TOOL, name); };
 
 // ------------------------------------------------------------------------------------------------ toolbar
 document.getElementById("reset").onclick = stage.reset;
