@@ -1,4 +1,4 @@
-"""DefVarsE3/DefVarsP3 and the E3, P3 and N3 constructors against the engine and closed forms (CLUCalc 4.3's
+"""DefVarsE3/DefVarsP3/DefVarsC2 and the E3, P3 and N3 constructors against the engine and closed forms (CLUCalc 4.3's
 semantics: RotorE3(x, y, z, a) = cos(a/2) - sin(a/2) n I, VecP3's w = 1, DilatorN3's unnormalised form)."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from cgalab import clu, cga
-from cgalab.algebra import CGA, G3, P3
-from cgalab.clu import ScriptError
+from cgalab.algebra import C2, CGA, G3, P3
+from cgalab.clu import ScriptError, conics
 from cgalab.clu.builtins_spaces import euclidean
 
 
@@ -95,6 +95,13 @@ def test_euclidean_cast_of_each_space():
     np.testing.assert_allclose(euclidean(P3.vector([2.0, 4, 6, 2]), "t"), [1, 2, 3])
     np.testing.assert_allclose(euclidean(P3.vector([2.0, 4, 6, 0]), "t"), [2, 4, 6])  # a direction as is
     np.testing.assert_allclose(euclidean(cga.e1 + 2 * cga.e2, "t"), [1, 2, 0])
+    np.testing.assert_allclose(euclidean(3 * conics.point(1.0, -2.0), "t"), [1, -2, 0])  # a C2 point, any weight
+
+
+def test_def_vars_c2_names_the_conic_space():
+    got = values("DefVarsC2(); ?a = e5; ?b = I; ?c = id; DefVarsE3(); ?d = e1;")
+    assert got["a"] == C2.e5 and got["b"] == C2.blade("e1^e2^e3^e4^e5^e6") and got["c"] == 1
+    assert got["d"].algebra is G3
 
 
 @pytest.mark.parametrize("source, words", [

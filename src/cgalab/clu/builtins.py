@@ -25,7 +25,7 @@ The functions, by concern (each module states the CLUCalc semantics it follows):
   ``VecP3``, ``DirVecP3``, ``AffineVecP3``, ``RotorP3``, ``DirVecN3``, ``DilatorN3``;
 - lists, strings and numbers (:mod:`~cgalab.clu.builtins_lists`); matrices (:mod:`~cgalab.clu.builtins_matrices`);
   multivector operations (:mod:`~cgalab.clu.builtins_mv`); drawing (:mod:`~cgalab.clu.builtins_draw`); images
-  (:mod:`~cgalab.clu.builtins_images`).
+  (:mod:`~cgalab.clu.builtins_images`); data files next to the script (:mod:`~cgalab.clu.builtins_files`).
 
 A name of CLUCalc's registry (:data:`CLUCALC_REGISTRY`) that is not implemented is in the table too: calling it
 is the error "CLUCalc's X is not supported yet", with the nearest names that are (:func:`unknown_function` gives
@@ -49,6 +49,7 @@ from cgalab.algebra.exponential import exp as mv_exp
 from cgalab.algebra.numeric import is_symbolic
 from cgalab.clu import (
     builtins_draw as draw,
+    builtins_files as files,
     builtins_images as images,
     builtins_lists as lists,
     builtins_matrices as matrices,
@@ -436,6 +437,9 @@ FUNCTIONS: dict[str, Builtin] = {
     "Matrix2Img": _session("Matrix2Img", images.matrix_to_img, (1, 2)),
     "WriteImg": _session("WriteImg", images.write_img, (2,)),
     "GetLatexImg": _session("GetLatexImg", images.get_latex_img, (2,)),
+    # data files next to the script (ReadVar: the interpreter, it stores into its second argument)
+    "ReadData": _session("ReadData", files.read_data, (1, 2)),
+    "WriteVar": _session("WriteVar", files.write_var, (2, 3)),
 }
 
 #: functions the interpreter handles itself (they read or change its state)
@@ -472,12 +476,12 @@ round sign sin sort sqrt sub sum tan
 #: names the interpreter or its tools implement (cgalab.clu.interpreter, cgalab.clu.widgets)
 ELSEWHERE = frozenset(("SetMode", "Slider", "Stepper", "CheckBox", "Button", "Choice", "Input", "InputText",
                        "Mouse", "GetMouseValue", "SetMouseMode", "GetMouseMode", "SetMouseSens", "GetMouseSens",
-                       "SetMouseValue"))
+                       "SetMouseValue", "ReadVar"))
 
 #: why some of CLUCalc's functions are left out (the rest: not yet)
 REASONS = {name: "it reads or writes files, ports or the screen, which a script may not"
-           for name in ("ReadData", "ReadMatrix", "ReadText", "ReadVar", "ReadXML", "WriteData",
-                        "WriteText", "WriteVar", "OpenSP", "ReadSP", "WriteSP", "FileChooser", "ShowFile",
+           for name in ("ReadMatrix", "ReadText", "ReadXML", "WriteData",
+                        "WriteText", "OpenSP", "ReadSP", "WriteSP", "FileChooser", "ShowFile",
                         "SaveScreen", "_AddScriptToList", "_ClearScriptList")}
 
 

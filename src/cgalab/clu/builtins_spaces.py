@@ -1,6 +1,7 @@
-"""CLUCalc's vector spaces: ``DefVarsE3()``, ``DefVarsP3()``, ``DefVarsN3()`` and the constructors of each.
+"""CLUCalc's vector spaces: ``DefVarsE3()``, ``DefVarsP3()``, ``DefVarsN3()``, ``DefVarsC2()`` and the constructors
+of each (C2's, the conic space's, in :mod:`cgalab.clu.builtins_conics`).
 
-CLUCalc keeps its three spaces side by side: ``VecE3`` makes a vector of E3 (cgalab's G3) whatever space is
+CLUCalc keeps its spaces side by side: ``VecE3`` makes a vector of E3 (cgalab's G3) whatever space is
 current, ``VecN3`` a conformal point of N3 (CGA). ``DefVars...()`` only chooses what the names ``e1``, ``e2``,
 ``I``, ... mean from then on (:data:`SPACE_CONSTANTS`; CLUCalc deletes the other space's names, so ``einf`` is
 unknown after ``DefVarsE3()``).
@@ -8,12 +9,13 @@ unknown after ``DefVarsE3()``).
 - E3 (G3): ``e1 e2 e3``, ``I`` = e1^e2^e3, ``id`` = 1.
 - P3 (P3, e4^2 = 1 the homogeneous dimension; cgalab calls it ``e0``): ``e1 e2 e3 e4``, ``I``, ``id``.
 - N3 (CGA): ``e1 e2 e3 e0 einf``, ``e``/``n``/``ni`` (einf), ``nb``/``no`` (e0), ``ep em``, ``I``, ``id``.
+- C2 (C2, the conic space, :mod:`cgalab.clu.conics`): ``e1 e2 e3 e4 e5 e6``, ``I`` = e1^...^e6, ``id``.
 
 Constructors (CLUCalc 4.3's semantics, angles in radians):
 
-- ``VecE3(x, y[, z])``, ``VecE3([x, y, z])``, ``VecE3(X)`` (X of E3, P3 (x / x4) or N3 (its Euclidean part divided by
-  -X.einf)), ``VecE3(L)`` of a list of such (a list), ``VecE3(k)`` of a whole number k: the position of mouse
-  object k, the origin until the viewer moves it.
+- ``VecE3(x, y[, z])``, ``VecE3([x, y, z])``, ``VecE3(X)`` (X of E3, P3 (x / x4), N3 (its Euclidean part divided by
+  -X.einf) or C2 (a point's (x, y, 0))), ``VecE3(L)`` of a list of such (a list), ``VecE3(k)`` of a whole number
+  k: the position of mouse object k, the origin until the viewer moves it.
 - ``RotorE3(x, y, z, a)`` = cos(a/2) - sin(a/2) n I with n the unit axis (x, y, z): ``R * X * ~R`` turns X by a,
   right-handed about n; ``RotorE3(A, a)`` with A a vector (the axis) or a bivector (the plane).
 - ``VecP3(x, y[, z[, w]])`` = x e1 + y e2 + z e3 + w e4 (w = 1 by default), ``VecP3(X)`` (from E3: w = 1; from N3:
@@ -32,8 +34,9 @@ from typing import Any
 import numpy as np
 
 from cgalab import cga
-from cgalab.algebra import CGA, G3, P3, MultiVector
+from cgalab.algebra import C2, CGA, G3, P3, MultiVector
 from cgalab.algebra.numeric import is_symbolic
+from cgalab.clu import conics
 from cgalab.clu.builtins_session import number as scalar
 from cgalab.clu.values import OperandError, describe, is_number
 
@@ -52,6 +55,7 @@ SPACE_CONSTANTS: dict[str, dict[str, Any]] = {
     "E3": {"e1": G3.e1, "e2": G3.e2, "e3": G3.e3, "I": G3.I, "id": 1.0},
     "P3": {"e1": P3.vector([1, 0, 0, 0]), "e2": P3.vector([0, 1, 0, 0]), "e3": P3.vector([0, 0, 1, 0]),
            "e4": E4, "I": P3.I, "id": 1.0},
+    "C2": {**{name: C2.blade(name) for name in C2.vector_names}, "I": C2.I, "id": 1.0},
 }
 #: every name some space defines
 SPACE_NAMES = frozenset(name for names in SPACE_CONSTANTS.values() for name in names)
@@ -88,11 +92,12 @@ def _is_list(value: Any) -> bool:
 def euclidean(x: Any, name: str) -> np.ndarray:
     """The Euclidean point or vector (x, y, z) of a value of any space, as CLUCalc casts to E3: an E3 vector's
     coefficients, a P3 vector divided by its e4 (as is where e4 = 0), an N3 vector's e1..e3 divided by -X.einf
-    (as is where that is 0: a direction)."""
+    (as is where that is 0: a direction), a C2 point's (x, y, 0) (CLUCalc: what the C2 filter reads as a point;
+    cgalab reads a C2 vector as a point whatever the representation)."""
     if isinstance(x, list) and len(x) in (2, 3) and all(is_number(v) for v in x):
         return np.array([*map(float, x), 0.0][:3])
     if not isinstance(x, MultiVector) or x.batch_shape != ():
-        raise OperandError(f"{name} needs a vector of E3, P3 or N3, got {describe(x)}")
+        raise OperandError(f"{name} needs a vector of E3, P3, N3 or C2, got {describe(x)}")
     coefficient = (lambda n: float(x[n]) if n in x.type.names else 0.0)
     xyz = np.array([coefficient("e1"), coefficient("e2"), coefficient("e3")])
     if x.algebra is G3:
@@ -103,7 +108,12 @@ def euclidean(x: Any, name: str) -> np.ndarray:
     if x.algebra is CGA:
         weight = -float(x.hestenes_inner(cga.einf).scalar()) if x.grades & {1} else 0.0
         return xyz / weight if abs(weight) > 1e-12 else xyz
-    raise OperandError(f"{name} needs a vector of E3, P3 or N3, got an element of {x.algebra.name}")
+    if x.algebra is C2:
+        found = conics.point_of(conics.to_matrix(x)) if conics.grades(x) <= {1} else conics.NOTHING
+        if found.kind != "point":
+            raise OperandError(f"{name} of a C2 value needs a point (VecC2(x, y)), got {describe(x)}")
+        return np.array([*found.center, 0.0])
+    raise OperandError(f"{name} needs a vector of E3, P3, N3 or C2, got an element of {x.algebra.name}")
 
 
 def _mouse(k: int, mouse: dict[int, Any] | None) -> np.ndarray:

@@ -606,6 +606,8 @@ class Interpreter:
             return None
         if name == "Plot" and self._home(name, False) is None and name not in self.macros:
             return self._plot(node)
+        if name == "ReadVar" and self._home(name, False) is None and name not in self.macros:
+            return self._read_var(node)
         if name == "_P":
             if not self.frames:
                 raise ScriptError("_P(k) is a macro's k-th argument: it is only defined inside a macro", node.line,
@@ -618,6 +620,25 @@ class Interpreter:
                                   f"{len(given)} argument(s)", node.line, node.column)
             return _deref(given[int(index) - 1])
         return _NOTHING
+
+    def _read_var(self, node: s.Call) -> Any:
+        """CLUCalc's ``ReadVar(file, x)``: the file's value stored in the variable ``x`` (made if new) and "OK",
+        or CLUCalc's message with ``x`` unchanged (:func:`cgalab.clu.builtins_files.read_var`)."""
+        from cgalab.clu import builtins_files
+        from cgalab.clu.builtins_session import session_of
+
+        self._arity(node, (2,))
+        place = node.arguments[1]
+        if not isinstance(place, s.Name):
+            raise ScriptError("ReadVar(file, x): x, the variable it reads into, must be a variable's name",
+                              place.line, place.column)
+        try:
+            status, value = builtins_files.read_var(session_of(self), self._operand(node.arguments[0]))
+        except values.OperandError as error:
+            raise ScriptError(str(error), node.line, node.column) from None
+        if value is not None:
+            _put(self.variables if place.is_global else self._scope(), place.name, self._built(value, node))
+        return status
 
     def _plot(self, node: s.Call) -> Any:
         """CLUCalc's ``Plot(expr, [x, from, to, steps])`` (a curve) or with a second range (a surface): ``expr``

@@ -21,7 +21,12 @@ an ``arrow`` or a ``point`` (``E3_DRAW_VEC_AS_ARROW``/``_POINT``); an E3 bivecto
 the origin in its plane (``E3_DRAW_PLANE_AS_DISK``, the default) or a square ``polygon`` of that area
 (``E3_DRAW_PLANE_AS_RECT``); a trivector as a cube (``box``) of volume |I|; a rotor (grades 0 and 2) as a
 ``rotor`` (its ``axis`` and ``angle``). A P3 vector is a ``point`` (e4 != 0) or a ``direction``, a bivector a
-``line``, a trivector a ``plane``, with the parameters an N3 entity of that kind has.
+``line``, a trivector a ``plane``, with the parameters an N3 entity of that kind has. A C2 (conic space) value
+draws in the plane z = 0 as CLUCalc's C2 filter reads it (:mod:`cgalab.clu.conics`; OPNS until the script says
+``:IPNS``, which a :class:`State` with ``representation`` records): a ``point``, the ``point`` entries of an
+intersection, a ``line`` (two for a pair of lines) or the conic sampled as ``polyline`` entries (an ellipse
+closed, each branch of a hyperbola and a parabola open); an imaginary ellipse or pair of parallel lines carries
+``real`` false.
 
 The drawing built-ins (:mod:`cgalab.clu.builtins_draw`) add shapes of further kinds: ``segment`` (``start``,
 ``end``), ``arrow`` (``start``, ``end``), ``polygon`` (``vertices``, filled: DrawPlane, DrawTriangle),
@@ -50,7 +55,8 @@ from typing import Any
 import numpy as np
 
 from cgalab import cga
-from cgalab.algebra import CGA, G3, P3, MultiVector
+from cgalab.algebra import C2, CGA, G3, P3, MultiVector
+from cgalab.clu import conics
 from cgalab.clu.limits import Budget
 from cgalab.errors import CGAError
 
@@ -91,7 +97,8 @@ IDENTITY = np.eye(4)
 class State:
     """A change of the drawing state in the draws log: the ``changes`` apply to what is drawn after it. Keys:
     ``frame`` (a 4x4 rigid motion, local to world), ``point_size``, ``line_width``, ``point_as`` ("dot",
-    "sphere"), ``e3_vector`` ("line", "arrow", "point"), ``e3_plane`` ("disk", "rect")."""
+    "sphere"), ``e3_vector`` ("line", "arrow", "point"), ``e3_plane`` ("disk", "rect"), ``representation``
+    ("IPNS", "OPNS": the script's last ``:IPNS``/``:OPNS``, which C2 values are read in)."""
 
     changes: dict[str, Any] = field(default_factory=dict)
 
@@ -198,6 +205,9 @@ def drawables(draws: list[Draw], budget: Budget | None = None) -> list[dict[str,
                 entries[k] = [_shape_entry(draw, kind, parameters) for kind, parameters in _e3(value, state)]
             elif value.algebra is P3:
                 entries[k] = [_shape_entry(draw, kind, parameters) for kind, parameters in _p3(value)]
+            elif value.algebra is C2:
+                found = conics.read(value, state.get("representation", conics.DEFAULT_REPRESENTATION))
+                entries[k] = [_shape_entry(draw, kind, parameters) for kind, parameters in conics.shapes(found)]
     for (blades, reading), members in groups.items():
         pace(draws[members[0]].line, 1, len(members))
         found = None

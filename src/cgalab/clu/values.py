@@ -38,9 +38,12 @@ class Colour:
 
 @dataclass(frozen=True)
 class Mode:
-    """A drawing switch: ``IPNS``/``OPNS`` (the representation), ``SOLID``/``WIRE``, ``SHOW_IMAG``/``HIDE_IMAG``."""
+    """A drawing switch: ``IPNS``/``OPNS`` (the representation), ``SOLID``/``WIRE``, ``SHOW_IMAG``/``HIDE_IMAG``;
+    ``scope`` the filters it switches in CLUCalc: "all" (``IPNS``, ``OPNS``) or "N3" (``N3_IPNS`` ...: N3's
+    only, so that C2 values stay OPNS, :mod:`cgalab.clu.conics`)."""
 
     name: str
+    scope: str = "all"
 
 
 @dataclass(frozen=True, eq=False)
