@@ -22,7 +22,9 @@ The functions, by concern (each module states the CLUCalc semantics it follows):
   atan2`` (``exp`` of a multivector is the versor exponential), ``Scalar``, ``Grade(A, k)``, ``Normalize(A)``,
   ``Color``;
 - the spaces (:mod:`~cgalab.clu.builtins_spaces`): ``DefVarsE3``, ``DefVarsP3``, ``VecE3``, ``RotorE3``,
-  ``VecP3``, ``DirVecP3``, ``AffineVecP3``, ``RotorP3``, ``DirVecN3``, ``DilatorN3``;
+  ``VecP3``, ``DirVecP3``, ``AffineVecP3``, ``RotorP3``, ``DirVecN3``, ``DilatorN3``; the conic space C2
+  (:mod:`~cgalab.clu.builtins_conics`): ``DefVarsC2``, ``VecC2``, ``RotorC2``, ``ReflectorC2``, ``AnalyzeMV``,
+  ``FindAllDegConics``, ``DegConic``;
 - lists, strings and numbers (:mod:`~cgalab.clu.builtins_lists`); matrices (:mod:`~cgalab.clu.builtins_matrices`);
   multivector operations (:mod:`~cgalab.clu.builtins_mv`); drawing (:mod:`~cgalab.clu.builtins_draw`); images
   (:mod:`~cgalab.clu.builtins_images`); data files next to the script (:mod:`~cgalab.clu.builtins_files`).
@@ -48,6 +50,7 @@ from cgalab.algebra import CGA as CGA_ALGEBRA, MultiVector
 from cgalab.algebra.exponential import exp as mv_exp
 from cgalab.algebra.numeric import is_symbolic
 from cgalab.clu import (
+    builtins_conics as conics,
     builtins_draw as draw,
     builtins_files as files,
     builtins_images as images,
@@ -89,9 +92,9 @@ def _colours() -> dict[str, Colour]:
 
 COLOURS = _colours()
 
-MODES = {"IPNS": Mode("IPNS"), "OPNS": Mode("OPNS"), "N3_IPNS": Mode("IPNS"), "N3_OPNS": Mode("OPNS"),
-         "N3_SOLID": Mode("SOLID"), "N3_WIRE": Mode("WIRE"), "N3_SHOW_IMAG": Mode("SHOW_IMAG"),
-         "N3_HIDE_IMAG": Mode("HIDE_IMAG")}
+MODES = {"IPNS": Mode("IPNS"), "OPNS": Mode("OPNS"), "N3_IPNS": Mode("IPNS", "N3"), "N3_OPNS": Mode("OPNS", "N3"),
+         "N3_SOLID": Mode("SOLID", "N3"), "N3_WIRE": Mode("WIRE", "N3"), "N3_SHOW_IMAG": Mode("SHOW_IMAG", "N3"),
+         "N3_HIDE_IMAG": Mode("HIDE_IMAG", "N3")}
 
 #: the drawing modes that the scene reads (drawn with ``:``)
 DRAW_MODES = {
@@ -313,6 +316,14 @@ FUNCTIONS: dict[str, Builtin] = {
     "DirVecP3": _mouse_aware("DirVecP3", spaces.dir_vec_p3, (1, 3)),
     "AffineVecP3": _pure("AffineVecP3", spaces.affine_vec_p3, range(1, 1 << 16)),
     "RotorP3": _pure("RotorP3", spaces.rotor_p3, (2, 4)),
+    # C2, the conic space
+    "DefVarsC2": _session("DefVarsC2", spaces.def_vars("C2"), (0,)),
+    "VecC2": _mouse_aware("VecC2", conics.vec_c2, (1, 2)),
+    "RotorC2": _pure("RotorC2", conics.rotor_c2, (1,)),
+    "ReflectorC2": _pure("ReflectorC2", conics.reflector_c2, (1,)),
+    "AnalyzeMV": _session("AnalyzeMV", conics.analyze_mv, (1, 2)),
+    "FindAllDegConics": _pure("FindAllDegConics", conics.find_all_deg_conics, (2,)),
+    "DegConic": _pure("DegConic", conics.deg_conic, (1,)),
     # numbers and functions of multivectors
     "abs": _pure("abs", _abs, (1,)),
     "sqrt": _pure("sqrt", _math("sqrt", math.sqrt, np.sqrt), (1,)),

@@ -30,7 +30,7 @@ from cgalab.clu import builtins, syntax as s, values, widgets
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.events import Event
 from cgalab.clu.limits import MAX_STEPS, TIME_LIMIT, Budget, HeldList, flat_size
-from cgalab.clu.scene import Draw, DrawMode, drawables
+from cgalab.clu.scene import Draw, DrawMode, State, drawables
 from cgalab.errors import CGAError
 
 MAX_CALL_DEPTH = 30
@@ -311,6 +311,9 @@ class Interpreter:
     def _set_mode(self, mode: values.Mode) -> None:
         if mode.name in ("IPNS", "OPNS"):
             self.representation = mode.name
+            if mode.scope == "all":  # C2 values are read as OPNS until a script says (cgalab.clu.conics)
+                self.draws.append(Draw(State({"representation": mode.name}), "", max(int(self.budget.line or 1), 1),
+                                       self.colour.rgba(), self.representation, self.style, self.imaginary))
         elif mode.name in ("SOLID", "WIRE"):
             self.style = mode.name
         else:
