@@ -34,7 +34,7 @@ def test_shapes_of_the_drawing_calls():
     """)
     kinds = [e["kind"] for e in entries]
     assert kinds == ["point", "segment", "arrow", "polygon", "disk", "box", "polygon", "sphere", "circle", "cone",
-                     "cylinder", "polyline", "point_list"]
+                     "cylinder", "polyline", "polyline"]  # DrawPointList: CLUCalc's line strip
     assert all(e["color"] == [0, 0, 1, 1] for e in entries)
     point, segment, arrow, plane, disk, box, triangle, sphere, circle, cone, cylinder, ellipse, cloud = entries
     assert point["center"] == [1, 2, 3] and segment["end"] == [1, 0, 0] and arrow["end"] == [0, 2, 0]
@@ -46,7 +46,7 @@ def test_shapes_of_the_drawing_calls():
     assert cone["axis"] == [0, 0, 1] and cylinder["base"] == [0, 0, 0]
     vertices = np.array(ellipse["vertices"])
     np.testing.assert_allclose((vertices[:, 0] / 2) ** 2 + vertices[:, 1] ** 2, 1)
-    assert ellipse["closed"] and cloud["vertices"] == [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    assert ellipse["closed"] and cloud["vertices"] == [[1, 0, 0], [0, 1, 0], [0, 0, 1]] and not cloud["closed"]
 
 
 @pytest.mark.parametrize("short, sweep", [(1, math.pi / 2), (0, -3 * math.pi / 2)])
@@ -171,3 +171,93 @@ def test_offset_draws_a_line_as_a_segment_and_a_plane_as_a_square():
     assert plane["kind"] == "polygon" and np.allclose(square[:, 2], 2)
     assert np.allclose(np.linalg.norm(square - [0, 0, 2], axis=1), 2 * np.sqrt(2))
     assert np.allclose(p3["end"], [1, 1, 2])
+
+
+def test_draw_point_list_is_a_vertex_list_drawn_now_and_again():
+    # CLUCalc's DrawPointList gives its vertex list (Gravitation2.clu: vl = DrawPointList(L, C); ... :vl;), a
+    # colour per point (a longer colour list is read up to the points), drawn now unless its third argument is 0
+    entries = scene("""
+        DefVarsE3(); :Red; L = [VecE3(0, 0, 0), VecE3(1, 0, 0), 0]; C = [Color(1, 0, 0), Color(0, 2, 0), Blue, Red];
+        vl = DrawPointList(L, C); :Green; :vl; PushFrame(); TranslateFrame(0, 0, 1); :vl; PopFrame();
+        hidden = DrawPointList(L, C, 0); ?t = Type(vl); ?s = vl;
+    """)
+    assert [e["kind"] for e in entries] == ["polyline"] * 3
+    now, again, moved = entries
+    assert now["vertices"] == [[0, 0, 0], [1, 0, 0], [0, 0, 0]]  # a number is the origin, as in CLUCalc
+    assert now["colors"] == [[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]]  # clamped as OpenGL clamps
+    assert now["color"] == [1, 0, 0, 1] and again["color"] == [0, 1, 0, 1]  # the colour of each draw
+    assert again["vertices"] == now["vertices"] and moved["vertices"] == [[0, 0, 1], [1, 0, 1], [0, 0, 1]]
+    printed = dict(clu.run("L = [VecE3(0, 0, 0), VecE3(1, 0, 0)]; vl = DrawPointList(L); ?vl;").prints)
+    assert printed["vl"] == "VertexList(polyline, 2 vertices)"
+
+
+def test_draw_point_surface_joins_rows_and_has_clucalcs_normals():
+    # the plane z = x + 2y sampled on a 3 x 2 grid: CLUCalc's normal (dP/dcol x dP/drow) is (-1, -2, 1)/sqrt(6)
+    source = """
+        DefVarsE3(); L = [];
+        j = 0; loop { if (j > 1) break; i = 0; loop { if (i > 2) break; L << VecE3(i, j, i + 2*j); i = i + 1; }
+        j = j + 1; }
+        S = DrawPointSurface(3, 2, L, 0, 1, 0, 0, 0.5); ?n = Len(S);
+        N = DrawPointSurface(3, 2, L, 0, 0, 1); ?m = Len(N);
+    """
+    result = clu.run(source)
+    entries = result.scene
+    assert [e["kind"] for e in entries] == ["point_surface", "segments"]  # N: not drawn (draw 0)
+    surface, lines = entries
+    assert surface["rows"] == 2 and surface["cols"] == 3 and len(surface["vertices"]) == 6
+    assert surface["vertices"][4] == [1, 1, 3]  # row 2, column 2
+    np.testing.assert_allclose(surface["normals"], [np.array([-1, -2, 1]) / math.sqrt(6)] * 6, atol=1e-12)
+    starts, ends = np.array(lines["vertices"][0::2]), np.array(lines["vertices"][1::2])
+    np.testing.assert_allclose(ends - starts, [0.5 * np.array([-1, -2, 1]) / math.sqrt(6)] * 6, atol=1e-12)
+    printed = dict(result.prints)
+    assert printed["n"] == "2" and printed["m"] == "1"
+    negated = result.variables["N"][0].parameters["normals"]
+    np.testing.assert_allclose(negated, [np.array([1, 2, -1]) / math.sqrt(6)] * 6, atol=1e-12)
+
+
+def test_draw_point_grid_draws_the_grid_lines():
+    entry = only("DefVarsE3(); G = DrawPointGrid(2, 2, [VecE3(0,0,0), VecE3(1,0,0), VecE3(0,1,0), VecE3(1,1,0)]);",
+                 "segments")
+    pairs = {tuple(map(tuple, pair)) for pair in zip(entry["vertices"][0::2], entry["vertices"][1::2])}
+    assert pairs == {((0, 0, 0), (1, 0, 0)), ((0, 0, 0), (0, 1, 0)), ((1, 0, 0), (1, 1, 0)), ((0, 1, 0), (1, 1, 0))}
+
+
+def test_plot_over_two_ranges_with_a_function_list_is_a_point_surface():
+    # Plot([f, colour], [x..], [y..], scale): CLUCalc's DrawPointSurface of the samples, x along each row, not
+    # drawn; the value is [surface, normal lines] (PlotTest4.clu draws Vex(1))
+    result = clu.run("""
+        DefVarsE3(); f = { VecE3(_P(1), _P(2), 0) }; c = { Color(_P(1), 0, 1) };
+        Vex = Plot([f(x, y), c(x, y)], [x, 0, 1, 2], [y, 0, 2, 1], 0.25); :Vex(1);
+        W = Plot(f(x, y), [x, 0, 1, 1], [y, 0, 1, 1], 0); ?w = Len(W);
+    """)
+    (surface,) = result.scene
+    assert surface["kind"] == "point_surface" and surface["cols"] == 3 and surface["rows"] == 2
+    assert surface["vertices"] == [[0, 0, 0], [0.5, 0, 0], [1, 0, 0], [0, 2, 0], [0.5, 2, 0], [1, 2, 0]]
+    assert [c[0] for c in surface["colors"]] == [0, 0.5, 1, 0, 0.5, 1]
+    lines = result.variables["Vex"][1].parameters["vertices"]
+    np.testing.assert_allclose(np.array(lines[1]) - np.array(lines[0]), [0, 0, 0.25])  # the normal is +z
+    assert dict(result.prints)["w"] == "1"  # scale 0: no normal lines
+
+
+def test_draw_circle_surface_gives_its_vertex_list():
+    result = clu.run("""
+        C = [VecN3(1, 0, 0)^VecN3(0, 1, 0)^VecN3(-1, 0, 0), VecN3(1, 0, 1)^VecN3(0, 1, 1)^VecN3(-1, 0, 1)];
+        K = DrawCircleSurface(C, [Red, Color(0, 0.5, 1.5)], 0); :K;
+    """)
+    (entry,) = result.scene
+    assert entry["kind"] == "circle_surface" and entry["colors"] == [[1, 0, 0, 1], [0, 0.5, 1, 1]]
+    np.testing.assert_allclose(entry["radii"], [1, 1])
+
+
+@pytest.mark.parametrize("source, words", [
+    ("DrawPointSurface(2, 2, [0, 0, 0]);", "3 points do not fill 2 rows of 2"),
+    ("DrawPointSurface(1, 2, [0, 0]);", "columns"),
+    ("DrawPointList([0, 0], [Red]);", "a colour per point"),
+    ("DrawPointList([0, 0], [Red, 1]);", "colour 2 is no colour"),
+    ("DefVarsE3(); Plot([VecE3(x, y, 0), e1, e2, e3, e1], [x, 0, 1, 1], [y, 0, 1, 1]);", "1 to 4 entries"),
+    ("Plot(x, [x, 0, 1, 1], [y, 0, 1, 1], \"s\");", "normal lines"),
+    ("DrawPointGrid(2, 2, [0]);", "rows of 2 points"),
+])
+def test_bad_vertex_list_arguments(source, words):
+    with pytest.raises(ScriptError, match=words):
+        clu.run(source)

@@ -91,7 +91,11 @@ def test_random_numbers_are_reproducible_per_seed():
 @pytest.mark.parametrize("source, words", [
     ("SubList([1, 2], [3]);", "1 .. 2"),
     ("RemList([1, 2], 0);", "1 .. 2"),
-    ('sort(["a", 1]);', "number"),
+    ('sort([1, 2], "up");', "order is 1, 0 or a macro"),
+    ("f = { _P(3) }; sort([1, 2], f);", "called with 2 argument"),
+    ("f = { \"x\" }; sort([1, 2], f);", "comparison macro must give a number"),
+    ("PermIdxList(51, 1);", "number of elements"),
+    ("CombIdxList(4, 5);", "number to choose"),
     ("min([]);", "empty"),
     ("List(-1);", "List's length"),
     ("SetRanSeed(-1);", "seed"),
@@ -108,3 +112,44 @@ def test_more_argument_forms():
     assert got["a"] == [1, 1] and got["p"] == [4, 9]
     assert [v.algebra.name for v in got["v"]] == ["G3", "G3"]
     assert (got["s"] - cga.sphere([1.0, 0.0, 0.0], 2.0)).coefficient_norm() < 1e-12
+
+
+def test_sort_by_a_macro_calls_it_with_two_entries():
+    # SortExample1.clu: sort(L, less) with less = { abs(_P(1)) < abs(_P(2)) }: by length; equal ones keep order
+    got = values("""
+        L = [VecE3(1, 2, 0), VecE3(4, 1, 0), VecE3(1, 0, 0), VecE3(0, 1, 0)];
+        less = { abs(_P(1)) < abs(_P(2)) }; ?order = sort(L, less); ?L;
+        M = [3, 1, 2]; ?o2 = sort(M, { _P(1) > _P(2) }, 0); ?M;
+    """)
+    assert got["order"] == [[3], [4], [1], [2]]
+    assert [abs(v) for v in got["L"]] == [1, 1, math.sqrt(5), math.sqrt(17)]
+    assert got["o2"] == [[1], [3], [2]] and got["M"] == [3, 1, 2]  # descending by the macro, L left as it was
+
+
+def test_sort_by_a_macro_keeps_to_the_step_budget():
+    source = "L = List(200, 1); k = 0; slow = { loop { k = k + 1; if (k > 10^^9) break; } 0 }; sort(L, slow);"
+    with pytest.raises(ScriptError, match="steps"):
+        clu.run(source, max_steps=20_000)
+
+
+def test_sort_orders_numbers_then_strings_then_the_rest_as_clucalc():
+    got = values('L = ["b", 2, [1], "a", 1, ["z"], ["c"]]; ?o = sort(L); ?L;')
+    assert got["L"] == [1, 2, "a", "b", ["c"], ["z"], [1]]
+    assert got["o"] == [[5], [2], [4], [1], [7], [6], [3]]
+
+
+def test_permutation_and_combination_index_lists():
+    import itertools
+
+    got = values("?P = PermIdxList(4, 3); ?C = CombIdxList(4, 2); ?one = PermIdxList(3, 3);")
+    flat = [tuple(int(i[0]) for i in entry) for entry in got["P"]]
+    assert len(flat) == 4 * 3 * 2 and len(set(flat)) == 24  # every ordered choice of 3 of 4, once
+    assert flat[:6] == [(1, 2, 3), (1, 3, 2), (2, 1, 3), (2, 3, 1), (3, 1, 2), (3, 2, 1)]  # CLUCalc's order
+    assert set(flat) == set(itertools.permutations(range(1, 5), 3))
+    assert [tuple(int(i[0]) for i in entry) for entry in got["C"]] == list(itertools.combinations(range(1, 5), 2))
+    assert len(got["one"]) == 6
+
+
+def test_permutation_lists_keep_to_the_size_budget():
+    with pytest.raises(ScriptError, match="memory|bytes|more than"):
+        clu.run("P = PermIdxList(50, 6);")  # 1.1 * 10^10 index lists

@@ -27,7 +27,7 @@ def test_construction_and_shape():
                  "?S = ReshapeMatrix(Matrix([1, 2, 3, 4, 5, 6]), 2, 3); ?Q = ResizeMatrix(IdMatrix(2), 3, 1);"
                  "?C = AddCols(IdMatrix(2), Matrix([[5], [6]])); ?G = GetRows(IdMatrix(3), 2, 2);")
     np.testing.assert_array_equal(got["M"].array, A)
-    assert got["R"].shape == (1, 3) and got["Z"].shape == (2, 3) and np.all(got["Z"].array == 0)
+    assert got["R"].shape == (3, 1) and got["Z"].shape == (2, 3) and np.all(got["Z"].array == 0)  # a column
     np.testing.assert_array_equal(got["I"].array, np.eye(3))
     np.testing.assert_array_equal(got["S"].array, [[1, 2, 3], [4, 5, 6]])
     np.testing.assert_array_equal(got["Q"].array, [[1], [0], [0]])
@@ -43,8 +43,8 @@ def test_det_inv_svd_eigen_against_numpy():
     np.testing.assert_allclose(got["N"].array @ a, np.eye(3), atol=1e-12)
     u, d, v = (m.array for m in got["W"])
     np.testing.assert_allclose(u @ d @ v.T, a, atol=1e-12)
-    np.testing.assert_allclose(np.diag(d), np.linalg.svd(a, compute_uv=False))
-    assert np.all(np.diff(np.diag(d)) <= 0)
+    np.testing.assert_allclose(np.diag(d), np.sort(np.linalg.svd(a, compute_uv=False)))
+    assert np.all(np.diff(np.diag(d)) >= 0)  # CLUCalc's SVDOrder(..., false): ascending
     re, im, vre, vim = (m.array for m in got["E"])
     vectors = vre + 1j * vim
     values_ = (re + 1j * im).ravel()
@@ -132,3 +132,40 @@ def test_matrix_unary_operators_and_element_wise_comparisons():
     np.testing.assert_allclose(unary("!", a).array, np.linalg.inv(A))
     np.testing.assert_array_equal(binary(">", a, 0.6).array, (np.array(A) > 0.6).astype(float))
     np.testing.assert_array_equal(binary("<=", 1.0, a).array, (1.0 <= np.array(A)).astype(float))
+
+
+@pytest.mark.parametrize("shape", [(3, 2), (2, 3), (4, 4)])
+def test_svd_has_clucalcs_layout(shape):
+    # CLU's Matrix::SVD: U rows x cols, D cols x cols, V cols x cols; singular values ascending (MatrixSVDExample1)
+    rng = np.random.default_rng(sum(shape))
+    a = rng.normal(size=shape).tolist()
+    got = values(f"Q = SVD(Matrix({rows(a)})); ?U = Q(1); ?D = Q(2); ?V = Q(3);")
+    u, d, v = got["U"].array, got["D"].array, got["V"].array
+    rows_, cols = shape
+    a = np.array(a)
+    assert u.shape == (rows_, cols) and d.shape == (cols, cols) and v.shape == (cols, cols)
+    np.testing.assert_allclose(u @ d @ v.T, a, atol=1e-12)
+    np.testing.assert_allclose(v.T @ v, np.eye(cols), atol=1e-12)
+    values_ = np.diag(d)
+    assert np.all(np.diff(values_) >= 0)
+    expected = np.sort(np.concatenate([np.linalg.svd(a, compute_uv=False), np.zeros(max(0, cols - rows_))]))
+    np.testing.assert_allclose(values_, expected, atol=1e-12)
+
+
+def test_the_svd_example_multiplies_back():
+    got = values("?M = Matrix([[0.5, 0], [0, 2], [0, 0]]); ?A = Matrix([1, 2]); ?P = M * A; Q = SVD(M);"
+                 "?Mp = Q(1) * Q(2) * ~Q(3);")
+    np.testing.assert_array_equal(got["P"].array, [[0.5], [4], [0]])  # Matrix([1, 2]) is a column
+    np.testing.assert_allclose(got["Mp"].array, [[0.5, 0], [0, 2], [0, 0]], atol=1e-15)
+
+
+def test_strings_join_a_matrix_text_and_logic_is_entry_by_entry():
+    printed = dict(clu.run('M = Matrix([[1, -1], [2, 0]]); N = Matrix([[1, -2], [3, 0]]); ?s = "M: " + M;'
+                           '?t = M + " end"; ?a = M && 1; ?o = M || 0; ?n = !!M; ?p = M .&& N; ?q = (M > 0) .|| N;'
+                           ).prints)
+    assert printed["s"] == "M: [[1, -1], [2, 0]]" and printed["t"] == "[[1, -1], [2, 0]] end"
+    assert printed["a"] == "[[1, 1], [1, 0]]" and printed["o"] == "[[1, 1], [1, 0]]"
+    assert printed["n"] == "[[0, 0], [0, 1]]" and printed["p"] == "[[1, 1], [1, 0]]"
+    assert printed["q"] == "[[1, 1], [1, 0]]"
+    with pytest.raises(ScriptError, match="different shapes"):
+        clu.run("Matrix([[1, 2]]) .&& Matrix([[1], [2]]);")

@@ -47,7 +47,9 @@ def test_every_drawing_built_in_and_e3_p3_kind_follows_the_schema(tmp_path):
     DrawPoint(1, 2, 3); DrawLine(e1, e2); DrawArrow(e1, e3); DrawPlane(e1, e2, e3); DrawPlane(e1, e2, e3, 1);
     DrawBox(e1, e2, e3, 1); DrawTriangle(e1, e2, e3); DrawSphere(e1, 1); DrawCircle(e1, e2, 1); DrawCone(e1, e2, 1);
     DrawCylinder(e1, e2, 1); DrawArc(e1, e2, e3, 1); DrawDisk(e1, e2, e3, 1, 0); DrawEllipse(e1, e2, e3);
-    DrawPointList([e1, e2]); StartOverlay(); DrawText(1, 2, 3, "t"); DrawLatex(e1, "$x$"); EndOverlay();
+    DrawPointList([e1, e2]); DrawPointList([e1, e2], [Red, Color(0, 2, 0)]);
+    DrawPointSurface(2, 2, [e1, e2, e3, e1 + e2], [Red, Red, Blue, Blue], 1, 0, 0, 0.5);
+    DrawPointGrid(2, 2, [e1, e2, e3, e1 + e2]); StartOverlay(); DrawText(1, 2, 3, "t"); DrawLatex(e1, "$x$"); EndOverlay();
     PushFrame(); TranslateFrame(1, 0, 0); RotateFrame(RotorE3(1, 0, 0, 1)); :e1; PopFrame();
     Img = ReadImg("a.png"); :Img; DrawImg(0, 0, 0, Img); SetAmbientLight(0.2); SetTexture(Img);
     SetFrameRotor(RotorE3(0, 1, 0, 1));

@@ -19,8 +19,9 @@ The functions, by concern (each module states the CLUCalc semantics it follows):
   angle)`` (right-handed about the axis through the origin), ``TranslatorN3(x, y, z)`` (eq. 2.38),
   ``DissectFirst(*Pp)``/``DissectSecond(*Pp)`` (the points of the point pair Pp, eq. 6.11, in the order of
   ``cga.dissect(Pp)``), ``abs`` (of a number, or the norm sqrt(|<A ~A>_0|)), ``sqrt exp sin cos tan asin acos atan
-  atan2`` (``exp`` of a multivector is the versor exponential), ``Scalar``, ``Grade(A, k)``, ``Normalize(A)``,
-  ``Color``;
+  atan2`` (``exp`` of a multivector is the versor exponential; of a list or a matrix, every one of them entry by
+  entry; ``atan(y, x)`` is atan2), ``Scalar``, ``Grade(A, k)``, ``Normalize(A)``, ``Color(r, g, b[, a])`` (the
+  components as given, clamped to [0, 1] only when drawn) and ``Color(P)``;
 - the spaces (:mod:`~cgalab.clu.builtins_spaces`): ``DefVarsE3``, ``DefVarsP3``, ``VecE3``, ``RotorE3``,
   ``VecP3``, ``DirVecP3``, ``AffineVecP3``, ``RotorP3``, ``DirVecN3``, ``DilatorN3``; the conic space C2
   (:mod:`~cgalab.clu.builtins_conics`): ``DefVarsC2``, ``VecC2``, ``RotorC2``, ``ReflectorC2``, ``AnalyzeMV``,
@@ -216,14 +217,24 @@ def _abs(a: Any) -> Any:
     """abs of a number, the norm of a multivector, element-wise of a list (CLUCalc's)."""
     if isinstance(a, list):
         return HeldList([_abs(v) for v in a])
+    if hasattr(a, "array") and hasattr(a, "map"):  # a Matrix: entry by entry (CLUCalc's AbsComps)
+        return a.map(abs)
     if isinstance(a, float) or is_symbolic(a):
         return abs(a)
     return simplify(abs(multivector(a, "abs")))
 
 
 def _math(name: str, function: Callable[..., float], ufunc: Any) -> Callable[..., Any]:
-    """A function of numbers; on numbers that depend on the inputs (compiling), the NumPy ufunc (a graph node)."""
+    """A function of numbers; on numbers that depend on the inputs (compiling), the NumPy ufunc (a graph node).
+    Of a list, the list of its entries' values (nested lists too); of a matrix, the matrix of its entries'
+    (CLUCalc's sqrt, exp, log, sin ... atan of a list or a matrix: CLUCodeBase_Math.cpp recurses into lists and
+    applies the function to each matrix component; atan2's either argument may be the list)."""
     def apply(*args: Any) -> Any:
+        for k, arg in enumerate(args):
+            if isinstance(arg, list):
+                return HeldList([apply(*args[:k], entry, *args[k + 1:]) for entry in arg])
+            if len(args) == 1 and hasattr(arg, "array") and hasattr(arg, "map"):  # a Matrix
+                return arg.map(lambda v: apply(float(v)))
         values = _numbers(args, name)
         if any(is_symbolic(v) for v in values):
             return ufunc(*values)
@@ -236,17 +247,54 @@ def _math(name: str, function: Callable[..., float], ufunc: Any) -> Callable[...
     return apply
 
 
+#: CLUCalc's sensitivity (CLUCodeBase's m_fSensitivity): an argument this close outside a function's domain
+#: is taken as the domain's end (sqrt of -1e-13 is 0, asin of 1 + 1e-13 is Pi/2: CLUCodeBase::IsInRange)
+SENSITIVITY = 1e-12
+
+
+def _near(x: float, low: float, high: float) -> float:
+    if low - SENSITIVITY <= x < low:
+        return low
+    if high < x <= high + SENSITIVITY:
+        return high
+    return x
+
+
 def _exp(a: Any) -> Any:
-    if isinstance(a, float) or is_symbolic(a):
+    """exp of a number, a list or a matrix (entry by entry, :func:`_math`), the versor exponential of a
+    multivector."""
+    if isinstance(a, float) or is_symbolic(a) or isinstance(a, list) or hasattr(a, "array"):
         return _math("exp", math.exp, np.exp)(a)
     return simplify(mv_exp(multivector(a, "exp")))
 
 
 def _colour(*args: Any) -> Colour:
+    """Color(r, g, b[, a]), its components as given (CLUCalc 4.3 keeps components outside [0, 1]: the clamping
+    in CLUCodeBase::ColorFunc is commented out, and OpenGL clamps when it draws, as the scene does), or
+    Color(P): the colour of a point's coordinates (an E3 vector, a P3 or N3 point)."""
+    if len(args) == 1:
+        if not isinstance(args[0], MultiVector):
+            raise OperandError(f"Color(P) needs a point, got {describe(args[0])}")
+        return Colour(*(float(v) for v in spaces.euclidean(args[0], "Color")))
     values = _numbers(args, "Color")
-    if any(not 0 <= v <= 1 for v in values):
-        raise OperandError("Color components must lie in [0, 1]")
+    if any(is_symbolic(v) for v in values):
+        raise OperandError("Color needs numbers, not values that depend on the inputs")
+    if not all(math.isfinite(v) for v in values):
+        raise OperandError(f"Color needs finite components, got {', '.join(f'{v:g}' for v in values)}")
     return Colour(*values)
+
+
+def _atan(*args: Any) -> Any:
+    """atan(x), or atan(y, x) = atan2(y, x) (CLUCalc's two-argument atan: CLUCodeBase::Atan)."""
+    if len(args) == 2:
+        return _math("atan", math.atan2, np.arctan2)(*args)
+    return _math("atan", math.atan, np.arctan)(*args)
+
+
+def plot_surface(interpreter: Any, samples: list[list[Any]], scale: float) -> Any:
+    """Plot's point surface over two ranges (the interpreter's Plot hands it its samples):
+    :func:`cgalab.clu.builtins_draw.plot_surface` in the run's session."""
+    return draw.plot_surface(session_of(interpreter), samples, scale)
 
 
 def _grade(a: Any, k: Any) -> Any:
@@ -326,15 +374,15 @@ FUNCTIONS: dict[str, Builtin] = {
     "DegConic": _pure("DegConic", conics.deg_conic, (1,)),
     # numbers and functions of multivectors
     "abs": _pure("abs", _abs, (1,)),
-    "sqrt": _pure("sqrt", _math("sqrt", math.sqrt, np.sqrt), (1,)),
+    "sqrt": _pure("sqrt", _math("sqrt", lambda x: math.sqrt(_near(x, 0.0, math.inf)), np.sqrt), (1,)),
     "exp": _pure("exp", _exp, (1,)),
     "log": _pure("log", _math("log", math.log, np.log), (1,)),
     "sin": _pure("sin", _math("sin", math.sin, np.sin), (1,)),
     "cos": _pure("cos", _math("cos", math.cos, np.cos), (1,)),
     "tan": _pure("tan", _math("tan", math.tan, np.tan), (1,)),
-    "asin": _pure("asin", _math("asin", math.asin, np.arcsin), (1,)),
-    "acos": _pure("acos", _math("acos", math.acos, np.arccos), (1,)),
-    "atan": _pure("atan", _math("atan", math.atan, np.arctan), (1,)),
+    "asin": _pure("asin", _math("asin", lambda x: math.asin(_near(x, -1.0, 1.0)), np.arcsin), (1,)),
+    "acos": _pure("acos", _math("acos", lambda x: math.acos(_near(x, -1.0, 1.0)), np.arccos), (1,)),
+    "atan": _pure("atan", _atan, (1, 2)),
     "atan2": _pure("atan2", _math("atan2", math.atan2, np.arctan2), (2,)),
     "floor": _pure("floor", lists.elementwise("floor", math.floor), (1,)),
     "ceil": _pure("ceil", lists.elementwise("ceil", math.ceil), (1,)),
@@ -350,7 +398,7 @@ FUNCTIONS: dict[str, Builtin] = {
                     (1,)),
     "Grade": _pure("Grade", _grade, (2,)),
     "Normalize": _pure("Normalize", _normalize, (1,)),
-    "Color": _pure("Color", _colour, (3, 4)),
+    "Color": _pure("Color", _colour, (1, 3, 4)),
     "proj": _pure("proj", mv.proj, (2,)),
     "rej": _pure("rej", mv.rej, (2,)),
     "cp": _pure("cp", mv.commutator, (2,)),
@@ -368,7 +416,9 @@ FUNCTIONS: dict[str, Builtin] = {
     "SubList": _pure("SubList", lists.sub_list, (2, 3)),
     "RemList": _pure("RemList", lists.rem_list, (2,)),
     "InsList": _session("InsList", lists.ins_list, (3,)),
-    "sort": _pure("sort", lists.sort_list, (1, 2, 3)),
+    "sort": _session("sort", lists.sort_in_session, (1, 2, 3)),
+    "PermIdxList": _session("PermIdxList", lists.perm_idx_list, (2,)),
+    "CombIdxList": _session("CombIdxList", lists.comb_idx_list, (2,)),
     "sum": _pure("sum", lists.sum_list, (1,)),
     "sub": _pure("sub", mv.sub_list, (1,)),
     "prod": _pure("prod", lists.prod_list, (1,)),
@@ -417,6 +467,8 @@ FUNCTIONS: dict[str, Builtin] = {
     "DrawPointList": _session("DrawPointList", draw.draw_point_list, (1, 2, 3, 4, 5)),
     "Offset": _session("Offset", draw.offset, (2, 3)),
     "DrawCircleSurface": _session("DrawCircleSurface", draw.draw_circle_surface, (1, 2, 3)),
+    "DrawPointSurface": _session("DrawPointSurface", draw.draw_point_surface, range(3, 10)),
+    "DrawPointGrid": _session("DrawPointGrid", draw.draw_point_grid, range(3, 8)),
     "DrawText": _session("DrawText", draw.draw_text, (2, 4)),
     "DrawLatex": _session("DrawLatex", draw.draw_latex, (2, 3, 4, 5)),
     "SetLatexAlign": _session("SetLatexAlign", draw.set_latex_align, (2,)),

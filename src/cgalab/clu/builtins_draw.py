@@ -3,7 +3,7 @@ settings, with CLUCalc 4.3's argument forms (CLUDraw's geometry).
 
 Positions and directions are E3 vectors, N3 or P3 points (cast as CLUCalc casts to E3) or [x, y, z] lists; the
 forms with numbers take their coordinates in a row. Every function draws in the current colour at the current
-frame and gives no value.
+frame and gives no value, except those that make CLUCalc's vertex lists (below), whose value is the vertex list.
 
 - ``DrawPoint(P)``; ``DrawLine(A, B)`` (the segment from A to B); ``DrawArrow(A, B)`` (from A to B);
   ``DrawPlane(P, A, B)`` (the parallelogram about P with edges A and B: corners P +- A/2 +- B/2),
@@ -13,7 +13,14 @@ frame and gives no value.
   r, apex P + D); ``DrawCylinder(P, D, r)`` (from P to P + D); ``DrawArc(P, A, B, r[, short])`` (the arc of
   radius r about P from the direction of A - P to that of B - P, the short way unless short is 0);
   ``DrawDisk(P, A, B, r[, short])`` (that sector, filled); ``DrawEllipse(C, A, B)`` (C + cos t A + sin t B);
-  ``DrawPointList(L)`` (a list of points); ``DrawCircleSurface(L)`` (the surface through a list of N3 circles);
+  ``DrawPointList(L[, colours[, draw]])`` (the points joined in order: CLUCalc's line strip);
+  ``DrawCircleSurface(L[, colours[, draw]])`` (the surface through a list of N3 circles);
+  ``DrawPointSurface(cols, rows, L[, colours[, draw[, negate[, normals[, scale]]]]])`` (the surface through rows
+  of points, with its normal lines where scale is not 0): these three give CLUCalc's vertex lists as their value
+  (a :class:`~cgalab.clu.scene.Shape`, DrawPointSurface a list of them; ``:`` draws one again, in the colour and
+  frame then) and draw now unless ``draw`` is 0; so does ``DrawPointGrid(cols, rows, L[, colours[, draw]])``
+  (the grid lines through those rows of points); Plot over two ranges with a function list makes a point
+  surface (:func:`plot_surface`);
   ``Offset(X, P[, s])`` (the line X as a segment of length s from P, the plane X as a square about P).
 - ``DrawText(P, text)``, ``DrawLatex(P, latex[, name])`` (a ``text`` entry marked ``latex``: the page renders it;
   ``SetLatexAlign(h, v)`` and ``SetLatexMagStep(s)`` set its alignment and size), and the forms with x, y, z.
@@ -42,9 +49,12 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import G3, MultiVector
+from cgalab.clu import builtins_session
 from cgalab.clu.builtins_session import Session, number
 from cgalab.clu.builtins_spaces import euclidean
-from cgalab.clu.values import OperandError, describe, is_number, scalar
+from cgalab.clu.limits import HeldList
+from cgalab.clu.scene import Shape
+from cgalab.clu.values import Colour, OperandError, describe, integer, is_number, scalar
 
 
 def _points(args: tuple[Any, ...], count: int, name: str) -> list[np.ndarray]:
@@ -221,13 +231,200 @@ def draw_ellipse(session: Session, center: Any, a: Any, b: Any) -> None:
     session.shape("polyline", "DrawEllipse", vertices=points, closed=True)
 
 
-def draw_point_list(session: Session, points: Any, *rest: Any) -> None:
-    """DrawPointList(L[, ...]): the points of L (the further arguments, normals and colours, are not drawn)."""
+def _flag(value: Any, what: str) -> bool:
+    """A true/false argument (CLUCalc's counters: not 0 is true)."""
+    return number(value, what) != 0
+
+
+def _vertex(value: Any, what: str) -> np.ndarray:
+    """A vertex of a vertex list: a point of any space (cast as CLUCalc casts to E3); a number, as in CLUCalc's
+    DrawPointList and DrawPointSurface, is the origin."""
+    if is_number(value) or (isinstance(value, MultiVector) and not value.grades - {0}):
+        return np.zeros(3)
+    return euclidean(value, what)
+
+
+def _vertex_colours(colours: Any, count: int, name: str) -> list[list[float]] | None:
+    """A colour per vertex (RGBA clamped to [0, 1], as OpenGL takes them) from a list of colours, its first
+    ``count`` (CLUCalc reads the k-th colour for the k-th point: a longer list is fine); None for any other value
+    (CLUCalc ignores an optional colour argument that is no list)."""
+    if not isinstance(colours, list):
+        return None
+    if len(colours) < count:
+        raise OperandError(f"{name} needs a colour per point: {count} points, {len(colours)} colours")
+    rgba = []
+    for k, colour in enumerate(colours[:count], 1):
+        if not isinstance(colour, Colour):
+            raise OperandError(f"{name}'s colour {k} is no colour: {describe(colour)}")
+        rgba.append([min(max(float(c), 0.0), 1.0) for c in colour.rgba()])
+    return rgba
+
+
+def _vertex_list(session: Session, kind: str, name: str, draw: bool, **parameters: Any) -> Shape:
+    """A CLUCalc vertex list: the :class:`~cgalab.clu.scene.Shape` the script keeps (``:`` draws it in the
+    colour and frame then), drawn now where ``draw`` holds (the colour and frame now)."""
+    if draw:
+        session.shape(kind, name, **parameters)
+    return Shape(kind, parameters)
+
+
+def draw_point_list(session: Session, points: Any, colours: Any = None, draw: Any = 1.0, negate: Any = 0.0,
+                    normals: Any = None) -> Shape:
+    """DrawPointList(L[, colours[, draw[, negate normals[, normals]]]]): the points of L joined in order (CLUCalc
+    draws a line strip: OGLMVFilterBase::DrawPointList), a colour per point from a list of colours; the vertex
+    list is the value (``:`` draws it again), drawn now unless ``draw`` is 0. The normals (only lighting reads
+    them) are checked, not passed on."""
     if not isinstance(points, list):
         raise OperandError(f"DrawPointList needs a list of points, got {describe(points)}")
     if len(points) > 1_000_000:
         raise OperandError("DrawPointList: more than 10^6 points")
-    session.shape("point_list", "DrawPointList", vertices=[euclidean(p, "DrawPointList") for p in points])
+    vertices = [_vertex(p, "DrawPointList") for p in points]
+    if normals is not None:
+        if not isinstance(normals, list) or len(normals) != len(points):
+            raise OperandError("DrawPointList's normals are a list of one normal per point")
+        for n in normals:
+            euclidean(n, "DrawPointList's normal")
+    parameters: dict[str, Any] = {"vertices": vertices, "closed": False}
+    rgba = _vertex_colours(colours, len(points), "DrawPointList")
+    if rgba is not None:
+        parameters["colors"] = rgba
+    _flag(negate, "DrawPointList's negate")
+    return _vertex_list(session, "polyline", "DrawPointList", _flag(draw, "DrawPointList's draw"), **parameters)
+
+
+def _grid_normals(vertices: np.ndarray, rows: int, cols: int) -> np.ndarray:
+    """CLUCalc's normals of a point surface without given ones (OGLMVFilterBase::DrawPointSurface): at each
+    point, (P(right) - P(left))/2 x (P(up) - P(down))/2 of its neighbours along the row and the column (the point
+    itself at an edge), normalised (zero where the two differences are parallel)."""
+    grid = vertices.reshape(rows, cols, 3)
+    left = np.concatenate([grid[:, :1], grid[:, :-1]], axis=1)
+    right = np.concatenate([grid[:, 1:], grid[:, -1:]], axis=1)
+    down = np.concatenate([grid[:1], grid[:-1]], axis=0)
+    up = np.concatenate([grid[1:], grid[-1:]], axis=0)
+    n = np.cross(0.5 * (right - left), 0.5 * (up - down)).reshape(-1, 3)
+    size = np.linalg.norm(n, axis=1, keepdims=True)
+    return np.divide(n, size, out=np.zeros_like(n), where=size > 0)
+
+
+def point_surface(session: Session, cols: int, rows: int, vertices: list[np.ndarray],
+                  normals: list[np.ndarray] | None, colours: list[list[float]] | None, negate: bool, scale: float,
+                  draw: bool) -> HeldList:
+    """CLUCalc's point surface (DrawPointSurface, and Plot over two ranges): ``rows`` rows of ``cols`` vertices
+    (row by row) as a ``point_surface`` vertex list with a unit normal per vertex (the given ones, else
+    :func:`_grid_normals`; negated where ``negate``), and where ``scale`` is not 0 a second one, ``segments``
+    from each vertex along scale times its normal (CLUCalc's NormalLines): the list of them."""
+    points = np.array(vertices, dtype=float).reshape(-1, 3)
+    if normals is not None:
+        n = np.array(normals, dtype=float).reshape(-1, 3)
+        size = np.linalg.norm(n, axis=1, keepdims=True)
+        n = np.divide(n, size, out=np.zeros_like(n), where=size > 0)
+    else:
+        n = _grid_normals(points, rows, cols)
+    n = -n if negate else n
+    surface: dict[str, Any] = {"rows": float(rows), "cols": float(cols), "vertices": list(points), "normals": list(n)}
+    if colours is not None:
+        surface["colors"] = colours
+    shapes = [_vertex_list(session, "point_surface", "DrawPointSurface", draw, **surface)]
+    if scale != 0:
+        ends = points + scale * n
+        pairs = [v for pair in zip(points, ends) for v in pair]
+        shapes.append(_vertex_list(session, "segments", "DrawPointSurface", draw, vertices=pairs))
+    return HeldList(shapes)
+
+
+def _point_list(values: Any, count: int, what: str) -> list[np.ndarray]:
+    if not isinstance(values, list) or len(values) != count:
+        raise OperandError(f"{what} are a list of {count} points (one per point of the surface)")
+    return [_vertex(v, what) for v in values]
+
+
+def draw_point_surface(session: Session, cols: Any, rows: Any, points: Any, *rest: Any) -> HeldList:
+    """DrawPointSurface(cols, rows, L[, colours[, draw[, negate[, normals[, scale[, texture]]]]]]): the surface
+    through the points of L, ``rows`` rows of ``cols`` points one row after the other, a colour per point from
+    a list of colours, its normals (given, else CLUCalc's from the neighbouring points; ``negate`` 1 turns them),
+    drawn now unless ``draw`` is 0; with a ``scale`` not 0 also the normal lines, ``scale`` long. The value is
+    the list of its vertex lists, [surface] or [surface, normal lines] (CLUCalc's; ``:`` draws them). Texture
+    coordinates are checked, not passed on (the scene has no textures on surfaces yet)."""
+    if len(rest) > 6:
+        raise OperandError("DrawPointSurface takes 3 to 9 arguments")
+    colours, draw, negate, normals, scale, texture = (*rest, *([None] * (6 - len(rest))))
+    c = integer(cols, "DrawPointSurface's columns", 2, builtins_session.MAX_ENTRIES)
+    r = integer(rows, "DrawPointSurface's rows", 2, builtins_session.MAX_ENTRIES)
+    if not isinstance(points, list):
+        raise OperandError(f"DrawPointSurface needs a list of points, got {describe(points)}")
+    if len(points) != r * c:
+        raise OperandError(f"DrawPointSurface: {len(points)} points do not fill {r} rows of {c}")
+    if len(points) > 1_000_000:
+        raise OperandError("DrawPointSurface: more than 10^6 points")
+    vertices = [_vertex(p, f"DrawPointSurface's point {k}") for k, p in enumerate(points, 1)]
+    given = _point_list(normals, len(points), "DrawPointSurface's normals") if isinstance(normals, list) else None
+    if isinstance(texture, list):
+        _point_list(texture, len(points), "DrawPointSurface's texture coordinates")
+    length = float(number(scale, "DrawPointSurface's normal length")) if scale is not None else 0.0
+    return point_surface(session, c, r, vertices, given, _vertex_colours(colours, len(points), "DrawPointSurface"),
+                         negate is not None and _flag(negate, "DrawPointSurface's negate"), length,
+                         draw is None or _flag(draw, "DrawPointSurface's draw"))
+
+
+def draw_point_grid(session: Session, cols: Any, rows: Any, points: Any, *rest: Any) -> Shape:
+    """DrawPointGrid(cols, rows, L[, colours[, draw[, negate[, normals]]]]): the grid lines through ``rows`` rows
+    of ``cols`` points of L (one row after the other): each point joined to the next in its row and to the one
+    below it in the next row (CLUCalc's GL_LINES of OGLMVFilterBase::DrawPointGrid), as ``segments``, a colour
+    per point from a list of colours; the vertex list is the value, drawn now unless ``draw`` is 0 (the normals
+    only light it: checked, not passed on)."""
+    if len(rest) > 4:
+        raise OperandError("DrawPointGrid takes 3 to 7 arguments")
+    colours, draw, negate, normals = (*rest, *([None] * (4 - len(rest))))
+    c = integer(cols, "DrawPointGrid's columns", 1, builtins_session.MAX_ENTRIES)
+    r = integer(rows, "DrawPointGrid's rows", 1, builtins_session.MAX_ENTRIES)
+    if not isinstance(points, list) or len(points) != r * c:
+        raise OperandError(f"DrawPointGrid needs a list of {r} rows of {c} points, got {describe(points)}"
+                           + (f" of {len(points)}" if isinstance(points, list) else ""))
+    if len(points) > 1_000_000:
+        raise OperandError("DrawPointGrid: more than 10^6 points")
+    vertices = [_vertex(p, f"DrawPointGrid's point {k}") for k, p in enumerate(points, 1)]
+    if normals is not None:
+        _point_list(normals, len(points), "DrawPointGrid's normals")
+    if negate is not None:
+        _flag(negate, "DrawPointGrid's negate")
+    rgba = _vertex_colours(colours, len(points), "DrawPointGrid")
+    ends = [(k, k + 1) for k in range(r * c) if k % c + 1 < c] + [(k, k + c) for k in range(r * c - c)]
+    ends.sort()
+    parameters: dict[str, Any] = {"vertices": [vertices[k] for pair in ends for k in pair]}
+    if rgba is not None:
+        parameters["colors"] = [rgba[k] for pair in ends for k in pair]
+    return _vertex_list(session, "segments", "DrawPointGrid", draw is None or _flag(draw, "DrawPointGrid's draw"),
+                        **parameters)
+
+
+def plot_surface(session: Session, samples: list[list[Any]], scale: float) -> HeldList:
+    """Plot's surface (CodeBase's PlotFunc over two ranges): ``samples[i][j]`` the value at the i-th value of
+    the first range and the j-th of the second, a point or CLUCalc's function list ``[point, normal or colour,
+    normal or colour]`` (a number in place of a normal or colour: none); the point surface of them, not drawn,
+    with the first range along each row (CLUCalc's order), normal lines ``scale`` long where it is not 0."""
+    cols, rows = len(samples), len(samples[0])
+    ordered = [samples[i][j] for j in range(rows) for i in range(cols)]
+    points, normals, colours = [], [], []
+    for k, sample in enumerate(ordered, 1):
+        parts = list(sample) if isinstance(sample, list) else [sample]
+        if not parts or len(parts) > 4:
+            raise OperandError(f"Plot's function list at step {k} needs 1 to 4 entries")
+        if not isinstance(parts[0], MultiVector):
+            raise OperandError(f"Plot's value at step {k} is not a multivector: {describe(parts[0])}")
+        points.append(_vertex(parts[0], f"Plot's value at step {k}"))
+        for extra in parts[1:3]:
+            if isinstance(extra, MultiVector):
+                normals.append(euclidean(extra, f"Plot's normal at step {k}"))
+            elif isinstance(extra, Colour):
+                colours.append(extra)
+            elif not is_number(extra):
+                raise OperandError(f"Plot's function list at step {k}: expected a colour or a normal, got "
+                                   f"{describe(extra)}")
+    count = len(points)
+    if normals and len(normals) != count or colours and len(colours) != count:
+        raise OperandError("Plot's function list gives a normal or a colour at some steps and not at others")
+    return point_surface(session, cols, rows, points, normals or None,
+                         _vertex_colours(colours, count, "Plot") if colours else None, False, scale, False)
 
 
 def _text_arguments(args: tuple[Any, ...], name: str) -> tuple[np.ndarray, Any, tuple[Any, ...]]:
@@ -384,11 +581,11 @@ SETTINGS: dict[str, range] = {name: range(0, 17) for name in (
 )}
 
 
-def draw_circle_surface(session: Session, circles: Any, *rest: Any) -> None:
-    """DrawCircleSurface(L[, ...]): the surface through the N3 circles of L in their order (a tube or a cone's
-    side: a ``circle_surface`` entry of each circle's ``centers``, ``normals`` and ``radii``). A circle is read
-    as the current representation (IPNS/OPNS) says, else the other; the further arguments (colours, steps) are
-    not drawn."""
+def draw_circle_surface(session: Session, circles: Any, colours: Any = None, draw: Any = 1.0) -> Shape:
+    """DrawCircleSurface(L[, colours[, draw]]): the surface through the N3 circles of L in their order (a tube or
+    a cone's side: a ``circle_surface`` entry of each circle's ``centers``, ``normals`` and ``radii``, a colour
+    per circle from a list of colours). A circle is read as the current representation (IPNS/OPNS) says, else
+    the other. The vertex list is the value (CLUCalc's; ``:`` draws it), drawn now unless ``draw`` is 0."""
     from cgalab import cga
     from cgalab.algebra import CGA
 
@@ -411,7 +608,12 @@ def draw_circle_surface(session: Session, circles: Any, *rest: Any) -> None:
         centers.append(np.asarray(found.center, dtype=float))
         normals.append(np.asarray(found.normal, dtype=float))
         radii.append(float(found.radius))
-    session.shape("circle_surface", "DrawCircleSurface", centers=centers, normals=normals, radii=radii)
+    parameters: dict[str, Any] = {"centers": centers, "normals": normals, "radii": radii}
+    rgba = _vertex_colours(colours, len(circles), "DrawCircleSurface")
+    if rgba is not None:
+        parameters["colors"] = rgba
+    return _vertex_list(session, "circle_surface", "DrawCircleSurface", _flag(draw, "DrawCircleSurface's draw"),
+                        **parameters)
 
 
 def offset(session: Session, x: Any, place: Any, size: Any = None) -> None:

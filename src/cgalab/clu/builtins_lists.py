@@ -25,6 +25,7 @@ for the same seed; 0 at the start of each run), ``SetRanSeed(n)`` (restarts it; 
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from typing import Any
@@ -35,7 +36,17 @@ from cgalab.clu import builtins_session
 from cgalab.clu.builtins_session import number
 from cgalab.clu.limits import HeldList, HeldStr
 from cgalab.clu.scene import Image
-from cgalab.clu.values import Colour, OperandError, as_text, binary, describe, integer, is_number, simplify
+from cgalab.clu.values import (
+    Colour,
+    Macro,
+    OperandError,
+    as_text,
+    binary,
+    describe,
+    integer,
+    is_number,
+    simplify,
+)
 
 
 def _list(value: Any, name: str) -> list[Any]:
@@ -150,21 +161,107 @@ def _key(value: Any, what: str) -> float:
     return float(result)
 
 
-def sort_list(items: Any, ascending: Any = 1.0, execute: Any = 1.0) -> Any:
-    """sort(L[, ascending[, execute]]): sorts L itself (numbers, or strings; not where execute is 0), returns
-    [[i1], [i2], ...], where each entry of the sorted list came from. (CLUCalc's sort by a macro is not here.)"""
+def _sort_rank(value: Any) -> tuple[Any, ...]:
+    """Where CLUCalc's sort puts a value (CLUCodeBase::ListSortCompare): numbers (scalar multivectors too) by
+    value first, then strings in byte order, then lists by their first entry where that is a string; the rest
+    (which CLUCalc leaves unordered among themselves) last, in their order."""
+    if isinstance(value, str):
+        return (1, value.encode("latin-1", "replace"))
+    if isinstance(value, list):
+        first = value[0] if value else None
+        return (2, first.encode("latin-1", "replace")) if isinstance(first, str) else (3,)
+    try:
+        return (0, _key(value, "sort's entry"))
+    except OperandError:
+        if is_symbolic(value) or (isinstance(value, MultiVector) and is_symbolic(value.values)):
+            raise
+        return (3,)
+
+
+class _MacroOrder:
+    """An entry under sort's comparison macro: ``a < b`` is the macro's value on (a, b), not 0 (CLUCalc's
+    ``sort(L, less)``: the macro gets the two entries as _P(1) and _P(2) and says whether the first goes
+    first)."""
+
+    __slots__ = ("value", "less")
+
+    def __init__(self, value: Any, less: Callable[[Any, Any], bool]):
+        self.value, self.less = value, less
+
+    def __lt__(self, other: _MacroOrder) -> bool:
+        return self.less(self.value, other.value)
+
+
+def _macro_less(session: Any, macro: Any) -> Callable[[Any, Any], bool]:
+    interpreter = getattr(session, "interpreter", None)
+    if interpreter is None or not hasattr(interpreter, "call_macro"):
+        raise OperandError("sort by a macro needs the running interpreter")
+    budget = getattr(interpreter, "budget", None)
+    line, column = int(getattr(budget, "line", 0) or 0), int(getattr(budget, "column", 0) or 0)
+
+    def less(a: Any, b: Any) -> bool:
+        result = interpreter.call_macro(macro, [a, b], line, column)
+        if result is None or not is_number(result) and not isinstance(result, MultiVector):
+            raise OperandError(f"sort's comparison macro must give a number, got {describe(result)}")
+        return _key(result, "the value of sort's comparison macro") != 0
+
+    return less
+
+
+def sort_list(items: Any, ascending: Any = 1.0, execute: Any = 1.0, session: Any = None) -> Any:
+    """sort(L[, order[, execute]]): sorts L itself (not where execute is 0) and returns [[i1], [i2], ...], where
+    each entry of the sorted list came from (CLUCodeBase::SortFunc). ``order`` is 1 (ascending, in CLUCalc's
+    order of values: :func:`_sort_rank`), 0 (descending) or a macro ``less(a, b)`` (called through the run's
+    interpreter, ``session.interpreter.call_macro``: its steps count against the run's budget). Equal entries
+    keep their order."""
     items = _list(items, "sort")
-    if not is_number(ascending):
-        raise OperandError("sort(L, order): the order is a number (sorting by a macro is not supported yet)")
-    up = number(ascending, "sort's order") > 0
-    if all(isinstance(v, str) for v in items):
-        keys: list[Any] = list(items)
+    if isinstance(ascending, Macro):
+        less = _macro_less(session, ascending)
+        order = sorted(range(len(items)), key=lambda k: _MacroOrder(items[k], less))
     else:
-        keys = [_key(v, f"sort's entry {k}") for k, v in enumerate(items, 1)]
-    order = sorted(range(len(items)), key=lambda k: keys[k], reverse=not up)
+        if not is_number(ascending):
+            raise OperandError(f"sort(L, order): the order is 1, 0 or a macro, got {describe(ascending)}")
+        up = number(ascending, "sort's order") > 0
+        ranks = [_sort_rank(v) for v in items]
+        order = sorted(range(len(items)), key=lambda k: ranks[k], reverse=not up)  # (stable both ways)
     if number(execute, "sort's execute") != 0:
         items[:] = [items[k] for k in order]
     return _new_list([_new_list([float(k + 1)]) for k in order])
+
+
+def sort_in_session(session: Any, items: Any, ascending: Any = 1.0, execute: Any = 1.0) -> Any:
+    """sort as the built-in calls it (with the run's session, for a comparison macro): :func:`sort_list`."""
+    return sort_list(items, ascending, execute, session)
+
+
+def _index_lists(choices: list[tuple[int, ...]]) -> HeldList:
+    return _new_list([_new_list([_new_list([float(i)]) for i in choice]) for choice in choices])
+
+
+def _choose(session: Any, count: Any, choose: Any, name: str, permuted: bool) -> HeldList:
+    n = integer(count, f"{name}'s number of elements", 1, 50)
+    k = integer(choose, f"{name}'s number to choose", 1, n)
+    total = math.perm(n, k) if permuted else math.comb(n, k)
+    if session is not None:
+        session.reserve(total * (k + 1), name)
+    elif total * (k + 1) > builtins_session.MAX_ENTRIES:
+        raise OperandError(f"{name}({n}, {k}): {total} index lists is more than a built-in may make")
+    if permuted:
+        return _index_lists([p for c in itertools.combinations(range(1, n + 1), k) for p in itertools.permutations(c)])
+    return _index_lists(list(itertools.combinations(range(1, n + 1), k)))
+
+
+def comb_idx_list(session: Any, count: Any, choose: Any) -> HeldList:
+    """CombIdxList(n, k): every choice of k of the indices 1 .. n, in increasing order within and between
+    them, each as an index list [[i1], [i2], ...] (CLUCodeBase::CombinationIndexListFunc; n at most 50)."""
+    return _choose(session, count, choose, "CombIdxList", permuted=False)
+
+
+def perm_idx_list(session: Any, count: Any, choose: Any) -> HeldList:
+    """PermIdxList(n, k): every ordered choice of k of the indices 1 .. n: the permutations of each choice of
+    CombIdxList in turn, each in CLUCalc's order (the first index taken first, then the rest permuted:
+    CLUCodeBase::PermutationIndexListFunc), as index lists [[i1], [i2], ...]; n at most 50."""
+    return _choose(session, count, choose, "PermIdxList", permuted=True)
 
 
 def _fold(name: str, combine: Callable[[Any, Any], Any]) -> Callable[[Any], Any]:
@@ -330,11 +427,15 @@ def sign(value: Any) -> float:
 
 
 def power(base: Any, exponent: Any) -> Any:
-    """pow(x, y) = x ^^ y (of numbers; element-wise of a list), or the integer power of a multivector."""
-    if isinstance(base, list):
-        return _new_list([power(b, exponent) for b in base])
+    """pow(x, y) = x ^^ y (of numbers; element-wise of a list), the integer power of a multivector, the power of
+    each entry of a matrix (CLUCodeBase::Pow: a list of exponents first gives the list of powers)."""
     if isinstance(exponent, list):
         return _new_list([power(base, e) for e in exponent])
+    if isinstance(base, list):
+        return _new_list([power(b, exponent) for b in base])
+    if hasattr(base, "array") and hasattr(base, "map"):  # a Matrix
+        y = number(exponent, "pow's exponent")
+        return base.map(lambda v: binary("^^", v, y))
     if isinstance(base, MultiVector):
         n = integer(exponent, "pow's exponent of a multivector", 0, 1000)
         result: Any = base.algebra.scalar(1.0)

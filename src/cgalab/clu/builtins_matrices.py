@@ -1,11 +1,14 @@
 """CLUCalc's matrices: the :class:`Matrix` value and its built-ins (NumPy underneath), with CLUCalc 4.3's forms.
 
-- ``Matrix([[a, b], [c, d]])`` (a list of rows), ``Matrix([a, b, c])`` (one row), ``Matrix(rows, cols)`` (zeros),
+- ``Matrix([[a, b], [c, d]])`` (a list of rows), ``Matrix([a, b, c])`` (one column, as CLUCalc's CastToMatrix
+  makes it), ``Matrix(rows, cols)`` (zeros),
   ``Matrix(M)`` (a copy); ``IdMatrix(n)``; ``ReshapeMatrix(M, rows, cols)`` (the entries row by row);
   ``ResizeMatrix(M, rows, cols)`` (cut or padded with zeros); ``AddRows``/``AddCols(A, B)`` (B below, beside A);
   ``GetRows(M, first, count)``.
-- ``det(M)``, ``inv(M)`` (``inv`` of a multivector is its inverse), ``SVD(M)`` = ``[U, D, V]`` with M = U D V^T,
-  D diagonal, singular values in descending order (thin: U is rows x k, D k x k, V cols x k, k the smaller size);
+- ``det(M)``, ``inv(M)`` (``inv`` of a multivector is its inverse), ``SVD(M)`` = ``[U, D, V]`` with M = U D V^T
+  in CLUCalc's layout (CLU's Matrix::SVD and SVDOrder): U rows x cols, D the cols x cols diagonal of the singular
+  values in ascending order, V cols x cols orthogonal (a matrix of fewer rows than columns: U's last columns and
+  D's first entries are the zeros);
   ``EigenValues(M)`` = ``[re, im]`` (1 x n matrices) and ``Eigen(M)`` = ``[re, im, re vectors, im vectors]``
   (vectors as columns), in descending order of the real part; ``DiagToRow``/``Diag2Row(M)`` (the diagonal as a
   row), ``RowToDiag``/``Row2Diag(R)`` (a row or column as a diagonal matrix).
@@ -16,8 +19,9 @@
   order (``algebra.blade_names``), not CLUCalc's; a mask is a list over the blades, 0 to leave one out.
 
 A matrix prints as its rows; ``M(i, j)`` is an entry (:func:`index`) and ``M + N``, ``M * N``, ``M * s``,
-``M + s``, ``M > s`` (element-wise, 1 and 0) the matrix operations of :func:`binary`, ``-M``, ``~M`` (the
-transpose), ``!M`` those of :func:`unary` (the interpreter's operators route matrices here).
+``M + s``, ``M > s``, ``M && s``, ``M .&& N`` (element-wise, 1 and 0), ``"text" + M`` the matrix operations of
+:func:`binary`, ``-M``, ``~M`` (the transpose), ``!M``, ``!!M`` those of :func:`unary` (the interpreter's
+operators route matrices here).
 """
 
 from __future__ import annotations
@@ -29,8 +33,8 @@ import numpy as np
 from cgalab.algebra import CGA, G3, P3, MultiVector
 from cgalab.clu import builtins_session
 from cgalab.clu.builtins_session import number
-from cgalab.clu.limits import HeldList
-from cgalab.clu.values import OperandError, describe, integer, is_number, simplify
+from cgalab.clu.limits import HeldList, HeldStr
+from cgalab.clu.values import OperandError, as_text, describe, integer, is_number, simplify
 
 
 class Matrix:
@@ -120,7 +124,7 @@ def make_matrix(*args: Any) -> Matrix:
             _reserve(sum(map(len, rows)), "Matrix")
             return Matrix(np.array(rows).reshape(len(rows), -1))
         _reserve(len(value), "Matrix")
-        return Matrix(np.array(_numbers(value, "Matrix")).reshape(1, -1))
+        return Matrix(np.array(_numbers(value, "Matrix")).reshape(-1, 1))
     raise OperandError(f"Matrix takes a list of rows, a list of numbers or a size, got {describe(value)}")
 
 
@@ -210,8 +214,14 @@ def svd(m: Any) -> HeldList:
     m = _matrix(m, "SVD")
     if m.array.size == 0 or not np.all(np.isfinite(m.array)):
         raise OperandError("SVD needs a non-empty matrix of finite numbers")
-    u, s, vt = np.linalg.svd(m.array, full_matrices=False)
-    return HeldList([Matrix(u), Matrix(np.diag(s)), Matrix(vt.T)])
+    rows, cols = m.shape
+    u, s, vt = np.linalg.svd(m.array, full_matrices=True)  # descending; u rows x rows, vt cols x cols
+    values = np.zeros(cols)
+    values[:len(s)] = s
+    left = np.zeros((rows, cols))
+    left[:, :min(rows, cols)] = u[:, :min(rows, cols)]
+    order = np.argsort(values, kind="stable")  # ascending, as SVDOrder(..., bDescending = false)
+    return HeldList([Matrix(left[:, order]), Matrix(np.diag(values[order])), Matrix(vt.T[:, order])])
 
 
 def _eigen(m: Any, name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -325,8 +335,11 @@ def mv_product_matrix(a: Any, op: Any, mask: Any = None, side: Any = 1.0) -> Mat
 
 # ---------------------------------------------------------------------------------------------- operators
 def binary(op: str, a: Any, b: Any) -> Any:
-    """``a op b`` where a or b is a matrix: + - of matrices of one shape or with a number (element-wise), * the
+    """``a op b`` where a or b is a matrix: + of a string and a matrix joins the string and the matrix's text;
+    + - of matrices of one shape or with a number (element-wise), * the
     matrix product (with a number: scaling), / by a number, the comparisons == != of two matrices."""
+    if op == "+" and (isinstance(a, str) or isinstance(b, str)):  # a string and a matrix's text, as CLUCalc joins
+        return HeldStr((a if isinstance(a, str) else as_text(a)) + (b if isinstance(b, str) else as_text(b)))
     x = a.array if isinstance(a, Matrix) else None
     y = b.array if isinstance(b, Matrix) else None
     if x is None and not is_number(a) or y is None and not is_number(b):
@@ -351,6 +364,11 @@ def binary(op: str, a: Any, b: Any) -> Any:
     if op in ("==", "!=") and x is not None and y is not None:
         same = x.shape == y.shape and bool(np.all(x == y))
         return float(same if op == "==" else not same)
+    if op in ("&&", "||"):  # entry by entry with a number, or with a matrix of one shape (CLUCalc's OpAND,
+        if x is not None and y is not None and x.shape != y.shape:  # OpPointAND): a matrix of 1 and 0
+            raise OperandError(f"{op} of matrices of different shapes")
+        both = np.logical_and if op == "&&" else np.logical_or
+        return Matrix(both(left != 0, right != 0).astype(float))
     if op in _COMPARE:  # with a number: element-wise, a matrix of 1 and 0 (CLUCalc's)
         if x is not None and y is not None and x.shape != y.shape:
             raise OperandError(f"{op} of matrices of different shapes")
@@ -363,7 +381,8 @@ _COMPARE = {"<": np.less, ">": np.greater, "<=": np.less_equal, ">=": np.greater
 
 
 def unary(op: str, m: Any) -> Any:
-    """``op M`` of a matrix: ``-`` negates, ``~`` transposes (CLUCalc's), ``!`` inverts."""
+    """``op M`` of a matrix: ``-`` negates, ``~`` transposes (CLUCalc's), ``!`` inverts, ``!!`` is the logical
+    not of each entry (1 where it is 0, else 0: CLUCalc's OpNOT)."""
     m = _matrix(m, f"the operator {op}")
     if op == "-":
         return Matrix(-m.array)
@@ -371,6 +390,8 @@ def unary(op: str, m: Any) -> Any:
         return Matrix(m.array.T.copy())
     if op == "!":
         return inverse(m)
+    if op == "!!":
+        return Matrix((m.array == 0).astype(float))
     raise OperandError(f"the operator {op} is not defined on a matrix")
 
 

@@ -399,10 +399,18 @@ class Interpreter:
         raise ScriptError(f"cannot evaluate {type(node).__name__}", node.line, node.column)
 
     def _binary(self, node: s.Binary) -> Any:
-        if node.op == "&&":
-            return float(self._truth(node.left) and self._truth(node.right))
-        if node.op == "||":
-            return float(self._truth(node.left) or self._truth(node.right))
+        if node.op in ("&&", "||"):
+            left = self.evaluate(node.left)
+            matrices = values._matrices()
+            if matrices is not None and isinstance(left, matrices.Matrix):  # entry by entry: CLUCalc's OpAND
+                return self._built(values.binary(node.op, left, self._operand(node.right)), node)
+            try:
+                first = values.truth(left)
+            except CGAError as error:
+                raise ScriptError(str(error), node.left.line, node.left.column) from None
+            if node.op == "&&":
+                return float(first and self._truth(node.right))
+            return float(first or self._truth(node.right))
         left, right = self._operand(node.left), self._operand(node.right)
         if node.op == "<<":
             return self._append(node, left, right)
@@ -586,6 +594,8 @@ class Interpreter:
         evaluated = [self._operand(a) for a in node.arguments]
         try:
             result = function(*evaluated)
+        except ScriptError:  # from a script macro the built-in called (sort's comparison): the macro's own
+            raise
         except values.OperandError as error:  # names the function already
             raise ScriptError(str(error), node.line, node.column) from None
         except (CGAError, ArithmeticError) as error:  # from the library: say which function it came from
@@ -608,7 +618,10 @@ class Interpreter:
                 self._set_mode(mode)
             return None
         if name == "Plot" and self._home(name, False) is None and name not in self.macros:
-            return self._plot(node)
+            try:
+                return self._plot(node)
+            except values.OperandError as error:  # a range or a sample that is no number: at the Plot
+                raise ScriptError(str(error), node.line, node.column) from None
         if name == "ReadVar" and self._home(name, False) is None and name not in self.macros:
             return self._read_var(node)
         if name == "_P":
@@ -646,12 +659,20 @@ class Interpreter:
     def _plot(self, node: s.Call) -> Any:
         """CLUCalc's ``Plot(expr, [x, from, to, steps])`` (a curve) or with a second range (a surface): ``expr``
         evaluated with ``x`` (and the second variable) set to each of the evenly spaced values, in the caller's
-        scope; the list of the values (a list of lists for a surface), which ``:`` draws entry by entry."""
-        if len(node.arguments) not in (2, 3):
-            raise ScriptError("Plot takes an expression and one or two ranges [x, from, to, steps]", node.line,
-                              node.column)
+        scope; the list of the values (a list of lists for a surface), which ``:`` draws entry by entry.
+
+        A surface whose ``expr`` is CLUCalc's function list ``[point, normal or colour, ...]``, or that is given
+        a fourth argument (the length of the normal lines, CLUCalc's ``fNormScale``), is CLUCalc's point surface
+        (CodeBase's PlotFunc hands it to DrawPointSurface, not drawn): the list of its vertex lists,
+        :func:`cgalab.clu.builtins.plot_surface`."""
+        if len(node.arguments) not in (2, 3, 4):
+            raise ScriptError("Plot takes an expression, one or two ranges [x, from, to, steps] and, after two "
+                              "ranges, the length of the normal lines", node.line, node.column)
+        scale = None
+        if len(node.arguments) == 4:
+            scale = values.scalar(self._operand(node.arguments[3]), "Plot's length of the normal lines")
         ranges = []
-        for argument in node.arguments[1:]:
+        for argument in node.arguments[1:3]:
             if not (isinstance(argument, s.ListLiteral) and len(argument.items) == 4
                     and isinstance(argument.items[0], s.Name)):
                 raise ScriptError("a range of Plot is [x, from, to, steps] with x a variable's name", argument.line,
@@ -673,7 +694,10 @@ class Interpreter:
             return found
 
         try:
-            return self._built(sweep(0), node)
+            samples = sweep(0)
+            if len(ranges) == 2 and (scale is not None or any(isinstance(v, list) for row in samples for v in row)):
+                return self._built(builtins.plot_surface(self, samples, scale or 0.0), node)
+            return self._built(samples, node)
         finally:
             for name, _ in ranges:
                 scope.pop(name, None)
@@ -692,6 +716,18 @@ class Interpreter:
                               node.column)
         evaluated = [self._operand(a) for a in arguments]
         places = [self._argument_place(a) for a in arguments]
+        return self._run_macro(macro, node, evaluated, places)
+
+    def call_macro(self, macro: values.Macro, arguments: list[Any], line: int, column: int) -> Any:
+        """Run ``macro`` on the values ``arguments`` for a built-in that calls back into the script (sort's
+        comparison macro, :func:`cgalab.clu.builtins_lists.sort_list`): its statements count against the run's
+        step and time budget as any call's, and its errors are the script's."""
+        where = s.Node(line, column)
+        if len(self.frames) >= MAX_CALL_DEPTH:
+            raise ScriptError(f"macro calls nest deeper than {MAX_CALL_DEPTH} (endless recursion?)", line, column)
+        return self._run_macro(macro, where, list(arguments), [None] * len(arguments))
+
+    def _run_macro(self, macro: values.Macro, node: Any, evaluated: list[Any], places: list[Any]) -> Any:
         frame = _Frame(macro.name or "(a macro literal)", evaluated, places)
         loops, self.loops = self.loops, 0
         self.frames.append(frame)

@@ -30,13 +30,17 @@ closed, each branch of a hyperbola and a parabola open); an imaginary ellipse or
 
 The drawing built-ins (:mod:`cgalab.clu.builtins_draw`) add shapes of further kinds: ``segment`` (``start``,
 ``end``), ``arrow`` (``start``, ``end``), ``polygon`` (``vertices``, filled: DrawPlane, DrawTriangle),
-``polyline`` (``vertices``, ``closed``: DrawArc, DrawEllipse), ``point_list`` (``vertices``), ``disk``
+``polyline`` (``vertices``, ``closed``: DrawArc, DrawEllipse, DrawPointList), ``disk``
 (``center``, ``normal``, ``radius``), ``box`` (``center``, ``axes``: three edge vectors), ``cone`` (``base``,
 ``axis``: base to apex, ``radius``), ``cylinder`` (``base``, ``axis``, ``radius``), ``text`` (``position``,
 ``text``, ``latex``, ``align``, ``scale``), ``image`` (``position``, ``width``, ``height``, ``align``, ``scale``,
 ``data``: a PNG data URL), ``circle_surface`` (``centers``, ``normals``, ``radii``: the surface through those
-circles, DrawCircleSurface) and ``setting`` entries (``setting``, ``arguments``): a rendering setting the script made
-(lights, textures, the view), the last call of each (of each light), at the end of the scene, for the viewer to apply or ignore.
+circles, DrawCircleSurface), ``point_surface`` (``rows``, ``cols``, ``vertices``: rows x cols points, one row
+after the other, ``normals``: a unit normal per point; CLUCalc joins each row to the next with a triangle strip:
+DrawPointSurface, Plot over two ranges), ``segments`` (``vertices``: pairs, each a line from the first to the
+second: a point surface's normal lines, DrawPointGrid's grid lines) and ``setting`` entries (``setting``,
+``arguments``): a rendering setting the script made (lights, textures, the view), the last call of each (of each
+light), at the end of the scene, for the viewer to apply or ignore.
 
 The draws list of a run is a log in the script's order: besides the values drawn it holds :class:`Shape` (what a
 drawing built-in drew), :class:`State` (a change of the drawing frame, point size, line width or draw mode, from
@@ -44,6 +48,9 @@ then on) and :class:`Setting`. Every position is mapped by the frame in effect w
 PushFrame/TranslateFrame/RotateFrame, a rigid motion): N3 values are transformed by its motor before they are
 classified. Entries drawn after ``SetPointSize``/``SetLineWidth``/``:DRAW_POINT_AS_SPHERE;`` carry
 ``point_size``, ``line_width``, ``point_as``.
+
+A ``polyline`` (DrawPointList), ``segments``, ``circle_surface`` or ``point_surface`` may carry ``colors``, an
+RGBA colour per vertex (per circle), which it is drawn in instead of ``color`` (CLUCalc blends between them).
 """
 
 from __future__ import annotations
@@ -119,10 +126,17 @@ class DrawMode:
 
 @dataclass(frozen=True, eq=False)
 class Shape:
-    """What a drawing built-in drew: an entry of ``kind`` with ``parameters`` (positions in the frame then)."""
+    """What a drawing built-in drew: an entry of ``kind`` with ``parameters`` (positions in the frame then).
+
+    It is also the value of CLUCalc's vertex lists (DrawPointList, DrawCircleSurface, DrawPointSurface give them):
+    drawn with ``:``, the entry in the colour and frame of that ``:``."""
 
     kind: str
     parameters: dict[str, Any]
+
+    def __repr__(self) -> str:
+        count = len(self.parameters.get("vertices", self.parameters.get("centers", ())))
+        return f"VertexList({self.kind}, {count} vertices)"
 
 
 @dataclass(frozen=True)

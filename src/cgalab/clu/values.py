@@ -468,7 +468,7 @@ def unary(op: str, a: Any) -> Any:
     if isinstance(a, list):
         return HeldList(unary(op, x) for x in a)
     matrices = _matrices()
-    if matrices is not None and isinstance(a, matrices.Matrix) and op in ("-", "~", "!"):
+    if matrices is not None and isinstance(a, matrices.Matrix) and op in ("-", "~", "!", "!!"):
         return matrices.unary(op, a)
     return function(a)
 
