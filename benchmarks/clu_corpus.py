@@ -73,7 +73,7 @@ def main() -> int:
     options = {"dialect": args.dialect}
     for name, source, folder in corpus:
         try:
-            clu.parse(source, Budget(args.seconds, args.steps), **options)
+            clu.parse(source, Budget(args.seconds, args.steps), folder=str(folder), **options)
         except clu.ScriptError as error:
             failures["parse: " + cause(str(error))].append(name)
             listed.append((name, "parse", str(error).split("\n")[0]))

@@ -144,14 +144,18 @@ def test_colours_modes_and_the_scene():
 def test_free_variables_are_inputs():
     result = clu.run("?y = 2*pwx + pwy;", inputs={"pwx": 1.5, "pwy": "VecN3(0, 1, 0)"})
     assert result.values[0][1] == 3.0 + cga.point([0, 1, 0])
+    # a name given no input is CLUCalc's: a variable that reads 0 (CCodeLabel::Apply); GAALOP's inputs are required
+    assert clu.run("?y = 2*pwx + 1;").values[0][1] == 1.0
     with pytest.raises(ScriptError, match="unknown identifier 'pwx'"):
-        clu.run("?y = 2*pwx;")
+        clu.run("?y = 2*pwx;", dialect="gaalop")
 
 
 GOLDEN = [
-    ("?b = a + c;", "line 1, column 6: unknown identifier 'a'\n    ?b = a + c;\n         ^"),
+    ("?b = a(1) + c;", "line 1, column 6: unknown function 'a'\n    ?b = a(1) + c;\n         ^"),
     ("x = 1;\ny = (x + ;", "line 2, column 10: expected an expression, found ';'\n    y = (x + ;\n             ^"),
-    ("x = 1\ny = 2;", "line 2, column 1: expected ';' at the end of the statement, found 'y'\n    y = 2;\n    ^"),
+    ("x = 1\ny = 2;", "line 1, column 3: 1 cannot be assigned to: values written side by side without an operator "
+                     "(here 1 y = 2) are separate values in CLUCalc, and '=' assigns the last one to the one before it "
+                     "(a ';' or ',' missing?)\n    x = 1\n      ^"),
     ("p = atan2(1);", "line 1, column 5: atan2 takes 2 arguments, got 1\n    p = atan2(1);\n        ^"),
     ("?x = !einf;", "line 1, column 6: a multivector on (einf) has no inverse: <A ~A>_0 is zero (a null element "
                     "such as einf or a conformal point)\n    ?x = !einf;\n         ^"),
@@ -188,9 +192,11 @@ def test_limits_stop_endless_scripts():
 
 
 def test_no_way_out_of_the_sandbox():
-    for source in ('x = open("/etc/passwd");', "x = __import__;", 'x = eval("1");', "x = e1.__class__;"):
+    for source in ('x = open("/etc/passwd");', 'x = eval("1");', "x = __import__(1);"):
         with pytest.raises(ScriptError):
             clu.run(source)
+    # names are the script's own variables, never Python's: unknown ones read 0 as in CLUCalc
+    assert clu.run("x = __import__; y = e1.__class__;").variables["x"] == 0.0
 
 
 def test_many_draws_are_classified_in_batches_with_the_same_result():

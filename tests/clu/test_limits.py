@@ -40,7 +40,7 @@ def test_deep_or_long_syntax_is_refused_where_it_is(source, line):
 
 
 def test_an_error_on_a_long_line_points_at_its_real_column():
-    source = "a = 1;\nb = " + " + ".join(["a"] * 150) + " + c;"
+    source = "a = 1;\nb = " + " + ".join(["a"] * 150) + " + c(1);"
     error = error_of(source)
     assert (error.line, error.column) == (2, source.splitlines()[1].index("c") + 1)
     shown, caret = str(error).splitlines()[1:]

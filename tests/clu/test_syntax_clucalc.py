@@ -125,7 +125,7 @@ def test_the_docs_table_is_the_parsers_table():
     ("x -> ;", "expected an expression"),
     ("a = [1, 2]; [b, c] = a(1);", "needs a list of 2 entries"),
     ("x = 3; x(1) = 2;", "only entries of a list"),
-    ("x << 1;", "unknown identifier 'x'"),
+    ("x = 1; x << 1; y = x(3);", "x(3): index 3 is not a whole number 1 .. 2"),
 ])
 def test_errors_of_the_new_syntax(source, words):
     with pytest.raises(ScriptError, match=words.replace("(", r"\(").replace(")", r"\)")):

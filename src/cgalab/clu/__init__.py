@@ -56,13 +56,14 @@ def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, ma
     state : dict, optional
         The variables a previous run left (its ``Result.variables``): CLUCalc keeps them from run to run.
     folder : str, optional
-        The script's folder: the only place its images (``ReadImg``) may be read from; None: no files at all.
+        The script's folder: the only place its images (``ReadImg``) and its includes (``//# include "name"``)
+        may be read from; None: no files at all.
 
     Every failure, of the script or of its limits, is a :class:`ScriptError` with a line and column.
     """
     budget = Budget(time_limit, max_steps, max_bytes)
     dialect = resolve(source, dialect)
-    return execute(parse(source, budget, dialect), source, inputs, time, budget=budget, dialect=dialect,
+    return execute(parse(source, budget, dialect, folder), source, inputs, time, budget=budget, dialect=dialect,
                    event=event, state=state, folder=folder)
 
 

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra.numeric import is_symbolic
-from cgalab.clu import builtins, syntax as s, values, widgets
+from cgalab.clu import builtins, entries, syntax as s, values, widgets
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.events import Event
 from cgalab.clu.limits import MAX_STEPS, TIME_LIMIT, Budget, HeldList, flat_size
@@ -70,32 +70,9 @@ class _Frame:
         self.name, self.arguments, self.places, self.variables = name, arguments, places, {}
 
 
-class _Ref:
-    """A reference (``b -> a``): the slot ``key`` of ``container``, a scope (dict) or a list."""
-
-    __slots__ = ("container", "key")
-
-    def __init__(self, container: Any, key: Any):
-        self.container, self.key = container, key
-
-    def get(self) -> Any:
-        try:
-            value = self.container[self.key]
-        except (KeyError, IndexError):
-            return 0.0  # CLUCalc: a reference to what no longer exists reads 0
-        return value.get() if isinstance(value, _Ref) else value
-
-    def set(self, value: Any) -> None:
-        _put(self.container, self.key, value)
-
-
-def _put(container: Any, key: Any, value: Any) -> None:
-    """Store ``value`` in a slot, through the reference the slot holds, if any."""
-    present = container.get(key) if isinstance(container, dict) else container[key]
-    if isinstance(present, _Ref):
-        present.set(value)
-    else:
-        container[key] = value
+_Ref = entries.Ref
+_put = entries.put
+_final_slot = entries.final_slot
 
 
 def _deref(value: Any) -> Any:
@@ -125,6 +102,10 @@ def unparse(node: Any) -> str:
         return f"{unparse(node.target)} {node.op} {unparse(node.value)}"
     if isinstance(node, s.MacroLiteral):
         return "{...}"
+    if isinstance(node, s.Juxtaposed):
+        return " ".join(unparse(item) for item in node.items)
+    if isinstance(node, s.Stacked):
+        return unparse(node.expression)
     return "?"
 
 
@@ -156,6 +137,7 @@ class Interpreter:
         self.representation, self.style, self.imaginary = "IPNS", "SOLID", "SHOW"
         self.draws: list[Draw] = []
         self.loops = 0
+        self.top_node: Any = None  # the node whose value a Stacked expression gave (for the name it prints)
 
     # ------------------------------------------------------------------------------------------------ running
     def run(self, program: tuple[Any, ...]) -> Result:
@@ -269,7 +251,9 @@ class Interpreter:
         return self.frames[-1].variables if self.frames else self.variables
 
     def _truth(self, node: Any) -> bool:
-        value = self.evaluate(node)
+        return self._truth_of(self.evaluate(node), node)
+
+    def _truth_of(self, value: Any, node: Any) -> bool:
         try:
             return values.truth(value)
         except CGAError as error:
@@ -282,6 +266,8 @@ class Interpreter:
             name = inner.name
         else:
             expression = inner.expression
+            if isinstance(expression, s.Stacked):  # the value on top of its stack: that of this node
+                expression = self.top_node or expression
             if isinstance(expression, s.Store):
                 expression = expression.target
             name = expression.name if isinstance(expression, s.Name) else unparse(expression)
@@ -345,7 +331,11 @@ class Interpreter:
             return self.macros[name]
         if name in builtins.FUNCTIONS or name in widgets.NAMES:
             raise ScriptError(f"{name} is a function: call it as {name}(...)", node.line, node.column)
-        raise ScriptError(f"unknown identifier {name!r}", node.line, node.column)
+        if self.gaalop:  # GAALOP: a free name is an input the run must give
+            raise ScriptError(f"unknown identifier {name!r}", node.line, node.column)
+        # CLUCalc (CCodeLabel::Apply): a name that is nothing yet becomes a variable of the current scope, 0
+        (self.variables if node.is_global else self._scope())[name] = 0.0
+        return 0.0
 
     def _owned(self, value: Any, node: Any) -> Any:
         """``value`` to store: a list read from a variable or an entry is copied (CLUCalc's ``=`` copies), so
@@ -381,6 +371,8 @@ class Interpreter:
         if isinstance(node, s.MacroLiteral):
             return values.Macro("", node.body)
         try:
+            if isinstance(node, s.Stacked):
+                return self._top(node)
             if isinstance(node, s.Index):
                 target = self._operand(node.target)
                 if isinstance(target, values.Macro):
@@ -399,19 +391,17 @@ class Interpreter:
         raise ScriptError(f"cannot evaluate {type(node).__name__}", node.line, node.column)
 
     def _binary(self, node: s.Binary) -> Any:
-        if node.op in ("&&", "||"):
-            left = self.evaluate(node.left)
-            matrices = values._matrices()
-            if matrices is not None and isinstance(left, matrices.Matrix):  # entry by entry: CLUCalc's OpAND
-                return self._built(values.binary(node.op, left, self._operand(node.right)), node)
-            try:
-                first = values.truth(left)
-            except CGAError as error:
-                raise ScriptError(str(error), node.left.line, node.left.column) from None
-            if node.op == "&&":
-                return float(first and self._truth(node.right))
-            return float(first or self._truth(node.right))
-        left, right = self._operand(node.left), self._operand(node.right)
+        if node.op == "&&":
+            return float(self._truth(node.left) and self._truth(node.right))
+        if node.op == "||":
+            return float(self._truth(node.left) or self._truth(node.right))
+        return self._combine(node, self._operand(node.left), self._operand(node.right))
+
+    def _combine(self, node: s.Binary, left: Any, right: Any) -> Any:
+        """The binary operator of ``node`` on the values ``left`` and ``right``."""
+        if node.op in ("&&", "||"):  # (both sides evaluated: values from CLUCalc's stack)
+            a, b = (self._truth_of(v, node) for v in (left, right))
+            return float(a and b) if node.op == "&&" else float(a or b)
         if node.op == "<<":
             return self._append(node, left, right)
         if node.op == ".<<":
@@ -442,6 +432,59 @@ class Interpreter:
             raise ScriptError(f"{unparse(node)} has no value", node.line, node.column)
         return value
 
+    # ------------------------------------------------------------------------------------------------ the stack
+    def _top(self, node: s.Stacked) -> Any:
+        """The value on top of the stack that ``node`` leaves (None where it leaves none)."""
+        stack = self._stack(node.expression)
+        self.top_node = stack[-1][0] if stack else None
+        return stack[-1][1] if stack else None
+
+    def _stack(self, node: Any) -> list[tuple[Any, Any]]:
+        """The (node, value) pairs that ``node`` leaves on CLUCalc's stack, bottom first: a juxtaposition each of
+        its values (none for a call without a value, such as ``DefVarsE3()``); an operator over one takes its
+        operands off the top and leaves its result (``x = a b``: a = b, leaving x and a); any other node its
+        value."""
+        if isinstance(node, s.Juxtaposed):
+            found: list[tuple[Any, Any]] = []
+            for item in node.items:
+                found += self._stack(item)
+            return found
+        if isinstance(node, (s.Binary, s.Store)) and s.spreads(node):
+            self._tick(node)
+            left, right = (node.left, node.right) if isinstance(node, s.Binary) else (node.target, node.value)
+            stack = self._stack(left) + self._stack(right)
+            if len(stack) < 2:
+                raise ScriptError(f"{node.op} needs a value on each side", node.line, node.column)
+            (right_node, right_value), (left_node, left_value) = stack.pop(), stack.pop()
+            if isinstance(node, s.Binary):
+                stack.append((node, self._built(self._combine(node, left_value, right_value), node)))
+            else:
+                stack.append((left_node, self._stored_on_stack(node, left_node, right_node, right_value)))
+            return stack
+        if isinstance(node, s.Unary) and s.spreads(node):
+            self._tick(node)
+            stack = self._stack(node.operand)
+            if not stack:
+                raise ScriptError(f"{node.op} needs a value", node.line, node.column)
+            _, value = stack.pop()
+            stack.append((node, self._built(values.unary(node.op, value), node)))
+            return stack
+        value = self.evaluate(node)
+        return [] if value is None else [(node, value)]
+
+    def _stored_on_stack(self, node: s.Store, target: Any, source: Any, value: Any) -> Any:
+        """``=`` or ``->`` of CLUCalc's stack: into the value just below the top (``target``), the top one."""
+        if not isinstance(target, (s.Name, s.Call, s.Index)) or (node.op == "->" and not isinstance(target, s.Name)):
+            raise ScriptError(f"{unparse(target)} cannot be assigned to: values written side by side without an "
+                              f"operator (here {unparse(node.value)}) are separate values in CLUCalc, and "
+                              f"{node.op!r} assigns the last one to the one before it (a ';' or ',' missing?)",
+                              node.line, node.column)
+        if node.op == "->":
+            return self._reference(s.Store(node.line, node.column, "->", target, source))
+        value = self._owned(value, source)
+        self._assign(target, value)
+        return value
+
     # ------------------------------------------------------------------------------------------------ places
     def _store(self, node: s.Store) -> Any:
         """``target = value`` or ``target -> value`` inside an expression; its value is the value stored."""
@@ -460,8 +503,28 @@ class Interpreter:
             for item, entry in zip(target.items, value):
                 self._assign(item, entry)
             return
+        if self._assign_rebuilt(target, value):
+            return
         container, key = self._place(target)
         _put(container, key, value)
+
+    def _assign_rebuilt(self, target: Any, value: Any) -> bool:
+        """``M(i, j) = v`` or ``X(k) = v``: the variable (or entry) gets the matrix or multivector with that entry
+        changed (:func:`cgalab.clu.entries.replaced`); False where ``target`` is no entry of either."""
+        if isinstance(target, s.Call) and not (target.name == "_P" and not target.is_global):
+            base: Any = s.Name(target.line, target.column, target.name, target.is_global)
+            if self._home(target.name, target.is_global) is None:
+                return False
+        elif isinstance(target, s.Index):
+            base = target.target
+        else:
+            return False
+        present = self.evaluate(base)
+        if present is None or isinstance(present, (list, str)) or not _has_entries(present):
+            return False
+        keys = [self._operand(a) for a in target.arguments]
+        self._assign(base, self._built(entries.replaced(present, keys, value, self._where(target)), target))
+        return True
 
     def _place(self, node: Any) -> tuple[Any, Any]:
         """Where ``node`` (a variable, an entry ``L(2)``, ``L("key")``, ``L(2)(1)``, ``_P(1)``) is stored:
@@ -497,7 +560,7 @@ class Interpreter:
         if not keys:
             raise ScriptError(f"{unparse(node)}: an entry needs an index", node.line, node.column)
         for key in keys[:-1]:
-            container = self._entry_container(self._entry(container, key, node), node)
+            container = self._entry_container(entries.read(container, [key], self._where(node)), node)
         container = self._entry_container(container, node)
         key = keys[-1]
         if isinstance(key, str):  # L("key") = v: the named entry, made where it is missing
@@ -538,9 +601,10 @@ class Interpreter:
             value = self._operand(source)
             home[node.target.name] = value
             return value
-        container, key = place
-        present = container[key] if not isinstance(container, dict) else container.get(key)
-        reference = present if isinstance(present, _Ref) else _Ref(container, key)
+        container, key = _final_slot(*place)
+        if container is home and key == node.target.name:  # CLUCalc: "an element always references itself"
+            return _deref(home.get(key, 0.0))
+        reference = _Ref(container, key)  # to the slot that holds the value: references never form a cycle
         home[node.target.name] = reference
         return reference.get()
 
@@ -553,12 +617,12 @@ class Interpreter:
                 return special
         home = self._home(name, node.is_global)
         variable = _deref(home[name]) if home is not None else None
+        if home is None and name not in builtins.FUNCTIONS and (
+                name in self.predefined or name in self.inputs or name in builtins.CONSTANTS):
+            variable = self.lookup(s.Name(node.line, node.column, name, node.is_global))  # e1(2): a constant's
         if isinstance(variable, values.Macro):
             return self._call_macro(variable, node, arguments)
-        matrices = values._matrices()
-        if matrices is not None and isinstance(variable, matrices.Matrix) and 1 <= len(arguments) <= 2:
-            return self._apply(node, lambda *keys: matrices.index(variable, *keys), (1, 2))  # M(i, j)
-        if isinstance(variable, (list, str)):  # L(2), s(3): entries
+        if variable is not None and _has_entries(variable):  # L(2), s(3), M(1, 2), X(2): entries
             try:
                 return self._entries(variable, arguments, node)
             except ScriptError:
@@ -748,51 +812,14 @@ class Interpreter:
         return None
 
     def _entries(self, value: Any, arguments: tuple[Any, ...], node: Any) -> Any:
-        """``value(a1, a2, ...)``: entries of a list (by number from 1, by name, by an index list), characters or
-        positions of a string."""
-        if not arguments:
-            raise ScriptError(f"{unparse(node)}: an entry needs an index", node.line, node.column)
-        for argument in arguments:
-            value = self._entry(value, self._operand(argument), node)
-        return value
+        """``value(a1, a2, ...)``: entries of a list, a string, a matrix or a multivector
+        (:func:`cgalab.clu.entries.read`)."""
+        keys = [self._operand(argument) for argument in arguments]
+        return self._built(entries.read(value, keys, self._where(node)), node)
 
-    def _entry(self, value: Any, key: Any, node: Any) -> Any:
-        if isinstance(value, list):
-            if isinstance(key, str):
-                for pair in value:
-                    if isinstance(pair, list) and len(pair) == 2 and pair[0] == key:
-                        return _deref(pair[1])
-                raise ScriptError(f"{unparse(node)}: the list has no entry named {key!r}", node.line, node.column)
-            if isinstance(key, list):  # an index list: [2, 1] is L(2)(1); [[2], [1]] is [L(2), L(1)]
-                if key and all(isinstance(k, list) for k in key):
-                    self.budget.reserve(8 * len(key), node.line, node.column)
-                    return self._built(HeldList(self._path(value, k, node) for k in key), node)
-                return self._path(value, key, node)
-            if not isinstance(key, float) or not key.is_integer() or not 1 <= key <= len(value):
-                raise ScriptError(f"{_label(node, key)}: index {values.as_text(key)} is not a whole number 1 .. "
-                                  f"{len(value)} (the list has {len(value)} entries)", node.line, node.column)
-            return _deref(value[int(key) - 1])
-        if isinstance(value, str):
-            if isinstance(key, str):
-                found = [float(k + 1) for k in range(len(value)) if value.startswith(key, k)] if key else []
-                return self._built(HeldList(found), node)
-            if isinstance(key, float) and key.is_integer() and 1 <= key <= len(value):
-                return value[int(key) - 1]
-            if isinstance(key, list):
-                return "".join(self._entry(value, k[0] if isinstance(k, list) and k else k, node) for k in key)
-            raise ScriptError(f"{unparse(node)}: the string has {len(value)} characters", node.line, node.column)
-        if isinstance(value, values.Macro):
-            raise ScriptError(f"{unparse(node)}: call a macro with its arguments", node.line, node.column)
-        matrices = values._matrices()
-        if matrices is not None and isinstance(value, matrices.Matrix):
-            return matrices.index(value, key)
-        raise ScriptError(f"{unparse(node)}: {values.describe(value)} has no entries", node.line, node.column)
-
-    def _path(self, value: Any, path: list[Any], node: Any) -> Any:
-        for key in path:
-            self.budget.pace(node.line, node.column)
-            value = self._entry(value, key, node)
-        return value
+    def _where(self, node: Any) -> entries.Place:
+        base = node.name if isinstance(node, s.Call) else unparse(getattr(node, "target", node))
+        return entries.Place(unparse(node), node.line, node.column, self.budget, base)
 
     def _arity(self, node: s.Call, arities: tuple[int, ...], text: str | None = None) -> None:
         if len(node.arguments) not in arities:
@@ -801,6 +828,14 @@ class Interpreter:
 
 
 _NOTHING = object()
+
+
+def _has_entries(value: Any) -> bool:
+    """Whether ``value(...)`` reads entries of ``value`` (a list, string, matrix or multivector)."""
+    if isinstance(value, (list, str)) or hasattr(value, "algebra"):
+        return True
+    matrices = values._matrices()
+    return matrices is not None and isinstance(value, matrices.Matrix)
 
 
 def _label(node: Any, key: Any) -> str:

@@ -1,10 +1,12 @@
-"""Tokens of CLUScript: numbers, names, strings, operators; ``//`` and ``/* */`` comments are skipped."""
+"""Tokens of CLUScript: numbers, names, strings, operators; ``//`` and ``/* */`` comments are skipped, but for
+CLUCalc's ``//# include "file.clu"``, whose file's tokens come in its place (:mod:`cgalab.clu.includes`)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from cgalab.clu.errors import ScriptError
+from cgalab.clu.includes import Includes, directive
 from cgalab.clu.limits import Budget
 
 #: characters read between two looks at the request's deadline
@@ -27,6 +29,7 @@ class Token:
     line: int
     column: int
     length: int = 0  # a string's: its characters in the source, quotes and escapes included
+    origin: str = ""  # the included file it comes from (its position is then the include directive's)
 
     def __repr__(self) -> str:
         return f"{self.kind}:{self.text!r}@{self.line}:{self.column}"
@@ -37,9 +40,11 @@ def _value_end(token: Token | None) -> bool:
     return token is not None and (token.kind in ("number", "name", "string") or token.text in (")", "]"))
 
 
-def tokenize(source: str, budget: Budget | None = None) -> list[Token]:
+def tokenize(source: str, budget: Budget | None = None, includes: Includes | None = None) -> list[Token]:
     """The tokens of ``source``, ending with an ``end`` token; a character that starts no token is an error.
-    ``budget`` (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading a long script may take."""
+    ``budget`` (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading a long script may take;
+    ``includes`` (:class:`~cgalab.clu.includes.Includes`) reads the files of ``//# include "name"`` comments in
+    their place (None: such comments are comments)."""
     tokens: list[Token] = []
     i, line, start_of_line, n = 0, 1, 0, len(source)
     look = PACE if budget is not None else n + 1  # where to look at the clock next
@@ -54,8 +59,12 @@ def tokenize(source: str, budget: Budget | None = None) -> list[Token]:
         elif c in " \t\r\f":
             i += 1
         elif source.startswith("//", i):
-            while i < n and source[i] != "\n":
-                i += 1
+            end = source.find("\n", i)
+            end = n if end < 0 else end
+            name = directive(source[i + 2:end]) if includes is not None else None
+            if name is not None:
+                tokens.extend(_included(includes, name, line, column, budget))
+            i = end
         elif source.startswith("/*", i):
             end = source.find("*/", i + 2)
             if end < 0:
@@ -106,6 +115,26 @@ def tokenize(source: str, budget: Budget | None = None) -> list[Token]:
                 raise ScriptError(f"unexpected character {c!r}", line, column)
     tokens.append(Token("end", "", line, i - start_of_line + 1))
     return tokens
+
+
+def _included(includes: Includes, name: str, line: int, column: int, budget: Budget | None) -> list[Token]:
+    """The tokens of the file ``name``, placed at the directive (``line``, ``column``): each a column of its own
+    after it, in the order of the file's characters, so that what is adjacent in the file stays adjacent."""
+    text = includes.text(name, line, column)
+    includes.enter(name)
+    try:
+        inner = tokenize(text, budget, includes)
+    except ScriptError as error:
+        raise ScriptError(f'in the included "{name}", line {error.line}, column {error.column}: {error.message}',
+                          line, column) from None
+    finally:
+        includes.leave()
+    starts = [0]
+    for k, c in enumerate(text):
+        if c == "\n":
+            starts.append(k + 1)
+    return [Token(t.kind, t.text, line, column + 1 + starts[t.line - 1] + t.column, t.length, t.origin or name)
+            for t in inner[:-1]]
 
 
 def _string(source: str, start: int, line: int, column: int) -> tuple[str, int]:

@@ -10,6 +10,13 @@ Statements end with ``;`` (optional before a closing ``}`` and after one); ``:``
 the colour, then draws X). ``Name = { ... }`` defines a macro whose value is its last expression; ``if (c)`` and
 ``else`` take a block or one statement, ``loop`` a block or one statement.
 
+CLUCalc ends a statement only at ``;`` or ``}``, never at a line's end, and runs it as a stack machine, so values
+written side by side without an operator between are separate values (:class:`~cgalab.clu.syntax.Juxtaposed`):
+in a list or an argument list each is an entry of its own (``[[1] [2]]`` is ``[[1], [2]]``); elsewhere the
+operators take the values on top of the stack (:class:`~cgalab.clu.syntax.Stacked`): ``?"text"`` followed by
+``DefVarsE3();`` runs both and prints the text, ``x = a b`` assigns b to a, and ``_u = _P[1]`` (no indexing with
+``[]`` in CLUCalc) assigns [1] to _P.
+
 The GAALOP dialect (``dialect="gaalop"``) also ends a statement at the end of its line where the ``;`` is
 missing, and reads ``!x = e;`` as ``x = e;`` (GAALOP's mark of a value it computes in full; not an output).
 """
@@ -20,6 +27,7 @@ from typing import Any
 
 from cgalab.clu import syntax as s
 from cgalab.clu.errors import ScriptError
+from cgalab.clu.includes import Includes
 from cgalab.clu.lexer import Token, tokenize
 from cgalab.clu.limits import PACE, Budget
 from cgalab.clu.operators import ASSIGNING, BINARY, PREFIX, RIGHT_TO_LEFT
@@ -35,15 +43,17 @@ DIALECTS = ("clucalc", "gaalop")
 
 
 class Parser:
-    def __init__(self, source: str, budget: Budget | None = None, dialect: str = "clucalc"):
+    def __init__(self, source: str, budget: Budget | None = None, dialect: str = "clucalc",
+                 includes: Includes | None = None):
         if dialect not in DIALECTS:
             raise ScriptError(f"unknown dialect {dialect!r}: one of {', '.join(DIALECTS)}")
         self.gaalop = dialect == "gaalop"
         self.budget = budget
-        self.tokens = tokenize(source, budget)
+        self.tokens = tokenize(source, budget, None if self.gaalop else includes)
         self.position = 0
         self.look = PACE if budget is not None else len(self.tokens) + 1
         self.depth = 0
+        self.juxtaposed = False  # whether the expression being read has values side by side
 
     # -------------------------------------------------------------------------------------------- plumbing
     @property
@@ -70,6 +80,8 @@ class Parser:
 
     def _error(self, message: str, token: Token | None = None) -> ScriptError:
         token = token or self.token
+        if token.origin:
+            message = f'in the included "{token.origin}": {message}'
         return ScriptError(message, token.line, token.column)
 
     def _nested(self, token: Token | None = None) -> None:
@@ -176,7 +188,7 @@ class Parser:
         token = self._advance()
         self._nested(token)  # an else-if is an if inside the else: one level per link of the chain
         self._expect("(", " after 'if'")
-        condition = self.expression()
+        condition = self._whole()
         self._expect(")", " after the condition")
         then = self._body(in_block)
         otherwise: tuple[Any, ...] = ()
@@ -190,7 +202,7 @@ class Parser:
         """An assignment ``name = value`` or ``::name = value``, a macro definition ``Name = { ... }``, or an
         expression (which may assign entries, ``L(2) = v``, or chain, ``a = b = 0``)."""
         token = self.token
-        expression = self.expression()
+        expression = self._whole()
         if isinstance(expression, s.Store) and expression.op == "=" and isinstance(expression.target, s.Name):
             target = expression.target
             if isinstance(expression.value, s.MacroLiteral):
@@ -201,8 +213,11 @@ class Parser:
         return s.ExpressionStatement(token.line, token.column, expression)
 
     # -------------------------------------------------------------------------------------------- expressions
-    def expression(self, limit: int = EXPRESSION) -> Any:
-        """An expression whose operators all have a level up to ``limit`` (:mod:`cgalab.clu.operators`)."""
+    def expression(self, limit: int = EXPRESSION, juxtapose: bool = True) -> Any:
+        """An expression whose operators all have a level up to ``limit`` (:mod:`cgalab.clu.operators`); where a
+        value follows it without an operator between, a :class:`~cgalab.clu.syntax.Juxtaposed` of the two (and
+        of any further ones), each read up to ``limit`` (CLUCalc appends such an operand to the same code list,
+        so the operators after it apply to it)."""
         self._nested()
         entered = self.depth
         left = self._prefix(limit)
@@ -216,8 +231,32 @@ class Parser:
                 left = s.Store(op.line, op.column, op.text, left, right)
             else:
                 left = s.Binary(op.line, op.column, op.text, left, right)
+        if juxtapose and self._juxtaposes():
+            items = [left]
+            while self._juxtaposes():
+                items.append(self.expression(limit, juxtapose=False))
+            left = s.Juxtaposed(left.line, left.column, tuple(items))
+            self.juxtaposed = True
         self.depth = entered - 1
         return left
+
+    def _juxtaposes(self) -> bool:
+        """Whether a value starts here right after one (CLUCalc: no ``;`` ends a statement at a line's end, so
+        ``[a] [b]`` or ``?"text"`` followed by ``DefVarsE3();`` are values side by side). Not after a ``}``, which
+        ends a line as ``;`` does, nor in the GAALOP dialect, whose statements end at their line's end."""
+        token = self.token
+        if self.gaalop or self._after_brace():
+            return False
+        return token.kind in ("number", "string", "name") or (token.kind == "op" and token.text in ("[", "::"))
+
+    def _whole(self) -> Any:
+        """One whole expression (a statement's, an item of a list or of an argument list, a condition) as the
+        interpreter runs it: wrapped in a :class:`~cgalab.clu.syntax.Stacked` where juxtaposed values sit under
+        its operators."""
+        saved, self.juxtaposed = self.juxtaposed, False
+        expression = self.expression()
+        found, self.juxtaposed = self.juxtaposed, saved
+        return _stacked(expression) if found else expression
 
     def _place(self, node: Any, op: Token) -> None:
         """That ``node`` can be assigned to: a variable, an entry ``L(2)``, or a list of those."""
@@ -260,15 +299,25 @@ class Parser:
                 and previous.column + 1 == self.token.column)
 
     def _expressions(self, close: str, after: str) -> tuple[Any, ...]:
-        """Comma-separated expressions up to ``close`` (consumed): arguments, list items."""
-        items = []
-        if not self._at(close):
-            items.append(self.expression())
-            while self._at(","):
-                self._advance()
-                items.append(self.expression())
+        """Comma-separated expressions up to ``close`` (consumed): arguments, list items. Values side by side
+        in one of them are entries of their own (CLUCalc's ``CCodeCreateVarList`` takes every value its brackets
+        pushed): ``[[1] [2], [3]]`` has three entries; an empty item pushes nothing, ``[1, 2,]`` has two."""
+        items: list[Any] = []
+        while not self._at(close):
+            if not self._at(","):  # an empty item (``[a, b,]``) adds nothing, as in CLUCalc
+                self._item(items)
+                if not self._at(","):
+                    break
+            self._advance()
         self._expect(close, after)
         return tuple(items)
+
+    def _item(self, items: list[Any]) -> None:
+        item = self._whole()
+        if isinstance(item, s.Stacked) and isinstance(item.expression, s.Juxtaposed):
+            items.extend(_stacked(part) for part in item.expression.items)
+        else:
+            items.append(item)
 
     def _primary(self) -> Any:
         token = self.token
@@ -304,16 +353,23 @@ class Parser:
         raise self._error(f"expected an expression, found {token.text!r}")
 
 
-def parse(source: str, budget: Budget | None = None, dialect: str = "clucalc") -> tuple[Any, ...]:
+def _stacked(node: Any) -> Any:
+    """``node``, or a :class:`~cgalab.clu.syntax.Stacked` of it where it stands for several stack values."""
+    return s.Stacked(node.line, node.column, node) if s.spreads(node) else node
+
+
+def parse(source: str, budget: Budget | None = None, dialect: str = "clucalc",
+          folder: str | None = None) -> tuple[Any, ...]:
     """The statements of a script, or a :class:`ScriptError` with the line and column of the problem; ``budget``
     (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading it may take; ``dialect`` is "clucalc",
-    "gaalop" or "auto" (:func:`cgalab.clu.dialects.detect`)."""
+    "gaalop" or "auto" (:func:`cgalab.clu.dialects.detect`); ``folder`` is the script's folder, the only place
+    that ``//# include "name"`` reads from (None: an include is an error, :mod:`cgalab.clu.includes`)."""
     from cgalab.clu import dialects
 
     parser = None
     try:
         dialect = dialects.resolve(source, dialect)
-        parser = Parser(dialects.prepare(source, dialect), budget, dialect)
+        parser = Parser(dialects.prepare(source, dialect), budget, dialect, Includes(folder))
         return parser.program()
     except ScriptError as error:
         raise error.located(source) from None

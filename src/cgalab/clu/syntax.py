@@ -73,6 +73,26 @@ class Store(Node):
 
 
 @dataclass(frozen=True)
+class Juxtaposed(Node):
+    """Values written side by side without an operator between, ``[a] [b]`` or ``"text" DefVarsE3()``.
+
+    CLUCalc runs a statement as a stack machine (``CCodeElementList::Apply`` pushes each operand, an operator pops
+    its operands off the top, ``CCodeCreateVarList`` gathers what its brackets pushed): juxtaposed values are
+    separate values on the stack. In a list or an argument list each is an entry of its own (the parser splits
+    them); elsewhere the operators take the values on top (:class:`Stacked`)."""
+
+    items: tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class Stacked(Node):
+    """An expression with juxtaposed values under an operator (``_u = _P [1]`` assigns [1] to _P, as CLUCalc's
+    stack machine does): run on a stack of values, its value is the top one (None when nothing is left)."""
+
+    expression: Any
+
+
+@dataclass(frozen=True)
 class MacroLiteral(Node):
     """``{ ... }`` as a value (``L(2) = { ... }``): a macro without a name."""
 
@@ -137,6 +157,23 @@ class Break(Node):
 @dataclass(frozen=True)
 class ExpressionStatement(Node):
     expression: Any
+
+
+def spreads(node: Any) -> bool:
+    """Whether ``node`` has a :class:`Juxtaposed` under its operators only (not inside a list, call, index or
+    macro, which are read on their own): it then stands for several of CLUCalc's stack values."""
+    pending = [node]
+    while pending:
+        item = pending.pop()
+        if isinstance(item, Juxtaposed):
+            return True
+        if isinstance(item, Binary):
+            pending += (item.left, item.right)
+        elif isinstance(item, Store):
+            pending += (item.target, item.value)
+        elif isinstance(item, Unary):
+            pending.append(item.operand)
+    return False
 
 
 def children(node: Any) -> list[Any]:
