@@ -391,10 +391,18 @@ class Interpreter:
         raise ScriptError(f"cannot evaluate {type(node).__name__}", node.line, node.column)
 
     def _binary(self, node: s.Binary) -> Any:
-        if node.op == "&&":
-            return float(self._truth(node.left) and self._truth(node.right))
-        if node.op == "||":
-            return float(self._truth(node.left) or self._truth(node.right))
+        if node.op in ("&&", "||"):
+            left = self.evaluate(node.left)
+            matrices = values._matrices()
+            if matrices is not None and isinstance(left, matrices.Matrix):  # entry by entry: CLUCalc's OpAND
+                return self._built(values.binary(node.op, left, self._operand(node.right)), node)
+            try:
+                first = values.truth(left)
+            except CGAError as error:
+                raise ScriptError(str(error), node.left.line, node.left.column) from None
+            if node.op == "&&":
+                return float(first and self._truth(node.right))
+            return float(first or self._truth(node.right))
         return self._combine(node, self._operand(node.left), self._operand(node.right))
 
     def _combine(self, node: s.Binary, left: Any, right: Any) -> Any:
