@@ -12,7 +12,7 @@ import { oneDark } from "@codemirror/theme-one-dark";
 import GUI from "lil-gui";
 import { client } from "./api.js";
 import { cluscript } from "./language.js";
-import { build, shared } from "./draw.js";
+import { build, shared, KINDS } from "./draw.js";
 import { createStage } from "./stage.js";
 
 const TOKEN = document.querySelector('meta[name="cgalab-token"]').content;
@@ -256,25 +256,32 @@ let editedAt = null;
 let handles = [];
 let scriptEvents = false;  // whether the script reads its event or makes tools (no compiled kernel then)
 
-// The event of the next run: the flags of everything that happened since the last one (an edit and a tool
-// change while a run is on its way make one run with both), ToolName the last tool or key named.
-let pendingEvent = { exec_mode: EM.NEW | EM.CHANGE, tool_name: "" };
+// The events still to run, in order. An event joins the last one waiting where neither is a key's (an edit and a
+// tool change while a run is on its way make one run with both flags, ToolName the last named); a key's down and
+// up stay apart and in order, as a script tells them apart (if EM_KEYDOWN ... else if EM_KEYUP).
+const KEYS = EM.KEYDOWN | EM.KEYUP;
+const pendingEvents = [{ exec_mode: EM.NEW | EM.CHANGE, tool_name: "" }];
+const MAX_PENDING = 64;
 let lastRunTime = 0;
 function happened(mode, toolName = "") {
-  pendingEvent = pendingEvent
-    ? { exec_mode: pendingEvent.exec_mode | mode, tool_name: toolName || pendingEvent.tool_name }
-    : { exec_mode: mode, tool_name: toolName };
+  const last = pendingEvents[pendingEvents.length - 1];
+  if (last && !((last.exec_mode | mode) & KEYS)) {
+    last.exec_mode |= mode;
+    last.tool_name = toolName || last.tool_name;
+  } else {
+    pendingEvents.push({ exec_mode: mode, tool_name: toolName });
+    if (pendingEvents.length > MAX_PENDING) pendingEvents.splice(1, 1);  // the page fell behind: drop the oldest but one
+  }
 }
 function takeEvent() {
-  const event = pendingEvent;
-  pendingEvent = null;
+  const event = pendingEvents.shift();
   const dtime = event.exec_mode & EM.ANIMATE ? Math.max(hook.time - lastRunTime, 0) : 0;
-  lastRunTime = hook.time;
+  if (event.exec_mode & EM.ANIMATE) lastRunTime = hook.time;
   return { ...event, dtime, tools: hook.tools };
 }
 
 async function run() {
-  if (pendingEvent === null) return;  // nothing has happened since the last run
+  if (!pendingEvents.length) return;  // nothing has happened since the last run
   if (inFlight) { queued = true; return; }
   inFlight = true;
   const source = editor.state.doc.toString();
@@ -325,7 +332,7 @@ async function run() {
     status.className = "error";
   } finally {
     inFlight = false;
-    if (queued) { queued = false; run(); }
+    if (queued || pendingEvents.length) { queued = false; run(); }
   }
 }
 
@@ -521,8 +528,8 @@ hook.coverage = (step = 4) => {
   const [w, h] = [gl.drawingBufferWidth, gl.drawingBufferHeight];
   const data = new Uint8Array(w * h * 4);
   gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, data);
-  const background = renderer.getClearColor(new THREE.Color());
-  const bg = [background.r, background.g, background.b].map((c) => Math.round(255 * c));
+  const hex = renderer.getClearColor(new THREE.Color()).getHex();  // sRGB, as the pixels are
+  const bg = [(hex >> 16) & 255, (hex >> 8) & 255, hex & 255];
   let differ = 0, total = 0;
   for (let y = 0; y < h; y += step) {
     for (let x = 0; x < w; x += step) {
@@ -533,6 +540,14 @@ hook.coverage = (step = 4) => {
   }
   return differ / total;
 };
+// the world box of the objects drawn for the entries of that name: [[x, y, z] least, [x, y, z] most], or null
+hook.bounds = (name) => {
+  const box = new THREE.Box3();
+  for (const group of objects.children) if (group.name === name) box.expandByObject(group);
+  return box.isEmpty() ? null : [box.min.toArray(), box.max.toArray()];
+};
+hook.showScene = (scene) => { showScene(scene); draw(); };  // a scene of the page's test, drawn as a run's
+hook.supported = KINDS;
 hook.press = (name) => scheduleRun(EM.TOOL, name);  // a tool's change, as its control makes it
 hook.setTool = (name, value) => { hook.tools[name] = value; scheduleRun(EM.TOOL, name); };
 
