@@ -7,7 +7,10 @@ changed, ``EM_AGAIN`` the script asked to run again, ``EM_KEYDOWN``/``EM_KEYUP``
 changed size, ``EM_LINK`` a link in the info text. Scripts test them with ``&``: ``if (ExecMode & EM_NEW) {...}``.
 
 ``Time`` is the animation time in seconds, ``dTime`` the time since the last frame, ``ToolName`` the name of the
-tool that changed (``""`` otherwise). :class:`Event` carries them into a run; ``cgalab run`` is the first run of a
+tool that changed, or the key pressed for ``EM_KEYDOWN``/``EM_KEYUP`` (``""`` otherwise). The mouse values are
+those of CLUCalc's mouse modes 1 to 9: with a mode chosen, a drag with the left button turns that mode's rotation
+angles and one with the right button moves its translation (``CLUDrawBase::Mouse``), and the script reads them with
+``Mouse(mode, 1 | 2, axis)`` and ``GetMouseValue(mode, 1 | 2)`` (:mod:`cgalab.clu.widgets`). :class:`Event` carries them into a run; ``cgalab run`` is the first run of a
 script: ``EM_NEW | EM_CHANGE`` (as CLUCalc's first run of a script it has just read) at ``Time`` 0. Variables persist from one run to the next where a run is given the previous
 one's (``Result.variables``) as its ``state``, as CLUCalc keeps them between executions.
 """
@@ -38,13 +41,16 @@ MODES: dict[str, int] = {"EM_NEW": EM_NEW, "EM_CHANGE": EM_CHANGE, "EM_ANIMATE":
 class Event:
     """Why and when a script runs: ``exec_mode`` (a sum of the ``EM_`` flags), ``time`` and ``dtime`` (seconds),
     ``tool_name`` (the tool that changed), ``tools`` (the values of the script's tools by name: sliders,
-    check boxes ... as the viewer has them; a tool not named here takes its initial value)."""
+    check boxes ... as the viewer has them; a tool not named here takes its initial value), ``mouse`` (per mouse
+    mode dragged so far: ``(mode, rotation, translation)``, the rotation angles in radians and the translation as
+    three numbers each; a mode not named here is all 0)."""
 
     exec_mode: int = EM_NEW | EM_CHANGE
     time: Any = 0.0
     dtime: float = 0.0
     tool_name: str = ""
     tools: tuple[tuple[str, Any], ...] = ()
+    mouse: tuple[tuple[int, tuple[float, float, float], tuple[float, float, float]], ...] = ()
 
     def names(self) -> dict[str, Any]:
         """The predefined names this event gives a script: ``ExecMode``, ``Time``, ``dTime``, ``ToolName`` and

@@ -132,7 +132,7 @@ class Interpreter:
         self.overloads: dict[str, dict[int, values.Macro]] = {}  # GAALOP: macros by their number of arguments
         self.frames: list[_Frame] = []
         self.result = Result()
-        self.tools = widgets.Tools(dict(event.tools))
+        self.tools = widgets.Tools(dict(event.tools), event.mouse)
         self.colour = DEFAULT_COLOUR
         self.representation, self.style, self.imaginary = "IPNS", "SOLID", "SHOW"
         self.draws: list[Draw] = []

@@ -18,9 +18,12 @@ CLUCalc's:
 ``Slider(Name)`` ... (the name alone)                       the value of a tool made before
 =========================================================  =======================================
 
-The mouse: ``Mouse(Mode, Button, Axis)`` is 0 and ``GetMouseValue(Mode, Button)`` the list [0, 0, 0] (no drag
-yet); ``SetMouseMode``, ``GetMouseMode`` (0), ``SetMouseSens``, ``GetMouseSens`` (1) and ``SetMouseValue`` record
-nothing.
+The mouse (CLUCalc 4.3's ``CCLUCodeBase::Mouse`` and ``GetMouseValueFunc``): ``Mouse(Mode, Button, Axis)`` is
+mouse mode Mode's (1 .. 9) rotation angle about Axis (1 .. 3) in radians for Button 1 (a drag with the left
+button) or its translation along Axis for Button 2 (the right button); ``GetMouseValue(Mode, Button)`` the list of
+the three. They are the run's ``Event.mouse`` values (the viewer's drags in that mode), 0 where the mode was not
+dragged (``cgalab run``); a mode or button out of range is an error, as in CLUCalc. ``SetMouseMode``,
+``GetMouseMode`` (0), ``SetMouseSens``, ``GetMouseSens`` (1) and ``SetMouseValue`` record nothing.
 """
 
 from __future__ import annotations
@@ -79,11 +82,25 @@ NAMES = frozenset(SIGNATURES) | frozenset(MOUSE)
 
 
 class Tools:
-    """The tools of one run: their values from ``given`` (by name), the :class:`Widget` records in order."""
+    """The tools of one run: their values from ``given`` (by name), the :class:`Widget` records in order, and the
+    mouse modes' values from ``mouse`` (``Event.mouse``: (mode, rotation, translation) triples)."""
 
-    def __init__(self, given: dict[str, Any] | None = None):
+    def __init__(self, given: dict[str, Any] | None = None, mouse: Any = ()):
         self.given = dict(given or {})
         self.widgets: dict[str, Widget] = {}
+        self.mouse = {int(mode): (tuple(rotation), tuple(translation)) for mode, rotation, translation in mouse}
+
+    def mouse_value(self, mode: Any, button: Any) -> tuple[float, float, float]:
+        """Mouse mode ``mode``'s rotation (button 1, radians) or translation (button 2); 0s where not dragged."""
+        if not (is_number(mode) and is_number(button)):
+            raise OperandError(f"the mouse mode and button are numbers, got {describe(mode)} and {describe(button)}")
+        mode, button = int(mode), int(button)
+        if not 1 <= mode <= 9:
+            raise OperandError(f"the mouse mode has to be in the range 1 to 9, got {mode}")
+        if button not in (1, 2):
+            raise OperandError(f"the mouse button is 1 (left: rotation) or 2 (right: translation), got {button}")
+        rotation, translation = self.mouse.get(mode, ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)))
+        return tuple(float(x) for x in (rotation if button == 1 else translation))
 
     def call(self, function: str, arguments: list[Any], line: int = 0) -> Any:
         """The value of ``function(*arguments)`` (a tool or a mouse function), recording the tool."""
@@ -91,6 +108,12 @@ class Tools:
             if len(arguments) not in MOUSE_ARITIES[function]:
                 wanted = " or ".join(map(str, MOUSE_ARITIES[function]))
                 raise OperandError(f"{function} takes {wanted} arguments, got {len(arguments)}")
+            if function == "Mouse":
+                if not is_number(arguments[2]) or int(arguments[2]) not in (1, 2, 3):
+                    raise OperandError(f"the mouse axis is 1, 2 or 3, got {describe(arguments[2])}")
+                return self.mouse_value(arguments[0], arguments[1])[int(arguments[2]) - 1]
+            if function == "GetMouseValue":
+                return HeldList(self.mouse_value(*arguments))
             return MOUSE[function](*arguments)
         kind, parameters, required = SIGNATURES[function]
         if not arguments or not isinstance(arguments[0], str):
