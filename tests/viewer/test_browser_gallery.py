@@ -268,3 +268,25 @@ def test_the_output_pane_folds_away_when_nothing_is_printed(viewer):
     show(page, ":Red; :S = VecN3(0, 0, 0) - 0.5*einf;\n?S;\n")
     assert page.locator("#output").is_visible()
     assert page.locator("#output").inner_text().startswith("S = ")
+
+
+def test_a_drag_in_a_mouse_mode_changes_the_values_mouse_reads(viewer):
+    source = "?a = Mouse(1, 1, 1); ?x = Mouse(1, 2, 1);\n:Red; :P = VecN3(Mouse(1, 2, 1), 0, 0) - 0.1*einf;\n"
+    page = viewer(source)
+    assert page.locator("#mouse-mode").is_visible()  # the script reads the mouse: the menu is offered
+    page.select_option("#mouse-mode select", "1")
+    box = page.locator("#view canvas").bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(x, y)
+    page.mouse.down()  # the left button: rotation, 2 degrees a pixel along x
+    page.mouse.move(x + 45, y, steps=3)
+    page.mouse.up()
+    page.wait_for_function("Math.abs(Number(window.cgalab.prints[0][1]) - Math.PI / 2) < 1e-3", timeout=20000)
+    page.mouse.move(x, y)
+    page.mouse.down(button="right")  # the right button: translation, 0.05 a pixel along x
+    page.mouse.move(x + 20, y, steps=2)
+    page.mouse.up(button="right")
+    page.wait_for_function("window.cgalab.prints[1][1] === '1'", timeout=20000)
+    page.wait_for_function("Math.abs(window.cgalab.scene[0].center[0] - 1) < 1e-9", timeout=20000)
+    assert 8 in page.evaluate("window.cgalab.events")  # EM_USER
+    assert not page.locator("#mouse-mode").is_hidden()

@@ -181,3 +181,17 @@ def test_a_run_whose_variables_grow_past_the_limit_says_so(server):
             errors.append(result["error"]["message"])
             break
     assert errors and "kept between runs exceed" in errors[0]
+
+
+def test_the_mouse_modes_values_reach_mouse_and_get_mouse_value(server):
+    source = "?r = Mouse(1, 1, 3); ?t = GetMouseValue(2, 2); ?u = Mouse(3, 2, 1);"
+    mouse = {"1": {"rotation": [0, 0, 0.5], "translation": [0, 0, 0]}, "2": {"translation": [1, 2, 3]}}
+    result = call(server, {"source": source, "event": {"exec_mode": 8, "mouse": mouse}})[1]
+    assert printed(result) == {"r": "0.5", "t": "[1, 2, 3]", "u": "0"}
+
+
+@pytest.mark.parametrize("mouse", [[], {"0": {}}, {"10": {}}, {"1": []}, {"1": {"rotation": [1, 2]}},
+                                   {"1": {"translation": [1, 2, "x"]}}])
+def test_bad_mouse_values_are_refused(server, mouse):
+    status, answer = call(server, {"source": "?a = 1;", "event": {"mouse": mouse}})
+    assert status == 400 and "mouse" in answer["error"]["message"]

@@ -16,10 +16,13 @@ API (JSON in, JSON out):
   ``widgets`` the script's tools (:class:`cgalab.clu.widgets.Widget` records: sliders, check boxes, buttons,
   choices, inputs, text inputs), which the page shows as controls; ``events`` whether the script reads its
   event or makes tools (:func:`~cgalab.viewer.sessions.reacts_to_events`). ``event`` says why the script runs,
-  as CLUCalc tells a script (:mod:`cgalab.clu.events`): ``{"exec_mode", "dtime", "tool_name", "tools"}``, the
+  as CLUCalc tells a script (:mod:`cgalab.clu.events`): ``{"exec_mode", "dtime", "tool_name", "tools",
+  "mouse"}``, the
   ``ExecMode`` flags (EM_CHANGE after an edit, EM_ANIMATE per animation frame, EM_TOOL with ``tool_name`` when a
   widget changed, EM_KEYDOWN/EM_KEYUP with the key as ``tool_name``, EM_USER for a drag), the seconds since the
-  last frame and the values of the script's tools by name; without it a run is a first run (EM_NEW |
+  last frame, the values of the script's tools by name and the mouse modes' values (``{"1": {"rotation": [3
+  angles in radians], "translation": [3 numbers]}, ...}``, what ``Mouse``/``GetMouseValue`` read); without it a
+  run is a first run (EM_NEW |
   EM_CHANGE). ``session``, an id the page makes, keeps the script's variables from one run of a text to the
   next, as CLUCalc does (:mod:`cgalab.viewer.sessions`); a run with no variables kept is a first run after
   reading the script, and its ExecMode has EM_CHANGE whatever the page sent;
@@ -50,7 +53,8 @@ bodies). For the script routes: ``source`` a string (required; valid Unicode, it
 object of finite numbers and ``time`` a finite number (both optional); ``event`` an object with ``exec_mode`` an
 integer of the ``EM_`` flags (0 .. 1023), ``dtime`` a finite number from 0, ``tool_name`` a string of at most
 :data:`MAX_NAME` characters and ``tools`` an object of at most :data:`MAX_TOOLS` values (finite numbers or strings
-of at most :data:`MAX_TOOL_TEXT` characters), each optional; ``session`` a string of 1 to 64 letters, digits,
+of at most :data:`MAX_TOOL_TEXT` characters) and ``mouse`` an object of mouse modes "1" to "9", each with
+``rotation`` and ``translation`` of 3 finite numbers, each optional; ``session`` a string of 1 to 64 letters, digits,
 ``-`` and ``_`` (optional); for the robot's: ``q`` and ``q0`` arrays of
 one finite number per joint, within its limits, ``position`` 3 and ``quaternion`` (w, x, y, z) 4 finite numbers,
 ``position_only`` a boolean (optional); for the analytic route ``swivel`` a finite number, ``branch`` an integer
@@ -350,7 +354,21 @@ def _event(value: Any, time_: float) -> Event:
             text.encode("utf-8")
         except UnicodeEncodeError as error:
             raise RequestError(HTTPStatus.BAD_REQUEST, f"the event's text is not valid Unicode ({error.reason})") from None
-    return Event(mode, time_, dtime, tool_name, tuple(checked.items()))
+    return Event(mode, time_, dtime, tool_name, tuple(checked.items()), _mouse(value.get("mouse", {})))
+
+
+def _mouse(value: Any) -> tuple[tuple[int, tuple[float, ...], tuple[float, ...]], ...]:
+    """The event's ``mouse``: ``{"1": {"rotation": [3 numbers], "translation": [3 numbers]}, ...}``, modes "1" to
+    "9", as :class:`~cgalab.clu.events.Event`'s (mode, rotation, translation); :class:`RequestError` (400)."""
+    if not isinstance(value, dict) or not all(isinstance(k, str) and k in "123456789" and len(k) == 1 for k in value):
+        raise RequestError(HTTPStatus.BAD_REQUEST, "'mouse' must be an object of mouse modes '1' to '9'")
+    modes = []
+    for mode, values in sorted(value.items()):
+        if not isinstance(values, dict):
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"mouse[{mode!r}] must be an object, not {_kind(values)}")
+        modes.append((int(mode), _numbers(f"mouse[{mode!r}].rotation", values.get("rotation", [0, 0, 0]), 3),
+                      _numbers(f"mouse[{mode!r}].translation", values.get("translation", [0, 0, 0]), 3)))
+    return tuple(modes)
 
 
 def parse_pose(body: bytes) -> PoseRequest:

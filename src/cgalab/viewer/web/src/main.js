@@ -277,7 +277,7 @@ function takeEvent() {
   const event = pendingEvents.shift();
   const dtime = event.exec_mode & EM.ANIMATE ? Math.max(hook.time - lastRunTime, 0) : 0;
   if (event.exec_mode & EM.ANIMATE) lastRunTime = hook.time;
-  return { ...event, dtime, tools: hook.tools };
+  return { ...event, dtime, tools: hook.tools, mouse: mouseValues() };
 }
 
 async function run() {
@@ -298,6 +298,7 @@ async function run() {
     hook.error = result.error;
     handles = result.handles || [];
     scriptEvents = !!result.events;
+    showMouseMenu(source);
     updateSliders(result.free || []);
     if (!result.error) updateTools(result.widgets || []);
     if (result.error) {
@@ -468,7 +469,57 @@ renderer.domElement.addEventListener("pointermove", (event) => {
   const at = raycaster.ray.intersectPlane(dragging.plane, new THREE.Vector3());
   if (at) moveHandle(dragging.handle, [at.x, at.y, at.z]);
 });
-renderer.domElement.addEventListener("pointerup", () => { dragging = null; controls.enabled = true; });
+renderer.domElement.addEventListener("pointerup", () => { dragging = null; controls.enabled = mouseMode === 0; });
+
+// ------------------------------------------------------------------------------------------------ mouse modes
+// CLUCalc's mouse modes 1 to 9 (CLUDrawBase::Mouse): with one chosen (the toolbar's "mouse" menu, shown where the
+// script reads Mouse or GetMouseValue), a drag no longer turns the camera but that mode's values, which the script
+// reads: the left button turns its rotation angles (x: about axis 1, y: axis 3, with Shift axis 2; 2 degrees a
+// pixel), the right button moves its translation (x: axis 1, y: axis 3, with Shift axis 2 upwards; 0.05 a
+// pixel). Each move runs the script with EM_USER.
+const MOUSE_USE = /\b(Mouse|GetMouseValue)\s*\(/;
+const mouseMenu = document.getElementById("mouse-mode");
+let mouseMode = 0;
+let mouseDrag = null;
+hook.mouse = {};  // mode -> {rotation: [degrees], translation: [...]}, as CLUCalc holds them
+mouseMenu.querySelector("select").addEventListener("change", (event) => {
+  mouseMode = Number(event.target.value);
+  controls.enabled = mouseMode === 0;
+});
+function showMouseMenu(source) {
+  mouseMenu.hidden = !MOUSE_USE.test(source);
+}
+function mouseValues() {
+  return Object.fromEntries(Object.entries(hook.mouse).map(([mode, { rotation, translation }]) =>
+    [mode, { rotation: rotation.map((d) => (d * Math.PI) / 180), translation }]));
+}
+hook.mouseDrag = (mode, button, dx, dy, shift = false) => {
+  const values = (hook.mouse[mode] ??= { rotation: [0, 0, 0], translation: [0, 0, 0] });
+  if (button === 0) {
+    values.rotation[0] = (values.rotation[0] + 2 * dx) % 360;
+    values.rotation[shift ? 1 : 2] = (values.rotation[shift ? 1 : 2] + 2 * dy) % 360;
+  } else {
+    values.translation[0] += 0.05 * dx;
+    if (shift) values.translation[1] -= 0.05 * dy;
+    else values.translation[2] += 0.05 * dy;
+  }
+  scheduleRun(EM.USER);
+};
+renderer.domElement.addEventListener("contextmenu", (event) => { if (mouseMode) event.preventDefault(); });
+renderer.domElement.addEventListener("pointerdown", (event) => {
+  if (!mouseMode || dragging) return;
+  mouseDrag = { x: event.clientX, y: event.clientY, button: event.button === 2 ? 2 : 0 };
+  renderer.domElement.setPointerCapture(event.pointerId);
+});
+renderer.domElement.addEventListener("pointermove", (event) => {
+  if (!mouseDrag) return;
+  const [dx, dy] = [event.clientX - mouseDrag.x, event.clientY - mouseDrag.y];
+  if (!dx && !dy) return;
+  mouseDrag.x = event.clientX;
+  mouseDrag.y = event.clientY;
+  hook.mouseDrag(mouseMode, mouseDrag.button, dx, dy, event.shiftKey);
+});
+renderer.domElement.addEventListener("pointerup", () => { mouseDrag = null; });
 
 // The new coordinates flow back: into the free variables that set them, or into the numbers of the source.
 // The handle is kept current as its numbers change length, so a drag can go on before the next run reports it.
