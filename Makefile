@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 WEB := src/cgalab/viewer/web
 BUNDLE := src/cgalab/viewer/static/app.js
 
-.PHONY: demo test bench clean chromium
+.PHONY: demo test docs bench clean chromium
 
 $(STAMP): pyproject.toml requirements.lock
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -40,6 +40,11 @@ demo: $(STAMP) $(BUNDLE)
 test: $(STAMP) $(BUNDLE) chromium
 	$(PY) -m pytest src tests
 
+# The reference site (docs/conf.py: Sphinx from the docstrings and docs/*.md), built offline into docs/_build/html
+# with warnings as errors; the gallery's pictures are taken by the headless browser from examples/ (docs/gallery.py).
+docs: $(STAMP) $(BUNDLE) chromium
+	$(PY) -m sphinx -W --keep-going -q -j auto -b html docs docs/_build/html
+
 bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -c requirements.lock -e '.[dev,bench]'
 	$(PY) benchmarks/engine.py
@@ -54,4 +59,5 @@ bench: $(STAMP)
 	$(PY) benchmarks/fuzz.py
 
 clean:
-	rm -rf $(VENV) build src/*.egg-info .pytest_cache .hypothesis $(WEB)/node_modules src/cgalab/viewer/static
+	rm -rf $(VENV) build src/*.egg-info .pytest_cache .hypothesis $(WEB)/node_modules src/cgalab/viewer/static \
+	  docs/_build docs/_api docs/_gallery

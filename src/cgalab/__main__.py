@@ -2,4 +2,5 @@
 
 from cgalab.cli import main
 
-raise SystemExit(main())
+if __name__ == "__main__":  # (importing the module, as the reference site's autodoc does, runs nothing)
+    raise SystemExit(main())

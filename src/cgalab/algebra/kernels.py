@@ -220,12 +220,12 @@ class Evaluator:
 
 
 def per_blade(vector: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """A per-blade vector (k,) shaped to broadcast against (k, *batch) coefficients."""
+    """A per-blade vector ``(k,)`` shaped to broadcast against ``(k, *batch)`` coefficients."""
     return vector.reshape(vector.shape + (1,) * (values.ndim - 1))
 
 
 def lift(values: np.ndarray, batch_ndim: int) -> np.ndarray:
-    """(k, *batch) padded on the left of the batch to ``batch_ndim`` axes, for NumPy broadcasting."""
+    """``(k, *batch)`` padded on the left of the batch to ``batch_ndim`` axes, for NumPy broadcasting."""
     extra = batch_ndim - (values.ndim - 1)
     if extra <= 0:
         return values
@@ -240,7 +240,7 @@ def _contract(matrix: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def run_rows_in_place(function, n_out: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Run a ``__rows`` kernel: numeric rows in, one preallocated (n_out, *batch) array out."""
+    """Run a ``__rows`` kernel: numeric rows in, one preallocated ``(n_out, *batch)`` array out."""
     shape = broadcast_batch(a.shape[1:], b.shape[1:])
     dtype = np.result_type(a, b)
     out = np.empty((n_out,) + shape, dtype=dtype)
@@ -249,7 +249,7 @@ def run_rows_in_place(function, n_out: int, a: np.ndarray, b: np.ndarray) -> np.
 
 
 def run_rows(generic, n_out: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Run straight-line code on coefficient rows and collect the (n_out, *batch) result."""
+    """Run straight-line code on coefficient rows and collect the ``(n_out, *batch)`` result."""
     shape = broadcast_batch(a.shape[1:], b.shape[1:])
     ndim = len(shape)
     dtype = object if is_symbolic(a) or is_symbolic(b) else np.result_type(a, b)

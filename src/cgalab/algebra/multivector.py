@@ -139,7 +139,7 @@ class MultiVector:
 
     @classmethod
     def from_rows(cls, algebra: Algebra, rows: Any, blades: Iterable[str] | BladeSet) -> MultiVector:
-        """Coefficients given blade-first, one row per blade (shape (len(blades), *batch)), on canonical blades.
+        """Coefficients given blade-first, one row per blade (shape ``(len(blades), *batch)``), on canonical blades.
 
         The structure-of-arrays constructor: rows are used as they are (no copy, no reordering), so ``blades``
         must be canonical names or a BladeSet, listed in the algebra's blade order.

@@ -108,7 +108,7 @@ DRAW_MODES = {
     "DRAW_POINT_AS_SPHERE": DrawMode("DRAW_POINT_AS_SPHERE", "point_as", "sphere"),
 }
 
-#: CLUCalc's numeric constants (CLUParse's DefineInt; the GA_ ids of its algebras, its font ids)
+#: CLUCalc's numeric constants (CLUParse's DefineInt; the ``GA_`` ids of its algebras, its font ids)
 NUMBERS = {
     "MVOP_GEO": 0.0, "MVOP_INNER": 1.0, "MVOP_OUTER": 2.0, "MVOP_ADD": 3.0, "MVOP_SUB": 4.0, "MVOP_DUAL": 5.0,
     "MVOP_REVERSE": 6.0, "MVOP_INVOLUTE": 7.0, "MVOP_GP": 0.0,  # MVOP_GP: an older CLUCalc's name, in its scripts

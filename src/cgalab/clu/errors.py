@@ -23,7 +23,7 @@ class ScriptError(CGAError):
         self.message, self.line, self.column, self.source_line = message, line, column, source
 
     def located(self, source: str) -> ScriptError:
-        """This error with the text of its line taken from the script ``source`` (lines end at ``\n``, as the
+        """This error with the text of its line taken from the script ``source`` (lines end at a newline, as the
         lexer counts them; found without splitting the whole script, which may be megabytes)."""
         start = 0
         for _ in range(self.line - 1):

@@ -17,6 +17,7 @@ such a chain is :meth:`Chain.human_arm <cgalab.kinematics.Chain.human_arm>`, who
 :func:`solve_pose`'s quaternions (a test checks it).
 
 Documented fallbacks, each without NaN:
+
 * wrist on the e3 axis (a undefined): the swivel reference is e1 instead of e3;
 * elbow at its rest position (P_e = d1 e3): Q12 = 1; elbow opposite it (P_e = -d1 e3): Q12 = i (pi about e1);
 * fully stretched or folded arm: the elbow circle has radius 0 and the elbow is its centre, the elbow angle

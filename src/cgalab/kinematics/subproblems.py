@@ -71,7 +71,7 @@ def pair(rounds: MultiVector, scale: float) -> tuple[MultiVector, MultiVector, A
     """The two points of a standard-form point pair (the meet s1 ^ s2 ^ s3) and whether they are real.
 
     Eq. 6.11 (:func:`cgalab.cga.readers.pair_points`) with the tolerance :data:`PAIR_SLACK` relative to
-    ``scale``^2 (the arm's size): a pair whose squared radius is within it of zero is read as its one double
+    ``scale ** 2`` (the arm's size): a pair whose squared radius is within it of zero is read as its one double
     point. The points' order is the pair's orientation (the first has the minus sign of eq. 6.11), which moves
     continuously with its three objects: it labels the branches of a solver.
     """
