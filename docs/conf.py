@@ -16,15 +16,16 @@ import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "src"))
+sys.path.insert(0, os.path.dirname(__file__))  # docs/gallery.py, the extension that takes the gallery's pictures
 
 project = "cgalab"
 author = "the cgalab developers"
 copyright = "2026, the cgalab developers"  # noqa: A001 (Sphinx's name for it)
 
 extensions = ["sphinx.ext.autodoc", "sphinx.ext.autosummary", "sphinx.ext.mathjax",
-              "myst_parser"]
+              "myst_parser", "gallery"]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "images"]
 templates_path = ["_templates"]
 
 autosummary_generate = True
