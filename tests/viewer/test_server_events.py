@@ -195,3 +195,15 @@ def test_the_mouse_modes_values_reach_mouse_and_get_mouse_value(server):
 def test_bad_mouse_values_are_refused(server, mouse):
     status, answer = call(server, {"source": "?a = 1;", "event": {"mouse": mouse}})
     assert status == 400 and "mouse" in answer["error"]["message"]
+
+
+def test_a_run_reads_includes_and_images_from_the_scripts_folder(server, tmp_path):
+    from PIL import Image
+
+    (tmp_path / "lib.clu").write_text("Twice = { 2 * _P(1) };\n")
+    Image.new("RGB", (3, 2)).save(tmp_path / "a.png")
+    source = '//# include "lib.clu"\n?y = Twice(21);\nImg = ReadImg("a.png"); :Img;\n'
+    result = call(server, {"source": source})[1]
+    assert result["error"] is None, result["error"]
+    assert printed(result) == {"y": "42"}
+    assert [(e["kind"], e["width"], e["height"]) for e in result["scene"]] == [("image", 3, 2)]

@@ -96,6 +96,7 @@ from urllib.parse import parse_qs, urlparse
 from cgalab import clu
 from cgalab.clu import syntax
 from cgalab.clu.compile import free_variables
+from cgalab.clu.dialects import resolve
 from cgalab.clu.limits import Budget
 from cgalab.clu.parser import parse
 from cgalab.errors import CGAError
@@ -174,14 +175,15 @@ def evaluate(source: str, inputs: dict[str, Any], time_: float, time_limit: floa
              ) -> dict[str, Any]:
     """One run of a script for the page: its result, or its error with line and column. ``event`` why it runs
     (else its first run at ``time_``), ``state`` the variables its last run left, ``folder`` where its images
-    may be read (the script's folder). The variables this run leaves are under the key ``"variables"`` (not
+    and its includes (``//# include``) may be read (the script's folder); CLUCalc's or GAALOP's meanings as
+    :func:`cgalab.clu.dialects.resolve` picks them. The variables this run leaves are under the key ``"variables"`` (not
     JSON: the caller keeps them and takes them out), absent where it failed."""
     started = time.perf_counter()
     response: dict[str, Any] = {"prints": [], "scene": [], "animate": False, "widgets": [], "error": None,
                                 "free": [], "handles": [], "events": False}
     budget = Budget(time_limit)  # one deadline for all the work of the request
     try:
-        program = parse(source, budget)
+        program = parse(source, budget, resolve(source, "auto"), folder)  # its includes from its folder
         response["free"] = free_variables(program)
         response["handles"] = handles(source, program, budget)
         response["events"] = reacts_to_events(program)

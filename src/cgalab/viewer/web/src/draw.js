@@ -230,12 +230,12 @@ const LATEX_SYMBOLS = {
 };
 export function latexText(source) {
   return source
+    .replace(/\\[[\]()]/g, "")  // display and inline math delimiters \[ \] \( \)
     .replace(/\\(begin|end)\{[^}]*\}/g, "")
-    .replace(/\\([A-Za-z]+)/g, (all, name) => LATEX_SYMBOLS[name] ?? (["mathbf", "mathrm", "textbf", "text", "mathit",
-      "bf", "it", "rm", "left", "right", "displaystyle", "frac", "mbox"].includes(name) ? "" : name))
     .replace(/\\\\/g, "\n")
+    .replace(/\\([A-Za-z]+)/g, (all, name) => LATEX_SYMBOLS[name] ?? "")  // other commands: their arguments stay
+    .replace(/\\[,;:! ]/g, " ")
     .replace(/[${}]/g, "")
-    .replace(/\\[,;! ]/g, " ")
     .trim();
 }
 

@@ -82,7 +82,7 @@ function drawLabels() {
     span.style.left = `${where.x}px`;
     span.style.top = `${where.y}px`;
     span.style.transform = `translate(${-100 * align[0]}%, ${-100 * (1 - align[1])}%)`;
-    span.style.fontSize = `${Math.max(6, Math.min(96, 14 * scale))}px`;
+    span.style.fontSize = `${Math.max(8, Math.min(40, 14 * scale))}px`;  // pixels, not the scene's units
     span.style.color = `rgba(${color.slice(0, 3).map((c) => Math.round(255 * c)).join(",")},${color[3]})`;
     span.style.display = where.visible ? "" : "none";
     return span;
