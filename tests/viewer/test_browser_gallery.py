@@ -290,3 +290,15 @@ def test_a_drag_in_a_mouse_mode_changes_the_values_mouse_reads(viewer):
     page.wait_for_function("Math.abs(window.cgalab.scene[0].center[0] - 1) < 1e-9", timeout=20000)
     assert 8 in page.evaluate("window.cgalab.events")  # EM_USER
     assert not page.locator("#mouse-mode").is_hidden()
+
+
+def test_the_view_takes_the_scripts_background_colour(viewer):
+    page = viewer("_BGColor = White;\n:Black; :S = VecN3(0, 0, 0) - 0.5*einf;\n")
+    page.click("#grid")
+    page.click("#axes")
+    corner = np.array(page.evaluate("window.cgalab.pixel(3, 3)")[:3])
+    assert np.all(corner > 245), corner  # white, as CLUCalc draws it
+    assert 0.003 < page.evaluate("window.cgalab.coverage()") < 0.9  # the black sphere against it
+    show(page, ":Red; :S = VecN3(0, 0, 0) - 0.5*einf;\n")  # no _BGColor: the page's own again
+    corner = np.array(page.evaluate("window.cgalab.pixel(3, 3)")[:3])
+    assert np.all(np.abs(corner - BACKGROUND) < 12), corner

@@ -207,3 +207,10 @@ def test_a_run_reads_includes_and_images_from_the_scripts_folder(server, tmp_pat
     assert result["error"] is None, result["error"]
     assert printed(result) == {"y": "42"}
     assert [(e["kind"], e["width"], e["height"]) for e in result["scene"]] == [("image", 3, 2)]
+
+
+def test_the_scripts_background_colour_is_sent_to_the_page(server):
+    assert call(server, {"source": "_BGColor = White; :Black; :VecN3(0, 0, 0);"})[1]["background"] == [1, 1, 1]
+    assert call(server, {"source": "_BGColor = Color(0.2, 1.5, -1);"})[1]["background"] == [0.2, 1, 0]  # clamped
+    assert call(server, {"source": "_BGColor = 3;"})[1]["background"] is None  # not a colour: the page's own
+    assert call(server, {"source": ":VecN3(0, 0, 0);"})[1]["background"] is None

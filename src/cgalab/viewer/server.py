@@ -11,7 +11,8 @@ API (JSON in, JSON out):
 * ``GET /api/script`` -> ``{"source", "path", "inputs"}``: the script the server was started on (or last saved)
   and the inputs given with ``--set``;
 * ``POST /api/run`` ``{"source", "inputs", "time", "event", "session"}`` -> ``{"prints", "scene", "animate",
-  "widgets", "free", "handles", "events", "error"}``: ``error`` is null or ``{"message", "line", "column"}``;
+  "widgets", "free", "handles", "events", "background", "error"}``: ``error`` is null or ``{"message", "line",
+  "column"}``; ``background`` the RGB of the script's ``_BGColor`` (null where it sets none);
   ``free`` lists the free variables; ``handles`` the points that can be dragged (see :func:`handles`);
   ``widgets`` the script's tools (:class:`cgalab.clu.widgets.Widget` records: sliders, check boxes, buttons,
   choices, inputs, text inputs), which the page shows as controls; ``events`` whether the script reads its
@@ -191,12 +192,23 @@ def evaluate(source: str, inputs: dict[str, Any], time_: float, time_limit: floa
                              time=time_, budget=budget, event=event or Event(time=time_), state=state,
                              folder=folder)
         response.update(result.to_json())
+        response["background"] = background(result.variables)
         response["variables"] = result.variables
     except clu.ScriptError as error:
         response["error"] = {"message": error.message, "line": error.line, "column": error.column,
                              "text": str(error)}
     response["seconds"] = time.perf_counter() - started
     return response
+
+
+def background(variables: dict[str, Any]) -> list[float] | None:
+    """The view's background colour the script set, ``_BGColor = White;`` (RGB in [0, 1]), or None (the page's
+    own, near CLUCalc's default black: CLUCalc's ``COGLWin`` sets black when it loads a script)."""
+    colour = variables.get("_BGColor")
+    if not callable(getattr(colour, "rgba", None)):
+        return None
+    rgb = [float(c) for c in colour.rgba()[:3]]
+    return [min(max(c, 0.0), 1.0) if math.isfinite(c) else 0.0 for c in rgb]
 
 
 def scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: float,

@@ -156,12 +156,14 @@ function showScene(scene) {
   anchors = [];
   texts = [];
   const context = { images: new Map(), redraw };
+  const labelled = new Set();
   let drawn = 0;
   const kinds = [];
   for (const entry of scene) {
     const { object, anchor, drawn: made } = build(entry, context);
     (entry.overlay ? overlaid : objects).add(object);
-    if (anchor) anchors.push({ name: entry.name, anchor });
+    if (anchor && !labelled.has(entry.name)) anchors.push({ name: entry.name, anchor });  // a name once
+    if (anchor) labelled.add(entry.name);
     if (object.userData.text) texts.push({ ...object.userData.text, overlay: !!entry.overlay });
     if (made) { drawn += 1; kinds.push(entry.kind); }
   }
@@ -175,6 +177,18 @@ function showScene(scene) {
   redraw();
 }
 
+
+// The script's _BGColor, or the page's own dark grey (CLUCalc's default is black); labels stay readable on it.
+const DEFAULT_BACKGROUND = renderer.getClearColor(new THREE.Color()).getHex();
+function showBackground(rgb) {
+  const colour = Array.isArray(rgb) ? new THREE.Color().setRGB(...rgb, THREE.SRGBColorSpace) : new THREE.Color(DEFAULT_BACKGROUND);
+  if (colour.getHex() === renderer.getClearColor(new THREE.Color()).getHex()) return;
+  renderer.setClearColor(colour);
+  const light = 0.2126 * colour.r + 0.7152 * colour.g + 0.0722 * colour.b > 0.35;  // (linear luminance)
+  labels.style.setProperty("--label", light ? "#111" : "#eee");
+  labels.style.setProperty("--label-shadow", light ? "#fff" : "#000");
+  redraw();
+}
 
 // ------------------------------------------------------------------------------------------------ output
 const output = document.getElementById("output");
@@ -313,6 +327,7 @@ async function run() {
       editor.dispatch(setDiagnostics(editor.state, []));
       hook.prints = result.prints;
       hook.animate = result.animate;
+      showBackground(result.background);
       const local = kernel !== null && kernel.source === source && !scriptEvents;
       if (!local) showScene(result.scene);  // with a kernel the page's own scene is newer
       showOutput(result);
