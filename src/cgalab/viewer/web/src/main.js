@@ -404,6 +404,8 @@ let toolsKey = "";
 function updateTools(widgets) {
   hook.widgets = widgets;
   toolsGui.domElement.style.display = widgets.length ? "" : "none";
+  const names = new Set(widgets.map((w) => w.name));
+  for (const name of Object.keys(hook.tools)) if (!names.has(name)) delete hook.tools[name];  // an edit removed it
   for (const widget of widgets) {
     if (widget.kind === "button") continue;
     hook.tools[widget.name] = widget.value;  // as the run read it (clamped to its range)
