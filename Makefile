@@ -37,7 +37,7 @@ demo: $(STAMP) $(BUNDLE)
 	$(VENV)/bin/cgalab demo
 	$(VENV)/bin/cgalab view --robot examples/robots/iiwa14.urdf --home 0,0.6,0,-1.5,0,1.05,0
 
-test: $(STAMP) $(BUNDLE) chromium
+test: $(STAMP) $(BUNDLE) chromium docs
 	$(PY) -m pytest src tests
 
 # The reference site (docs/conf.py: Sphinx from the docstrings and docs/*.md), built offline into docs/_build/html

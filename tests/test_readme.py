@@ -3,7 +3,6 @@
 import contextlib
 import io
 import pathlib
-import re
 
 README = pathlib.Path(__file__).resolve().parents[1] / "README.md"
 
