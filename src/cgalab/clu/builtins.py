@@ -60,6 +60,7 @@ from cgalab.clu import (
     builtins_mv as mv,
     builtins_spaces as spaces,
 )
+from cgalab.clu import builtins_session as session_builtins
 from cgalab.clu.builtins_session import is_interpreter, session_of, with_session
 from cgalab.clu.builtins_spaces import SPACE_CONSTANTS
 from cgalab.clu.limits import HeldList, HeldStr
@@ -179,6 +180,15 @@ def _sphere(*args: Any) -> MultiVector:
 
 
 def _rotor(*args: Any) -> MultiVector:
+    """RotorN3(x, y, z, angle), or RotorN3(A, angle) with A a vector (E3's, or an N3 point: its e1, e2, e3 part)
+    as the axis, as CLUCalc's RotorN3Func takes it (CLUCodeBase_GA.cpp; its form with a plane, a bivector A, is
+    not supported yet)."""
+    if len(args) == 2 and isinstance(args[0], MultiVector):
+        axis, (angle,) = args[0], _numbers(args[1:], "RotorN3")
+        if axis.grades - {1}:
+            raise OperandError("RotorN3(A, angle) takes a vector A as the axis (a plane A is not supported yet), "
+                               f"got {describe(axis)}")
+        args = (*(float(axis[name]) if name in axis.type.names else 0.0 for name in ("e1", "e2", "e3")), angle)
     x, y, z, angle = _numbers(args, "RotorN3")
     if x == y == z == 0:
         raise OperandError("RotorN3 needs a non-zero axis (x, y, z)")
@@ -348,7 +358,7 @@ FUNCTIONS: dict[str, Builtin] = {
     # N3 (CGA)
     "VecN3": _mouse_aware("VecN3", spaces.vec_n3, (1, 2, 3)),
     "SphereN3": _pure("SphereN3", _sphere, (2, 4)),
-    "RotorN3": _pure("RotorN3", _rotor, (4,)),
+    "RotorN3": _pure("RotorN3", _rotor, (2, 4)),
     "TranslatorN3": _pure("TranslatorN3", _translator, (3,)),
     "DilatorN3": _pure("DilatorN3", spaces.dilator_n3, (1,)),
     "DirVecN3": _pure("DirVecN3", spaces.dir_vec_n3, (3,)),
@@ -356,6 +366,8 @@ FUNCTIONS: dict[str, Builtin] = {
     "DissectSecond": _pure("DissectSecond", _dissect(1), (1,)),
     # E3 and P3
     "DefVarsE3": _session("DefVarsE3", spaces.def_vars("E3"), (0,)),
+    "_ClearScriptList": _session("_ClearScriptList", session_builtins.clear_script_list, (0,)),
+    "_AddScriptToList": _session("_AddScriptToList", session_builtins.add_script_to_list, (2,)),
     "DefVarsP3": _session("DefVarsP3", spaces.def_vars("P3"), (0,)),
     "DefVarsN3": _session("DefVarsN3", spaces.def_vars("N3"), (0,)),
     "VecE3": _mouse_aware("VecE3", spaces.vec_e3, (1, 2, 3)),
@@ -545,7 +557,7 @@ ELSEWHERE = frozenset(("SetMode", "Slider", "Stepper", "CheckBox", "Button", "Ch
 REASONS = {name: "it reads or writes files, ports or the screen, which a script may not"
            for name in ("ReadMatrix", "ReadText", "ReadXML", "WriteData",
                         "WriteText", "OpenSP", "ReadSP", "WriteSP", "FileChooser", "ShowFile",
-                        "SaveScreen", "_AddScriptToList", "_ClearScriptList")}
+                        "SaveScreen")}
 
 
 def nearest(name: str, count: int = 3) -> list[str]:

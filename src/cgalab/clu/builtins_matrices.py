@@ -334,10 +334,14 @@ def mv_product_matrix(a: Any, op: Any, mask: Any = None, side: Any = 1.0) -> Mat
 
 
 # ---------------------------------------------------------------------------------------------- operators
+#: the point-wise operators of matrices, entry by entry (``M .* M`` squares each entry)
+ENTRYWISE = {".*": np.multiply, "./": np.divide, ".+": np.add, ".-": np.subtract}
+
+
 def binary(op: str, a: Any, b: Any) -> Any:
     """``a op b`` where a or b is a matrix: + of a string and a matrix joins the string and the matrix's text;
     + - of matrices of one shape or with a number (element-wise), * the
-    matrix product (with a number: scaling), / by a number, the comparisons == != of two matrices."""
+    matrix product (with a number: scaling), .* ./ .+ .- entry by entry, / by a number, the comparisons == != of two matrices."""
     if op == "+" and (isinstance(a, str) or isinstance(b, str)):  # a string and a matrix's text, as CLUCalc joins
         return HeldStr((a if isinstance(a, str) else as_text(a)) + (b if isinstance(b, str) else as_text(b)))
     x = a.array if isinstance(a, Matrix) else None
@@ -346,6 +350,12 @@ def binary(op: str, a: Any, b: Any) -> Any:
         raise OperandError(f"cannot combine {describe(a)} and {describe(b)} with {op}")
     left = x if x is not None else float(a)
     right = y if y is not None else float(b)
+    if op in ENTRYWISE:  # entry by entry, with a number or a matrix of one shape (CLUCalc's OpPointProd ...)
+        if x is not None and y is not None and x.shape != y.shape:
+            raise OperandError(f"{op} of a {x.shape[0]} x {x.shape[1]} and a {y.shape[0]} x {y.shape[1]} matrix")
+        if op == "./" and np.any(np.asarray(right) == 0):
+            raise OperandError("./ of a matrix: division by zero")
+        return Matrix(ENTRYWISE[op](left, right))
     if op in ("+", "-"):
         if x is not None and y is not None and x.shape != y.shape:
             raise OperandError(f"{op} of a {x.shape[0]} x {x.shape[1]} and a {y.shape[0]} x {y.shape[1]} matrix")

@@ -169,3 +169,25 @@ def number(value: Any, what: str) -> Any:
     if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
         return float(value)
     return scalar(value, what)
+
+
+# ------------------------------------------------------------------------------------------------ presentations
+#: the most slides a presentation's script list holds
+MAX_SLIDES = 1024
+
+
+def clear_script_list(session: Session) -> None:
+    """_ClearScriptList(): empty the presentation's list of slides (CLUCalc's Presentation menu, which steps
+    through them). cgalab has no such menu: the list is the scene's setting ``script_list``, [[title, file], ...],
+    for a viewer to offer; nothing is read or run."""
+    session.record("script_list", [])
+
+
+def add_script_to_list(session: Session, title: Any, filename: Any) -> None:
+    """_AddScriptToList(title, filename): a slide appended to the presentation's list (:func:`clear_script_list`)."""
+    if not isinstance(title, str) or not isinstance(filename, str):
+        raise OperandError("_AddScriptToList takes a title and a file name, both strings")
+    slides = list(session.settings.get("script_list", ([],))[0])
+    if len(slides) >= MAX_SLIDES:
+        raise OperandError(f"_AddScriptToList: a presentation of more than {MAX_SLIDES} slides")
+    session.record("script_list", slides + [[str(title), str(filename)]])

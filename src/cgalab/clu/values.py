@@ -328,6 +328,9 @@ def binary(op: str, a: Any, b: Any) -> Any:
     from cgalab.clu.operators import POINTWISE
 
     if op in POINTWISE and op not in INTERPRETED:
+        matrices = _matrices()
+        if matrices is not None and (isinstance(a, matrices.Matrix) or isinstance(b, matrices.Matrix)):
+            return matrices.binary(op if op in matrices.ENTRYWISE else POINTWISE[op], a, b)  # (no list)
         plain = POINTWISE[op]
         if isinstance(a, list) and isinstance(b, list):
             if len(a) != len(b):
