@@ -348,9 +348,9 @@ def build_sandwich(algebra: Algebra, versor: BladeSet, operand: BladeSet) -> San
     first = gp[:, vi][:, :, list(operand.indices)]  # (m, i, j): V_i X_j
     second = gp[:, :, vi] * algebra.reverse_signs[vi]  # (k, m, l): (.)_m ~V_l
     full = np.einsum("mij,kml->kijl", first, second)
-    pairs = [(i, l) for i in range(len(vi)) for l in range(i, len(vi))]
+    pairs = [(i, l) for i in range(len(vi)) for l in range(i, len(vi))]  # noqa: E741 (the docstring's index l)
     stacked = np.zeros((algebra.size, len(pairs), len(operand)))
-    for p, (i, l) in enumerate(pairs):
+    for p, (i, l) in enumerate(pairs):  # noqa: E741 (the docstring's index l)
         stacked[:, p] = full[:, i, :, l] + (full[:, l, :, i] if i != l else 0.0)
     stacked = snap(stacked)
     stacked[np.abs(stacked) < 1e-12] = 0.0  # v_i v_l + v_l v_i terms that cancel exactly
@@ -362,10 +362,10 @@ def build_sandwich(algebra: Algebra, versor: BladeSet, operand: BladeSet) -> San
     x_syms = [f"x{j}" for j in range(len(operand))]
     pair_syms = [f"p{n}" for n in range(len(pairs))]
     prelude = _unpack(v_syms, "v") + _unpack(x_syms, "x") + "".join(
-        f"    p{n} = v{i}*v{l}\n" for n, (i, l) in enumerate(pairs))
+        f"    p{n} = v{i}*v{l}\n" for n, (i, l) in enumerate(pairs))  # noqa: E741 (the docstring's index l)
     doc = f"{algebra.name} sandwich V X ~V: V ({', '.join(versor.names)}), X ({', '.join(operand.names)})"
     source = Source(name, doc, ("v", "x"), prelude, pair_syms, x_syms, out.names)
     first_idx = np.array([i for i, _ in pairs], dtype=np.intp)
-    second_idx = np.array([l for _, l in pairs], dtype=np.intp)
+    second_idx = np.array([l for _, l in pairs], dtype=np.intp)  # noqa: E741 (the docstring's index l)
     # the evaluator's own straight-line code would take pairs, not v: it is never used on its own
     return SandwichKernel(name, versor, operand, out, Evaluator(tensor, source), first_idx, second_idx, source)

@@ -23,8 +23,7 @@ import numpy as np
 
 from cgalab.algebra.bladeset import BladeSet
 from cgalab.algebra.exponential import exp as _exp, log as _log
-from cgalab.algebra.forms import DUAL, OUTER, SUM
-from cgalab.algebra.forms import check as check_form
+from cgalab.algebra.forms import DUAL, OUTER, SUM, check as check_form
 from cgalab.algebra.inverse import inverse as _inverse, versor_inverse as _versor_inverse
 from cgalab.algebra.kernels import broadcast_batch, lift, per_blade
 from cgalab.algebra.numeric import checks_apply, is_symbolic

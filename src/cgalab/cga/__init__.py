@@ -5,9 +5,18 @@ dual quaternions and Pluecker coordinates, and the inner-product measures, all b
 ``down``, ``classify`` and ``dissect`` on dask arrays too: :mod:`cgalab.cga.lazy`, :func:`compute`).
 """
 
-from cgalab.cga.basis import E, I, I3, TOLERANCE, dual, e0, e1, e2, e3, einf, undual
+from cgalab.cga.basis import I3, TOLERANCE, E, I, dual, e0, e1, e2, e3, einf, undual
 from cgalab.cga.classify import KINDS, Classification, classify, dissect
-from cgalab.cga.lazy import compute
+from cgalab.cga.dual_quaternions import (
+    EPSILON,
+    dual_number,
+    from_dual_quaternion,
+    from_matrix4,
+    line_from_plucker,
+    plucker,
+    to_dual_quaternion,
+    to_matrix4,
+)
 from cgalab.cga.entities import (
     circle,
     circle_through,
@@ -26,17 +35,7 @@ from cgalab.cga.entities import (
     sphere_through,
     standard,
 )
-
-from cgalab.cga.dual_quaternions import (
-    EPSILON,
-    dual_number,
-    from_dual_quaternion,
-    from_matrix4,
-    line_from_plucker,
-    plucker,
-    to_dual_quaternion,
-    to_matrix4,
-)
+from cgalab.cga.lazy import compute
 from cgalab.cga.measures import (
     angle,
     distance,

@@ -58,9 +58,9 @@ from cgalab.clu import (
     builtins_lists as lists,
     builtins_matrices as matrices,
     builtins_mv as mv,
+    builtins_session as session_builtins,
     builtins_spaces as spaces,
 )
-from cgalab.clu import builtins_session as session_builtins
 from cgalab.clu.builtins_session import is_interpreter, session_of, with_session
 from cgalab.clu.builtins_spaces import SPACE_CONSTANTS
 from cgalab.clu.limits import HeldList, HeldStr
@@ -76,6 +76,7 @@ from cgalab.clu.values import (
     scalar,
     simplify,
 )
+
 
 def _colours() -> dict[str, Colour]:
     """CLUCalc 4.3's colours (CLUParse's DefineColor): full, M (0.6) and D (0.3) shades, the Alpha offsets."""

@@ -43,6 +43,7 @@ from cgalab.clu.builtins_spaces import euclidean
 from cgalab.clu.scene import State
 from cgalab.clu.values import OperandError, describe, is_number
 
+
 def representation(draws: list[Any]) -> str:
     """The representation C2 values are read in after the draws log ``draws``: the last ``:IPNS``/``:OPNS``
     (a :class:`~cgalab.clu.scene.State` with ``representation``), else OPNS, CLUCalc's default for C2."""

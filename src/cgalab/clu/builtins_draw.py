@@ -475,7 +475,9 @@ def _rotation(rotor: Any, name: str) -> np.ndarray:
     """The 3x3 matrix of the rotation R X ~R of an E3 rotor (or a P3/N3 rotor's Euclidean part)."""
     if not isinstance(rotor, MultiVector):
         raise OperandError(f"{name} needs a rotor, got {describe(rotor)}")
-    coefficient = (lambda n: float(rotor[n]) if n in rotor.type.names else 0.0)
+    def coefficient(n: str) -> float:
+        return float(rotor[n]) if n in rotor.type.names else 0.0
+
     r = G3.from_rows([coefficient("1"), coefficient("e1^e2"), coefficient("e1^e3"), coefficient("e2^e3")],
                      ["1", "e1^e2", "e1^e3", "e2^e3"])
     size = float((r * r.reverse()).scalar())

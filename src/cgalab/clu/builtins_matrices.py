@@ -341,7 +341,8 @@ ENTRYWISE = {".*": np.multiply, "./": np.divide, ".+": np.add, ".-": np.subtract
 def binary(op: str, a: Any, b: Any) -> Any:
     """``a op b`` where a or b is a matrix: + of a string and a matrix joins the string and the matrix's text;
     + - of matrices of one shape or with a number (element-wise), * the
-    matrix product (with a number: scaling), .* ./ .+ .- entry by entry, / by a number, the comparisons == != of two matrices."""
+    matrix product (with a number: scaling), .* ./ .+ .- entry by entry, / by a number, the comparisons == != of two
+    matrices."""
     if op == "+" and (isinstance(a, str) or isinstance(b, str)):  # a string and a matrix's text, as CLUCalc joins
         return HeldStr((a if isinstance(a, str) else as_text(a)) + (b if isinstance(b, str) else as_text(b)))
     x = a.array if isinstance(a, Matrix) else None

@@ -98,7 +98,9 @@ def euclidean(x: Any, name: str) -> np.ndarray:
         return np.array([*map(float, x), 0.0][:3])
     if not isinstance(x, MultiVector) or x.batch_shape != ():
         raise OperandError(f"{name} needs a vector of E3, P3, N3 or C2, got {describe(x)}")
-    coefficient = (lambda n: float(x[n]) if n in x.type.names else 0.0)
+    def coefficient(n: str) -> float:
+        return float(x[n]) if n in x.type.names else 0.0
+
     xyz = np.array([coefficient("e1"), coefficient("e2"), coefficient("e3")])
     if x.algebra is G3:
         return xyz

@@ -10,8 +10,10 @@ changed size, ``EM_LINK`` a link in the info text. Scripts test them with ``&``:
 tool that changed, or the key pressed for ``EM_KEYDOWN``/``EM_KEYUP`` (``""`` otherwise). The mouse values are
 those of CLUCalc's mouse modes 1 to 9: with a mode chosen, a drag with the left button turns that mode's rotation
 angles and one with the right button moves its translation (``CLUDrawBase::Mouse``), and the script reads them with
-``Mouse(mode, 1 | 2, axis)`` and ``GetMouseValue(mode, 1 | 2)`` (:mod:`cgalab.clu.widgets`). :class:`Event` carries them into a run; ``cgalab run`` is the first run of a
-script: ``EM_NEW | EM_CHANGE`` (as CLUCalc's first run of a script it has just read) at ``Time`` 0. Variables persist from one run to the next where a run is given the previous
+``Mouse(mode, 1 | 2, axis)`` and ``GetMouseValue(mode, 1 | 2)`` (:mod:`cgalab.clu.widgets`). :class:`Event`
+carries them into a run; ``cgalab run`` is the first run of a
+script: ``EM_NEW | EM_CHANGE`` (as CLUCalc's first run of a script it has just read) at ``Time`` 0. Variables
+persist from one run to the next where a run is given the previous
 one's (``Result.variables``) as its ``state``, as CLUCalc keeps them between executions.
 """
 

@@ -10,9 +10,11 @@ Every argument is an array of doubles, entries batch-first and contiguous (``in_
 C-contiguous NumPy array of shape (n, 3)); an input named in ``uniform`` is one entry shared by the whole batch
 (the link lengths of an arm, say). A kernel with multivector inputs or outputs also has ``NAME_rows``, the
 batch loop with those stored blade-first (:func:`rows`), and one compiled with ``reduce`` has ``NAME_reduce``,
-which sums the outputs over groups of entries (:func:`reduction`). Booleans are doubles 0.0/1.0. The loop is branch-free (``select`` is a
+which sums the outputs over groups of entries (:func:`reduction`). Booleans are doubles 0.0/1.0. The loop is
+branch-free (``select`` is a
 conditional expression the compiler turns into a blend) and carries ``#pragma omp simd``; built with
-``-O3 -fopenmp-simd -fno-math-errno -fno-trapping-math`` (and ``-DCGALAB_LIBMVEC -fno-builtin-sin -fno-builtin-cos -lmvec``
+``-O3 -fopenmp-simd -fno-math-errno -fno-trapping-math`` (and
+``-DCGALAB_LIBMVEC -fno-builtin-sin -fno-builtin-cos -lmvec``
 on x86_64 glibc) sin, cos, acos ... are
 glibc's vector versions, so no scalar libm call is left inside the loop.
 """
@@ -394,7 +396,8 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = (), red
         " * Arrays are entries one after another (batch-first, like a C-contiguous NumPy array).",
         doc,
         f" * uniform (one entry for the whole batch): {', '.join(sorted(uniform)) or 'none'}",
-        " * Build: cc -std=c99 -O3 -march=native -fopenmp-simd -fno-math-errno -fno-trapping-math -lm; on x86_64 glibc add",
+        " * Build: cc -std=c99 -O3 -march=native -fopenmp-simd -fno-math-errno -fno-trapping-math -lm; on x86_64 glibc"
+        " add",
         " * -DCGALAB_LIBMVEC -fno-builtin-sin -fno-builtin-cos ... -lmvec for vectorised sin, cos, acos.",
         " */",
         "#include <float.h>",

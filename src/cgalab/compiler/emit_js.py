@@ -11,6 +11,7 @@ import json
 from cgalab.compiler.graph import Graph, check_kernel_name
 from cgalab.compiler.targets import JS
 
+
 def emit(graph: Graph, name: str | None = None) -> str:
     """The source of ``function NAME(in_x, ...)`` returning ``{"out": ...}``.
 

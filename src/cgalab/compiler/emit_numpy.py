@@ -13,6 +13,7 @@ import numpy as np
 from cgalab.compiler.graph import Graph, Leaf, check_kernel_name
 from cgalab.compiler.targets import NUMPY
 
+
 def emit(graph: Graph, name: str | None = None) -> str:
     """The source of ``def NAME(in_x, ...) -> tuple of output arrays``.
 

@@ -347,7 +347,8 @@ class Traced(Symbolic):
 
     def __repr__(self) -> str:
         node = self.builder.nodes[self.index]
-        return f"Traced(%{self.index} = {node.op}{node.args if node.args else ''}{'' if node.value is None else ' ' + repr(node.value)})"
+        value = "" if node.value is None else " " + repr(node.value)
+        return f"Traced(%{self.index} = {node.op}{node.args if node.args else ''}{value})"
 
     def __bool__(self) -> bool:
         raise TracingError("a traced value has no truth value: a data-dependent branch in a compiled algorithm "

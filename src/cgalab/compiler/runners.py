@@ -137,7 +137,8 @@ class CRunner:
 
     # ------------------------------------------------------------------ building
     def library_source(self, uniform: frozenset[str] = frozenset(), variant: str = "batch") -> str:
-        """The C text that is built for one loop: plain C99, the loop and its packed form (:func:`emit_cpython.packed`)."""
+        """The C text that is built for one loop: plain C99, the loop and its packed form
+        (:func:`emit_cpython.packed`)."""
         return self._source(uniform, variant)
 
     def _source(self, uniform: frozenset[str], variant: str) -> str:

@@ -21,7 +21,6 @@ summed by a compiled kernel (``cgalab.compile(..., reduce=...)``) or, interprete
 from __future__ import annotations
 
 import functools
-
 from functools import cache
 from typing import Any
 

@@ -7,10 +7,10 @@ from typing import Any
 import numpy as np
 
 from cgalab import cga
+from cgalab.algebra.multivector import unwrap
 from cgalab.compiler import lazy
 from cgalab.fit.accumulate import check_points
 from cgalab.fit.geometric import plane_pca
-from cgalab.algebra.multivector import unwrap
 from cgalab.fit.result import FitResult
 from cgalab.fit.spheres import check_method, dask_or_checked, fit_vector
 

@@ -7,9 +7,9 @@ from typing import Any
 import numpy as np
 
 from cgalab import cga
-from cgalab.errors import BatchShapeError, DegenerateError, ParameterError
 from cgalab.cga.basis import count, parameter
 from cgalab.compiler import lazy
+from cgalab.errors import BatchShapeError, DegenerateError, ParameterError
 from cgalab.fit.accumulate import check_points, local_accumulator
 from cgalab.fit.result import FitResult
 from cgalab.fit.span import require, span

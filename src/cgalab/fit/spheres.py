@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 
 from cgalab.algebra import CGA
+from cgalab.algebra.multivector import unwrap
 from cgalab.compiler import lazy
 from cgalab.errors import BatchShapeError, DegenerateError, ParameterError
 from cgalab.fit import solvers
@@ -21,7 +22,6 @@ from cgalab.fit.accumulate import (
     original_accumulator,
 )
 from cgalab.fit.geometric import plane_pca, refine_sphere
-from cgalab.algebra.multivector import unwrap
 from cgalab.fit.result import FitResult
 from cgalab.fit.span import Span, require, span
 

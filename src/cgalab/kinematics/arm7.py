@@ -45,12 +45,11 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from cgalab.algebra import CGA, MultiVector
-from cgalab.algebra.numeric import all_finite, as_float, clip, finite_entries, maximum, needs, norm, sign, where
-from cgalab.compiler import compile as compile_
-from cgalab.compiler import dispatch, lazy
-from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.algebra.multivector import unwrap
+from cgalab.algebra.numeric import all_finite, as_float, clip, finite_entries, maximum, needs, norm, sign, where
+from cgalab.cga import apply, dissect, down, e0, e1, e3, einf, point, quaternion, to_quaternion
 from cgalab.cga.basis import coordinates, euclidean, euclidean_part, scalars
+from cgalab.compiler import compile as compile_, dispatch, lazy
 from cgalab.errors import BatchShapeError, ImaginaryError, ParameterError, batch_entries
 
 I_UNIT = CGA.blade("e3^e2")  # quaternion i: rotation about x (eq. 3.12)

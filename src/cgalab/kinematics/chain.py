@@ -34,14 +34,12 @@ from cgalab.algebra.numeric import as_float
 from cgalab.cga.basis import coefficients
 from cgalab.cga.dual_quaternions import from_matrix4
 from cgalab.cga.versors import axis_line
-from cgalab.compiler import compile as compile_
-from cgalab.compiler import dispatch, lazy
+from cgalab.compiler import compile as compile_, dispatch, lazy
 from cgalab.compiler.compiled import check_out
 from cgalab.compiler.dispatch import asks_for_c
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics import analytic, ik
-from cgalab.kinematics.products import (MOTOR, assemble, choose, forward_kernel, jacobian_rows, on_motor,
-                                        pose_matrix)
+from cgalab.kinematics.products import MOTOR, assemble, choose, forward_kernel, jacobian_rows, on_motor, pose_matrix
 
 KINDS = ("revolute", "continuous", "prismatic")
 BACKENDS = dispatch.BACKENDS

@@ -11,7 +11,8 @@ One step (:func:`step`, written once for arrays and for the tracer) proposes dq 
 (a Cholesky solve of the 6 x 6 system), drops from the step the joints at a limit that it would push outwards
 (their columns zeroed, the system solved again), so that the step projected into the limits stays a descent
 direction for the others, and keeps q + dq (clipped into the limits) only where the error decreased; lambda
-falls by :data:`SHRINK` on success and rises by :data:`GROW` on failure. Compiled with ``carry`` (:func:`cgalab.compile`), the
+falls by :data:`SHRINK` on success and rises by :data:`GROW` on failure. Compiled with ``carry``
+(:func:`cgalab.compile`), the
 steps of a round run inside one C call per batch (``NAME_iterate``: the state stays in the kernel's block
 buffers); ``backend="interpreted"`` runs the same step on NumPy arrays.
 
@@ -37,8 +38,8 @@ import numpy as np
 
 from cgalab.algebra import CGA, numeric
 from cgalab.algebra.numeric import as_float
-from cgalab.compiler import lazy
 from cgalab.cga.quaternions import from_matrix, to_quaternion
+from cgalab.compiler import lazy
 from cgalab.errors import BatchShapeError, ParameterError
 from cgalab.kinematics.products import MOTOR, ROTOR, choose, forward_kernel, jacobian_rows, pose_matrix
 

@@ -19,10 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from cgalab.cga import angle, dissect, down, e0, einf, line_through, plane, point
 from cgalab.algebra.multivector import unwrap
-from cgalab.cga.basis import coordinates, scalars
 from cgalab.algebra.numeric import finite_entries
+from cgalab.cga import angle, dissect, down, e0, einf, line_through, plane, point
+from cgalab.cga.basis import coordinates, scalars
 from cgalab.errors import BatchShapeError, DegenerateError, ImaginaryError, ParameterError, batch_entries
 
 

@@ -98,11 +98,11 @@ from cgalab import clu
 from cgalab.clu import syntax
 from cgalab.clu.compile import free_variables
 from cgalab.clu.dialects import resolve
+from cgalab.clu.events import EM_CHANGE, EM_NEW, MODES, Event
 from cgalab.clu.limits import Budget
 from cgalab.clu.parser import parse
 from cgalab.errors import CGAError
 from cgalab.files import remove_stale_partials, write_atomic
-from cgalab.clu.events import EM_CHANGE, EM_NEW, MODES, Event
 from cgalab.viewer.robot import MESH_ROUTE, Robot
 from cgalab.viewer.sessions import Sessions, StateTooLarge, reacts_to_events
 
@@ -750,7 +750,7 @@ class _Handler(BaseHTTPRequestHandler):
     def do_GET(self) -> None:  # noqa: N802 - the http.server protocol
         self._answer(self._get)
 
-    def do_POST(self) -> None:  # noqa: N802
+    def do_POST(self) -> None:  # noqa: N802 - the http.server protocol
         self._answer(self._post)
 
     def _get(self) -> None:
