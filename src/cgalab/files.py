@@ -94,4 +94,3 @@ def remove_stale_partials(path: str | os.PathLike[str], older_than: float = 600.
         except OSError:  # gone already, or not ours to remove
             pass
     return removed
-

@@ -219,9 +219,12 @@ class Algebra:
         plan = self._union_plans.get(key)
         if plan is None:
             union = self.blade_set(left.indices + right.indices)
-            plan = (union, np.array([union.position(i) for i in left.indices], dtype=np.intp),
-                    np.array([union.position(i) for i in right.indices], dtype=np.intp),
-                    np.array([i not in left for i in right.indices], dtype=bool))
+            plan = (
+                union,
+                np.array([union.position(i) for i in left.indices], dtype=np.intp),
+                np.array([union.position(i) for i in right.indices], dtype=np.intp),
+                np.array([i not in left for i in right.indices], dtype=bool),
+            )
             self._union_plans[key] = plan
         return plan
 
@@ -279,7 +282,8 @@ class Algebra:
         if square == 0:
             raise NotInvertibleError(
                 f"{self.name} is degenerate (signature {self.signature}): its pseudoscalar squares to 0, so the "
-                "dual A I^-1 is undefined; use the regressive product (&) or the complement instead")
+                "dual A I^-1 is undefined; use the regressive product (&) or the complement instead"
+            )
         return self.pseudoscalar / square
 
     @cached_property
@@ -305,8 +309,9 @@ class Algebra:
         return kernel
 
     # ----------------------------------------------------------------- constructors
-    def multivector(self, values: Any = None, blades: Iterable[str | int] | BladeSet | None = None,
-                    **coefficients: Any) -> MultiVector:
+    def multivector(
+        self, values: Any = None, blades: Iterable[str | int] | BladeSet | None = None, **coefficients: Any
+    ) -> MultiVector:
         """A multivector from coefficients.
 
         ``alg.multivector({'e1': 2, 'e1^einf': 1})``, ``alg.multivector([2, 1], blades=['e1', 'e1^einf'])``
@@ -333,8 +338,9 @@ class Algebra:
 
     def scalar(self, value: Any) -> MultiVector:
         """The scalar ``value`` (a number or an array of a batch) as a multivector."""
-        return self.multivector(np.asarray(value)[..., None] if not isinstance(value, (int, float)) else [value],
-                                blades=[0])
+        return self.multivector(
+            np.asarray(value)[..., None] if not isinstance(value, (int, float)) else [value], blades=[0]
+        )
 
     def vector(self, values: Any) -> MultiVector:
         """A vector from an array of shape (..., n) on the user's basis vectors."""
@@ -371,8 +377,9 @@ class Algebra:
         return f"Algebra({p}, {q}, {r}, names={self.vector_names!r}, name={self.name!r})"
 
 
-def _restore(p: int, q: int, r: int, names: tuple[str, ...], basis: tuple[tuple[float, ...], ...],
-             name: str) -> Algebra:
+def _restore(
+    p: int, q: int, r: int, names: tuple[str, ...], basis: tuple[tuple[float, ...], ...], name: str
+) -> Algebra:
     """The algebra of this description (the unpickling of :meth:`Algebra.__reduce__`)."""
     found = _ALGEBRAS.get((p, q, r, names, basis, name))
     return found if found is not None else Algebra(p, q, r, names=names, basis=basis, name=name)

@@ -80,7 +80,8 @@ def exp(a: MultiVector) -> MultiVector:
     """
     if not a.grades <= {0, 2}:
         raise GradeError(
-            f"exp is defined here for bivectors (plus a scalar), got {a._describe()} with grades {sorted(a.grades)}")
+            f"exp is defined here for bivectors (plus a scalar), got {a._describe()} with grades {sorted(a.grades)}"
+        )
     if is_symbolic(a.values):  # traced by the compiler
         scale = np.exp(as_float(a.scalar())) if 0 in a.grades else None
         result = _exp_simple(a.grade(2))
@@ -161,7 +162,8 @@ def log(m: MultiVector) -> MultiVector:
     _require_numeric(m, "log")
     if not m.grades <= {0, 2, 4} or m.algebra.dimension > 5:
         raise GradeError(
-            f"log is defined for rotors and motors (grades 0, 2, 4 in up to 5 dimensions), got {m._describe()}")
+            f"log is defined for rotors and motors (grades 0, 2, 4 in up to 5 dimensions), got {m._describe()}"
+        )
     norm2 = np.asarray(m.norm2())
     if np.any(norm2 <= 0):
         raise NotInvertibleError(f"log needs <M ~M>_0 > 0 (a rotor or motor), got {m._describe()}")
@@ -223,8 +225,10 @@ def _split_unit_bivector(b: MultiVector) -> tuple[MultiVector, MultiVector]:
     if np.any(~simple & (disc < -spread)):
         raise ImaginaryError("this bivector has no real decomposition into commuting blades; log is not defined here")
     if np.any(~simple & (np.abs(disc) <= spread)):
-        raise DegenerateError("the bivector part has two commuting blades of equal square (e.g. an isoclinic double "
-                              "rotation); its logarithm is not unique")
+        raise DegenerateError(
+            "the bivector part has two commuting blades of equal square (e.g. an isoclinic double "
+            "rotation); its logarithm is not unique"
+        )
     root = np.sqrt(np.maximum(disc, 0.0))
     lam1, lam2 = (s + root) / 2, (s - root) / 2
     with np.errstate(all="ignore"):

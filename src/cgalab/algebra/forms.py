@@ -41,11 +41,21 @@ STANDARD, DIRECT, BOTH = "standard", "direct", "both"
 FORMS = (STANDARD, DIRECT, BOTH)
 
 #: the form of A ^ B for the forms of A and B; pairs not listed give None
-OUTER = {(STANDARD, STANDARD): STANDARD, (DIRECT, DIRECT): DIRECT, (BOTH, BOTH): DIRECT,
-         (BOTH, DIRECT): DIRECT, (DIRECT, BOTH): DIRECT}
+OUTER = {
+    (STANDARD, STANDARD): STANDARD,
+    (DIRECT, DIRECT): DIRECT,
+    (BOTH, BOTH): DIRECT,
+    (BOTH, DIRECT): DIRECT,
+    (DIRECT, BOTH): DIRECT,
+}
 #: the form of A + B and A - B; pairs not listed give None
-SUM = {(STANDARD, STANDARD): STANDARD, (DIRECT, DIRECT): DIRECT, (BOTH, BOTH): STANDARD,
-       (BOTH, STANDARD): STANDARD, (STANDARD, BOTH): STANDARD}
+SUM = {
+    (STANDARD, STANDARD): STANDARD,
+    (DIRECT, DIRECT): DIRECT,
+    (BOTH, BOTH): STANDARD,
+    (BOTH, STANDARD): STANDARD,
+    (STANDARD, BOTH): STANDARD,
+}
 #: the form of dual(A) and undual(A)
 DUAL = {STANDARD: DIRECT, DIRECT: STANDARD, BOTH: BOTH, None: None}
 

@@ -107,9 +107,11 @@ def _check_result(a: MultiVector, result: MultiVector) -> None:
         return
     residual = (a * result - 1.0).max_abs()
     if np.any(~(residual <= 1e-6)):
-        raise NotInvertibleError(f"{a._describe()} has no inverse{batch_entries(~(residual <= 1e-6))}: it is "
-                                 "numerically singular "
-                                 f"(A A^-1 differs from 1 by {float(np.max(residual)):.3g})")
+        raise NotInvertibleError(
+            f"{a._describe()} has no inverse{batch_entries(~(residual <= 1e-6))}: it is "
+            "numerically singular "
+            f"(A A^-1 differs from 1 by {float(np.max(residual)):.3g})"
+        )
 
 
 def _inverse_by_solve(a: MultiVector) -> MultiVector:
@@ -121,8 +123,9 @@ def _inverse_by_solve(a: MultiVector) -> MultiVector:
     unit[0] = 1.0
     singular = ~(np.linalg.cond(matrix) < 1e12)
     if np.any(singular):
-        raise NotInvertibleError(f"{a._describe()} has no inverse{batch_entries(singular)}: its left-multiplication "
-                                 "matrix is singular")
+        raise NotInvertibleError(
+            f"{a._describe()} has no inverse{batch_entries(singular)}: its left-multiplication matrix is singular"
+        )
     solution = np.linalg.solve(matrix, np.broadcast_to(unit, dense.shape)[..., None])[..., 0]
     result = algebra.from_dense(solution).prune(0.0)
     _check_result(a, result)

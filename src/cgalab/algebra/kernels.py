@@ -70,11 +70,29 @@ def _unpack(symbols: list[str], operand: str) -> str:
 class Source:
     """What is needed to generate a kernel's straight-line code; generated and compiled on first use."""
 
-    __slots__ = ("name", "doc", "args", "prelude", "left_syms", "right_syms", "out_names", "_text", "_function",
-                 "_rows_function")
+    __slots__ = (
+        "name",
+        "doc",
+        "args",
+        "prelude",
+        "left_syms",
+        "right_syms",
+        "out_names",
+        "_text",
+        "_function",
+        "_rows_function",
+    )
 
-    def __init__(self, name: str, doc: str, args: tuple[str, str], prelude: str, left_syms: list[str],
-                 right_syms: list[str], out_names: tuple[str, ...]):
+    def __init__(
+        self,
+        name: str,
+        doc: str,
+        args: tuple[str, str],
+        prelude: str,
+        left_syms: list[str],
+        right_syms: list[str],
+        out_names: tuple[str, ...],
+    ):
         self.name, self.doc, self.args, self.prelude = name, doc, args, prelude
         self.left_syms, self.right_syms, self.out_names = left_syms, right_syms, out_names
         self._text: str | None = None
@@ -91,8 +109,12 @@ class Source:
 
     def text(self, tensor: np.ndarray) -> str:
         if self._text is None:
-            lines = [f"def {self.name}({self.args[0]}, {self.args[1]}):\n", f'    """{self.doc}"""\n', self.prelude,
-                     "    return [\n"]
+            lines = [
+                f"def {self.name}({self.args[0]}, {self.args[1]}):\n",
+                f'    """{self.doc}"""\n',
+                self.prelude,
+                "    return [\n",
+            ]
             for blade_terms, blade in zip(self._terms(tensor), self.out_names):
                 monomials = [(c, f"{self.left_syms[i]}*{self.right_syms[j]}") for c, i, j in blade_terms]
                 lines.append(f"        {_format_terms(monomials)},  # {blade}\n")
@@ -112,8 +134,11 @@ class Source:
         The same sums as :meth:`text`, written with ``out=`` so that a batch allocates no temporary per term
         (at 10**5 entries and more, allocating the temporaries costs more than the arithmetic).
         """
-        lines = [f"def {self.name}__rows({self.args[0]}, {self.args[1]}, out, t):\n",
-                 f'    """{self.doc}, in place on rows"""\n', self.prelude]
+        lines = [
+            f"def {self.name}__rows({self.args[0]}, {self.args[1]}, out, t):\n",
+            f'    """{self.doc}, in place on rows"""\n',
+            self.prelude,
+        ]
         for k, (blade_terms, blade) in enumerate(zip(self._terms(tensor), self.out_names)):
             target = f"out[{k}]"
             lines.append(f"    # {blade}\n")
@@ -265,8 +290,7 @@ class BilinearKernel:
 
     __slots__ = ("name", "product", "left", "right", "out", "evaluate")
 
-    def __init__(self, name: str, product: str, left: BladeSet, right: BladeSet, out: BladeSet,
-                 evaluate: Evaluator):
+    def __init__(self, name: str, product: str, left: BladeSet, right: BladeSet, out: BladeSet, evaluate: Evaluator):
         self.name, self.product, self.left, self.right, self.out = name, product, left, right, out
         self.evaluate = evaluate
 
@@ -301,8 +325,9 @@ def build_bilinear(algebra: Algebra, product: str, left: BladeSet, right: BladeS
     left_syms = [f"a{i}" for i in range(len(left))]
     right_syms = [f"b{j}" for j in range(len(right))]
     doc = f"{algebra.name} {product} product: ({', '.join(left.names)}) x ({', '.join(right.names)})"
-    source = Source(name, doc, ("a", "b"), _unpack(left_syms, "a") + _unpack(right_syms, "b"), left_syms,
-                    right_syms, out.names)
+    source = Source(
+        name, doc, ("a", "b"), _unpack(left_syms, "a") + _unpack(right_syms, "b"), left_syms, right_syms, out.names
+    )
     return BilinearKernel(name, product, left, right, out, Evaluator(tensor, source))
 
 
@@ -311,8 +336,17 @@ class SandwichKernel:
 
     __slots__ = ("name", "versor", "operand", "out", "evaluate", "_first", "_second", "_source")
 
-    def __init__(self, name: str, versor: BladeSet, operand: BladeSet, out: BladeSet, evaluate: Evaluator,
-                 first: np.ndarray, second: np.ndarray, source: Source):
+    def __init__(
+        self,
+        name: str,
+        versor: BladeSet,
+        operand: BladeSet,
+        out: BladeSet,
+        evaluate: Evaluator,
+        first: np.ndarray,
+        second: np.ndarray,
+        source: Source,
+    ):
         self.name, self.versor, self.operand, self.out = name, versor, operand, out
         self.evaluate = evaluate
         self._first, self._second = first, second
@@ -361,8 +395,11 @@ def build_sandwich(algebra: Algebra, versor: BladeSet, operand: BladeSet) -> San
     v_syms = [f"v{i}" for i in range(len(vi))]
     x_syms = [f"x{j}" for j in range(len(operand))]
     pair_syms = [f"p{n}" for n in range(len(pairs))]
-    prelude = _unpack(v_syms, "v") + _unpack(x_syms, "x") + "".join(
-        f"    p{n} = v{i}*v{l}\n" for n, (i, l) in enumerate(pairs))  # noqa: E741 (the docstring's index l)
+    prelude = (
+        _unpack(v_syms, "v")
+        + _unpack(x_syms, "x")
+        + "".join(f"    p{n} = v{i}*v{l}\n" for n, (i, l) in enumerate(pairs))
+    )  # noqa: E741 (the docstring's index l)
     doc = f"{algebra.name} sandwich V X ~V: V ({', '.join(versor.names)}), X ({', '.join(operand.names)})"
     source = Source(name, doc, ("v", "x"), prelude, pair_syms, x_syms, out.names)
     first_idx = np.array([i for i, _ in pairs], dtype=np.intp)

@@ -59,7 +59,7 @@ def to_rows(array: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     flat = array.reshape(-1, k)
     target = out.reshape(k, -1)
     for start in range(0, len(flat), _BLOCK):
-        target[:, start:start + _BLOCK] = flat[start:start + _BLOCK].T
+        target[:, start : start + _BLOCK] = flat[start : start + _BLOCK].T
     return out
 
 
@@ -147,8 +147,10 @@ class MultiVector:
         array = as_coefficients(np.stack(np.broadcast_arrays(*rows)) if isinstance(rows, (list, tuple)) else rows)
         names = blades.names if isinstance(blades, BladeSet) else tuple(blades)
         if names != target.names or array.shape[:1] != (len(target),):
-            raise ParameterError(f"from_rows needs {len(target)} rows on canonical blades in order {target.names}, "
-                                 f"got {array.shape[0] if array.ndim else 0} rows on {names}")
+            raise ParameterError(
+                f"from_rows needs {len(target)} rows on canonical blades in order {target.names}, "
+                f"got {array.shape[0] if array.ndim else 0} rows on {names}"
+            )
         return cls(algebra, target, array)
 
     @classmethod
@@ -171,7 +173,8 @@ class MultiVector:
         values = as_coefficients(array)
         if values.ndim == 0 or values.shape[-1] != algebra.size:
             raise BatchShapeError(
-                f"from_dense needs an array of shape (..., {algebra.size}) for {algebra.name}, got {values.shape}")
+                f"from_dense needs an array of shape (..., {algebra.size}) for {algebra.name}, got {values.shape}"
+            )
         return cls(algebra, algebra.blade_set(range(algebra.size)), to_rows(values))
 
     def _new(self, type: BladeSet, values: np.ndarray, form: str | None = None) -> MultiVector:
@@ -216,8 +219,7 @@ class MultiVector:
         """
         if not isinstance(blade, str):
             if not self.batch_shape:
-                raise OperandTypeError(
-                    f"index a single multivector by blade name (e.g. A['e1^einf']), not {blade!r}")
+                raise OperandTypeError(f"index a single multivector by blade name (e.g. A['e1^einf']), not {blade!r}")
             key = blade if isinstance(blade, tuple) else (blade,)
             if any(k is Ellipsis for k in key) or len(key) > len(self.batch_shape):
                 raise BatchShapeError(f"batch index {blade!r} must address the {len(self.batch_shape)} batch axes only")
@@ -283,7 +285,8 @@ class MultiVector:
             if other.algebra is not self.algebra:
                 raise AlgebraMismatchError(
                     f"cannot {what} an element of {self.algebra.name} and one of {other.algebra.name}: "
-                    "operands must belong to the same algebra")
+                    "operands must belong to the same algebra"
+                )
             return other
         if isinstance(other, (int, float, complex, np.number, np.ndarray)):
             return None
@@ -390,8 +393,9 @@ class MultiVector:
     def __pow__(self, exponent: int) -> MultiVector:
         """A**n by repeated squaring for integer n >= 0; A**-n is the inverse to the power n."""
         if not isinstance(exponent, (int, np.integer)) or isinstance(exponent, bool):
-            raise OperandTypeError(f"multivector powers need an integer exponent, got {exponent!r}; "
-                                   "use exp/log otherwise")
+            raise OperandTypeError(
+                f"multivector powers need an integer exponent, got {exponent!r}; use exp/log otherwise"
+            )
         base = self.inverse() if exponent < 0 else self
         exponent = abs(int(exponent))
         result = self._as_multivector(np.ones(self.batch_shape) if self.batch_shape else 1.0)
@@ -505,7 +509,9 @@ class MultiVector:
     def norm2(self) -> Coefficients:
         """<A ~A>_0, the squared norm with its sign (0 for null elements such as points)."""
         kernel = self.algebra.bilinear_kernel("scalar_product", self.type, self.type)
-        value = kernel(self.values, self.values * per_blade(self.algebra.sign_vector("reverse", self.type), self.values))
+        value = kernel(
+            self.values, self.values * per_blade(self.algebra.sign_vector("reverse", self.type), self.values)
+        )
         if value.shape[0] == 0:
             return np.zeros(self.batch_shape) if self.batch_shape else 0.0
         return unwrap(value[0])
@@ -578,8 +584,10 @@ class MultiVector:
         """The terms in thesis notation and the form, ``-0.5einf + e0 (standard form)``; a batch by its type."""
         if self.batch_shape:
             form = f", form={self._form!r}" if self._form is not None else ""
-            return (f"MultiVector({self.algebra.name}, batch_shape={self.batch_shape}, "
-                    f"blades=({', '.join(self.type.names)}){form})")
+            return (
+                f"MultiVector({self.algebra.name}, batch_shape={self.batch_shape}, "
+                f"blades=({', '.join(self.type.names)}){form})"
+            )
         text = format_terms(self.type.names, self.values)
         return text if self._form is None else f"{text} ({FORM_NAMES[self._form]})"
 

@@ -113,12 +113,14 @@ def _isfinite(x: Any) -> Any:
 
 def _extremum(method: str, plain: Any) -> Any:
     """The entry-wise minimum or maximum: a node where either side is traced, else ``plain``."""
+
     def pick(a: Any, b: Any) -> Any:
         if is_symbolic(a):
             return getattr(a, method)(b)
         if is_symbolic(b):
             return getattr(b, method)(a)
         return plain(a, b)
+
     return pick
 
 
@@ -257,8 +259,10 @@ def as_float(x: Any, name: str = "value") -> Any:
     if kind in "biuf":
         return array if array.dtype == np.float64 else array.astype(np.float64)
     if kind == "c":
-        raise ParameterError(f"{name} has complex values; cgalab computes with real numbers (pass {name}.real if "
-                             "the imaginary parts are meant to be dropped)")
+        raise ParameterError(
+            f"{name} has complex values; cgalab computes with real numbers (pass {name}.real if "
+            "the imaginary parts are meant to be dropped)"
+        )
     if kind == "O":
         if any(is_symbolic(v) for v in array.flat):  # traced entries: kept
             return array[()] if array.ndim == 0 else array

@@ -97,8 +97,8 @@ def meet(a: MultiVector, b: MultiVector, tol: float = 1e-9) -> MultiVector:
         return a.left_contraction(j.inverse()).left_contraction(b)
     ua, ub = span(a, tol), span(b, tol)
     _, sigma, vt = np.linalg.svd(np.hstack([ua, -ub]))
-    null = vt[int(np.sum(sigma > tol)):].T  # coefficients of the vectors in both spans
-    both = ua @ null[:ua.shape[1]]
+    null = vt[int(np.sum(sigma > tol)) :].T  # coefficients of the vectors in both spans
+    both = ua @ null[: ua.shape[1]]
     if both.shape[1] == 0:
         return a.algebra.scalar(float(a.coefficient_norm() * b.coefficient_norm() / size))
     q, _ = np.linalg.qr(both)

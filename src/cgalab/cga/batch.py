@@ -75,8 +75,9 @@ def _check_into(out: Any, result: Any, what: str) -> None:
     if isinstance(result, MultiVector):
         if not isinstance(out, MultiVector) or out.algebra is not result.algebra or out.type != result.type:
             got = f"blades {out.blades}" if isinstance(out, MultiVector) else type(out).__name__
-            raise ParameterError(f"{what}: out must be a multivector on the blades {result.blades} (an earlier "
-                                 f"result), got {got}")
+            raise ParameterError(
+                f"{what}: out must be a multivector on the blades {result.blades} (an earlier result), got {got}"
+            )
         check_out([out.values], [np.shape(result.values)], what)
     elif isinstance(result, tuple):
         if not isinstance(out, tuple) or len(out) != len(result):
@@ -101,10 +102,16 @@ def _check_into(out: Any, result: Any, what: str) -> None:
         value = np.asarray(result)
         if value.dtype == np.float64:
             check_out([out], [value.shape], what)
-        elif not isinstance(out, np.ndarray) or out.shape != value.shape or out.dtype != value.dtype \
-                or not out.flags.writeable:
-            raise BatchShapeError(f"{what}: out must be a writable {value.dtype} array of shape {value.shape}, got "
-                                  f"{getattr(out, 'dtype', type(out).__name__)} {np.shape(out)}")
+        elif (
+            not isinstance(out, np.ndarray)
+            or out.shape != value.shape
+            or out.dtype != value.dtype
+            or not out.flags.writeable
+        ):
+            raise BatchShapeError(
+                f"{what}: out must be a writable {value.dtype} array of shape {value.shape}, got "
+                f"{getattr(out, 'dtype', type(out).__name__)} {np.shape(out)}"
+            )
 
 
 def _write(out: Any, result: Any) -> Any:

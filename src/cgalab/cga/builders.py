@@ -24,16 +24,20 @@ if TYPE_CHECKING:
 def up(x: Any) -> MultiVector:
     """The conformal point x + x^2/2 einf + e0 (eq. 2.20) of coordinates (..., 3), unchecked (NaN passes)."""
     x = np.asarray(x, dtype=float)
-    return CGA.vector(np.concatenate([x, 0.5 * np.sum(x * x, axis=-1, keepdims=True), np.ones(x.shape[:-1] + (1,))],
-                                     axis=-1))
+    return CGA.vector(
+        np.concatenate([x, 0.5 * np.sum(x * x, axis=-1, keepdims=True), np.ones(x.shape[:-1] + (1,))], axis=-1)
+    )
 
 
 def sphere_of(c: Classification) -> MultiVector:
     """S = P - rho^2/2 einf (eq. 2.24) of a round's centre and signed rho^2, standard form."""
     center = np.asarray(c.center, dtype=float)
     rho2 = np.asarray(c.radius_squared, dtype=float)[..., None]
-    return CGA.vector(np.concatenate([center, 0.5 * (np.sum(center * center, axis=-1, keepdims=True) - rho2),
-                                      np.ones_like(rho2)], axis=-1))
+    return CGA.vector(
+        np.concatenate(
+            [center, 0.5 * (np.sum(center * center, axis=-1, keepdims=True) - rho2), np.ones_like(rho2)], axis=-1
+        )
+    )
 
 
 def plane_of(normal: Any, distance: Any) -> MultiVector:

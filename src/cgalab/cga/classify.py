@@ -118,8 +118,10 @@ class Classification:
         """
         kinds = np.asarray(self.kind)
         if np.any(kinds == "none"):
-            raise ParameterError("blade: the classified element is no entity (kind 'none')"
-                                 f"{batch_entries(kinds == 'none')}; there are no parameters to rebuild it from")
+            raise ParameterError(
+                "blade: the classified element is no entity (kind 'none')"
+                f"{batch_entries(kinds == 'none')}; there are no parameters to rebuild it from"
+            )
         row = _TABLE[self.grade, self.representation]
         dense = None
         for kind in np.unique(kinds).tolist():
@@ -129,8 +131,11 @@ class Classification:
             values = entity.grade(self.grade).to_dense()
             dense = values if dense is None else np.where((kinds == kind)[..., None], values, dense)
         null_vector = self.grade == 1 and bool(np.all((kinds == "point") | (kinds == "direction")))
-        return (CGA.from_dense(np.broadcast_to(dense, kinds.shape + dense.shape[-1:])).grade(self.grade)
-                .with_form(BOTH if null_vector else self.representation))
+        return (
+            CGA.from_dense(np.broadcast_to(dense, kinds.shape + dense.shape[-1:]))
+            .grade(self.grade)
+            .with_form(BOTH if null_vector else self.representation)
+        )
 
 
 def _measures(x: MultiVector, k: int, standard: bool) -> dict[str, dict[str, Any]]:
@@ -144,8 +149,12 @@ def _measures(x: MultiVector, k: int, standard: bool) -> dict[str, dict[str, Any
     opns = x.undual() if standard else x
     contraction = einf | opns
     with np.errstate(all="ignore"):
-        records = {"norms": readers.read_norms(opns, contraction, k), "round": row.read_round(opns, contraction),
-                   "flat": row.read_flat(opns), "direction": row.read_direction(opns)}
+        records = {
+            "norms": readers.read_norms(opns, contraction, k),
+            "round": row.read_round(opns, contraction),
+            "flat": row.read_flat(opns),
+            "direction": row.read_direction(opns),
+        }
     return {name: readers.computed_fields(record) for name, record in records.items()}
 
 
@@ -165,32 +174,85 @@ class _Grade:
 
 
 #: the table of classify: a direct form's grade -> its kinds, readers and builders
-_GRADES = {row.k: row for row in (
-    _Grade(1, "none", "point", "direction", functools.partial(readers.read_round, k=1), lambda x: readers.Flat(),
-           lambda x: readers.Direction(), {"point": builders.build_point, "direction": builders.build_infinity}),
-    _Grade(2, "point_pair", "tangent", "flat_point", readers.read_point_pair, readers.read_flat_point,
-           readers.read_vector_direction,
-           {"point_pair": builders.build_point_pair, "tangent": builders.build_point_pair,
-            "flat_point": builders.build_flat_point, "direction": builders.build_vector_direction}),
-    _Grade(3, "circle", "tangent", "line", readers.read_circle, readers.read_line, readers.read_bivector_direction,
-           {"circle": builders.build_circle, "tangent": builders.build_circle, "line": builders.build_line,
-            "direction": builders.build_bivector_direction}),
-    _Grade(4, "sphere", "point", "plane", functools.partial(readers.read_round, k=4), readers.read_plane,
-           lambda x: readers.Direction(),
-           {"sphere": builders.build_sphere, "point": builders.build_sphere, "plane": builders.build_plane,
-            "direction": builders.build_trivector_direction}),
-)}
+_GRADES = {
+    row.k: row
+    for row in (
+        _Grade(
+            1,
+            "none",
+            "point",
+            "direction",
+            functools.partial(readers.read_round, k=1),
+            lambda x: readers.Flat(),
+            lambda x: readers.Direction(),
+            {"point": builders.build_point, "direction": builders.build_infinity},
+        ),
+        _Grade(
+            2,
+            "point_pair",
+            "tangent",
+            "flat_point",
+            readers.read_point_pair,
+            readers.read_flat_point,
+            readers.read_vector_direction,
+            {
+                "point_pair": builders.build_point_pair,
+                "tangent": builders.build_point_pair,
+                "flat_point": builders.build_flat_point,
+                "direction": builders.build_vector_direction,
+            },
+        ),
+        _Grade(
+            3,
+            "circle",
+            "tangent",
+            "line",
+            readers.read_circle,
+            readers.read_line,
+            readers.read_bivector_direction,
+            {
+                "circle": builders.build_circle,
+                "tangent": builders.build_circle,
+                "line": builders.build_line,
+                "direction": builders.build_bivector_direction,
+            },
+        ),
+        _Grade(
+            4,
+            "sphere",
+            "point",
+            "plane",
+            functools.partial(readers.read_round, k=4),
+            readers.read_plane,
+            lambda x: readers.Direction(),
+            {
+                "sphere": builders.build_sphere,
+                "point": builders.build_sphere,
+                "plane": builders.build_plane,
+                "direction": builders.build_trivector_direction,
+            },
+        ),
+    )
+}
 #: a blade's grade and the form it is read in -> the row of its direct form (a standard form of grade g is the
 #: dual of a direct one of grade 5 - g)
-_TABLE = {(grade, form): _GRADES[5 - grade if form == STANDARD else grade]
-          for grade in (1, 2, 3, 4) for form in (STANDARD, DIRECT)}
+_TABLE = {
+    (grade, form): _GRADES[5 - grade if form == STANDARD else grade]
+    for grade in (1, 2, 3, 4)
+    for form in (STANDARD, DIRECT)
+}
 #: the measures of each grade and form, as module-level functions (compiled once per blade set)
-_MEASURES = {(grade, form): functools.partial(_measures, k=row.k, standard=form == STANDARD)
-             for (grade, form), row in _TABLE.items()}
+_MEASURES = {
+    (grade, form): functools.partial(_measures, k=row.k, standard=form == STANDARD)
+    for (grade, form), row in _TABLE.items()
+}
 
-_FAMILY = {**{kind: "round" for kind in ("sphere", "circle", "point_pair", "none")},
-           **{kind: "tangent" for kind in ("point", "tangent")},
-           **{kind: "flat" for kind in ("plane", "line", "flat_point")}, "direction": "direction"}
+_FAMILY = {
+    **{kind: "round" for kind in ("sphere", "circle", "point_pair", "none")},
+    **{kind: "tangent" for kind in ("point", "tangent")},
+    **{kind: "flat" for kind in ("plane", "line", "flat_point")},
+    "direction": "direction",
+}
 
 
 def parameters(x: MultiVector, kind: str, grade: int, representation: str | None = None) -> dict[str, Any]:
@@ -201,8 +263,7 @@ def parameters(x: MultiVector, kind: str, grade: int, representation: str | None
     The parameters are those of ``classify(x, representation)`` for blades of that kind (up to rounding).
     """
     if kind not in _FAMILY or representation not in ("standard", "direct", None) or grade not in (1, 2, 3, 4):
-        raise ParameterError(f"parameters: unknown kind {kind!r}, grade {grade!r} or representation "
-                             f"{representation!r}")
+        raise ParameterError(f"parameters: unknown kind {kind!r}, grade {grade!r} or representation {representation!r}")
     representation = reading(x, representation)
     row = _TABLE[grade, representation]
     m = readers.Measures.of(_measures(x.grade(grade), row.k, representation == STANDARD))
@@ -213,8 +274,14 @@ def parameters(x: MultiVector, kind: str, grade: int, representation: str | None
     return getattr(m, family).parameters()
 
 
-def classify(x: MultiVector, representation: str | None = None, tolerance: float = TOLERANCE, *,
-             backend: str = "auto", out: Classification | None = None) -> Classification:
+def classify(
+    x: MultiVector,
+    representation: str | None = None,
+    tolerance: float = TOLERANCE,
+    *,
+    backend: str = "auto",
+    out: Classification | None = None,
+) -> Classification:
     """What the blade ``x`` represents, in which representation, with its Euclidean parameters.
 
     Parameters
@@ -259,8 +326,11 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
         return _lazy_classification(x, representation, tolerance, backend)
     batch_shape = x.batch_shape
     size = readers.size(x)
-    present = sorted(x.grades) if len(x.grades) == 1 and np.any(size > 0) else [
-        g for g in sorted(x.grades) if np.any(readers.size(x.grade(g)) > tolerance * size)]
+    present = (
+        sorted(x.grades)
+        if len(x.grades) == 1 and np.any(size > 0)
+        else [g for g in sorted(x.grades) if np.any(readers.size(x.grade(g)) > tolerance * size)]
+    )
     if len(present) != 1:
         if batch_shape and len(present) > 1:
             raise GradeError(f"classify a batch of one grade at a time; this one mixes grades {present}")
@@ -273,8 +343,11 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     name = f"classify{row.k}{representation[0]}"
     m = readers.Measures.of(batch.run(_MEASURES[grade, representation], name, {"x": blade}, backend))
     norms = m.norms
-    is_blade = (np.ones(batch_shape, dtype=bool) if norms.wedge is None else
-                norms.wedge <= tolerance * np.maximum(norms.two ** 2, 1e-300))
+    is_blade = (
+        np.ones(batch_shape, dtype=bool)
+        if norms.wedge is None
+        else norms.wedge <= tolerance * np.maximum(norms.two**2, 1e-300)
+    )
     flatlike = norms.with_inf <= tolerance * norms.size
     no_contraction = norms.contraction <= tolerance * norms.size
     is_direction = flatlike & no_contraction
@@ -310,8 +383,9 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
     kind = np.asarray(KINDS)[np.where(is_blade, kind, _CODE["none"])]
     real = np.where(is_blade, real, False)
     if not batch_shape:
-        params = {name: (_scalarise(value) if not isinstance(value, MultiVector) else value)
-                  for name, value in params.items()}
+        params = {
+            name: (_scalarise(value) if not isinstance(value, MultiVector) else value) for name, value in params.items()
+        }
         if str(kind) == "none":
             params = {}
         return Classification(str(kind), bool(real[()]), representation, grade, **params)
@@ -321,11 +395,14 @@ def classify(x: MultiVector, representation: str | None = None, tolerance: float
 def _lazy_classification(x: MultiVector, representation: str, tolerance: float, backend: str) -> Classification:
     """:func:`classify` of a multivector of dask arrays: :func:`_fields` chunk by chunk (:func:`lazy.call`)."""
     if len(x.grades) != 1:
-        raise GradeError(f"classify of a dask multivector takes one grade; this one's blades have grades "
-                         f"{sorted(x.grades)} (classify x.grade(k))")
+        raise GradeError(
+            f"classify of a dask multivector takes one grade; this one's blades have grades "
+            f"{sorted(x.grades)} (classify x.grade(k))"
+        )
     grade = next(iter(x.grades))
-    found = lazy.call(_fields, {"x": x}, {}, representation=representation, tolerance=tolerance, backend=backend,
-                      grade=grade)
+    found = lazy.call(
+        _fields, {"x": x}, {}, representation=representation, tolerance=tolerance, backend=backend, grade=grade
+    )
     kind = found.pop("kind").map_blocks(_kind_names, dtype=np.asarray(KINDS).dtype)
     return Classification(kind, found.pop("real"), representation, grade, **found)
 
@@ -336,12 +413,15 @@ def _fields(x: MultiVector, representation: str, tolerance: float, backend: str,
     c = classify(x, representation, tolerance, backend=backend)
     batch_shape = x.batch_shape
     names, codes = np.unique(np.asarray(c.kind), return_inverse=True)
-    found: dict[str, Any] = {"kind": np.array([_CODE[str(n)] for n in names], dtype=float)[codes].reshape(batch_shape),
-                             "real": np.broadcast_to(c.real, batch_shape)}
+    found: dict[str, Any] = {
+        "kind": np.array([_CODE[str(n)] for n in names], dtype=float)[codes].reshape(batch_shape),
+        "real": np.broadcast_to(c.real, batch_shape),
+    }
     for name, entry in _field_shapes(grade, representation):
         value = getattr(c, name) if c.grade == grade else None
-        found[name] = np.full(batch_shape + entry, np.nan) if value is None else np.broadcast_to(value, batch_shape
-                                                                                                  + entry)
+        found[name] = (
+            np.full(batch_shape + entry, np.nan) if value is None else np.broadcast_to(value, batch_shape + entry)
+        )
     if (grade, representation) in _TABLE and _TABLE[grade, representation].k == 3:
         found["axis"] = ((x.dual() if representation == "direct" else x) ^ einf).with_form(DIRECT)
     return found
@@ -356,8 +436,11 @@ def _field_shapes(grade: int, representation: str) -> tuple[tuple[str, tuple[int
     blades = CGA.grade_set(grade)
     sample = CGA.from_rows(np.ones((len(blades), 1)), blades)
     m = readers.Measures.of(_measures(sample, row.k, representation == STANDARD))
-    shapes = {name: np.shape(value)[1:] for record in (m.round, m.flat, m.direction)
-              for name, value in record.parameters().items()}
+    shapes = {
+        name: np.shape(value)[1:]
+        for record in (m.round, m.flat, m.direction)
+        for name, value in record.parameters().items()
+    }
     return tuple((f.name, shapes[f.name]) for f in fields(Classification) if f.name in shapes)
 
 
@@ -391,9 +474,14 @@ def _nothing(batch: tuple[int, ...], representation: str, grade: int) -> Classif
 
 
 @lazy.accepts_dask(probe={"strict": False})
-def dissect(point_pair: MultiVector, representation: str | None = None, strict: bool = True, *,
-            backend: str = "auto", out: tuple[MultiVector, MultiVector] | None = None
-            ) -> tuple[MultiVector, MultiVector]:
+def dissect(
+    point_pair: MultiVector,
+    representation: str | None = None,
+    strict: bool = True,
+    *,
+    backend: str = "auto",
+    out: tuple[MultiVector, MultiVector] | None = None,
+) -> tuple[MultiVector, MultiVector]:
     """The two points of a point pair, P = (-+ sqrt(Pp* . Pp*) + Pp*) / (einf . Pp*) (eq. 6.11).
 
     ``Pp*`` is the direct form (``direct(point_pair)`` for a standard one); ``point_pair`` is read in the form
@@ -417,13 +505,17 @@ def dissect(point_pair: MultiVector, representation: str | None = None, strict: 
         kernel = readers.standard_dissected if representation == "standard" else readers.dissected
         first, second, real, finite = batch.run(kernel, "dissect", {"x": pp}, backend)
         if strict and np.all(real) and not np.all(finite):
-            raise DegenerateError(f"dissect: the blade has no two finite points{batch_entries(~finite)} (a flat "
-                                  "point, whose second point is at infinity, or zero)")
+            raise DegenerateError(
+                f"dissect: the blade has no two finite points{batch_entries(~finite)} (a flat "
+                "point, whose second point is at infinity, or zero)"
+            )
         if not strict and not np.all(finite):
             first, second = (_nan_where(p, ~finite) for p in (first, second))
     if strict and not np.all(real):
-        raise ImaginaryError(f"dissect: the point pair is imaginary{batch_entries(~real)}; its spheres do not meet "
-                             "(pass strict=False for NaN entries instead)")
+        raise ImaginaryError(
+            f"dissect: the point pair is imaginary{batch_entries(~real)}; its spheres do not meet "
+            "(pass strict=False for NaN entries instead)"
+        )
     return batch.into(out, (first.with_form(BOTH), second.with_form(BOTH)), "dissect")
 
 

@@ -84,8 +84,9 @@ def plucker(line: MultiVector, representation: str | None = None) -> np.ndarray:
     if representation not in ("standard", "direct", None):
         raise ParameterError(f"representation must be 'standard' or 'direct', got {representation!r}")
     if representation is None:
-        representation = line.form if line.form in ("standard", "direct") else (
-            "direct" if line.grades == {3} else "standard")
+        representation = (
+            line.form if line.form in ("standard", "direct") else ("direct" if line.grades == {3} else "standard")
+        )
     standard = line.dual() if representation == "direct" else line
     standard = restrict(standard, LINE, "not a line")
     b = coefficients(standard, ("e1^e2", "e1^e3", "e2^e3"))

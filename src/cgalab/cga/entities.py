@@ -80,7 +80,9 @@ def _conformal_point(x: Any, name: str) -> MultiVector:
     np.einsum("i...,i...->...", rows[:3], rows[:3], out=rows[3:4].reshape(rows.shape[1:]))  # a view, even 0-d
     rows[3] *= 0.5
     rows[4] = 1.0
-    if checks_apply(x) and not np.isfinite(rows[3].sum()):  # one pass: the sum of x^2 is finite exactly when every coordinate is
+    if checks_apply(x) and not np.isfinite(
+        rows[3].sum()
+    ):  # one pass: the sum of x^2 is finite exactly when every coordinate is
         raise ParameterError(f"{name} contains non-finite values (NaN or infinity) or coordinates too large to square")
     return CGA.from_rows(rows, VECTOR).with_form(BOTH)
 
@@ -100,8 +102,9 @@ def down(p: MultiVector, *, backend: str = "auto", out: np.ndarray | None = None
         return _located(p)[0]
     x, weight, size = batch.run(_located, "down", {"p": p}, backend)
     if np.any(np.abs(weight) <= TOLERANCE * size):
-        raise DegenerateError("down() needs a finite point: this vector has no e0 part (a plane or the point at "
-                              "infinity)")
+        raise DegenerateError(
+            "down() needs a finite point: this vector has no e0 part (a plane or the point at infinity)"
+        )
     return batch.into(out, x, "down")
 
 
@@ -130,8 +133,9 @@ def _scale(*parts: MultiVector) -> np.ndarray:
 
 
 @accepts_dask({"center": 1, "radius": 0, "radius_squared": 0})
-def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None, out: MultiVector | None = None
-           ) -> MultiVector:
+def sphere(
+    center: PointLike, radius: Any = None, *, radius_squared: Any = None, out: MultiVector | None = None
+) -> MultiVector:
     """The sphere S = P - (r^2/2) einf of centre P and radius r (eq. 2.24), standard form.
 
     Give ``radius_squared`` instead of ``radius`` for an imaginary sphere (negative r^2).
@@ -151,8 +155,9 @@ def sphere(center: PointLike, radius: Any = None, *, radius_squared: Any = None,
     else:
         r2 = scalars(radius_squared, "radius_squared")
     p = as_point(center, "center")
-    return batch.into(out, (p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)).with_form(STANDARD),
-                      "sphere")
+    return batch.into(
+        out, (p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)).with_form(STANDARD), "sphere"
+    )
 
 
 @accepts_dask({"normal": 1, "distance": 0})
@@ -180,8 +185,15 @@ def plane(normal: Any, distance: Any, *, out: MultiVector | None = None) -> Mult
     return batch.into(out, CGA.multivector(values, blades=(*EUCLIDEAN, "einf")).with_form(STANDARD), "plane")
 
 
-def _checked(fn: Any, arguments: dict[str, Any], backend: str, form: str, message: str, at_infinity: str = "",
-             out: MultiVector | None = None) -> MultiVector:
+def _checked(
+    fn: Any,
+    arguments: dict[str, Any],
+    backend: str,
+    form: str,
+    message: str,
+    at_infinity: str = "",
+    out: MultiVector | None = None,
+) -> MultiVector:
     """Run a constructor and check its blade: ``fn`` returns the blade X and the scale of its parts, and for a
     meet of spheres and planes (``at_infinity``, the message) also the size of einf ^ X (:func:`_finite_size`).
     The result carries ``form``, the form of the constructor's equation; it is written into ``out`` where given
@@ -216,16 +228,23 @@ def _sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike) 
 
 
 @accepts_dask({"p1": 1, "p2": 1, "p3": 1, "p4": 1})
-def sphere_through(p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike, *, backend: str = "auto",
-                   out: MultiVector | None = None) -> MultiVector:
+def sphere_through(
+    p1: PointLike, p2: PointLike, p3: PointLike, p4: PointLike, *, backend: str = "auto", out: MultiVector | None = None
+) -> MultiVector:
     """The sphere S* = P1 ^ P2 ^ P3 ^ P4 through four points, direct form (eq. 2.25).
 
     Four coplanar points give the plane through them (a sphere of infinite radius); coincident points or
     three collinear ones raise :class:`~cgalab.errors.DegenerateError`. ``backend``: see :mod:`cgalab.cga.batch`.
     """
-    return _checked(_sphere_through, {"p1": p1, "p2": p2, "p3": p3, "p4": p4}, backend, DIRECT,
-                    "sphere_through: the four points do not span a sphere or plane "
-                    "(two coincide, three are collinear or all four lie on one circle)", out=out)
+    return _checked(
+        _sphere_through,
+        {"p1": p1, "p2": p2, "p3": p3, "p4": p4},
+        backend,
+        DIRECT,
+        "sphere_through: the four points do not span a sphere or plane "
+        "(two coincide, three are collinear or all four lie on one circle)",
+        out=out,
+    )
 
 
 def _plane_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVector, Any]:
@@ -234,11 +253,18 @@ def _plane_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVe
 
 
 @accepts_dask({"p1": 1, "p2": 1, "p3": 1})
-def plane_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto",
-                  out: MultiVector | None = None) -> MultiVector:
+def plane_through(
+    p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto", out: MultiVector | None = None
+) -> MultiVector:
     """The plane pi* = P1 ^ P2 ^ P3 ^ einf through three points, direct form (eq. 2.27)."""
-    return _checked(_plane_through, {"p1": p1, "p2": p2, "p3": p3}, backend, DIRECT,
-                    "plane_through: the three points are collinear or coincide", out=out)
+    return _checked(
+        _plane_through,
+        {"p1": p1, "p2": p2, "p3": p3},
+        backend,
+        DIRECT,
+        "plane_through: the three points are collinear or coincide",
+        out=out,
+    )
 
 
 def _circle(s1: MultiVector, s2: MultiVector) -> tuple[MultiVector, Any, Any]:
@@ -248,8 +274,7 @@ def _circle(s1: MultiVector, s2: MultiVector) -> tuple[MultiVector, Any, Any]:
 
 
 @accepts_dask()
-def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto", out: MultiVector | None = None
-           ) -> MultiVector:
+def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto", out: MultiVector | None = None) -> MultiVector:
     """The circle Z = S1 ^ S2 where two spheres (or a sphere and a plane) meet, standard form (eq. 2.28).
 
     Spheres that do not meet give an imaginary circle (see :func:`~cgalab.cga.classify`). Two planes give
@@ -258,9 +283,15 @@ def circle(s1: MultiVector, s2: MultiVector, *, backend: str = "auto", out: Mult
     standard forms are used).
     """
     s1, s2 = as_standard(s1, "s1"), as_standard(s2, "s2")
-    return _checked(_circle, {"s1": s1, "s2": s2}, backend, STANDARD, "circle: the two spheres are the same sphere",
-                    "circle: the two spheres are concentric (or the planes parallel): they meet only at infinity",
-                    out=out)
+    return _checked(
+        _circle,
+        {"s1": s1, "s2": s2},
+        backend,
+        STANDARD,
+        "circle: the two spheres are the same sphere",
+        "circle: the two spheres are concentric (or the planes parallel): they meet only at infinity",
+        out=out,
+    )
 
 
 def _circle_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiVector, Any]:
@@ -269,14 +300,21 @@ def _circle_through(p1: PointLike, p2: PointLike, p3: PointLike) -> tuple[MultiV
 
 
 @accepts_dask({"p1": 1, "p2": 1, "p3": 1})
-def circle_through(p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto",
-                   out: MultiVector | None = None) -> MultiVector:
+def circle_through(
+    p1: PointLike, p2: PointLike, p3: PointLike, *, backend: str = "auto", out: MultiVector | None = None
+) -> MultiVector:
     """The circle Z* = P1 ^ P2 ^ P3 through three points, direct form (eq. 2.29).
 
     Three collinear points give the line through them (a circle of infinite radius).
     """
-    return _checked(_circle_through, {"p1": p1, "p2": p2, "p3": p3}, backend, DIRECT,
-                    "circle_through: two of the three points coincide", out=out)
+    return _checked(
+        _circle_through,
+        {"p1": p1, "p2": p2, "p3": p3},
+        backend,
+        DIRECT,
+        "circle_through: two of the three points coincide",
+        out=out,
+    )
 
 
 @accepts_dask()
@@ -289,8 +327,11 @@ def line(pi1: MultiVector, pi2: MultiVector, *, out: MultiVector | None = None) 
     pi1, pi2 = as_standard(pi1, "pi1"), as_standard(pi2, "pi2")
     result = (pi1 ^ pi2).with_form(STANDARD)
     # einf ^ L = einf ^ n1 ^ n2 carries the direction; it vanishes for parallel planes
-    check_positive(_finite_size(result), _scale(pi1, pi2),
-                   "line: the two planes are parallel (or the same); they do not meet in a line")
+    check_positive(
+        _finite_size(result),
+        _scale(pi1, pi2),
+        "line: the two planes are parallel (or the same); they do not meet in a line",
+    )
     return batch.into(out, result, "line")
 
 
@@ -300,11 +341,11 @@ def _line_through(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
 
 
 @accepts_dask({"p1": 1, "p2": 1})
-def line_through(p1: PointLike, p2: PointLike, *, backend: str = "auto", out: MultiVector | None = None
-                 ) -> MultiVector:
+def line_through(p1: PointLike, p2: PointLike, *, backend: str = "auto", out: MultiVector | None = None) -> MultiVector:
     """The line L* = P1 ^ P2 ^ einf through two points, direct form (eq. 2.31), directed from p1 to p2."""
-    return _checked(_line_through, {"p1": p1, "p2": p2}, backend, DIRECT, "line_through: the two points coincide",
-                    out=out)
+    return _checked(
+        _line_through, {"p1": p1, "p2": p2}, backend, DIRECT, "line_through: the two points coincide", out=out
+    )
 
 
 def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[MultiVector, Any, Any]:
@@ -314,8 +355,9 @@ def _point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector) -> tuple[Mult
 
 
 @accepts_dask()
-def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: str = "auto",
-               out: MultiVector | None = None) -> MultiVector:
+def point_pair(
+    s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: str = "auto", out: MultiVector | None = None
+) -> MultiVector:
     """The point pair Pp = S1 ^ S2 ^ S3 where three spheres or planes meet, standard form (eq. 2.33).
 
     Dependent spheres or planes (sharing a circle or a line) and those that meet only at infinity (spheres with
@@ -323,10 +365,16 @@ def point_pair(s1: MultiVector, s2: MultiVector, s3: MultiVector, *, backend: st
     and planes in direct form are read as such.
     """
     s1, s2, s3 = (as_standard(s, f"s{i + 1}") for i, s in enumerate((s1, s2, s3)))
-    return _checked(_point_pair, {"s1": s1, "s2": s2, "s3": s3}, backend, STANDARD,
-                    "point_pair: the three spheres or planes are dependent (they share a circle or a line)",
-                    "point_pair: the spheres' centres are collinear (or the planes' normals coplanar): they meet "
-                    "in no point pair but at infinity", out=out)
+    return _checked(
+        _point_pair,
+        {"s1": s1, "s2": s2, "s3": s3},
+        backend,
+        STANDARD,
+        "point_pair: the three spheres or planes are dependent (they share a circle or a line)",
+        "point_pair: the spheres' centres are collinear (or the planes' normals coplanar): they meet "
+        "in no point pair but at infinity",
+        out=out,
+    )
 
 
 def _point_pair_of(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
@@ -335,11 +383,13 @@ def _point_pair_of(p1: PointLike, p2: PointLike) -> tuple[MultiVector, Any]:
 
 
 @accepts_dask({"p1": 1, "p2": 1})
-def point_pair_of(p1: PointLike, p2: PointLike, *, backend: str = "auto",
-                  out: MultiVector | None = None) -> MultiVector:
+def point_pair_of(
+    p1: PointLike, p2: PointLike, *, backend: str = "auto", out: MultiVector | None = None
+) -> MultiVector:
     """The point pair Pp* = P1 ^ P2 of two points, direct form (eq. 2.34)."""
-    return _checked(_point_pair_of, {"p1": p1, "p2": p2}, backend, DIRECT,
-                    "point_pair_of: the two points coincide", out=out)
+    return _checked(
+        _point_pair_of, {"p1": p1, "p2": p2}, backend, DIRECT, "point_pair_of: the two points coincide", out=out
+    )
 
 
 @accepts_dask()

@@ -50,8 +50,9 @@ def any_lazy(*values: Any) -> bool:
     return any(is_lazy(v) for v in values)
 
 
-def accepts_dask(entries: dict[str, int] | None = None, probe: dict[str, Any] | None = None
-                 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+def accepts_dask(
+    entries: dict[str, int] | None = None, probe: dict[str, Any] | None = None
+) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Decorator: the function answers lazily (:func:`call`) where one of its arguments is lazy. ``entries``
     names its array arguments with the number of trailing axes of one entry (3D coordinates 1, scalars 0); a
     multivector argument has one entry axis, its blades; the other arguments pass to every chunk as they are
@@ -70,8 +71,11 @@ def accepts_dask(entries: dict[str, int] | None = None, probe: dict[str, Any] | 
             bound.apply_defaults()
             if bound.arguments.get("out") is not None:
                 raise ParameterError(f"{fn.__name__}: out= needs its inputs in memory (NumPy arrays), not dask arrays")
-            arrays = {name: value for name, value in bound.arguments.items()
-                      if (name in entries or isinstance(value, MultiVector)) and value is not None}
+            arrays = {
+                name: value
+                for name, value in bound.arguments.items()
+                if (name in entries or isinstance(value, MultiVector)) and value is not None
+            }
             static = {name: value for name, value in bound.arguments.items() if name not in arrays}
             return call(wrapper, arrays, entries, probe, **static)
 
@@ -80,8 +84,13 @@ def accepts_dask(entries: dict[str, int] | None = None, probe: dict[str, Any] | 
     return decorate
 
 
-def call(fn: Callable[..., Any], arrays: dict[str, Any], entries: dict[str, int], probe: dict[str, Any] | None = None,
-         **static: Any) -> Any:
+def call(
+    fn: Callable[..., Any],
+    arrays: dict[str, Any],
+    entries: dict[str, int],
+    probe: dict[str, Any] | None = None,
+    **static: Any,
+) -> Any:
     """``fn(**arrays, **static)`` chunk by chunk over the batch axes of ``arrays`` (dask arrays, NumPy arrays,
     numbers or multivectors of either; ``entries``: the trailing entry axes of each non-multivector), lazily.
 
@@ -103,7 +112,7 @@ def call(fn: Callable[..., Any], arrays: dict[str, Any], entries: dict[str, int]
             columns.append(value if lazy.is_dask(value) else np.asarray(value))
             ndims.append(entries[name])
             kinds.append(None)
-    shapes = [np.shape(c)[:np.ndim(c) - e] for c, e in zip(columns, ndims)]
+    shapes = [np.shape(c)[: np.ndim(c) - e] for c, e in zip(columns, ndims)]
     try:
         batch = np.broadcast_shapes(*shapes)
     except ValueError:
@@ -113,15 +122,30 @@ def call(fn: Callable[..., Any], arrays: dict[str, Any], entries: dict[str, int]
     sample = fn(**_probe(names, columns, ndims, kinds), **{**static, **(probe or {})})
     leaves: list[Any] = []
     structure = _flatten(sample, leaves)
-    outputs = [((len(leaf.type),), "f") if isinstance(leaf, MultiVector) else
-               (np.shape(leaf)[1:], "b" if np.asarray(leaf).dtype == bool else "f") for leaf in leaves]
-    templates = tuple((leaf.algebra, leaf.type, leaf.form) if isinstance(leaf, MultiVector) else None
-                      for leaf in leaves)
-    pieces = lazy.map_entries(_chunk, columns, ndims, outputs, function=fn, names=tuple(names), kinds=tuple(kinds),
-                              static=static, templates=templates)
-    built = [piece if template is None else
-             MultiVector(template[0], template[1], _moveaxis(piece, -1, 0), template[2])
-             for piece, template in zip(pieces, templates)]
+    outputs = [
+        ((len(leaf.type),), "f")
+        if isinstance(leaf, MultiVector)
+        else (np.shape(leaf)[1:], "b" if np.asarray(leaf).dtype == bool else "f")
+        for leaf in leaves
+    ]
+    templates = tuple(
+        (leaf.algebra, leaf.type, leaf.form) if isinstance(leaf, MultiVector) else None for leaf in leaves
+    )
+    pieces = lazy.map_entries(
+        _chunk,
+        columns,
+        ndims,
+        outputs,
+        function=fn,
+        names=tuple(names),
+        kinds=tuple(kinds),
+        static=static,
+        templates=templates,
+    )
+    built = [
+        piece if template is None else MultiVector(template[0], template[1], _moveaxis(piece, -1, 0), template[2])
+        for piece, template in zip(pieces, templates)
+    ]
     return _rebuild(structure, built)
 
 
@@ -167,8 +191,10 @@ def _substitute(value: Any, computed: Any) -> Any:
     if isinstance(value, dict):
         return {key: _substitute(item, computed) for key, item in value.items()}
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return dataclasses.replace(value, **{f.name: _substitute(getattr(value, f.name), computed)
-                                             for f in dataclasses.fields(value) if f.init})
+        return dataclasses.replace(
+            value,
+            **{f.name: _substitute(getattr(value, f.name), computed) for f in dataclasses.fields(value) if f.init},
+        )
     return value
 
 
@@ -185,23 +211,33 @@ def _probe(names: list[str], columns: list[Any], ndims: list[int], kinds: list[A
     rng = np.random.default_rng(1729)
     probe: dict[str, Any] = {}
     for name, column, ndim, kind in zip(names, columns, ndims, kinds):
-        entry = np.shape(column)[np.ndim(column) - ndim:]
+        entry = np.shape(column)[np.ndim(column) - ndim :]
         values = rng.uniform(0.5, 1.5, size=(_PROBE,) + tuple(entry))
-        probe[name] = values if kind is None else MultiVector(kind[0], kind[1], np.ascontiguousarray(values.T),
-                                                              kind[2])
+        probe[name] = values if kind is None else MultiVector(kind[0], kind[1], np.ascontiguousarray(values.T), kind[2])
     return probe
 
 
-def _chunk(*chunks: np.ndarray, function: Callable[..., Any], names: tuple[str, ...], kinds: tuple[Any, ...],
-           static: dict[str, Any], templates: tuple[Any, ...]) -> list[np.ndarray]:
+def _chunk(
+    *chunks: np.ndarray,
+    function: Callable[..., Any],
+    names: tuple[str, ...],
+    kinds: tuple[Any, ...],
+    static: dict[str, Any],
+    templates: tuple[Any, ...],
+) -> list[np.ndarray]:
     """One chunk: ``function`` of its NumPy arrays, its results' leaves with the entry axes last (a task's work)."""
-    arguments = {name: chunk if kind is None else
-                 MultiVector(kind[0], kind[1], np.ascontiguousarray(np.moveaxis(chunk, -1, 0)), kind[2])
-                 for name, chunk, kind in zip(names, chunks, kinds)}
+    arguments = {
+        name: chunk
+        if kind is None
+        else MultiVector(kind[0], kind[1], np.ascontiguousarray(np.moveaxis(chunk, -1, 0)), kind[2])
+        for name, chunk, kind in zip(names, chunks, kinds)
+    }
     leaves: list[Any] = []
     _flatten(function(**arguments, **static), leaves)
-    return [np.asarray(leaf) if template is None else np.moveaxis(_on_blades(leaf, template[1]), 0, -1)
-            for leaf, template in zip(leaves, templates)]
+    return [
+        np.asarray(leaf) if template is None else np.moveaxis(_on_blades(leaf, template[1]), 0, -1)
+        for leaf, template in zip(leaves, templates)
+    ]
 
 
 def _on_blades(x: MultiVector, blades: Any) -> np.ndarray:

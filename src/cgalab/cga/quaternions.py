@@ -101,10 +101,12 @@ def shepperd(m: Any) -> Any:
     e = [[unwrap(m[..., i, j]) for j in range(3)] for i in range(3)]  # (a traced 0-d array compares as booleans)
     d0, d1, d2 = e[0][0], e[1][1], e[2][2]
     trace = d0 + d1 + d2
-    rows = [[1 + trace, e[2][1] - e[1][2], e[0][2] - e[2][0], e[1][0] - e[0][1]],
-            [e[2][1] - e[1][2], 1 + 2 * d0 - trace, e[0][1] + e[1][0], e[0][2] + e[2][0]],
-            [e[0][2] - e[2][0], e[0][1] + e[1][0], 1 + 2 * d1 - trace, e[1][2] + e[2][1]],
-            [e[1][0] - e[0][1], e[0][2] + e[2][0], e[1][2] + e[2][1], 1 + 2 * d2 - trace]]
+    rows = [
+        [1 + trace, e[2][1] - e[1][2], e[0][2] - e[2][0], e[1][0] - e[0][1]],
+        [e[2][1] - e[1][2], 1 + 2 * d0 - trace, e[0][1] + e[1][0], e[0][2] + e[2][0]],
+        [e[0][2] - e[2][0], e[0][1] + e[1][0], 1 + 2 * d1 - trace, e[1][2] + e[2][1]],
+        [e[1][0] - e[0][1], e[0][2] + e[2][0], e[1][2] + e[2][1], 1 + 2 * d2 - trace],
+    ]
     first = (trace >= d0) & (trace >= d1) & (trace >= d2)  # w is the largest: the first row, and so on
     second = ~first & (d0 >= d1) & (d0 >= d2)
     third = ~first & ~second & (d1 >= d2)
@@ -172,5 +174,6 @@ def rotation_between(p1: MultiVector, p2: MultiVector) -> MultiVector:
     size = p1.coefficient_norm() * p2.coefficient_norm()
     if np.any(norm <= 1e-12 * size):
         raise DegenerateError("rotation_between: the points are equal or opposite; the rotation is not unique")
-    return restrict(middle_line / norm, _QUATERNION, "rotation_between needs two points at the same distance "
-                    "from the origin")
+    return restrict(
+        middle_line / norm, _QUATERNION, "rotation_between needs two points at the same distance from the origin"
+    )

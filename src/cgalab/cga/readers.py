@@ -61,8 +61,9 @@ def pair_points(x: MultiVector, tolerance: float = TOLERANCE) -> tuple[MultiVect
     with np.errstate(all="ignore"):
         w = v * divide(1.0, vv)  # (einf . X)^-1; infinite for a flat (einf . X = 0), masked by the caller
         middle = x.right_contraction(w)
-        first, second = (p * divide(1.0, where(real, as_float(p["e0"]), np.nan))
-                         for p in (middle - w * root, middle + w * root))
+        first, second = (
+            p * divide(1.0, where(real, as_float(p["e0"]), np.nan)) for p in (middle - w * root, middle + w * root)
+        )
     return first, second, real
 
 
@@ -113,9 +114,14 @@ class Round:
 
     def parameters(self) -> dict[str, Any]:
         """The :class:`Classification` fields: these, with radius = sqrt(|rho^2|) and points = (first, second)."""
-        found = {"center": self.center, "radius_squared": self.radius_squared,
-                 "radius": np.sqrt(np.abs(self.radius_squared)), "normal": self.normal, "direction": self.direction,
-                 "points": None if self.first is None else np.stack([self.first, self.second], axis=-2)}
+        found = {
+            "center": self.center,
+            "radius_squared": self.radius_squared,
+            "radius": np.sqrt(np.abs(self.radius_squared)),
+            "normal": self.normal,
+            "direction": self.direction,
+            "points": None if self.first is None else np.stack([self.first, self.second], axis=-2),
+        }
         return {name: value for name, value in found.items() if value is not None}
 
 
@@ -140,8 +146,11 @@ class Flat:
         if self.normal is not None:
             return {"normal": self.normal, "distance": self.distance, "support": self.normal * self.distance[..., None]}
         if self.direction is not None:
-            return {"direction": self.direction, "moment": self.moment,
-                    "support": np.cross(self.direction, self.moment)}
+            return {
+                "direction": self.direction,
+                "moment": self.moment,
+                "support": np.cross(self.direction, self.moment),
+            }
         return {} if self.center is None else {"center": self.center}
 
 
@@ -155,8 +164,9 @@ class Direction:
 
     def parameters(self) -> dict[str, Any]:
         """The :class:`Classification` fields."""
-        return {name: value for name, value in (("direction", self.direction), ("normal", self.normal))
-                if value is not None}
+        return {
+            name: value for name, value in (("direction", self.direction), ("normal", self.normal)) if value is not None
+        }
 
 
 @dataclass(frozen=True)
@@ -172,8 +182,12 @@ class Measures:
     @staticmethod
     def of(outputs: dict[str, dict[str, Any]]) -> Measures:
         """The records from the output of :func:`_measures` (a dict per record: what the compiler returns)."""
-        return Measures(Norms(**outputs["norms"]), Round(**outputs["round"]), Flat(**outputs["flat"]),
-                        Direction(**outputs["direction"]))
+        return Measures(
+            Norms(**outputs["norms"]),
+            Round(**outputs["round"]),
+            Flat(**outputs["flat"]),
+            Direction(**outputs["direction"]),
+        )
 
 
 def computed_fields(record: Any) -> dict[str, Any]:
@@ -193,9 +207,13 @@ def read_norms(x: MultiVector, contraction: MultiVector, k: int) -> Norms:
 def read_round(x: MultiVector, contraction: MultiVector, k: int) -> Round:
     """Centre X einf X (sec. 6.3.4) and rho^2 = <X Xhat>_0 / <(einf . X)^2>_0 of a direct round x of grade k."""
     center = round_center(x, k)
-    return Round(divide(euclidean_part(center), as_float(center["e0"])[..., None]),
-                 divide(as_float(x.scalar_product(x.involution()).scalar()),
-                        as_float(contraction.scalar_product(contraction).scalar())))
+    return Round(
+        divide(euclidean_part(center), as_float(center["e0"])[..., None]),
+        divide(
+            as_float(x.scalar_product(x.involution()).scalar()),
+            as_float(contraction.scalar_product(contraction).scalar()),
+        ),
+    )
 
 
 def read_circle(x: MultiVector, contraction: MultiVector) -> Round:
@@ -206,9 +224,13 @@ def read_circle(x: MultiVector, contraction: MultiVector) -> Round:
 def read_point_pair(x: MultiVector, contraction: MultiVector) -> Round:
     """:func:`read_round`, the unit direction -(einf . X) ^ einf and the two points of eq. 6.11."""
     first, second, real = pair_points(x)
-    return replace(read_round(x, contraction, 2),
-                   direction=unit(coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf"))),
-                   first=euclidean_part(first), second=euclidean_part(second), real=real)
+    return replace(
+        read_round(x, contraction, 2),
+        direction=unit(coefficients(-(contraction ^ einf), ("e1^einf", "e2^einf", "e3^einf"))),
+        first=euclidean_part(first),
+        second=euclidean_part(second),
+        real=real,
+    )
 
 
 def read_plane(x: MultiVector) -> Flat:

@@ -42,8 +42,10 @@ def axis_line(axis: Any) -> MultiVector:
         elif axis.grades <= {2}:
             line = axis
         else:
-            raise GradeError(f"an axis is a line (a bivector in standard or a trivector in direct form), "
-                             f"got grades {sorted(axis.grades)}")
+            raise GradeError(
+                f"an axis is a line (a bivector in standard or a trivector in direct form), "
+                f"got grades {sorted(axis.grades)}"
+            )
     else:
         direction = coordinates(axis, "axis")
         if np.any(np.linalg.norm(direction, axis=-1) == 0):

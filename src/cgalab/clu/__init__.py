@@ -31,9 +31,19 @@ from cgalab.clu.limits import MAX_BYTES, MAX_STEPS, TIME_LIMIT, Budget
 from cgalab.clu.parser import parse
 
 
-def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, max_steps: int = MAX_STEPS,
-        time_limit: float = TIME_LIMIT, max_bytes: int = MAX_BYTES, *, dialect: str = "auto",
-        event: Event | None = None, state: dict[str, Any] | None = None, folder: str | None = None) -> Result:
+def run(
+    source: str,
+    inputs: dict[str, Any] | None = None,
+    time: float = 0.0,
+    max_steps: int = MAX_STEPS,
+    time_limit: float = TIME_LIMIT,
+    max_bytes: int = MAX_BYTES,
+    *,
+    dialect: str = "auto",
+    event: Event | None = None,
+    state: dict[str, Any] | None = None,
+    folder: str | None = None,
+) -> Result:
     """Parse and run a CLUScript.
 
     Parameters
@@ -63,30 +73,58 @@ def run(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, ma
     """
     budget = Budget(time_limit, max_steps, max_bytes)
     dialect = resolve(source, dialect)
-    return execute(parse(source, budget, dialect, folder), source, inputs, time, budget=budget, dialect=dialect,
-                   event=event, state=state, folder=folder)
+    return execute(
+        parse(source, budget, dialect, folder),
+        source,
+        inputs,
+        time,
+        budget=budget,
+        dialect=dialect,
+        event=event,
+        state=state,
+        folder=folder,
+    )
 
 
-def execute(program: tuple[Any, ...], source: str, inputs: dict[str, Any] | None = None, time: float = 0.0,
-            max_steps: int = MAX_STEPS, time_limit: float = TIME_LIMIT, budget: Budget | None = None, *,
-            dialect: str = "auto", event: Event | None = None, state: dict[str, Any] | None = None,
-            folder: str | None = None) -> Result:
+def execute(
+    program: tuple[Any, ...],
+    source: str,
+    inputs: dict[str, Any] | None = None,
+    time: float = 0.0,
+    max_steps: int = MAX_STEPS,
+    time_limit: float = TIME_LIMIT,
+    budget: Budget | None = None,
+    *,
+    dialect: str = "auto",
+    event: Event | None = None,
+    state: dict[str, Any] | None = None,
+    folder: str | None = None,
+) -> Result:
     """Run an already parsed script (``parse(source)``): a script re-run on every frame is parsed once.
     ``budget`` is the request's :class:`~cgalab.clu.limits.Budget` where parsing already spent part of it (else
     a new one of ``max_steps`` and ``time_limit``); ``dialect``, ``event``, ``state`` and ``folder`` as in
     :func:`run`."""
     interpreter = None
     try:
-        interpreter = Interpreter(inputs, time, budget=budget or Budget(time_limit, max_steps), event=event,
-                                  state=state, dialect=resolve(source, dialect))
+        interpreter = Interpreter(
+            inputs,
+            time,
+            budget=budget or Budget(time_limit, max_steps),
+            event=event,
+            state=state,
+            dialect=resolve(source, dialect),
+        )
         interpreter.folder = folder  # where the image built-ins may read (cgalab.clu.builtins_session)
         return interpreter.run(program)
     except ScriptError as error:
         raise error.located(source) from None
     except RecursionError:  # macros calling macros, each deep in expressions: where it was when the stack ran out
         where = interpreter.last if interpreter is not None else None
-        raise ScriptError("the script nests too deeply (macros within macros within expressions)",
-                          getattr(where, "line", 0), getattr(where, "column", 0)).located(source) from None
+        raise ScriptError(
+            "the script nests too deeply (macros within macros within expressions)",
+            getattr(where, "line", 0),
+            getattr(where, "column", 0),
+        ).located(source) from None
 
 
 __all__ = ["Event", "Result", "ScriptError", "execute", "parse", "run"]

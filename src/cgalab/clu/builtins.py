@@ -80,24 +80,45 @@ from cgalab.clu.values import (
 
 def _colours() -> dict[str, Colour]:
     """CLUCalc 4.3's colours (CLUParse's DefineColor): full, M (0.6) and D (0.3) shades, the Alpha offsets."""
-    full = {"Red": (1, 0, 0), "Green": (0, 1, 0), "Blue": (0, 0, 1), "Cyan": (0, 1, 1), "Yellow": (1, 1, 0),
-            "Magenta": (1, 0, 1)}
+    full = {
+        "Red": (1, 0, 0),
+        "Green": (0, 1, 0),
+        "Blue": (0, 0, 1),
+        "Cyan": (0, 1, 1),
+        "Yellow": (1, 1, 0),
+        "Magenta": (1, 0, 1),
+    }
     colours = {name: Colour(*rgb) for name, rgb in full.items()}
     for prefix, level in (("M", 0.6), ("D", 0.3)):
         colours.update({prefix + name: Colour(*(level * c for c in rgb)) for name, rgb in full.items()})
         colours[prefix + "Gray"] = colours[prefix + "White"] = Colour(level, level, level)
-    colours.update(Orange=Colour(1, 0.7, 0), MOrange=Colour(0.6, 0.1, 0), DOrange=Colour(0.3, 0.1, 0),
-                   White=Colour(1, 1, 1), Black=Colour(0, 0, 0), Gray=Colour(0.5, 0.5, 0.5),
-                   Grey=Colour(0.5, 0.5, 0.5), Alpha=Colour(0, 0, 0, -0.2), MAlpha=Colour(0, 0, 0, -0.4),
-                   DAlpha=Colour(0, 0, 0, -0.7))
+    colours.update(
+        Orange=Colour(1, 0.7, 0),
+        MOrange=Colour(0.6, 0.1, 0),
+        DOrange=Colour(0.3, 0.1, 0),
+        White=Colour(1, 1, 1),
+        Black=Colour(0, 0, 0),
+        Gray=Colour(0.5, 0.5, 0.5),
+        Grey=Colour(0.5, 0.5, 0.5),
+        Alpha=Colour(0, 0, 0, -0.2),
+        MAlpha=Colour(0, 0, 0, -0.4),
+        DAlpha=Colour(0, 0, 0, -0.7),
+    )
     return colours
 
 
 COLOURS = _colours()
 
-MODES = {"IPNS": Mode("IPNS"), "OPNS": Mode("OPNS"), "N3_IPNS": Mode("IPNS", "N3"), "N3_OPNS": Mode("OPNS", "N3"),
-         "N3_SOLID": Mode("SOLID", "N3"), "N3_WIRE": Mode("WIRE", "N3"), "N3_SHOW_IMAG": Mode("SHOW_IMAG", "N3"),
-         "N3_HIDE_IMAG": Mode("HIDE_IMAG", "N3")}
+MODES = {
+    "IPNS": Mode("IPNS"),
+    "OPNS": Mode("OPNS"),
+    "N3_IPNS": Mode("IPNS", "N3"),
+    "N3_OPNS": Mode("OPNS", "N3"),
+    "N3_SOLID": Mode("SOLID", "N3"),
+    "N3_WIRE": Mode("WIRE", "N3"),
+    "N3_SHOW_IMAG": Mode("SHOW_IMAG", "N3"),
+    "N3_HIDE_IMAG": Mode("HIDE_IMAG", "N3"),
+}
 
 #: the drawing modes that the scene reads (drawn with ``:``)
 DRAW_MODES = {
@@ -112,13 +133,37 @@ DRAW_MODES = {
 
 #: CLUCalc's numeric constants (CLUParse's DefineInt; the ``GA_`` ids of its algebras, its font ids)
 NUMBERS = {
-    "MVOP_GEO": 0.0, "MVOP_INNER": 1.0, "MVOP_OUTER": 2.0, "MVOP_ADD": 3.0, "MVOP_SUB": 4.0, "MVOP_DUAL": 5.0,
-    "MVOP_REVERSE": 6.0, "MVOP_INVOLUTE": 7.0, "MVOP_GP": 0.0,  # MVOP_GP: an older CLUCalc's name, in its scripts
-    "GA_P3": 2.0, "GA_E3": 3.0, "GA_N3": 5.0, "GA_C2": 6.0,
-    "POINTS": 1.0, "CONNECTED": 2.0,
-    **{name: float(k) for k, name in enumerate(
-        ("FONT_FixedSys_Std_9", "FONT_FixedSys_Bold_9", "FONT_Times_Std_12", "FONT_Sylfaen_Bold_24",
-         "FONT_Symbol_Std_12", "FONT_Symbol_Bold_12", "FONT_Symbol_Std_24", "FONT_T2_Std_12", "FONT_T2_Std_24"))},
+    "MVOP_GEO": 0.0,
+    "MVOP_INNER": 1.0,
+    "MVOP_OUTER": 2.0,
+    "MVOP_ADD": 3.0,
+    "MVOP_SUB": 4.0,
+    "MVOP_DUAL": 5.0,
+    "MVOP_REVERSE": 6.0,
+    "MVOP_INVOLUTE": 7.0,
+    "MVOP_GP": 0.0,  # MVOP_GP: an older CLUCalc's name, in its scripts
+    "GA_P3": 2.0,
+    "GA_E3": 3.0,
+    "GA_N3": 5.0,
+    "GA_C2": 6.0,
+    "POINTS": 1.0,
+    "CONNECTED": 2.0,
+    **{
+        name: float(k)
+        for k, name in enumerate(
+            (
+                "FONT_FixedSys_Std_9",
+                "FONT_FixedSys_Bold_9",
+                "FONT_Times_Std_12",
+                "FONT_Sylfaen_Bold_24",
+                "FONT_Symbol_Std_12",
+                "FONT_Symbol_Bold_12",
+                "FONT_Symbol_Std_24",
+                "FONT_T2_Std_12",
+                "FONT_T2_Std_24",
+            )
+        )
+    },
 }
 
 
@@ -187,8 +232,9 @@ def _rotor(*args: Any) -> MultiVector:
     if len(args) == 2 and isinstance(args[0], MultiVector):
         axis, (angle,) = args[0], _numbers(args[1:], "RotorN3")
         if axis.grades - {1}:
-            raise OperandError("RotorN3(A, angle) takes a vector A as the axis (a plane A is not supported yet), "
-                               f"got {describe(axis)}")
+            raise OperandError(
+                f"RotorN3(A, angle) takes a vector A as the axis (a plane A is not supported yet), got {describe(axis)}"
+            )
         args = (*(float(axis[name]) if name in axis.type.names else 0.0 for name in ("e1", "e2", "e3")), angle)
     x, y, z, angle = _numbers(args, "RotorN3")
     if x == y == z == 0:
@@ -205,6 +251,7 @@ def _dissect(which: int) -> Callable[[Any], MultiVector]:
     """DissectFirst/DissectSecond(*Pp): the points of the standard point pair Pp given as its dual, the thesis's
     idiom (``p1 = DissectSecond(*Pp1)``, sec. 6.2.3); the same points, in the same order, as ``cga.dissect(Pp)``.
     """
+
     def dissect(pair: Any) -> MultiVector:
         pair = _blade(multivector(pair, "the point pair"), 2, "Dissect takes the dual *Pp of a point pair")
         return cga.dissect(-pair, "direct", strict=not is_symbolic(pair.values))[which]  # *Pp = -direct(Pp)
@@ -240,10 +287,11 @@ def _math(name: str, function: Callable[..., float], ufunc: Any) -> Callable[...
     Of a list, the list of its entries' values (nested lists too); of a matrix, the matrix of its entries'
     (CLUCalc's sqrt, exp, log, sin ... atan of a list or a matrix: CLUCodeBase_Math.cpp recurses into lists and
     applies the function to each matrix component; atan2's either argument may be the list)."""
+
     def apply(*args: Any) -> Any:
         for k, arg in enumerate(args):
             if isinstance(arg, list):
-                return HeldList([apply(*args[:k], entry, *args[k + 1:]) for entry in arg])
+                return HeldList([apply(*args[:k], entry, *args[k + 1 :]) for entry in arg])
             if len(args) == 1 and hasattr(arg, "array") and hasattr(arg, "map"):  # a Matrix
                 return arg.map(lambda v: apply(float(v)))
         values = _numbers(args, name)
@@ -323,6 +371,7 @@ def _normalize(a: Any) -> Any:
 def _ok(function: Callable[..., Any], name: str) -> Callable[..., Any]:
     """``function`` with NumPy's and Python's value errors (a singular matrix, a NaN where an integer is needed)
     as the :class:`OperandError` that names the built-in."""
+
     def call(*args: Any) -> Any:
         try:
             return function(*args)
@@ -345,6 +394,7 @@ def _session(name: str, function: Callable[..., Any], arities: Any) -> Builtin:
 def _mouse_aware(name: str, function: Callable[..., Any], arities: Any) -> Builtin:
     """VecE3/VecP3/VecN3/DirVecP3: ``function(*arguments, mouse=...)`` with the positions of the mouse objects
     (called without the interpreter first: with the mouse objects at rest)."""
+
     def call(*args: Any) -> Any:
         if args and is_interpreter(args[0]):
             return function(*args[1:], mouse=session_of(args[0]).mouse)
@@ -407,8 +457,7 @@ FUNCTIONS: dict[str, Builtin] = {
     "SetRanSeed": _session("SetRanSeed", lists.set_ran_seed, (1,)),
     "Gauss": _session("Gauss", lists.gauss, (0,)),
     "SetGaussPars": _session("SetGaussPars", lists.set_gauss_pars, (2,)),
-    "Scalar": _pure("Scalar", lambda a: simplify(multivector(a, "Scalar").grade(0)) if not is_symbolic(a) else a,
-                    (1,)),
+    "Scalar": _pure("Scalar", lambda a: simplify(multivector(a, "Scalar").grade(0)) if not is_symbolic(a) else a, (1,)),
     "Grade": _pure("Grade", _grade, (2,)),
     "Normalize": _pure("Normalize", _normalize, (1,)),
     "Color": _pure("Color", _colour, (1, 3, 4)),
@@ -522,7 +571,8 @@ FUNCTIONS: dict[str, Builtin] = {
 SPECIAL = ("SetMode", "_P")
 
 #: CLUCalc 4.3's registry of built-in functions (CLUParse's AddFunc), 247 names
-CLUCALC_REGISTRY = frozenset("""
+CLUCALC_REGISTRY = frozenset(
+    """
 AddCols AddFrameOrigin AddFrameRotor AddRows AffineVecP3 AnalyzeMV BladeIdxList Button CheckBox Choice Col2Sym
 Color CombIdxList CopyImg DefVarsC2 DefVarsE3 DefVarsN3 DefVarsP3 DegConic Diag2Row DiagToRow DilatorN3 DirVecN3
 DirVecP3 DrawArc DrawArrow DrawBox DrawCircle DrawCircleSurface DrawCone DrawCylinder DrawDisk DrawEllipse
@@ -547,18 +597,48 @@ Stepper Str String SubList Sym2Col Tensor Tensor2MV TransList TranslateFrame Tra
 VecE3 VecN3 VecP3 WriteData WriteImg WriteSP WriteText WriteVar _AddScriptToList _ClearScriptList abs acos acp
 arg argmax argmin argtrue asin atan ceil cos cp det exp fact floor inv iprod log max min oprod pow prod proj rej
 round sign sin sort sqrt sub sum tan
-""".split())
+""".split()
+)
 
 #: names the interpreter or its tools implement (cgalab.clu.interpreter, cgalab.clu.widgets)
-ELSEWHERE = frozenset(("SetMode", "Slider", "Stepper", "CheckBox", "Button", "Choice", "Input", "InputText",
-                       "Mouse", "GetMouseValue", "SetMouseMode", "GetMouseMode", "SetMouseSens", "GetMouseSens",
-                       "SetMouseValue", "ReadVar"))
+ELSEWHERE = frozenset(
+    (
+        "SetMode",
+        "Slider",
+        "Stepper",
+        "CheckBox",
+        "Button",
+        "Choice",
+        "Input",
+        "InputText",
+        "Mouse",
+        "GetMouseValue",
+        "SetMouseMode",
+        "GetMouseMode",
+        "SetMouseSens",
+        "GetMouseSens",
+        "SetMouseValue",
+        "ReadVar",
+    )
+)
 
 #: why some of CLUCalc's functions are left out (the rest: not yet)
-REASONS = {name: "it reads or writes files, ports or the screen, which a script may not"
-           for name in ("ReadMatrix", "ReadText", "ReadXML", "WriteData",
-                        "WriteText", "OpenSP", "ReadSP", "WriteSP", "FileChooser", "ShowFile",
-                        "SaveScreen")}
+REASONS = {
+    name: "it reads or writes files, ports or the screen, which a script may not"
+    for name in (
+        "ReadMatrix",
+        "ReadText",
+        "ReadXML",
+        "WriteData",
+        "WriteText",
+        "OpenSP",
+        "ReadSP",
+        "WriteSP",
+        "FileChooser",
+        "ShowFile",
+        "SaveScreen",
+    )
+}
 
 
 def nearest(name: str, count: int = 3) -> list[str]:

@@ -120,9 +120,11 @@ def reflector_c2(angle: Any) -> MultiVector:
 # ------------------------------------------------------------------------------------------------ analysis
 def _c2(x: Any, name: str) -> MultiVector:
     if not isinstance(x, MultiVector) or x.algebra is not C2 or x.batch_shape != ():
-        raise OperandError(f"{name} reads a multivector of C2, the conic space (VecC2, DefVarsC2), got "
-                           f"{describe(x)}" + ("" if not isinstance(x, MultiVector) else
-                                                f" of {x.algebra.name} (only C2's analysis is supported yet)"))
+        raise OperandError(
+            f"{name} reads a multivector of C2, the conic space (VecC2, DefVarsC2), got "
+            f"{describe(x)}"
+            + ("" if not isinstance(x, MultiVector) else f" of {x.algebra.name} (only C2's analysis is supported yet)")
+        )
     if is_symbolic(x.values):
         raise OperandError(f"{name} needs numbers, not a value that depends on the inputs")
     return x
@@ -152,11 +154,20 @@ def analysis(found: conics.Conic) -> list[Any]:
     if kind == "parallel_lines":
         supports = found.supports if len(found.supports) == 2 else found.supports * 2
         half = float(np.linalg.norm(supports[0] - supports[1])) / 2
-        return ["line_pair_parallel", _pair("mag", half if found.real else -half), _pair("pos1", _e3(supports[0])),
-                _pair("pos2", _e3(supports[1])), _pair("dir", _e3(found.directions[0]))]
+        return [
+            "line_pair_parallel",
+            _pair("mag", half if found.real else -half),
+            _pair("pos1", _e3(supports[0])),
+            _pair("pos2", _e3(supports[1])),
+            _pair("dir", _e3(found.directions[0])),
+        ]
     if kind == "line":
-        return ["line", _pair("mag", 100.0), _pair("pos", _e3(found.supports[0])),
-                _pair("dir", _e3(found.directions[0]))]
+        return [
+            "line",
+            _pair("mag", 100.0),
+            _pair("pos", _e3(found.supports[0])),
+            _pair("dir", _e3(found.directions[0])),
+        ]
     if kind == "direction":
         d = found.directions[0]
         return ["dir_1d", _pair("mag", float(np.linalg.norm(d))), _pair("dir", _e3(d))]

@@ -60,7 +60,7 @@ from cgalab.clu.values import Colour, OperandError, describe, integer, is_number
 def _points(args: tuple[Any, ...], count: int, name: str) -> list[np.ndarray]:
     """``count`` positions from ``count`` values or ``3 * count`` numbers."""
     if len(args) == 3 * count and all(is_number(a) for a in args):
-        return [np.array([float(number(a, name)) for a in args[3 * k:3 * k + 3]]) for k in range(count)]
+        return [np.array([float(number(a, name)) for a in args[3 * k : 3 * k + 3]]) for k in range(count)]
     if len(args) != count:
         raise OperandError(f"{name} takes {count} points or {3 * count} coordinates, got {len(args)} arguments")
     return [euclidean(a, name) for a in args]
@@ -139,8 +139,13 @@ def draw_box(session: Session, *args: Any) -> None:
     if colours is None:
         session.shape("box", "DrawBox", center=p, axes=[a, b, c])
     else:
-        session.shape("box", "DrawBox", center=p, axes=[a, b, c],
-                      colors=[[min(max(float(v), 0.0), 1.0) for v in c.rgba()] for c in colours])
+        session.shape(
+            "box",
+            "DrawBox",
+            center=p,
+            axes=[a, b, c],
+            colors=[[min(max(float(v), 0.0), 1.0) for v in c.rgba()] for c in colours],
+        )
 
 
 def draw_triangle(session: Session, *args: Any) -> None:
@@ -151,8 +156,9 @@ def draw_triangle(session: Session, *args: Any) -> None:
 
 def draw_sphere(session: Session, center: Any, radius: Any) -> None:
     """DrawSphere(P, r)."""
-    session.shape("sphere", "DrawSphere", center=euclidean(center, "DrawSphere"),
-                  radius=_positive(radius, "DrawSphere's radius"))
+    session.shape(
+        "sphere", "DrawSphere", center=euclidean(center, "DrawSphere"), radius=_positive(radius, "DrawSphere's radius")
+    )
 
 
 def draw_circle(session: Session, center: Any, normal: Any, radius: Any) -> None:
@@ -161,20 +167,35 @@ def draw_circle(session: Session, center: Any, normal: Any, radius: Any) -> None
     size = float(np.linalg.norm(n))
     if size == 0:
         raise OperandError("DrawCircle needs a non-zero normal")
-    session.shape("circle", "DrawCircle", center=euclidean(center, "DrawCircle"), normal=n / size,
-                  radius=_positive(radius, "DrawCircle's radius"))
+    session.shape(
+        "circle",
+        "DrawCircle",
+        center=euclidean(center, "DrawCircle"),
+        normal=n / size,
+        radius=_positive(radius, "DrawCircle's radius"),
+    )
 
 
 def draw_cone(session: Session, base: Any, axis: Any, radius: Any) -> None:
     """DrawCone(P, D, r): the cone with its base of radius r about P and its apex at P + D."""
-    session.shape("cone", "DrawCone", base=euclidean(base, "DrawCone"), axis=euclidean(axis, "DrawCone"),
-                  radius=_positive(radius, "DrawCone's radius"))
+    session.shape(
+        "cone",
+        "DrawCone",
+        base=euclidean(base, "DrawCone"),
+        axis=euclidean(axis, "DrawCone"),
+        radius=_positive(radius, "DrawCone's radius"),
+    )
 
 
 def draw_cylinder(session: Session, base: Any, axis: Any, radius: Any, *rest: Any) -> None:
     """DrawCylinder(P, D, r): the cylinder of radius r from P to P + D."""
-    session.shape("cylinder", "DrawCylinder", base=euclidean(base, "DrawCylinder"),
-                  axis=euclidean(axis, "DrawCylinder"), radius=_positive(radius, "DrawCylinder's radius"))
+    session.shape(
+        "cylinder",
+        "DrawCylinder",
+        base=euclidean(base, "DrawCylinder"),
+        axis=euclidean(axis, "DrawCylinder"),
+        radius=_positive(radius, "DrawCylinder's radius"),
+    )
 
 
 #: CLUCalc draws arcs in steps of this many degrees
@@ -268,8 +289,9 @@ def _vertex_list(session: Session, kind: str, name: str, draw: bool, **parameter
     return Shape(kind, parameters)
 
 
-def draw_point_list(session: Session, points: Any, colours: Any = None, draw: Any = 1.0, negate: Any = 0.0,
-                    normals: Any = None) -> Shape:
+def draw_point_list(
+    session: Session, points: Any, colours: Any = None, draw: Any = 1.0, negate: Any = 0.0, normals: Any = None
+) -> Shape:
     """DrawPointList(L[, colours[, draw[, negate normals[, normals]]]]): the points of L joined in order (CLUCalc
     draws a line strip: OGLMVFilterBase::DrawPointList), a colour per point from a list of colours; the vertex
     list is the value (``:`` draws it again), drawn now unless ``draw`` is 0. The normals (only lighting reads
@@ -306,9 +328,17 @@ def _grid_normals(vertices: np.ndarray, rows: int, cols: int) -> np.ndarray:
     return np.divide(n, size, out=np.zeros_like(n), where=size > 0)
 
 
-def point_surface(session: Session, cols: int, rows: int, vertices: list[np.ndarray],
-                  normals: list[np.ndarray] | None, colours: list[list[float]] | None, negate: bool, scale: float,
-                  draw: bool) -> HeldList:
+def point_surface(
+    session: Session,
+    cols: int,
+    rows: int,
+    vertices: list[np.ndarray],
+    normals: list[np.ndarray] | None,
+    colours: list[list[float]] | None,
+    negate: bool,
+    scale: float,
+    draw: bool,
+) -> HeldList:
     """CLUCalc's point surface (DrawPointSurface, and Plot over two ranges): ``rows`` rows of ``cols`` vertices
     (row by row) as a ``point_surface`` vertex list with a unit normal per vertex (the given ones, else
     :func:`_grid_normals`; negated where ``negate``), and where ``scale`` is not 0 a second one, ``segments``
@@ -361,9 +391,17 @@ def draw_point_surface(session: Session, cols: Any, rows: Any, points: Any, *res
     if isinstance(texture, list):
         _point_list(texture, len(points), "DrawPointSurface's texture coordinates")
     length = float(number(scale, "DrawPointSurface's normal length")) if scale is not None else 0.0
-    return point_surface(session, c, r, vertices, given, _vertex_colours(colours, len(points), "DrawPointSurface"),
-                         negate is not None and _flag(negate, "DrawPointSurface's negate"), length,
-                         draw is None or _flag(draw, "DrawPointSurface's draw"))
+    return point_surface(
+        session,
+        c,
+        r,
+        vertices,
+        given,
+        _vertex_colours(colours, len(points), "DrawPointSurface"),
+        negate is not None and _flag(negate, "DrawPointSurface's negate"),
+        length,
+        draw is None or _flag(draw, "DrawPointSurface's draw"),
+    )
 
 
 def draw_point_grid(session: Session, cols: Any, rows: Any, points: Any, *rest: Any) -> Shape:
@@ -378,8 +416,10 @@ def draw_point_grid(session: Session, cols: Any, rows: Any, points: Any, *rest: 
     c = integer(cols, "DrawPointGrid's columns", 1, builtins_session.MAX_ENTRIES)
     r = integer(rows, "DrawPointGrid's rows", 1, builtins_session.MAX_ENTRIES)
     if not isinstance(points, list) or len(points) != r * c:
-        raise OperandError(f"DrawPointGrid needs a list of {r} rows of {c} points, got {describe(points)}"
-                           + (f" of {len(points)}" if isinstance(points, list) else ""))
+        raise OperandError(
+            f"DrawPointGrid needs a list of {r} rows of {c} points, got {describe(points)}"
+            + (f" of {len(points)}" if isinstance(points, list) else "")
+        )
     if len(points) > 1_000_000:
         raise OperandError("DrawPointGrid: more than 10^6 points")
     vertices = [_vertex(p, f"DrawPointGrid's point {k}") for k, p in enumerate(points, 1)]
@@ -393,8 +433,9 @@ def draw_point_grid(session: Session, cols: Any, rows: Any, points: Any, *rest: 
     parameters: dict[str, Any] = {"vertices": [vertices[k] for pair in ends for k in pair]}
     if rgba is not None:
         parameters["colors"] = [rgba[k] for pair in ends for k in pair]
-    return _vertex_list(session, "segments", "DrawPointGrid", draw is None or _flag(draw, "DrawPointGrid's draw"),
-                        **parameters)
+    return _vertex_list(
+        session, "segments", "DrawPointGrid", draw is None or _flag(draw, "DrawPointGrid's draw"), **parameters
+    )
 
 
 def plot_surface(session: Session, samples: list[list[Any]], scale: float) -> HeldList:
@@ -418,13 +459,23 @@ def plot_surface(session: Session, samples: list[list[Any]], scale: float) -> He
             elif isinstance(extra, Colour):
                 colours.append(extra)
             elif not is_number(extra):
-                raise OperandError(f"Plot's function list at step {k}: expected a colour or a normal, got "
-                                   f"{describe(extra)}")
+                raise OperandError(
+                    f"Plot's function list at step {k}: expected a colour or a normal, got {describe(extra)}"
+                )
     count = len(points)
     if normals and len(normals) != count or colours and len(colours) != count:
         raise OperandError("Plot's function list gives a normal or a colour at some steps and not at others")
-    return point_surface(session, cols, rows, points, normals or None,
-                         _vertex_colours(colours, count, "Plot") if colours else None, False, scale, False)
+    return point_surface(
+        session,
+        cols,
+        rows,
+        points,
+        normals or None,
+        _vertex_colours(colours, count, "Plot") if colours else None,
+        False,
+        scale,
+        False,
+    )
 
 
 def _text_arguments(args: tuple[Any, ...], name: str) -> tuple[np.ndarray, Any, tuple[Any, ...]]:
@@ -444,8 +495,9 @@ def _text(value: Any) -> str:
 def draw_text(session: Session, *args: Any) -> None:
     """DrawText(P, text) or DrawText(x, y, z, text)."""
     position, text, _ = _text_arguments(args, "DrawText")
-    session.shape("text", "DrawText", position=position, text=_text(text)[:10_000], latex=False,
-                  align=[0.0, 0.0], scale=1.0)
+    session.shape(
+        "text", "DrawText", position=position, text=_text(text)[:10_000], latex=False, align=[0.0, 0.0], scale=1.0
+    )
 
 
 def draw_latex(session: Session, *args: Any) -> None:
@@ -453,8 +505,15 @@ def draw_latex(session: Session, *args: Any) -> None:
     alignment and size SetLatexAlign and SetLatexMagStep set."""
     position, text, rest = _text_arguments(args, "DrawLatex")
     name = rest[0] if rest and isinstance(rest[0], str) else "DrawLatex"
-    session.shape("text", name, position=position, text=_text(text)[:10_000], latex=True,
-                  align=list(session.latex_align), scale=session.latex_scale)
+    session.shape(
+        "text",
+        name,
+        position=position,
+        text=_text(text)[:10_000],
+        latex=True,
+        align=list(session.latex_align),
+        scale=session.latex_scale,
+    )
 
 
 def set_latex_align(session: Session, horizontal: Any, vertical: Any) -> None:
@@ -475,11 +534,14 @@ def _rotation(rotor: Any, name: str) -> np.ndarray:
     """The 3x3 matrix of the rotation R X ~R of an E3 rotor (or a P3/N3 rotor's Euclidean part)."""
     if not isinstance(rotor, MultiVector):
         raise OperandError(f"{name} needs a rotor, got {describe(rotor)}")
+
     def coefficient(n: str) -> float:
         return float(rotor[n]) if n in rotor.type.names else 0.0
 
-    r = G3.from_rows([coefficient("1"), coefficient("e1^e2"), coefficient("e1^e3"), coefficient("e2^e3")],
-                     ["1", "e1^e2", "e1^e3", "e2^e3"])
+    r = G3.from_rows(
+        [coefficient("1"), coefficient("e1^e2"), coefficient("e1^e3"), coefficient("e2^e3")],
+        ["1", "e1^e2", "e1^e3", "e2^e3"],
+    )
     size = float((r * r.reverse()).scalar())
     if size <= 0:
         raise OperandError(f"{name} needs a rotor (R ~R > 0)")
@@ -550,6 +612,7 @@ def end_overlay(session: Session) -> None:
 
 def recorded(name: str) -> Any:
     """A rendering setting: accepted, recorded for the viewer (a setting entry), no value."""
+
     def record(session: Session, *args: Any) -> None:
         session.record(name, *args)
         return None
@@ -560,6 +623,7 @@ def recorded(name: str) -> Any:
 
 def recorded_flag(name: str) -> Any:
     """A setting that takes a number (Enable... (0 or 1), Set...Prec): checked, recorded, no value."""
+
     def record(session: Session, *args: Any) -> None:
         for a in args:
             scalar(a, f"{name}'s argument")
@@ -571,16 +635,55 @@ def recorded_flag(name: str) -> Any:
 
 
 #: the settings recorded for the viewer (see the module); any number of arguments (their forms vary in CLUCalc)
-SETTINGS: dict[str, range] = {name: range(0, 17) for name in (
-    "SetFrameOrigin", "SetFrameRotor", "AddFrameOrigin", "AddFrameRotor", "TranslateView", "RotateView",
-    "SetViewAngle", "StartView", "EndView", "SetAmbientLight", "EnableLight", "EnableLightFixed", "SetLightPos",
-    "SetLightAmbientCol", "SetLightDiffuseCol", "SetLightSpecularCol", "SetLightAttenuation", "SetLightSpotDir",
-    "SetLightSpotExp", "SetLightSpotCutOff", "ResetLight", "SetTexture", "SetTextureRepeat", "EnableAbsTexCoords",
-    "EnableSmoothLine", "EnableSmoothPoint", "EnableSmoothPolygon", "EnableFog", "SetFogColor", "SetFogDensity",
-    "SetArrowShape", "EnableRenderLatex", "SetTextSize", "SetTextPrec", "SetEvalPrec", "SetVisPrec", "SetVisWinSize",
-    "SetInfoText", "SetInfoWidth", "SetAnimateTimeStep", "EnableAnimate", "SetPlotMode", "SetImgTransparentColor",
-    "EnableImgTransparency",
-)}
+SETTINGS: dict[str, range] = {
+    name: range(0, 17)
+    for name in (
+        "SetFrameOrigin",
+        "SetFrameRotor",
+        "AddFrameOrigin",
+        "AddFrameRotor",
+        "TranslateView",
+        "RotateView",
+        "SetViewAngle",
+        "StartView",
+        "EndView",
+        "SetAmbientLight",
+        "EnableLight",
+        "EnableLightFixed",
+        "SetLightPos",
+        "SetLightAmbientCol",
+        "SetLightDiffuseCol",
+        "SetLightSpecularCol",
+        "SetLightAttenuation",
+        "SetLightSpotDir",
+        "SetLightSpotExp",
+        "SetLightSpotCutOff",
+        "ResetLight",
+        "SetTexture",
+        "SetTextureRepeat",
+        "EnableAbsTexCoords",
+        "EnableSmoothLine",
+        "EnableSmoothPoint",
+        "EnableSmoothPolygon",
+        "EnableFog",
+        "SetFogColor",
+        "SetFogDensity",
+        "SetArrowShape",
+        "EnableRenderLatex",
+        "SetTextSize",
+        "SetTextPrec",
+        "SetEvalPrec",
+        "SetVisPrec",
+        "SetVisWinSize",
+        "SetInfoText",
+        "SetInfoWidth",
+        "SetAnimateTimeStep",
+        "EnableAnimate",
+        "SetPlotMode",
+        "SetImgTransparentColor",
+        "EnableImgTransparency",
+    )
+}
 
 
 def draw_circle_surface(session: Session, circles: Any, colours: Any = None, draw: Any = 1.0) -> Shape:
@@ -614,8 +717,9 @@ def draw_circle_surface(session: Session, circles: Any, colours: Any = None, dra
     rgba = _vertex_colours(colours, len(circles), "DrawCircleSurface")
     if rgba is not None:
         parameters["colors"] = rgba
-    return _vertex_list(session, "circle_surface", "DrawCircleSurface", _flag(draw, "DrawCircleSurface's draw"),
-                        **parameters)
+    return _vertex_list(
+        session, "circle_surface", "DrawCircleSurface", _flag(draw, "DrawCircleSurface's draw"), **parameters
+    )
 
 
 def offset(session: Session, x: Any, place: Any, size: Any = None) -> None:

@@ -75,8 +75,9 @@ def read_data(session: Session, name: Any, separator: Any = " ") -> HeldList:
             if value is None:
                 continue
             if not math.isfinite(value):
-                raise OperandError(f"ReadData: line {number} of {name!r} holds {piece.strip()!r}, which is not a "
-                                   "finite number")
+                raise OperandError(
+                    f"ReadData: line {number} of {name!r} holds {piece.strip()!r}, which is not a finite number"
+                )
             row.append(value)
         lines.append(row)
     return lines
@@ -97,7 +98,7 @@ def _element(value: Any, depth: int = 0) -> ElementTree.Element:
     if depth > MAX_DEPTH:
         raise _Unwritable(f"Lists nest deeper than {MAX_DEPTH}.")
     element = ElementTree.Element("var")
-    if isinstance(value, bool) or (isinstance(value, float) and value.is_integer() and abs(value) < 2 ** 31):
+    if isinstance(value, bool) or (isinstance(value, float) and value.is_integer() and abs(value) < 2**31):
         element.set("type", "int")
         element.text = str(int(value))
     elif isinstance(value, float):
@@ -114,8 +115,11 @@ def _element(value: Any, depth: int = 0) -> ElementTree.Element:
     elif isinstance(value, MultiVector) and value.batch_shape == () and id(value.algebra) in _NAMES:
         element.set("type", "multivector")
         element.set("bid", _NAMES[id(value.algebra)])
-        blades = [(k, name, float(value[name])) for k, name in enumerate(value.algebra.blade_names)
-                  if name in value.type.names and float(value[name]) != 0.0]
+        blades = [
+            (k, name, float(value[name]))
+            for k, name in enumerate(value.algebra.blade_names)
+            if name in value.type.names and float(value[name]) != 0.0
+        ]
         element.set("idx", "".join(f"{k} " for k, _, _ in blades))
         element.set("blades", " ".join(name for _, name, _ in blades))
         element.text = "".join(f"{c!r} " for _, _, c in blades)

@@ -77,8 +77,19 @@ MAX_RUN_PIXEL_BYTES = 128 << 20  # of all the images a run makes (4 bytes a pixe
 #: one pixel's width in scene units at SetImgScale(1)
 PIXEL = 0.01
 #: WriteImg's file formats by extension (Pillow's names); CLUCalc's DevIL also wrote .raw, .eps and .jps
-FORMATS = {".bmp": "BMP", ".png": "PNG", ".jpg": "JPEG", ".jpeg": "JPEG", ".tga": "TGA", ".tif": "TIFF",
-           ".tiff": "TIFF", ".pcx": "PCX", ".sgi": "SGI", ".gif": "GIF", ".ppm": "PPM"}
+FORMATS = {
+    ".bmp": "BMP",
+    ".png": "PNG",
+    ".jpg": "JPEG",
+    ".jpeg": "JPEG",
+    ".tga": "TGA",
+    ".tif": "TIFF",
+    ".tiff": "TIFF",
+    ".pcx": "PCX",
+    ".sgi": "SGI",
+    ".gif": "GIF",
+    ".ppm": "PPM",
+}
 _WITHOUT_ALPHA = ("JPEG", "PCX", "PPM", "GIF")
 
 
@@ -87,9 +98,17 @@ class Image(scene.Image):
     the scene knows it by, or a LaTeX text (``latex``) without pixels. A :class:`cgalab.clu.scene.Image`, so
     that ``:`` draws it; its ``name``, ``width``, ``height`` and ``data`` are read when the scene is built."""
 
-    def __init__(self, source: str, pixels: np.ndarray | None, data: str | None = None, *, pristine: bool = False,
-                 latex: str | None = None, colour: list[float] | None = None,
-                 size: tuple[int, int] = (0, 0)) -> None:
+    def __init__(
+        self,
+        source: str,
+        pixels: np.ndarray | None,
+        data: str | None = None,
+        *,
+        pristine: bool = False,
+        latex: str | None = None,
+        colour: list[float] | None = None,
+        size: tuple[int, int] = (0, 0),
+    ) -> None:
         object.__setattr__(self, "source", source)
         object.__setattr__(self, "pixels", pixels)
         object.__setattr__(self, "_data", data)
@@ -114,15 +133,17 @@ class Image(scene.Image):
     def data(self) -> str | None:
         """The pixels as a PNG data URL (made once per change); a LaTeX image's text as an SVG data URL."""
         if self._data is None and self.latex is not None:
-            object.__setattr__(self, "_data", _latex_svg(self.latex, self.colour or [0, 0, 0, 1], self.width,
-                                                         self.height))
+            object.__setattr__(
+                self, "_data", _latex_svg(self.latex, self.colour or [0, 0, 0, 1], self.width, self.height)
+            )
         if self._data is None and self.pixels is not None:
             from PIL import Image as PILImage
 
             encoded = io.BytesIO()
             PILImage.fromarray(self.pixels, "RGBA").save(encoded, format="PNG")
-            object.__setattr__(self, "_data", "data:image/png;base64," +
-                               base64.b64encode(encoded.getvalue()).decode("ascii"))
+            object.__setattr__(
+                self, "_data", "data:image/png;base64," + base64.b64encode(encoded.getvalue()).decode("ascii")
+            )
         return self._data
 
     def change(self, pixels: np.ndarray) -> None:
@@ -140,8 +161,9 @@ def _made(session: Session, width: int, height: int, what: str) -> None:
         raise OperandError(f"{what}: an image of {width} x {height} pixels is more than the {MAX_PIXELS} allowed")
     session.pixel_bytes += 4 * width * height
     if session.pixel_bytes > MAX_RUN_PIXEL_BYTES:
-        raise OperandError(f"{what}: the script's images exceed the {MAX_RUN_PIXEL_BYTES >> 20} MB of pixels a "
-                           "run may make")
+        raise OperandError(
+            f"{what}: the script's images exceed the {MAX_RUN_PIXEL_BYTES >> 20} MB of pixels a run may make"
+        )
 
 
 def _image(session: Session, value: Any, what: str = "this") -> Image:
@@ -171,8 +193,9 @@ def read_img(session: Session, name: Any) -> Image:
     try:
         from PIL import Image as PILImage
     except ImportError:  # pragma: no cover - Pillow comes with matplotlib here
-        raise OperandError("ReadImg: images are not supported here (Pillow, which decodes them, is not "
-                           "installed)") from None
+        raise OperandError(
+            "ReadImg: images are not supported here (Pillow, which decodes them, is not installed)"
+        ) from None
     data = path.read_bytes()
     script_files.count_read(session, len(data), "ReadImg")
     try:
@@ -330,8 +353,15 @@ def copy_img(session: Session, image: Any) -> Image:
     """CopyImg(img): a new image with the same pixels (or LaTeX text)."""
     if not isinstance(image, Image):
         raise OperandError(f"CopyImg needs an image, got {describe(image)}")
-    return Image(image.source, image.pixels, image._data, pristine=image.pristine, latex=image.latex,
-                 colour=image.colour, size=(image.width, image.height))
+    return Image(
+        image.source,
+        image.pixels,
+        image._data,
+        pristine=image.pristine,
+        latex=image.latex,
+        colour=image.colour,
+        size=(image.width, image.height),
+    )
 
 
 def _new_size(width: Any, height: Any, what: str) -> tuple[int, int]:
@@ -379,7 +409,7 @@ def reshape_img(session: Session, image: Any, width: Any, height: Any, colour: A
     y_to, y_from = max((h - old_h) // 2, 0), max((old_h - h) // 2, 0)
     x_to, x_from = max((w - old_w) // 2, 0), max((old_w - w) // 2, 0)
     rows, cols = min(h, old_h), min(w, old_w)
-    canvas[y_to:y_to + rows, x_to:x_to + cols] = bottom_up[y_from:y_from + rows, x_from:x_from + cols]
+    canvas[y_to : y_to + rows, x_to : x_to + cols] = bottom_up[y_from : y_from + rows, x_from : x_from + cols]
     image.change(np.ascontiguousarray(canvas[::-1]))
 
 
@@ -388,8 +418,7 @@ def insert_img(session: Session, target: Any, source: Any, x: Any, y: Any, *chan
     into = _pixels(target, "InsertImg's target")
     piece = _pixels(source, "InsertImg's source")
     if len(channels) not in (0, 2):
-        raise OperandError("InsertImg takes 4 or 6 arguments: target, source, x, y[, target channel, source "
-                           "channel]")
+        raise OperandError("InsertImg takes 4 or 6 arguments: target, source, x, y[, target channel, source channel]")
     left = integer(x, "InsertImg's x position", 0, 1 << 30)
     bottom = integer(y, "InsertImg's y position", 0, 1 << 30)
     picked = [integer(c, "InsertImg's channel (0: whole pixels, 1 .. 4)", 0, 4) - 1 for c in channels]
@@ -398,11 +427,12 @@ def insert_img(session: Session, target: Any, source: Any, x: Any, y: Any, *chan
     height, width = into.shape[:2]
     rows, cols = piece.shape[:2]
     if left + cols > width or bottom + rows > height:
-        raise OperandError(f"InsertImg: a {cols} x {rows} image at ({left}, {bottom}) does not fit into a "
-                           f"{width} x {height} image")
+        raise OperandError(
+            f"InsertImg: a {cols} x {rows} image at ({left}, {bottom}) does not fit into a {width} x {height} image"
+        )
     changed = into.copy()
     bottom_up, source_up = changed[::-1], piece[::-1]  # views: writing them writes ``changed``
-    block = bottom_up[bottom:bottom + rows, left:left + cols]
+    block = bottom_up[bottom : bottom + rows, left : left + cols]
     if picked and min(picked) >= 0:
         block[:, :, picked[0]] = source_up[:, :, picked[1]]
     else:
@@ -414,16 +444,16 @@ def insert_img(session: Session, target: Any, source: Any, x: Any, y: Any, *chan
 def write_img(session: Session, name: Any, image: Any) -> None:
     """WriteImg(name, img): see the module (CLUCalc's order: the file name first)."""
     if isinstance(name, Image) and isinstance(image, str):
-        raise OperandError("WriteImg takes the file name first: WriteImg(\"name.png\", image) (CLUCalc 4.3 "
-                           "refuses the image first too)")
+        raise OperandError(
+            'WriteImg takes the file name first: WriteImg("name.png", image) (CLUCalc 4.3 refuses the image first too)'
+        )
     if not isinstance(name, str):
         raise OperandError(f"WriteImg needs a file name first, got {describe(name)}")
     pixels = _pixels(image, "WriteImg")
     suffix = ("." + name.rsplit(".", 1)[-1].lower()) if "." in name else ""
     kind = FORMATS.get(suffix)
     if kind is None:
-        raise OperandError(f"WriteImg: cannot write {name!r}: the name ends in none of "
-                           f"{', '.join(sorted(FORMATS))}")
+        raise OperandError(f"WriteImg: cannot write {name!r}: the name ends in none of {', '.join(sorted(FORMATS))}")
     from PIL import Image as PILImage
 
     picture = PILImage.fromarray(pixels, "RGBA")
@@ -459,20 +489,22 @@ def _latex_svg(text: str, colour: list[float], width: int, height: int) -> str:
     r, g, b, a = (min(max(float(c), 0.0), 1.0) for c in colour)
     fill = f"rgb({round(255 * r)},{round(255 * g)},{round(255 * b)})"
     rows = "".join(f'<text x="0" y="{(k + 0.8) * step:.1f}">{escape(line)}</text>' for k, line in enumerate(lines))
-    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}">'
-           f'<g font-family="serif" font-size="{0.8 * step:.1f}" fill="{fill}" fill-opacity="{a:g}">{rows}</g></svg>')
+    svg = (
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}">'
+        f'<g font-family="serif" font-size="{0.8 * step:.1f}" fill="{fill}" fill-opacity="{a:g}">{rows}</g></svg>'
+    )
     return "data:image/svg+xml;base64," + base64.b64encode(svg.encode("utf-8")).decode("ascii")
 
 
 def get_latex_img(session: Session, text: Any, name: Any) -> Image:
     """GetLatexImg(latex, name): see the module."""
     if not isinstance(text, str) or not isinstance(name, str):
-        raise OperandError(f"GetLatexImg takes two strings (the LaTeX text and its name), got {describe(text)} "
-                           f"and {describe(name)}")
+        raise OperandError(
+            f"GetLatexImg takes two strings (the LaTeX text and its name), got {describe(text)} and {describe(name)}"
+        )
     if not text:
         raise OperandError("GetLatexImg: an empty string cannot be rendered")
     if not name:
         raise OperandError("GetLatexImg: a name for the LaTeX text has to be given")
     text = text[:10_000]
-    return Image(f"latex:{name}", None, latex=text, colour=session.colour(),
-                 size=latex_size(text, session.latex_scale))
+    return Image(f"latex:{name}", None, latex=text, colour=session.colour(), size=latex_size(text, session.latex_scale))

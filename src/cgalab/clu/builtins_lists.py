@@ -108,7 +108,7 @@ def sub_list(items: Any, *args: Any) -> Any:
     if len(args) == 2:
         first = _index(args[0], "SubList's first index", len(items))
         count = integer(args[1], "SubList's count", 0, len(items) - first + 1)
-        return _new_list(items[first - 1:first - 1 + count])
+        return _new_list(items[first - 1 : first - 1 + count])
     indices = _list(args[0], "SubList's index list")
     result = []
     for k, index in enumerate(indices, 1):
@@ -278,8 +278,9 @@ def _fold(name: str, combine: Callable[[Any, Any], Any]) -> Callable[[Any], Any]
             result = combine(result, item)
         return result
 
-    fold.__doc__ = f"{name}(L): the {name} of L's entries (one per sub-list of a list of lists; one per row of a " \
-                   "matrix)."
+    fold.__doc__ = (
+        f"{name}(L): the {name} of L's entries (one per sub-list of a list of lists; one per row of a matrix)."
+    )
     return fold
 
 
@@ -349,8 +350,14 @@ def argtrue(items: Any, keep_structure: Any = 0.0) -> Any:
                 found.append(_new_list([*prefix, float(k)]))
 
     if hasattr(items, "array"):
-        return _new_list([_new_list([float(r + 1), float(c + 1)]) for r, row in enumerate(items.array)
-                          for c, v in enumerate(row) if v != 0])
+        return _new_list(
+            [
+                _new_list([float(r + 1), float(c + 1)])
+                for r, row in enumerate(items.array)
+                for c, v in enumerate(row)
+                if v != 0
+            ]
+        )
     walk(_list(items, "argtrue"), [])
     return _new_list(found)
 
@@ -387,6 +394,7 @@ def type_name(value: Any) -> str:
 def elementwise(name: str, function: Callable[[float], float]) -> Callable[..., Any]:
     """A function of a number applied to a number, each entry of a (nested) list, or each coefficient of a
     multivector or matrix."""
+
     def apply(value: Any) -> Any:
         if isinstance(value, list):
             return _new_list([apply(v) for v in value])

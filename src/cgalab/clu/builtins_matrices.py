@@ -62,8 +62,11 @@ class Matrix:
         return self.array.shape  # type: ignore[return-value]
 
     def __repr__(self) -> str:
-        return "[" + ", ".join("[" + ", ".join(f"{v:.6g}" if v != 0 else "0" for v in row) + "]"
-                               for row in self.array) + "]"
+        return (
+            "["
+            + ", ".join("[" + ", ".join(f"{v:.6g}" if v != 0 else "0" for v in row) + "]" for row in self.array)
+            + "]"
+        )
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Matrix) and other.shape == self.shape and bool(np.all(other.array == self.array))
@@ -138,8 +141,10 @@ def id_matrix(n: Any) -> Matrix:
 def reshape_matrix(m: Any, rows: Any, cols: Any) -> Matrix:
     """ReshapeMatrix(M, rows, cols): M's entries, row by row, in rows x cols (the same number of entries)."""
     m = _matrix(m, "ReshapeMatrix")
-    r, c = integer(rows, "ReshapeMatrix's rows", 1, m.array.size), integer(cols, "ReshapeMatrix's cols", 1,
-                                                                          m.array.size)
+    r, c = (
+        integer(rows, "ReshapeMatrix's rows", 1, m.array.size),
+        integer(cols, "ReshapeMatrix's cols", 1, m.array.size),
+    )
     if r * c != m.array.size:
         raise OperandError(f"ReshapeMatrix: {m.shape[0]} x {m.shape[1]} entries do not fill {r} x {c}")
     return Matrix(m.array.reshape(r, c))
@@ -177,7 +182,7 @@ def get_rows(m: Any, first: Any, count: Any) -> Matrix:
     m = _matrix(m, "GetRows")
     start = integer(first, "GetRows' first row", 1, m.shape[0])
     n = integer(count, "GetRows' count", 1, m.shape[0] - start + 1)
-    return Matrix(m.array[start - 1:start - 1 + n])
+    return Matrix(m.array[start - 1 : start - 1 + n])
 
 
 def _square(m: Any, name: str) -> np.ndarray:
@@ -217,9 +222,9 @@ def svd(m: Any) -> HeldList:
     rows, cols = m.shape
     u, s, vt = np.linalg.svd(m.array, full_matrices=True)  # descending; u rows x rows, vt cols x cols
     values = np.zeros(cols)
-    values[:len(s)] = s
+    values[: len(s)] = s
     left = np.zeros((rows, cols))
-    left[:, :min(rows, cols)] = u[:, :min(rows, cols)]
+    left[:, : min(rows, cols)] = u[:, : min(rows, cols)]
     order = np.argsort(values, kind="stable")  # ascending, as SVDOrder(..., bDescending = false)
     return HeldList([Matrix(left[:, order]), Matrix(np.diag(values[order])), Matrix(vt.T[:, order])])
 
@@ -364,8 +369,9 @@ def binary(op: str, a: Any, b: Any) -> Any:
     if op == "*":
         if x is not None and y is not None:
             if x.shape[1] != y.shape[0]:
-                raise OperandError(f"the product of a {x.shape[0]} x {x.shape[1]} and a {y.shape[0]} x "
-                                   f"{y.shape[1]} matrix")
+                raise OperandError(
+                    f"the product of a {x.shape[0]} x {x.shape[1]} and a {y.shape[0]} x {y.shape[1]} matrix"
+                )
             return Matrix(x @ y)
         return Matrix(left * right)
     if op == "/" and y is None:
@@ -387,8 +393,14 @@ def binary(op: str, a: Any, b: Any) -> Any:
     raise OperandError(f"the operator {op} is not defined on {describe(a)} and {describe(b)}")
 
 
-_COMPARE = {"<": np.less, ">": np.greater, "<=": np.less_equal, ">=": np.greater_equal, "==": np.equal,
-            "!=": np.not_equal}
+_COMPARE = {
+    "<": np.less,
+    ">": np.greater,
+    "<=": np.less_equal,
+    ">=": np.greater_equal,
+    "==": np.equal,
+    "!=": np.not_equal,
+}
 
 
 def unary(op: str, m: Any) -> Any:

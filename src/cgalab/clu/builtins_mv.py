@@ -102,8 +102,10 @@ def factorize_blade(x: Any) -> HeldList:
         raise OperandError(f"FactorizeBlade needs a blade, got {describe(x)}")
     (k,) = grades
     if np.any(np.asarray(algebra.squares) != 1):
-        raise OperandError(f"FactorizeBlade: only blades of a Euclidean algebra (E3) are factorized here; "
-                           f"{algebra.name} has a non-Euclidean metric")
+        raise OperandError(
+            f"FactorizeBlade: only blades of a Euclidean algebra (E3) are factorized here; "
+            f"{algebra.name} has a non-Euclidean metric"
+        )
     n = algebra.dimension
     basis = [algebra.vector(np.eye(n)[i]) for i in range(n)]
     # the vectors of the blade's subspace: projections of the basis vectors onto X, orthonormalised

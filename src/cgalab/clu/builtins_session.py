@@ -150,10 +150,13 @@ def is_interpreter(value: Any) -> bool:
 
 def with_session(name: str, function: Callable[..., Any]) -> Callable[..., Any]:
     """``function(session, *arguments)`` as a built-in the interpreter calls with itself first."""
+
     def call(interpreter: Any = None, *arguments: Any) -> Any:
         if not is_interpreter(interpreter):
-            raise OperandError(f"{name} needs the running interpreter (an interpreter that passes itself to the "
-                               "built-ins marked needs_interpreter)")
+            raise OperandError(
+                f"{name} needs the running interpreter (an interpreter that passes itself to the "
+                "built-ins marked needs_interpreter)"
+            )
         return function(session_of(interpreter), *arguments)
 
     call.__name__ = getattr(function, "__name__", name)

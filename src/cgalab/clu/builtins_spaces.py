@@ -45,16 +45,36 @@ E4 = P3.vector([0, 0, 0, 1])
 
 def _n3_constants() -> dict[str, Any]:
     ep, em = 0.5 * cga.einf - cga.e0, 0.5 * cga.einf + cga.e0
-    return {"e1": cga.e1, "e2": cga.e2, "e3": cga.e3, "e0": cga.e0, "einf": cga.einf, "e": cga.einf,
-            "n": cga.einf, "ni": cga.einf, "nb": cga.e0, "no": cga.e0, "ep": ep, "em": em, "I": cga.I, "id": 1.0}
+    return {
+        "e1": cga.e1,
+        "e2": cga.e2,
+        "e3": cga.e3,
+        "e0": cga.e0,
+        "einf": cga.einf,
+        "e": cga.einf,
+        "n": cga.einf,
+        "ni": cga.einf,
+        "nb": cga.e0,
+        "no": cga.e0,
+        "ep": ep,
+        "em": em,
+        "I": cga.I,
+        "id": 1.0,
+    }
 
 
 #: what each space's names mean
 SPACE_CONSTANTS: dict[str, dict[str, Any]] = {
     "N3": _n3_constants(),
     "E3": {"e1": G3.e1, "e2": G3.e2, "e3": G3.e3, "I": G3.I, "id": 1.0},
-    "P3": {"e1": P3.vector([1, 0, 0, 0]), "e2": P3.vector([0, 1, 0, 0]), "e3": P3.vector([0, 0, 1, 0]),
-           "e4": E4, "I": P3.I, "id": 1.0},
+    "P3": {
+        "e1": P3.vector([1, 0, 0, 0]),
+        "e2": P3.vector([0, 1, 0, 0]),
+        "e3": P3.vector([0, 0, 1, 0]),
+        "e4": E4,
+        "I": P3.I,
+        "id": 1.0,
+    },
     "C2": {**{name: C2.blade(name) for name in C2.vector_names}, "I": C2.I, "id": 1.0},
 }
 #: every name some space defines
@@ -64,6 +84,7 @@ SPACE_NAMES = frozenset(name for names in SPACE_CONSTANTS.values() for name in n
 def def_vars(space: str) -> Callable[..., None]:
     """The built-in ``DefVars{space}()``: from now on the names e1, e2, ..., I, id mean ``space``'s (the run's
     predefined names, which the interpreter looks up before the global constants)."""
+
     def define(session: Any) -> None:
         session.space = space
         predefined = getattr(session.interpreter, "predefined", None)
@@ -98,6 +119,7 @@ def euclidean(x: Any, name: str) -> np.ndarray:
         return np.array([*map(float, x), 0.0][:3])
     if not isinstance(x, MultiVector) or x.batch_shape != ():
         raise OperandError(f"{name} needs a vector of E3, P3, N3 or C2, got {describe(x)}")
+
     def coefficient(n: str) -> float:
         return float(x[n]) if n in x.type.names else 0.0
 
@@ -123,8 +145,14 @@ def _mouse(k: int, mouse: dict[int, Any] | None) -> np.ndarray:
     return np.array(offset if offset is not None else (0.0, 0.0, 0.0), dtype=float)
 
 
-def _vector_from(args: tuple[Any, ...], name: str, make: Any, convert: Any, lengths: tuple[int, ...],
-                 mouse: dict[int, Any] | None = None) -> Any:
+def _vector_from(
+    args: tuple[Any, ...],
+    name: str,
+    make: Any,
+    convert: Any,
+    lengths: tuple[int, ...],
+    mouse: dict[int, Any] | None = None,
+) -> Any:
     """The argument forms CLUCalc's VecE3/VecP3/VecN3 share: numbers, a list of numbers, a list of values (a
     list of vectors), a value of another space, a whole number (a mouse object's position)."""
     if len(args) == 1:
@@ -150,6 +178,7 @@ def _e3(values: list[Any]) -> MultiVector:
 
 def vec_e3(*args: Any, mouse: dict[int, Any] | None = None) -> Any:
     """VecE3(x, y[, z]), VecE3([x, y, z]), VecE3(X) of any space, VecE3(list), VecE3(k): see the module."""
+
     def convert(x: Any) -> MultiVector:
         if isinstance(x, MultiVector) and x.algebra is G3:
             return x
@@ -169,6 +198,7 @@ def _p3(values: list[Any]) -> MultiVector:
 
 def vec_p3(*args: Any, mouse: dict[int, Any] | None = None) -> Any:
     """VecP3(x, y[, z[, w]]) (w = 1 by default), VecP3(X) of E3 (w = 1) or N3 (w = 1, a direction w = 0)."""
+
     def convert(x: Any) -> MultiVector:
         if isinstance(x, MultiVector) and x.algebra is P3:
             return x
@@ -182,6 +212,7 @@ def vec_p3(*args: Any, mouse: dict[int, Any] | None = None) -> Any:
 
 def dir_vec_p3(*args: Any, mouse: dict[int, Any] | None = None) -> Any:
     """DirVecP3(x, y, z) = x e1 + y e2 + z e3 (a direction, e4 = 0); DirVecP3(X) of E3/N3/P3 or a list."""
+
     def make(values: list[Any]) -> MultiVector:
         return P3.vector(_array([*values, 0.0, 0.0][:3] + [0.0]))
 
@@ -217,8 +248,11 @@ def _rotor(algebra: Any, name: str, args: tuple[Any, ...]) -> MultiVector:
         if not isinstance(given, MultiVector):
             raise OperandError(f"{name}(A, angle) needs a vector or bivector A, got {describe(given)}")
         if given.algebra is not algebra:
-            given = (G3.vector(euclidean(given, name)) if algebra is G3 else
-                     P3.vector(np.append(euclidean(given, name), 0.0)))
+            given = (
+                G3.vector(euclidean(given, name))
+                if algebra is G3
+                else P3.vector(np.append(euclidean(given, name), 0.0))
+            )
         if given.grade(2).coefficient_norm() > 0:  # CLUCalc: a bivector part means the plane
             plane = given.grade(2)
             size = math.sqrt(abs(float((plane * plane.reverse()).scalar())))
@@ -246,6 +280,7 @@ def rotor_p3(*args: Any) -> MultiVector:
 
 def vec_n3(*args: Any, mouse: dict[int, Any] | None = None) -> Any:
     """VecN3(x, y[, z]) the conformal point (eq. 2.20); VecN3(X) of an E3/P3 vector, a list, or mouse object k."""
+
     def make(values: list[Any]) -> MultiVector:
         return cga.point(_array([*values, 0.0][:3]))
 

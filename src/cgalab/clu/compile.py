@@ -32,8 +32,13 @@ def free_variables(program: tuple[Any, ...]) -> list[str]:
     def visit(node: Any, local: set[str] | None) -> None:
         if isinstance(node, s.Name):
             known = assigned | (local or set())
-            if (node.name not in known and node.name not in builtins.CONSTANTS and node.name not in PREDEFINED
-                    and node.name not in macros and node.name not in found):
+            if (
+                node.name not in known
+                and node.name not in builtins.CONSTANTS
+                and node.name not in PREDEFINED
+                and node.name not in macros
+                and node.name not in found
+            ):
                 found.append(node.name)
         elif isinstance(node, s.Assign):
             visit(node.value, local)
@@ -84,6 +89,7 @@ def compile_script(source: str, name: str = "script", backend: str = "auto", tim
 
 def reads_time(program: tuple[Any, ...]) -> bool:
     """Whether the script reads ``Time`` (an animation)."""
+
     def visit(node: Any) -> bool:
         if isinstance(node, s.Name):
             return node.name == "Time"
@@ -96,8 +102,14 @@ def reads_time(program: tuple[Any, ...]) -> bool:
     return any(visit(statement) for statement in program)
 
 
-def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float = 0.0, backend: str = "numpy",
-                  max_steps: int = 20_000, budget: Budget | None = None) -> tuple[Any, list[dict[str, Any]]]:
+def compile_scene(
+    source: str,
+    inputs: dict[str, Any] | None = None,
+    time: float = 0.0,
+    backend: str = "numpy",
+    max_steps: int = 20_000,
+    budget: Budget | None = None,
+) -> tuple[Any, list[dict[str, Any]]]:
     """The scene of a script as a kernel of its free variables and ``Time``, for the viewer's page.
 
     The script runs once as given (``inputs``, ``time``): that fixes what it draws and each drawable's kind. It
@@ -127,8 +139,10 @@ def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float
         if not isinstance(draw.value, MultiVector) or draw.value.batch_shape != ():
             continue
         if draw.value.algebra is not CGA:  # the page pairs the layout with the scene's entries one to one
-            raise ScriptError(f"a {draw.value.algebra.name} value is drawn ({draw.name}): only N3 (CGA) scenes "
-                              "are compiled", draw.line).located(source)
+            raise ScriptError(
+                f"a {draw.value.algebra.name} value is drawn ({draw.name}): only N3 (CGA) scenes are compiled",
+                draw.line,
+            ).located(source)
         reading = "standard" if draw.representation == "IPNS" else "direct"
         found = classify(draw.value, reading)  # as the scene classifies it (cgalab.clu.scene)
         if found.kind == "none":
@@ -140,15 +154,17 @@ def compile_scene(source: str, inputs: dict[str, Any] | None = None, time: float
 
     def scene_kernel(**values: Any) -> dict[str, Any]:
         budget.allow_steps(max_steps)
-        traced = Interpreter({n: values[n] for n in free}, values["Time"] if animated else time, tracing=True,
-                             budget=budget)
+        traced = Interpreter(
+            {n: values[n] for n in free}, values["Time"] if animated else time, tracing=True, budget=budget
+        )
         try:
             traced.run(program)
         except ScriptError as error:
             raise error.located(source) from None
         if len(traced.draws) != len(plain.draws):
-            raise ScriptError("the script draws a different number of objects for other inputs: its scene "
-                              "cannot be compiled")
+            raise ScriptError(
+                "the script draws a different number of objects for other inputs: its scene cannot be compiled"
+            )
         outputs = {}
         for k, (kind, grade, reading) in kinds.items():
             value = traced.draws[k].value

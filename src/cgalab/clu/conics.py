@@ -197,8 +197,9 @@ def conic(m: Any) -> Conic:
         if size <= TOL:
             return NOTHING  # c = 0 only: no point of the plane (or, where c = 0 too, the zero vector)
         normal = b / size  # 2 b.x + c = 0
-        return Conic("line", supports=(-c / (2 * size) * normal,), directions=(np.array([-normal[1], normal[0]]),),
-                     matrix=m)
+        return Conic(
+            "line", supports=(-c / (2 * size) * normal,), directions=(np.array([-normal[1], normal[0]]),), matrix=m
+        )
     k = int(np.argmax(np.abs(w)))
     lam, along, across = float(w[k]), v[:, k], v[:, 1 - k]  # lam (along . x)^2 + 2 b.x + c = 0
     beta, gamma = float(b @ along), float(b @ across)
@@ -226,8 +227,12 @@ def _central(m: np.ndarray, a: np.ndarray, b: np.ndarray, c: float, w: np.ndarra
             return Conic("point", center=center, matrix=m)
         # w0 u^2 + w1 t^2 = 0: t/u = +- sqrt(-w0/w1) in the eigenbasis
         first, second = (math.sqrt(abs(w[1])) * v[:, 0] + sign * math.sqrt(abs(w[0])) * v[:, 1] for sign in (1, -1))
-        return Conic("line_pair", center=center,
-                     directions=(first / np.linalg.norm(first), second / np.linalg.norm(second)), matrix=m)
+        return Conic(
+            "line_pair",
+            center=center,
+            directions=(first / np.linalg.norm(first), second / np.linalg.norm(second)),
+            matrix=m,
+        )
     if same_sign:
         axes = tuple(math.sqrt(abs(k / w[i])) * v[:, i] for i in range(2))
         return Conic("ellipse", real=bool(k * w[0] < 0), center=center, axes=axes, matrix=m)
@@ -317,8 +322,7 @@ def intersection(m1: Any, m2: Any) -> list[np.ndarray]:
             if abs(p[2]) > TOL:
                 candidates.append(p[:2] / p[2])
         for p in candidates:
-            if _on(m1, p) and _on(m2, p) and all(np.linalg.norm(p - q) > 1e-6 * (1 + np.linalg.norm(q))
-                                                  for q in found):
+            if _on(m1, p) and _on(m2, p) and all(np.linalg.norm(p - q) > 1e-6 * (1 + np.linalg.norm(q)) for q in found):
                 found.append(p)
     return sorted(found, key=lambda p: (round(float(p[0]), 9), round(float(p[1]), 9)))
 
@@ -360,8 +364,10 @@ def shapes(found: Conic) -> list[tuple[str, dict[str, Any]]]:
         top = math.atan(REACH / float(np.linalg.norm(b)))  # center +- (sec(t) a + tan(t) b), |tan(t) b| <= REACH
         t = np.linspace(-top, top, BRANCH_STEPS)
         branch = np.outer(1 / np.cos(t), a) + np.outer(np.tan(t), b)
-        return [("polyline", {"vertices": [_xyz(found.center + side * p) for p in branch], "closed": False})
-                for side in (1, -1)]
+        return [
+            ("polyline", {"vertices": [_xyz(found.center + side * p) for p in branch], "closed": False})
+            for side in (1, -1)
+        ]
     if kind == "parabola":
         u, d = found.axes
         top = min(math.sqrt(REACH / float(np.linalg.norm(d))), REACH)

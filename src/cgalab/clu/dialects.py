@@ -90,6 +90,7 @@ def _normalize(x: Any) -> Any:
 def _extract(sign: float) -> Callable[[Any], Any]:
     """GAALOP's ExtractFirstPoint (sign +1) / ExtractSecondPoint (-1) of a standard point pair PP:
     (*PP +- sqrt(|PP.PP|)) / (einf . *PP)."""
+
     def extract(pair: Any) -> Any:
         pp = multivector(pair, "the point pair")
         dual = pp.dual()
@@ -128,14 +129,18 @@ def _dual(x: Any) -> Any:
 
 #: GAALOP's functions where they differ from CLUCalc's (or CLUCalc lacks them)
 _OWN: dict[str, tuple[Callable[..., Any], tuple[int, ...]]] = {
-    "SphereN3": (_sphere, (2, 4)), "Normalize": (_normalize, (1,)), "ExtractFirstPoint": (_extract(1.0), (1,)),
-    "ExtractSecondPoint": (_extract(-1.0), (1,)), "createPoint": (_create_point, (3,)), "Dual": (_dual, (1,)),
+    "SphereN3": (_sphere, (2, 4)),
+    "Normalize": (_normalize, (1,)),
+    "ExtractFirstPoint": (_extract(1.0), (1,)),
+    "ExtractSecondPoint": (_extract(-1.0), (1,)),
+    "createPoint": (_create_point, (3,)),
+    "Dual": (_dual, (1,)),
 }
 #: the names GAALOP reads whatever their case (its ``Inliner``): its ``MathFunction`` names and ``coefficient``;
 #: lower-cased, each is the CLUCalc built-in of that name (``COS(x)`` is ``cos(x)``) or GAALOP's own
 _ANY_CASE: frozenset[str] = frozenset(
-    ("abs", "acos", "asin", "atan", "ceil", "cos", "exp", "fact", "floor", "log", "sin", "sqrt", "tan",
-     "coefficient"))
+    ("abs", "acos", "asin", "atan", "ceil", "cos", "exp", "fact", "floor", "log", "sin", "sqrt", "tan", "coefficient")
+)
 
 
 def gaalop_function(name: str) -> tuple[Callable[..., Any], tuple[int, ...]] | None:

@@ -35,8 +35,40 @@ from cgalab.clu.limits import Budget, HeldList
 CLUCALC_BLADES = {
     "E3": ("", "1", "2", "3", "23", "31", "12", "123"),
     "P3": ("", "1", "2", "3", "4", "23", "31", "12", "41", "42", "43", "234", "314", "124", "321", "1234"),
-    "N3": ("", "1", "2", "3", "p", "m", "23", "31", "12", "1p", "2p", "3p", "1m", "2m", "3m", "pm", "23p", "31p",
-           "12p", "23m", "31m", "12m", "1pm", "2pm", "3pm", "123", "123p", "123m", "23pm", "31pm", "12pm", "123pm"),
+    "N3": (
+        "",
+        "1",
+        "2",
+        "3",
+        "p",
+        "m",
+        "23",
+        "31",
+        "12",
+        "1p",
+        "2p",
+        "3p",
+        "1m",
+        "2m",
+        "3m",
+        "pm",
+        "23p",
+        "31p",
+        "12p",
+        "23m",
+        "31m",
+        "12m",
+        "1pm",
+        "2pm",
+        "3pm",
+        "123",
+        "123p",
+        "123m",
+        "23pm",
+        "31pm",
+        "12pm",
+        "123pm",
+    ),
 }
 _SPACES = (("E3", G3), ("P3", P3), ("N3", CGA))
 
@@ -122,7 +154,7 @@ def _string_entry(text: str, keys: list[Any], where: Place) -> Any:
         return text[position_of(keys[0], len(text), where, "the string has {size} characters") - 1]
     if len(keys) == 2:
         first, last = (position_of(k, len(text), where, "the string has {size} characters") for k in keys)
-        return text[first - 1:last]
+        return text[first - 1 : last]
     raise where.error("a string takes one index, two (from, to) or a string")
 
 
@@ -130,16 +162,19 @@ def _matrix_entry(matrices: Any, m: Any, keys: list[Any], where: Place) -> Any:
     rows, cols = m.shape
     if len(keys) == 1:
         i = position_of(keys[0], rows, where, "the matrix has {size} rows")
-        return matrices.Matrix(m.array[i - 1:i, :])
+        return matrices.Matrix(m.array[i - 1 : i, :])
     if len(keys) == 2:
-        return float(m.array[position_of(keys[0], rows, where, "the matrix has {size} rows") - 1,
-                             position_of(keys[1], cols, where, "the matrix has {size} columns") - 1])
+        return float(
+            m.array[
+                position_of(keys[0], rows, where, "the matrix has {size} rows") - 1,
+                position_of(keys[1], cols, where, "the matrix has {size} columns") - 1,
+            ]
+        )
     if len(keys) == 4:
         i, j, r, c = (_whole(k, where) for k in keys)
         if not (1 <= i and 1 <= j and r >= 1 and c >= 1 and i + r - 1 <= rows and j + c - 1 <= cols):
-            raise where.error(f"the {r} x {c} block from row {i}, column {j} is not inside the {rows} x {cols} "
-                              "matrix")
-        return matrices.Matrix(m.array[i - 1:i - 1 + r, j - 1:j - 1 + c])
+            raise where.error(f"the {r} x {c} block from row {i}, column {j} is not inside the {rows} x {cols} matrix")
+        return matrices.Matrix(m.array[i - 1 : i - 1 + r, j - 1 : j - 1 + c])
     raise where.error("a matrix takes one index (a row), two (an entry) or four (row, column, rows, columns)")
 
 
@@ -176,8 +211,12 @@ def replaced(value: Any, keys: list[Any], new: Any, where: Place) -> Any:
 def position_of(key: Any, size: int, where: Place, has: str = "the list has {size} entries") -> int:
     """``key`` as a position 1 .. ``size``, or the error that says why not."""
     if not isinstance(key, float) or not key.is_integer() or not 1 <= key <= size:
-        raise ScriptError(f"{where.base}({values.as_text(key)}): index {values.as_text(key)} is not a whole number "
-                          f"1 .. {size} ({has.format(size=size)})", where.line, where.column)
+        raise ScriptError(
+            f"{where.base}({values.as_text(key)}): index {values.as_text(key)} is not a whole number "
+            f"1 .. {size} ({has.format(size=size)})",
+            where.line,
+            where.column,
+        )
     return int(key)
 
 

@@ -32,7 +32,7 @@ class ScriptError(CGAError):
                 return self
         end = source.find("\n", start)
         if self.line >= 1:
-            self.source_line = source[start:end if end >= 0 else len(source)]
+            self.source_line = source[start : end if end >= 0 else len(source)]
         return self
 
     def __str__(self) -> str:
@@ -54,7 +54,7 @@ def _window(line: str, column: int) -> tuple[str, int]:
     if len(line) <= 2 * WINDOW + 20:
         return line, column
     first = max(0, column - 1 - WINDOW)
-    shown = line[first:column - 1 + WINDOW]
+    shown = line[first : column - 1 + WINDOW]
     prefix = "..." if first else ""
     suffix = "..." if column - 1 + WINDOW < len(line) else ""
     return prefix + shown + suffix, column - first + len(prefix)

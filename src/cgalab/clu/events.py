@@ -34,9 +34,18 @@ EM_RESHAPE = 0x0100
 EM_LINK = 0x0200
 
 #: the flags by name (the predefined names of CLUScript)
-MODES: dict[str, int] = {"EM_NEW": EM_NEW, "EM_CHANGE": EM_CHANGE, "EM_ANIMATE": EM_ANIMATE, "EM_USER": EM_USER,
-                         "EM_TOOL": EM_TOOL, "EM_AGAIN": EM_AGAIN, "EM_KEYDOWN": EM_KEYDOWN, "EM_KEYUP": EM_KEYUP,
-                         "EM_RESHAPE": EM_RESHAPE, "EM_LINK": EM_LINK}
+MODES: dict[str, int] = {
+    "EM_NEW": EM_NEW,
+    "EM_CHANGE": EM_CHANGE,
+    "EM_ANIMATE": EM_ANIMATE,
+    "EM_USER": EM_USER,
+    "EM_TOOL": EM_TOOL,
+    "EM_AGAIN": EM_AGAIN,
+    "EM_KEYDOWN": EM_KEYDOWN,
+    "EM_KEYUP": EM_KEYUP,
+    "EM_RESHAPE": EM_RESHAPE,
+    "EM_LINK": EM_LINK,
+}
 
 
 @dataclass(frozen=True)
@@ -58,8 +67,7 @@ class Event:
         """The predefined names this event gives a script: ``ExecMode``, ``Time``, ``dTime``, ``ToolName`` and
         the ``EM_`` flags."""
         names: dict[str, Any] = {k: float(v) for k, v in MODES.items()}
-        names.update(ExecMode=float(self.exec_mode), Time=self.time, dTime=float(self.dtime),
-                     ToolName=self.tool_name)
+        names.update(ExecMode=float(self.exec_mode), Time=self.time, dTime=float(self.dtime), ToolName=self.tool_name)
         return names
 
 

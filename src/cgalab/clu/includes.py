@@ -46,6 +46,7 @@ class Includes:
 
     def text(self, name: str, line: int, column: int) -> str:
         """The text of the file ``name`` next to the script, or a ScriptError at the directive."""
+
         def refuse(why: str) -> ScriptError:
             return ScriptError(f'//# include "{name}": {why}', line, column)
 
@@ -54,8 +55,14 @@ class Includes:
         if len(self.chain) >= MAX_DEPTH:
             raise refuse(f"files include files more than {MAX_DEPTH} deep")
         relative = pathlib.PurePosixPath(name.replace("\\", "/"))
-        if (not name or "\x00" in name or len(name) > 255 or relative.is_absolute() or ":" in name
-                or any(part in ("..", "") for part in relative.parts)):
+        if (
+            not name
+            or "\x00" in name
+            or len(name) > 255
+            or relative.is_absolute()
+            or ":" in name
+            or any(part in ("..", "") for part in relative.parts)
+        ):
             raise refuse("only a plain relative name of a file in the script's folder can be included")
         root = self.folder.resolve()
         path = (root / pathlib.Path(*relative.parts)).resolve()

@@ -14,9 +14,59 @@ PACE = 4096
 
 #: operators, longest first so that ``^^`` is not read as two ``^`` (those of :mod:`cgalab.clu.operators` and the
 #: punctuation)
-OPERATORS = (".&&", ".||", ".==", ".!=", ".<=", ".>=", ".<<", "::", "->", "^^", "==", "!=", "<=", ">=", "&&", "||",
-             "!!", "<<", "..", ".*", "./", ".^", ".-", ".+", ".<", ".>", "+", "-", "*", "/", "^", ".", "~", "!", "%",
-             "<", ">", "=", "&", "|", "'", "(", ")", "{", "}", "[", "]", ",", ";", ":", "?")
+OPERATORS = (
+    ".&&",
+    ".||",
+    ".==",
+    ".!=",
+    ".<=",
+    ".>=",
+    ".<<",
+    "::",
+    "->",
+    "^^",
+    "==",
+    "!=",
+    "<=",
+    ">=",
+    "&&",
+    "||",
+    "!!",
+    "<<",
+    "..",
+    ".*",
+    "./",
+    ".^",
+    ".-",
+    ".+",
+    ".<",
+    ".>",
+    "+",
+    "-",
+    "*",
+    "/",
+    "^",
+    ".",
+    "~",
+    "!",
+    "%",
+    "<",
+    ">",
+    "=",
+    "&",
+    "|",
+    "'",
+    "(",
+    ")",
+    "{",
+    "}",
+    "[",
+    "]",
+    ",",
+    ";",
+    ":",
+    "?",
+)
 #: the escapes of a string (CLUCalc 2.3 on); any other backslash stays as it is (LaTeX in old scripts)
 ESCAPES = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
 KEYWORDS = frozenset({"if", "else", "loop", "break"})
@@ -61,7 +111,7 @@ def tokenize(source: str, budget: Budget | None = None, includes: Includes | Non
         elif source.startswith("//", i):
             end = source.find("\n", i)
             end = n if end < 0 else end
-            name = directive(source[i + 2:end]) if includes is not None else None
+            name = directive(source[i + 2 : end]) if includes is not None else None
             if name is not None:
                 tokens.extend(_included(includes, name, line, column, budget))
             i = end
@@ -73,8 +123,9 @@ def tokenize(source: str, budget: Budget | None = None, includes: Includes | Non
             if "\n" in source[i:end]:
                 start_of_line = source.rfind("\n", i, end) + 1
             i = end + 2
-        elif c.isdigit() or (c == "." and i + 1 < n and source[i + 1].isdigit() and not _value_end(
-                tokens[-1] if tokens else None)):
+        elif c.isdigit() or (
+            c == "." and i + 1 < n and source[i + 1].isdigit() and not _value_end(tokens[-1] if tokens else None)
+        ):
             j = i
             while j < n and source[j].isdigit():
                 j += 1
@@ -84,8 +135,14 @@ def tokenize(source: str, budget: Budget | None = None, includes: Includes | Non
                     j += 1
             elif j < n and source[j] == "." and not (j + 1 < n and (source[j + 1].isalpha() or source[j + 1] == "_")):
                 j += 1  # "2." is a number; "2.e1" is 2 . e1 (the inner product)
-            if j < n and source[j] in "eE" and (source[j + 1:j + 2].isdigit() or (
-                    source[j + 1:j + 2] in ("+", "-") and source[j + 2:j + 3].isdigit())):
+            if (
+                j < n
+                and source[j] in "eE"
+                and (
+                    source[j + 1 : j + 2].isdigit()
+                    or (source[j + 1 : j + 2] in ("+", "-") and source[j + 2 : j + 3].isdigit())
+                )
+            ):
                 j += 2
                 while j < n and source[j].isdigit():
                     j += 1
@@ -125,16 +182,19 @@ def _included(includes: Includes, name: str, line: int, column: int, budget: Bud
     try:
         inner = tokenize(text, budget, includes)
     except ScriptError as error:
-        raise ScriptError(f'in the included "{name}", line {error.line}, column {error.column}: {error.message}',
-                          line, column) from None
+        raise ScriptError(
+            f'in the included "{name}", line {error.line}, column {error.column}: {error.message}', line, column
+        ) from None
     finally:
         includes.leave()
     starts = [0]
     for k, c in enumerate(text):
         if c == "\n":
             starts.append(k + 1)
-    return [Token(t.kind, t.text, line, column + 1 + starts[t.line - 1] + t.column, t.length, t.origin or name)
-            for t in inner[:-1]]
+    return [
+        Token(t.kind, t.text, line, column + 1 + starts[t.line - 1] + t.column, t.length, t.origin or name)
+        for t in inner[:-1]
+    ]
 
 
 def _string(source: str, start: int, line: int, column: int) -> tuple[str, int]:
@@ -150,6 +210,6 @@ def _string(source: str, start: int, line: int, column: int) -> tuple[str, int]:
             raise ScriptError("unterminated string", line, column)
         if source[j] == '"':
             return "".join(parts), j + 1
-        escaped = source[j + 1:j + 2]
+        escaped = source[j + 1 : j + 2]
         parts.append(ESCAPES.get(escaped, "\\" + escaped))
         i = j + 2

@@ -117,8 +117,11 @@ class Budget:
         self.held -= nbytes
 
     def _exceeded(self, line: int, column: int) -> ScriptError:
-        return ScriptError(f"the script's values exceed {self.max_bytes / (1 << 20):g} MB (a list, string or "
-                           "batch that grows without bound?)", *self._where(line, column))
+        return ScriptError(
+            f"the script's values exceed {self.max_bytes / (1 << 20):g} MB (a list, string or "
+            "batch that grows without bound?)",
+            *self._where(line, column),
+        )
 
 
 class HeldList(list):

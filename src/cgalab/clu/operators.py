@@ -74,8 +74,9 @@ TABLE: tuple[Operator, ...] = (
     Operator(".<<", 70, "binary", "point-wise append"),
     Operator("=", 100, "binary", "assignment (`a = b = 0`, `L(2) = v`, `[A, B] = [1, 2]`)", True),
     Operator("->", 100, "binary", "reference (`a -> _P(1)`: a names the caller's variable)", True),
-    Operator(":", 200, "statement", "draw (a colour or mode switches instead): `:X = e :Red;` sets Red, then draws",
-             True),
+    Operator(
+        ":", 200, "statement", "draw (a colour or mode switches instead): `:X = e :Red;` sets Red, then draws", True
+    ),
     Operator("?", 200, "statement", "print", True),
 )
 
@@ -88,8 +89,11 @@ RIGHT_TO_LEFT: frozenset[int] = frozenset(op.level for op in TABLE if op.arity =
 #: the assigning operators: their left side is a place (a variable, an entry, a list of places)
 ASSIGNING = ("=", "->")
 #: the point-wise operators -> the plain operator they apply entry by entry
-POINTWISE: dict[str, str] = {op.symbol: op.symbol[1:] for op in TABLE
-                             if op.arity == "binary" and op.symbol.startswith(".") and len(op.symbol) > 1}
+POINTWISE: dict[str, str] = {
+    op.symbol: op.symbol[1:]
+    for op in TABLE
+    if op.arity == "binary" and op.symbol.startswith(".") and len(op.symbol) > 1
+}
 #: the binary operators whose right side is evaluated only when needed
 SHORT_CIRCUIT = ("&&", "||")
 

@@ -43,8 +43,9 @@ DIALECTS = ("clucalc", "gaalop")
 
 
 class Parser:
-    def __init__(self, source: str, budget: Budget | None = None, dialect: str = "clucalc",
-                 includes: Includes | None = None):
+    def __init__(
+        self, source: str, budget: Budget | None = None, dialect: str = "clucalc", includes: Includes | None = None
+    ):
         if dialect not in DIALECTS:
             raise ScriptError(f"unknown dialect {dialect!r}: one of {', '.join(DIALECTS)}")
         self.gaalop = dialect == "gaalop"
@@ -88,8 +89,10 @@ class Parser:
         """One level deeper in the tree (at ``token``, else the current one); refused beyond MAX_DEPTH."""
         self.depth += 1
         if self.depth > MAX_DEPTH:
-            raise self._error(f"the script nests deeper than {MAX_DEPTH} levels (split the expression or the "
-                              "chain of else-ifs)", token)
+            raise self._error(
+                f"the script nests deeper than {MAX_DEPTH} levels (split the expression or the chain of else-ifs)",
+                token,
+            )
 
     # -------------------------------------------------------------------------------------------- statements
     def program(self) -> tuple[Any, ...]:
@@ -120,8 +123,7 @@ class Parser:
         previous = self.tokens[self.position - 1] if self.position else None
         if self._after_brace():
             return  # after a macro or block as a value: the line ends with its brace
-        if self.gaalop and (self.token.kind == "end" or (previous is not None and
-                                                          self.token.line > previous.line)):
+        if self.gaalop and (self.token.kind == "end" or (previous is not None and self.token.line > previous.line)):
             return  # GAALOP: the end of a line (or of the script) ends a statement
         self._expect(";", " at the end of the statement")
 
@@ -162,8 +164,12 @@ class Parser:
     def _part(self) -> Any:
         """One statement of a sequence: ``:`` or ``?`` and a statement, or a statement."""
         token = self.token
-        if (self.gaalop and self._at("!") and self.tokens[self.position + 1].kind == "name"
-                and self.tokens[self.position + 2].text == "="):
+        if (
+            self.gaalop
+            and self._at("!")
+            and self.tokens[self.position + 1].kind == "name"
+            and self.tokens[self.position + 2].text == "="
+        ):
             self._advance()  # GAALOP's !x = e: x is computed in full (its "onlyEvaluate"), not an output
             return self._simple()
         if self._at(":") or self._at("?"):
@@ -266,8 +272,9 @@ class Parser:
             for item in node.items:
                 self._place(item, op)
             return
-        raise self._error(f"the left side of {op.text!r} must be a variable, an entry such as L(2), or a list of "
-                          "them", op)
+        raise self._error(
+            f"the left side of {op.text!r} must be a variable, an entry such as L(2), or a list of them", op
+        )
 
     def _prefix(self, limit: int) -> Any:
         if self.token.kind == "op" and self.token.text in PREFIX:
@@ -295,8 +302,12 @@ class Parser:
         previous = self.tokens[self.position - 1]
         if previous.kind == "string":  # "Hello"("l")
             return previous.line == self.token.line and previous.column + previous.length == self.token.column
-        return (previous.kind == "op" and previous.text in (")", "]") and previous.line == self.token.line
-                and previous.column + 1 == self.token.column)
+        return (
+            previous.kind == "op"
+            and previous.text in (")", "]")
+            and previous.line == self.token.line
+            and previous.column + 1 == self.token.column
+        )
 
     def _expressions(self, close: str, after: str) -> tuple[Any, ...]:
         """Comma-separated expressions up to ``close`` (consumed): arguments, list items. Values side by side
@@ -358,8 +369,9 @@ def _stacked(node: Any) -> Any:
     return s.Stacked(node.line, node.column, node) if s.spreads(node) else node
 
 
-def parse(source: str, budget: Budget | None = None, dialect: str = "clucalc",
-          folder: str | None = None) -> tuple[Any, ...]:
+def parse(
+    source: str, budget: Budget | None = None, dialect: str = "clucalc", folder: str | None = None
+) -> tuple[Any, ...]:
     """The statements of a script, or a :class:`ScriptError` with the line and column of the problem; ``budget``
     (:class:`~cgalab.clu.limits.Budget`) bounds the time that reading it may take; ``dialect`` is "clucalc",
     "gaalop" or "auto" (:func:`cgalab.clu.dialects.detect`); ``folder`` is the script's folder, the only place
@@ -375,5 +387,8 @@ def parse(source: str, budget: Budget | None = None, dialect: str = "clucalc",
         raise error.located(source) from None
     except RecursionError:  # parentheses in parentheses ... a few hundred deep: Python's stack is the limit
         token = parser.token if parser is not None else None
-        raise ScriptError("the script nests too deeply (parentheses within parentheses?)",
-                          getattr(token, "line", 0), getattr(token, "column", 0)).located(source) from None
+        raise ScriptError(
+            "the script nests too deeply (parentheses within parentheses?)",
+            getattr(token, "line", 0),
+            getattr(token, "column", 0),
+        ).located(source) from None

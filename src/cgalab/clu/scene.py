@@ -150,9 +150,18 @@ class Setting:
 #: a group of draws of one blade set this large is classified as one batch (a loop drawing 1,000 spheres)
 BATCH_FROM = 8
 
-_DEFAULT_STATE: dict[str, Any] = {"frame": IDENTITY, "point_size": None, "line_width": None, "point_as": None,
-                                  "e3_vector": "line", "e3_plane": "disk", "overlay": False,
-                                  "image_position": (0.0, 0.0, 0.0), "image_align": (0.0, 0.0), "image_scale": 1.0}
+_DEFAULT_STATE: dict[str, Any] = {
+    "frame": IDENTITY,
+    "point_size": None,
+    "line_width": None,
+    "point_as": None,
+    "e3_vector": "line",
+    "e3_plane": "disk",
+    "overlay": False,
+    "image_position": (0.0, 0.0, 0.0),
+    "image_align": (0.0, 0.0),
+    "image_scale": 1.0,
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -241,13 +250,27 @@ def drawables(draws: list[Draw], budget: Budget | None = None) -> list[dict[str,
     scene = []
     for k, group in enumerate(entries):
         for entry in group:
-            if entry["kind"] not in ("point", "sphere", "plane", "circle", "line", "point_pair", "flat_point",
-                                     "tangent", "direction") or k not in values:
+            if (
+                entry["kind"]
+                not in (
+                    "point",
+                    "sphere",
+                    "plane",
+                    "circle",
+                    "line",
+                    "point_pair",
+                    "flat_point",
+                    "tangent",
+                    "direction",
+                )
+                or k not in values
+            ):
                 entry = _mapped(entry, states[k]["frame"])  # (N3 values were mapped before classifying)
             scene.append(_styled(entry, states[k]))
     for draw, setting in settings.values():
-        scene.append({**_common(draw), "kind": "setting", "setting": setting.name,
-                      "arguments": list(setting.arguments)})
+        scene.append(
+            {**_common(draw), "kind": "setting", "setting": setting.name, "arguments": list(setting.arguments)}
+        )
     return scene
 
 
@@ -261,8 +284,15 @@ def _colour(colour: list[float]) -> list[float]:
 
 
 def _common(draw: Draw) -> dict[str, Any]:
-    return {"name": draw.name, "line": draw.line, "color": _colour(draw.colour), "real": True,
-            "representation": draw.representation, "style": draw.style, "imaginary": draw.imaginary}
+    return {
+        "name": draw.name,
+        "line": draw.line,
+        "color": _colour(draw.colour),
+        "real": True,
+        "representation": draw.representation,
+        "style": draw.style,
+        "imaginary": draw.imaginary,
+    }
 
 
 def _shape_entry(draw: Draw, kind: str, parameters: dict[str, Any]) -> dict[str, Any]:
@@ -282,8 +312,14 @@ def _styled(entry: dict[str, Any], state: dict[str, Any]) -> dict[str, Any]:
 
 
 def _image(image: Image, state: dict[str, Any], with_data: bool) -> dict[str, Any]:
-    entry = {"position": state["image_position"], "width": image.width, "height": image.height,
-             "align": list(state["image_align"]), "scale": state["image_scale"], "source": image.name}
+    entry = {
+        "position": state["image_position"],
+        "width": image.width,
+        "height": image.height,
+        "align": list(state["image_align"]),
+        "scale": state["image_scale"],
+        "source": image.name,
+    }
     return {**entry, "data": image.data} if with_data else entry
 
 
@@ -426,8 +462,9 @@ def _p3(x: MultiVector) -> list[tuple[str, dict[str, Any]]]:
         if size <= (NOISE * float(np.max(np.abs(parts[2])))) ** 2:
             return []  # a line at infinity
         support = np.cross(direction, moment) / size
-        return [("line", {"direction": direction / math.sqrt(size), "moment": moment / math.sqrt(size),
-                          "support": support})]
+        return [
+            ("line", {"direction": direction / math.sqrt(size), "moment": moment / math.sqrt(size), "support": support})
+        ]
     if set(parts) == {3}:
         dual = x.dual()  # X ^ T = 0  <=>  X . T* = 0: for X = x + e4, n . x + d4 = 0
         coefficients = np.array([float(dual[n]) if n in dual.type.names else 0.0 for n in ("e1", "e2", "e3", "e0")])

@@ -50,14 +50,16 @@ def _relative(folder: pathlib.Path | None, name: Any, what: str) -> tuple[pathli
     if not isinstance(name, str):
         raise OperandError(f"{what} needs a file name (a string), got {describe(name)}")
     if folder is None:
-        raise OperandError(f"{what} reads and writes files next to the script: this run has no script folder "
-                           "(run a file)")
+        raise OperandError(
+            f"{what} reads and writes files next to the script: this run has no script folder (run a file)"
+        )
     if not name or "\x00" in name or len(name) > 255:
         raise OperandError(f"{what} needs a file name of 1 to 255 characters")
     relative = pathlib.PurePosixPath(name.replace("\\", "/"))
     if relative.is_absolute() or ":" in name or any(part in ("..", "") for part in relative.parts):
-        raise OperandError(f"{what} reads and writes only files in the script's folder: {name!r} is not a plain "
-                           "relative name")
+        raise OperandError(
+            f"{what} reads and writes only files in the script's folder: {name!r} is not a plain relative name"
+        )
     root = folder.resolve()
     return root, root / pathlib.Path(*relative.parts)
 
@@ -118,14 +120,14 @@ def write(session: Any, name: Any, data: bytes, what: str) -> pathlib.Path:
     if any(part.startswith(".") for part in pathlib.PurePosixPath(relative).parts):
         raise OperandError(f"{what}: {name!r} is a hidden name; a script writes only visible files")
     if not path.parent.is_dir():
-        raise OperandError(f"{what}: the folder of {name!r} does not exist next to the script (a script makes "
-                           "no folders)")
+        raise OperandError(
+            f"{what}: the folder of {name!r} does not exist next to the script (a script makes no folders)"
+        )
     _inside(root, path.parent, name, what)
     if path.is_symlink():
         raise OperandError(f"{what}: {name!r} is a symbolic link; a script does not write through links")
     if len(data) > MAX_WRITE_BYTES:
-        raise OperandError(f"{what}: {len(data)} bytes for {name!r}, more than the {MAX_WRITE_BYTES} a file may "
-                           "have")
+        raise OperandError(f"{what}: {len(data)} bytes for {name!r}, more than the {MAX_WRITE_BYTES} a file may have")
     if session.written_files >= MAX_RUN_WRITES:
         raise OperandError(f"{what}: a run writes at most {MAX_RUN_WRITES} files")
     if session.written_bytes + len(data) > MAX_RUN_WRITE_BYTES:
@@ -136,15 +138,19 @@ def write(session: Any, name: Any, data: bytes, what: str) -> pathlib.Path:
             raise OperandError(f"{what}: {name!r} is a folder next to the script")
         known = ledger.get(relative)
         if known is None:
-            raise OperandError(f"{what}: {name!r} exists next to the script and cgalab did not write it; a script "
-                               "does not replace the user's files (write a new name, or remove the file)")
+            raise OperandError(
+                f"{what}: {name!r} exists next to the script and cgalab did not write it; a script "
+                "does not replace the user's files (write a new name, or remove the file)"
+            )
         try:
             present = path.read_bytes() if path.stat().st_size <= MAX_WRITE_BYTES else b""
         except OSError as error:
             raise OperandError(f"{what}: {name!r} cannot be read to check it ({error.strerror})") from None
         if _digest(present) != known:
-            raise OperandError(f"{what}: {name!r} changed since cgalab wrote it; a script does not replace the "
-                               "user's changes (write a new name, or remove the file)")
+            raise OperandError(
+                f"{what}: {name!r} changed since cgalab wrote it; a script does not replace the "
+                "user's changes (write a new name, or remove the file)"
+            )
     try:
         write_atomic(path, data)
         ledger[relative] = _digest(data)

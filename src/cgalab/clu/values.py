@@ -162,8 +162,14 @@ def _logical(op: str, a: Any, b: Any) -> float:
     return float(truth(a) and truth(b)) if op == "&&" else float(truth(a) or truth(b))
 
 
-_COMPARISONS = {"==": operator.eq, "!=": operator.ne, "<": operator.lt, ">": operator.gt, "<=": operator.le,
-                ">=": operator.ge}
+_COMPARISONS = {
+    "==": operator.eq,
+    "!=": operator.ne,
+    "<": operator.lt,
+    ">": operator.gt,
+    "<=": operator.le,
+    ">=": operator.ge,
+}
 
 
 def _equal(a: Any, b: Any) -> bool | None:
@@ -305,7 +311,7 @@ MAX_STEPS_LIST = 10_000_000
 
 def _steps(op: str, a: Any, b: Any) -> Any:
     """``a ~ b``: the index list [[a], [a + 1], ..., [b]] of whole numbers (empty where b < a)."""
-    first, last = integer(a, "the step list ~", -2**53, 2**53), integer(b, "the step list ~", -2**53, 2**53)
+    first, last = integer(a, "the step list ~", -(2**53), 2**53), integer(b, "the step list ~", -(2**53), 2**53)
     if last - first >= MAX_STEPS_LIST:
         raise OperandError(f"the step list {first} ~ {last} has more than {MAX_STEPS_LIST} entries")
     return HeldList(HeldList([float(k)]) for k in range(first, last + 1))
@@ -313,10 +319,25 @@ def _steps(op: str, a: Any, b: Any) -> Any:
 
 #: the binary operators of CLUScript: operator -> function(op, a, b) (on entries: lists are taken apart first)
 BINARY: dict[str, Callable[[str, Any, Any], Any]] = {
-    "&&": _logical, "||": _logical,
-    "==": _compare, "!=": _compare, "<": _compare, ">": _compare, "<=": _compare, ">=": _compare,
-    "%": _modulo, "^^": _power, "+": _add, "-": _add, "*": _product, "^": _product, "/": _divide, ".": _inner,
-    "&": _subspace, "|": _subspace, "~": _steps,
+    "&&": _logical,
+    "||": _logical,
+    "==": _compare,
+    "!=": _compare,
+    "<": _compare,
+    ">": _compare,
+    "<=": _compare,
+    ">=": _compare,
+    "%": _modulo,
+    "^^": _power,
+    "+": _add,
+    "-": _add,
+    "*": _product,
+    "^": _product,
+    "/": _divide,
+    ".": _inner,
+    "&": _subspace,
+    "|": _subspace,
+    "~": _steps,
 }
 #: the operators the interpreter applies itself (they need the variable on the left, or evaluate lazily)
 INTERPRETED = ("=", "->", "<<", ".<<")
@@ -459,8 +480,15 @@ def _invert(a: Any) -> Any:
 
 
 #: the prefix operators: operator -> function(a)
-UNARY: dict[str, Callable[[Any], Any]] = {"-": _negate, "+": _plus, "*": _dual, "~": _reverse, "!": _invert,
-                                          "'": _involute, "!!": _not}
+UNARY: dict[str, Callable[[Any], Any]] = {
+    "-": _negate,
+    "+": _plus,
+    "*": _dual,
+    "~": _reverse,
+    "!": _invert,
+    "'": _involute,
+    "!!": _not,
+}
 
 
 def unary(op: str, a: Any) -> Any:

@@ -70,14 +70,25 @@ SIGNATURES: dict[str, tuple[str, tuple[str, ...], int]] = {
     "InputText": ("text", ("callback", "default", "tooltip"), 0),
 }
 
-MOUSE: dict[str, Any] = {"Mouse": lambda *a: 0.0, "GetMouseValue": lambda *a: HeldList([0.0, 0.0, 0.0]),
-                         "SetMouseMode": lambda *a: None, "GetMouseMode": lambda *a: 0.0,
-                         "SetMouseSens": lambda *a: None, "GetMouseSens": lambda *a: 1.0,
-                         "SetMouseValue": lambda *a: None}
+MOUSE: dict[str, Any] = {
+    "Mouse": lambda *a: 0.0,
+    "GetMouseValue": lambda *a: HeldList([0.0, 0.0, 0.0]),
+    "SetMouseMode": lambda *a: None,
+    "GetMouseMode": lambda *a: 0.0,
+    "SetMouseSens": lambda *a: None,
+    "GetMouseSens": lambda *a: 1.0,
+    "SetMouseValue": lambda *a: None,
+}
 #: how many arguments each mouse function takes
-MOUSE_ARITIES: dict[str, tuple[int, ...]] = {"Mouse": (3,), "GetMouseValue": (2,), "SetMouseMode": (1, 2),
-                                             "GetMouseMode": (0, 1), "SetMouseSens": (1, 2), "GetMouseSens": (0, 1),
-                                             "SetMouseValue": (3, 4, 5)}
+MOUSE_ARITIES: dict[str, tuple[int, ...]] = {
+    "Mouse": (3,),
+    "GetMouseValue": (2,),
+    "SetMouseMode": (1, 2),
+    "GetMouseMode": (0, 1),
+    "SetMouseSens": (1, 2),
+    "GetMouseSens": (0, 1),
+    "SetMouseValue": (3, 4, 5),
+}
 NAMES = frozenset(SIGNATURES) | frozenset(MOUSE)
 
 
@@ -117,16 +128,20 @@ class Tools:
             return MOUSE[function](*arguments)
         kind, parameters, required = SIGNATURES[function]
         if not arguments or not isinstance(arguments[0], str):
-            raise OperandError(f"{function}'s first argument is the tool's name (a string), got "
-                               f"{describe(arguments[0]) if arguments else 'nothing'}")
+            raise OperandError(
+                f"{function}'s first argument is the tool's name (a string), got "
+                f"{describe(arguments[0]) if arguments else 'nothing'}"
+            )
         name, rest = arguments[0], arguments[1:]
         if not rest and kind != "button" and (name in self.widgets or required):
             # Slider("Radius"): the value of the tool made before (0 where there is none yet)
             return self.widgets[name].value if name in self.widgets else self.given.get(name, 0.0)
         if len(rest) < required or len(rest) > len(parameters):
-            raise OperandError(f"{function} takes a name and {required}"
-                               f"{'' if required == len(parameters) else f' to {len(parameters)}'} more arguments, "
-                               f"got {len(rest)}")
+            raise OperandError(
+                f"{function} takes a name and {required}"
+                f"{'' if required == len(parameters) else f' to {len(parameters)}'} more arguments, "
+                f"got {len(rest)}"
+            )
         given = dict(zip(parameters, rest))
         widget = Widget(kind, name, None, None, line=line)
         for key, value in given.items():

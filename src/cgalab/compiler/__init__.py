@@ -13,5 +13,15 @@ from cgalab.compiler.jit import CompilerError
 from cgalab.compiler.passes import count_operations, optimize
 from cgalab.compiler.trace import multivector, trace
 
-__all__ = ["CompiledFunction", "CompilerError", "Graph", "InvalidNameError", "TracingError", "compile",
-           "count_operations", "multivector", "optimize", "trace"]
+__all__ = [
+    "CompiledFunction",
+    "CompilerError",
+    "Graph",
+    "InvalidNameError",
+    "TracingError",
+    "compile",
+    "count_operations",
+    "multivector",
+    "optimize",
+    "trace",
+]

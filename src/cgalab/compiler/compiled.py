@@ -42,9 +42,17 @@ class CompiledFunction:
     the first such call: no broadcasting, no ctypes.
     """
 
-    def __init__(self, fn: Callable[..., Any], inputs: Mapping[str, Any], backend: str = "auto",
-                 name: str | None = None, optimise: bool = True, reduce: tuple[str, ...] = (),
-                 check: Callable[[], None] | None = None, carry: Mapping[str, str] | None = None):
+    def __init__(
+        self,
+        fn: Callable[..., Any],
+        inputs: Mapping[str, Any],
+        backend: str = "auto",
+        name: str | None = None,
+        optimise: bool = True,
+        reduce: tuple[str, ...] = (),
+        check: Callable[[], None] | None = None,
+        carry: Mapping[str, str] | None = None,
+    ):
         if backend != "auto" and backend not in runners.RUNNERS:
             raise ParameterError(f"backend must be one of {('auto', *runners.RUNNERS)}, got {backend!r}")
         self.fn = fn
@@ -119,7 +127,7 @@ class CompiledFunction:
 
     def _batches(self, arrays: list[np.ndarray]) -> tuple[list[tuple[int, ...]], tuple[int, ...]]:
         """Each input's batch shape and their broadcast (a :class:`BatchShapeError` where they do not)."""
-        batches = [a.shape[:a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
+        batches = [a.shape[: a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
         try:
             return batches, np.broadcast_shapes(*batches)
         except ValueError:
@@ -127,8 +135,9 @@ class CompiledFunction:
 
     def _returned(self, leaves: list[Any]) -> Any:
         """What ``fn`` returns, with the outputs' values in place of the traced ones."""
-        return _restructure(self.graph.structure, [_output_value(leaf, value)
-                                                   for leaf, value in zip(self.graph.outputs, leaves)])
+        return _restructure(
+            self.graph.structure, [_output_value(leaf, value) for leaf, value in zip(self.graph.outputs, leaves)]
+        )
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         if self._entry is not None and not kwargs:
@@ -137,8 +146,11 @@ class CompiledFunction:
                 return self._assemble(found)
         arrays = self._arguments(args, kwargs)
         if self.reduce:
-            return self._returned(self.runner.reduce(arrays, [a.shape[:a.ndim - len(leaf.shape)]
-                                                              for a, leaf in zip(arrays, self.graph.inputs)]))
+            return self._returned(
+                self.runner.reduce(
+                    arrays, [a.shape[: a.ndim - len(leaf.shape)] for a, leaf in zip(arrays, self.graph.inputs)]
+                )
+            )
         batches, batch = self._batches(arrays)
         if batch == () and self._entry is None:
             self._entry = self.runner.entry()
@@ -168,8 +180,9 @@ class CompiledFunction:
             raise ParameterError(f"{self.name} runs on the {self.backend} backend: it has no C function")
         return self.runner.function(uniform, variant)
 
-    def run_entries(self, arrays: list[np.ndarray], steps: int | None = None,
-                    out: list[np.ndarray] | None = None) -> list[np.ndarray]:
+    def run_entries(
+        self, arrays: list[np.ndarray], steps: int | None = None, out: list[np.ndarray] | None = None
+    ) -> list[np.ndarray]:
         """The fast path for a caller that has checked its inputs: ``arrays`` (one per input, in order) are
         float64, C-contiguous, with one common leading batch axis and no broadcasting; returns the outputs
         (batch + entry shape, in the order of ``graph.outputs``) of ``NAME_batch``, or of ``NAME_iterate`` run
@@ -205,8 +218,9 @@ class CompiledFunction:
             array = out[leaf.name]
             if leaf.dtype == "b":
                 if not isinstance(array, np.ndarray) or array.dtype != bool or array.shape != batch + leaf.shape:
-                    raise BatchShapeError(f"{self.name}: output {leaf.name!r} must be a bool array of shape "
-                                          f"{batch + leaf.shape}")
+                    raise BatchShapeError(
+                        f"{self.name}: output {leaf.name!r} must be a bool array of shape {batch + leaf.shape}"
+                    )
             else:
                 check_out([array], [batch + leaf.shape], f"{self.name}: output {leaf.name!r}")
         self.runner.into(out, arrays, batches, batch)
@@ -221,15 +235,14 @@ def check_out(out: Any, shapes: list[tuple[int, ...]], what: str) -> list[np.nda
         raise ParameterError(f"{what}: {len(shapes)} output arrays expected, got {len(arrays)}")
     for k, (array, shape) in enumerate(zip(arrays, shapes)):
         if not isinstance(array, np.ndarray) or array.dtype != np.float64:
-            raise ParameterError(f"{what}: output {k} must be a float64 NumPy array, got "
-                                 f"{getattr(array, 'dtype', type(array).__name__)}")
+            raise ParameterError(
+                f"{what}: output {k} must be a float64 NumPy array, got {getattr(array, 'dtype', type(array).__name__)}"
+            )
         if array.shape != shape:
             raise BatchShapeError(f"{what}: output {k} must have shape {shape}, got {array.shape}")
         if not (array.flags.c_contiguous and array.flags.writeable):
             raise ParameterError(f"{what}: output {k} must be C-contiguous and writable")
     return arrays
-
-
 
 
 def _input_array(leaf: Leaf, value: Any) -> np.ndarray:
@@ -239,10 +252,12 @@ def _input_array(leaf: Leaf, value: Any) -> np.ndarray:
     elif isinstance(value, MultiVector):
         raise OperandTypeError(f"input {leaf.name!r} is an array input, not a multivector")
     array = np.asarray(value, dtype=float)
-    if array.shape[array.ndim - len(leaf.shape):] != leaf.shape or array.ndim < len(leaf.shape):
-        raise BatchShapeError(f"input {leaf.name!r} must have shape (..., {', '.join(map(str, leaf.shape))}) "
-                              f"per entry, got {array.shape}" if leaf.shape else
-                              f"input {leaf.name!r} must be scalars, got shape {array.shape}")
+    if array.shape[array.ndim - len(leaf.shape) :] != leaf.shape or array.ndim < len(leaf.shape):
+        raise BatchShapeError(
+            f"input {leaf.name!r} must have shape (..., {', '.join(map(str, leaf.shape))}) per entry, got {array.shape}"
+            if leaf.shape
+            else f"input {leaf.name!r} must be scalars, got shape {array.shape}"
+        )
     return array
 
 
@@ -301,9 +316,16 @@ def _restructure(structure: Any, leaves: list[Any]) -> Any:
     return leaves[structure]
 
 
-def compile(fn: Callable[..., Any] | None = None, *, inputs: Mapping[str, Any], backend: str = "auto",
-            name: str | None = None, optimise: bool = True, reduce: tuple[str, ...] = (),
-            carry: Mapping[str, str] | None = None) -> Any:
+def compile(
+    fn: Callable[..., Any] | None = None,
+    *,
+    inputs: Mapping[str, Any],
+    backend: str = "auto",
+    name: str | None = None,
+    optimise: bool = True,
+    reduce: tuple[str, ...] = (),
+    carry: Mapping[str, str] | None = None,
+) -> Any:
     """Compile an algorithm written with cgalab into a fast kernel (also usable as a decorator).
 
     Parameters

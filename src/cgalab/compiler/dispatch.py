@@ -81,8 +81,9 @@ def choose(backend: str, entries: int) -> str:
 
 
 @functools.lru_cache(maxsize=None)
-def kernel(fn: Callable[..., Any], inputs: tuple[tuple[str, Any], ...], backend: str, name: str,
-           reduce: tuple[str, ...] = ()) -> Any:
+def kernel(
+    fn: Callable[..., Any], inputs: tuple[tuple[str, Any], ...], backend: str, name: str, reduce: tuple[str, ...] = ()
+) -> Any:
     """``fn`` compiled for ``inputs`` (pairs of name and spec) on ``backend``: a cache, one trace per process."""
     from cgalab.compiler.compiled import CompiledFunction
 

@@ -31,6 +31,7 @@ from cgalab.errors import ParameterError
 #: math functions with vector variants in glibc's libmvec (declared for ``omp simd`` when CGALAB_LIBMVEC)
 VECTOR_MATH = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "pow")
 
+
 def body(graph: Graph, indent: str = "    ") -> list[str]:
     """Straight-line statements computing every node into ``t<k>``, then the output stores."""
     sides = C.sides(graph)
@@ -51,8 +52,9 @@ def _used_math(graph: Graph) -> list[str]:
 
 def _parameters(graph: Graph) -> list[str]:
     """The pointer parameters of every function of the file: the inputs, then the outputs."""
-    return ([f"const double *restrict in_{leaf.name}" for leaf in graph.inputs]
-            + [f"double *restrict out_{leaf.name}" for leaf in graph.outputs])
+    return [f"const double *restrict in_{leaf.name}" for leaf in graph.inputs] + [
+        f"double *restrict out_{leaf.name}" for leaf in graph.outputs
+    ]
 
 
 def _check_inputs(graph: Graph, names: set[str], what: str, name: str) -> None:
@@ -83,18 +85,28 @@ def reduction(graph: Graph, name: str, items: set[str], uniform: set[str]) -> li
     totals = ", ".join(f"r{j} = 0.0" for j in range(len(sums)))
     partial = ", ".join(f"a{j} = 0.0" for j in range(len(sums)))
     params = _parameters(graph)
-    lines = [f"void {name}_reduce(size_t sets, size_t n, {', '.join(params)})", "{",
-             "    for (size_t s = 0; s < sets; s++) {"]
+    lines = [
+        f"void {name}_reduce(size_t sets, size_t n, {', '.join(params)})",
+        "{",
+        "    for (size_t s = 0; s < sets; s++) {",
+    ]
     for leaf in graph.inputs:
-        offset = ("" if leaf.name in uniform else
-                  f" + {sizes[leaf.name]}*n*s" if leaf.name in items else f" + {sizes[leaf.name]}*s")
+        offset = (
+            ""
+            if leaf.name in uniform
+            else f" + {sizes[leaf.name]}*n*s"
+            if leaf.name in items
+            else f" + {sizes[leaf.name]}*s"
+        )
         lines.append(f"        const double *restrict p_{leaf.name} = in_{leaf.name}{offset};")
-    lines += [f"        double {totals};",
-              f"        for (size_t b = 0; b < n; b += {BLOCK}) {{",
-              f"            const size_t e = n - b < {BLOCK} ? n : b + {BLOCK};",
-              f"            double {partial};",
-              f"#pragma omp simd reduction(+:{', '.join(f'a{j}' for j in range(len(sums)))})",
-              "            for (size_t i = b; i < e; i++) {"]
+    lines += [
+        f"        double {totals};",
+        f"        for (size_t b = 0; b < n; b += {BLOCK}) {{",
+        f"            const size_t e = n - b < {BLOCK} ? n : b + {BLOCK};",
+        f"            double {partial};",
+        f"#pragma omp simd reduction(+:{', '.join(f'a{j}' for j in range(len(sums)))})",
+        "            for (size_t i = b; i < e; i++) {",
+    ]
     lines += [f"                const double t{k} = {side};" for k, side in enumerate(sides)]
     lines += [f"                a{j} += t{k};" for j, k in enumerate(sums)]
     lines += ["            }"]
@@ -143,8 +155,9 @@ def _element(prefix: str, leaf, size: int, rows_layout: bool) -> str:
     return f"{prefix}_{leaf.name}[s + i]" if size == 1 else f"{prefix}_{leaf.name}[{size}*(s + i) + k]"
 
 
-def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: dict[str, str] | None = None
-         ) -> list[str]:
+def loop(
+    graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: dict[str, str] | None = None
+) -> list[str]:
     """A batch loop over blocks of :data:`ENTRIES` entries, each an ``omp simd`` loop over unit-stride columns.
 
     ``rows_layout``: multivector leaves are blade-first (``NAME_rows``), else every leaf is entries first
@@ -156,34 +169,52 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
     sizes.update({("out", leaf.name): entry_size(leaf.shape) for leaf in graph.outputs})  # may share a name
     iterate = carry is not None
     carry = carry or {}
-    kinds = {leaf.name: ("block" if iterate and leaf.name not in uniform else _layout(leaf, rows_layout, uniform))
-             for leaf in graph.inputs}
-    out_kinds = {leaf.name: "block" if iterate else _layout(leaf, rows_layout, set())
-                 for leaf in graph.outputs}
+    kinds = {
+        leaf.name: ("block" if iterate and leaf.name not in uniform else _layout(leaf, rows_layout, uniform))
+        for leaf in graph.inputs
+    }
+    out_kinds = {leaf.name: "block" if iterate else _layout(leaf, rows_layout, set()) for leaf in graph.outputs}
     fed = set(carry)  # outputs written straight into their input's block buffer
 
     def reach(kind: str, prefix: str, leaf_name: str, flat: int) -> str:
-        return {"uniform": f"{prefix}_{leaf_name}[{flat}]",
-                "strided": f"{prefix}_{leaf_name}[{sizes[prefix, leaf_name]}*(s + i) + {flat}]",
-                "rows": f"{prefix}_{leaf_name}[{flat}*stride + s + i]",
-                "column": f"{prefix}_{leaf_name}[s + i]",
-                "block": f"b{prefix}_{leaf_name}[{flat}][i]"}[kind]
+        return {
+            "uniform": f"{prefix}_{leaf_name}[{flat}]",
+            "strided": f"{prefix}_{leaf_name}[{sizes[prefix, leaf_name]}*(s + i) + {flat}]",
+            "rows": f"{prefix}_{leaf_name}[{flat}*stride + s + i]",
+            "column": f"{prefix}_{leaf_name}[s + i]",
+            "block": f"b{prefix}_{leaf_name}[{flat}][i]",
+        }[kind]
 
     sides = C.sides(graph, lambda leaf, index, flat: reach(kinds[leaf.name], "in", leaf.name, flat))
     params = _parameters(graph)
     function = f"{name}_{'iterate' if iterate else 'rows' if rows_layout else 'batch'}"
     blocks = f"{function}_blocks"
-    head = (f"static void {blocks}(size_t n, size_t steps, " if iterate else
-            f"static void {blocks}(size_t n, size_t stride, " if rows_layout else f"static void {blocks}(size_t n, ")
+    head = (
+        f"static void {blocks}(size_t n, size_t steps, "
+        if iterate
+        else f"static void {blocks}(size_t n, size_t stride, "
+        if rows_layout
+        else f"static void {blocks}(size_t n, "
+    )
     stride = "size_t stride, " if rows_layout else ""  # (the rows' length: n for a whole batch, more for a part)
     lines = [head + ", ".join(params) + ")", "{"]
     buffers = [(f"bin_{leaf.name}", sizes["in", leaf.name]) for leaf in graph.inputs if kinds[leaf.name] == "block"]
-    buffers += [(f"bout_{leaf.name}", sizes["out", leaf.name]) for leaf in graph.outputs
-                if out_kinds[leaf.name] == "block" and leaf.name not in fed]
+    buffers += [
+        (f"bout_{leaf.name}", sizes["out", leaf.name])
+        for leaf in graph.outputs
+        if out_kinds[leaf.name] == "block" and leaf.name not in fed
+    ]
     indent = "            " if iterate else "        "
-    stores = [(f"bin_{carry[leaf.name]}[{position}][i]" if leaf.name in fed else
-               reach(out_kinds[leaf.name], "out", leaf.name, position), k)
-              for leaf in graph.outputs for position, k in enumerate(leaf.nodes)]
+    stores = [
+        (
+            f"bin_{carry[leaf.name]}[{position}][i]"
+            if leaf.name in fed
+            else reach(out_kinds[leaf.name], "out", leaf.name, position),
+            k,
+        )
+        for leaf in graph.outputs
+        for position, k in enumerate(leaf.nodes)
+    ]
     loops, slots = simd_loops(graph, sides, stores, indent)
     parts: list[str] = []
     if len(loops) == 1:  # the buffers on the stack, the loop inline
@@ -199,21 +230,37 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
         arguments = ", ".join(_names(graph))
         body = []
         for c, part in enumerate(loops):
-            parts += [f"static CGALAB_NOINLINE void {function}_{c}(size_t n, {stride}size_t s, size_t m, "
-                      f"double *restrict work, {', '.join(params)})", "{", *views, "    (void) n; (void) s;",
-                      f"    m &= {_WHOLE_GROUPS};  /* (m is: the vectoriser then emits no scalar remainder) */",
-                      *(line[len(indent) - 4:] if line.startswith(indent) else line for line in part), "}", ""]
+            parts += [
+                f"static CGALAB_NOINLINE void {function}_{c}(size_t n, {stride}size_t s, size_t m, "
+                f"double *restrict work, {', '.join(params)})",
+                "{",
+                *views,
+                "    (void) n; (void) s;",
+                f"    m &= {_WHOLE_GROUPS};  /* (m is: the vectoriser then emits no scalar remainder) */",
+                *(line[len(indent) - 4 :] if line.startswith(indent) else line for line in part),
+                "}",
+                "",
+            ]
             body.append(f"{indent}{function}_{c}(n, {'stride, ' if rows_layout else ''}s, m, work, {arguments});")
-        lines += ["    if (!n) return;", rows_of, f"    double *work = malloc(sizeof(double) * {offset} * E);",
-                  "    if (!work) return;", *views[1:]]
-    lines += [f"    for (size_t s = 0; s < n; s += {ENTRIES}) {{",
-              f"        const size_t m = (n - s < {ENTRIES} ? n - s : {ENTRIES}) & {_WHOLE_GROUPS};"]
+        lines += [
+            "    if (!n) return;",
+            rows_of,
+            f"    double *work = malloc(sizeof(double) * {offset} * E);",
+            "    if (!work) return;",
+            *views[1:],
+        ]
+    lines += [
+        f"    for (size_t s = 0; s < n; s += {ENTRIES}) {{",
+        f"        const size_t m = (n - s < {ENTRIES} ? n - s : {ENTRIES}) & {_WHOLE_GROUPS};",
+    ]
     for leaf in graph.inputs:
         if kinds[leaf.name] == "block":
             size = sizes["in", leaf.name]
             source = _element("in", leaf, size, rows_layout)
-            lines += ["        for (size_t i = 0; i < m; i++)",
-                      f"            for (size_t k = 0; k < {size}; k++) bin_{leaf.name}[k][i] = {source};"]
+            lines += [
+                "        for (size_t i = 0; i < m; i++)",
+                f"            for (size_t k = 0; k < {size}; k++) bin_{leaf.name}[k][i] = {source};",
+            ]
     if iterate:
         lines.append("        for (size_t step = 0; step < steps; step++) {")
     lines += body
@@ -221,10 +268,15 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
         lines.append("        }")
     for leaf in graph.outputs:
         if out_kinds[leaf.name] == "block":
-            size, buffer = sizes["out", leaf.name], f"bin_{carry[leaf.name]}" if leaf.name in fed else f"bout_{leaf.name}"
+            size, buffer = (
+                sizes["out", leaf.name],
+                f"bin_{carry[leaf.name]}" if leaf.name in fed else f"bout_{leaf.name}",
+            )
             target = _element("out", leaf, size, rows_layout)
-            lines += ["        for (size_t i = 0; i < m; i++)",
-                      f"            for (size_t k = 0; k < {size}; k++) {target} = {buffer}[k][i];"]
+            lines += [
+                "        for (size_t i = 0; i < m; i++)",
+                f"            for (size_t k = 0; k < {size}; k++) {target} = {buffer}[k][i];",
+            ]
     lines += ["    }"] + (["    free(work);"] if parts else []) + ["}", ""]
     return parts + lines + _padded(graph, function, blocks, params, kinds, rows_layout, iterate)
 
@@ -238,18 +290,24 @@ def loop(graph: Graph, name: str, uniform: set[str], rows_layout: bool, carry: d
 PAD = 8
 
 
-def _padded(graph: Graph, function: str, blocks: str, params: list[str], kinds: dict[str, str],
-            rows_layout: bool, iterate: bool) -> list[str]:
+def _padded(
+    graph: Graph, function: str, blocks: str, params: list[str], kinds: dict[str, str], rows_layout: bool, iterate: bool
+) -> list[str]:
     """``function``: :data:`PAD`-multiples of entries through ``blocks`` in place, the rest through padded copies."""
-    sizes = ([(leaf, "in", entry_size(leaf.shape)) for leaf in graph.inputs if kinds[leaf.name] != "uniform"]
-             + [(leaf, "out", entry_size(leaf.shape)) for leaf in graph.outputs])
+    sizes = [(leaf, "in", entry_size(leaf.shape)) for leaf in graph.inputs if kinds[leaf.name] != "uniform"] + [
+        (leaf, "out", entry_size(leaf.shape)) for leaf in graph.outputs
+    ]
     extra = "size_t steps, " if iterate else "size_t stride, " if rows_layout else ""
-    lines = [f"void {function}(size_t n, {extra}{', '.join(params)})", "{",
-             "    const size_t full = n - n % CGALAB_PAD;",
-             f"    if (full) {blocks}(full, {'steps, ' if iterate else 'stride, ' if rows_layout else ''}"
-             + ", ".join(_names(graph)) + ");",
-             "    if (full == n) return;",
-             "    const size_t r = n - full;"]
+    lines = [
+        f"void {function}(size_t n, {extra}{', '.join(params)})",
+        "{",
+        "    const size_t full = n - n % CGALAB_PAD;",
+        f"    if (full) {blocks}(full, {'steps, ' if iterate else 'stride, ' if rows_layout else ''}"
+        + ", ".join(_names(graph))
+        + ");",
+        "    if (full == n) return;",
+        "    const size_t r = n - full;",
+    ]
 
     def at(leaf: Leaf, prefix: str, size: int, entry: str, padded: bool) -> str:
         array = f"p{prefix}_{leaf.name}" if padded else f"{prefix}_{leaf.name}"
@@ -261,18 +319,25 @@ def _padded(graph: Graph, function: str, blocks: str, params: list[str], kinds: 
         lines.append(f"    double p{prefix}_{leaf.name}[CGALAB_PAD * {size}];")
     for leaf, prefix, size in sizes:
         if prefix == "in":
-            lines += ["    for (size_t i = 0; i < CGALAB_PAD; i++)",
-                      f"        for (size_t k = 0; k < {size}; k++) {at(leaf, 'in', size, 'i', True)} = "
-                      f"{at(leaf, 'in', size, 'full + (i < r ? i : r - 1)', False)};"]
+            lines += [
+                "    for (size_t i = 0; i < CGALAB_PAD; i++)",
+                f"        for (size_t k = 0; k < {size}; k++) {at(leaf, 'in', size, 'i', True)} = "
+                f"{at(leaf, 'in', size, 'full + (i < r ? i : r - 1)', False)};",
+            ]
     arguments = [f"pin_{leaf.name}" if kinds[leaf.name] != "uniform" else f"in_{leaf.name}" for leaf in graph.inputs]
     arguments += [f"pout_{leaf.name}" for leaf in graph.outputs]
-    lines.append(f"    {blocks}(CGALAB_PAD, {'steps, ' if iterate else 'CGALAB_PAD, ' if rows_layout else ''}"
-                 + ", ".join(arguments) + ");")
+    lines.append(
+        f"    {blocks}(CGALAB_PAD, {'steps, ' if iterate else 'CGALAB_PAD, ' if rows_layout else ''}"
+        + ", ".join(arguments)
+        + ");"
+    )
     for leaf, prefix, size in sizes:
         if prefix == "out":
-            lines += ["    for (size_t i = 0; i < r; i++)",
-                      f"        for (size_t k = 0; k < {size}; k++) "
-                      f"{at(leaf, 'out', size, 'full + i', False)} = {at(leaf, 'out', size, 'i', True)};"]
+            lines += [
+                "    for (size_t i = 0; i < r; i++)",
+                f"        for (size_t k = 0; k < {size}; k++) "
+                f"{at(leaf, 'out', size, 'full + i', False)} = {at(leaf, 'out', size, 'i', True)};",
+            ]
     return lines + ["}", ""]
 
 
@@ -281,8 +346,9 @@ def _names(graph: Graph) -> list[str]:
     return [f"in_{leaf.name}" for leaf in graph.inputs] + [f"out_{leaf.name}" for leaf in graph.outputs]
 
 
-def simd_loops(graph: Graph, sides: list[str], stores: list[tuple[str, int]], indent: str
-               ) -> tuple[list[list[str]], int]:
+def simd_loops(
+    graph: Graph, sides: list[str], stores: list[tuple[str, int]], indent: str
+) -> tuple[list[list[str]], int]:
     """The ``omp simd`` loop(s) over the block computing every node (``sides``) and the ``stores`` (target,
     node): one loop, or for a body of more than :data:`CHUNK` operations several, each value used after its own
     loop passed on in a slot of ``spill`` (slots reused once a value's last loop is done; inputs and constants
@@ -309,9 +375,8 @@ def simd_loops(graph: Graph, sides: list[str], stores: list[tuple[str, int]], in
     slots = 0
     loops: list[list[str]] = []
     for c in range(last + 1):
-        mine = work[c * CHUNK:(c + 1) * CHUNK]
-        used = sorted({a for k in mine for a in graph.nodes[k].args}
-                      | ({k for _, k in stores} if c == last else set()))
+        mine = work[c * CHUNK : (c + 1) * CHUNK]
+        used = sorted({a for k in mine for a in graph.nodes[k].args} | ({k for _, k in stores} if c == last else set()))
         lines = ["#pragma omp simd", f"{indent}for (size_t i = 0; i < m; i++) {{"]
         for a in used:
             if a in cheap:
@@ -353,11 +418,14 @@ def check_carry(graph: Graph, carry: dict[str, str]) -> None:
     outputs = {leaf.name: leaf for leaf in graph.outputs}
     for out, into in carry.items():
         if out not in outputs or into not in inputs:
-            raise ParameterError(f"carry maps outputs to inputs: {out!r} -> {into!r} is not an output and an "
-                                 f"input of {graph.name} (outputs {sorted(outputs)}, inputs {sorted(inputs)})")
+            raise ParameterError(
+                f"carry maps outputs to inputs: {out!r} -> {into!r} is not an output and an "
+                f"input of {graph.name} (outputs {sorted(outputs)}, inputs {sorted(inputs)})"
+            )
         if entry_size(outputs[out].shape) != entry_size(inputs[into].shape):
-            raise ParameterError(f"carry {out!r} -> {into!r}: entry shapes {outputs[out].shape} and "
-                                 f"{inputs[into].shape} differ")
+            raise ParameterError(
+                f"carry {out!r} -> {into!r}: entry shapes {outputs[out].shape} and {inputs[into].shape} differ"
+            )
     if len(set(carry.values())) != len(carry):
         raise ParameterError(f"carry feeds one input from two outputs: {carry}")
 
@@ -367,8 +435,14 @@ def has_rows(graph: Graph) -> bool:
     return any(leaf.kind == "multivector" for leaf in (*graph.inputs, *graph.outputs))
 
 
-def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = (), reduce: Iterable[str] = (),
-         carry: dict[str, str] | None = None, only: str | None = None) -> str:
+def emit(
+    graph: Graph,
+    name: str | None = None,
+    uniform: Iterable[str] = (),
+    reduce: Iterable[str] = (),
+    carry: dict[str, str] | None = None,
+    only: str | None = None,
+) -> str:
     """The C99 source of ``graph``: ``NAME_kernel`` for one entry and ``NAME_batch`` over n entries.
 
     With multivector inputs or outputs, also ``NAME_rows`` (:func:`rows`); with ``reduce`` (the inputs that vary
@@ -384,13 +458,21 @@ def emit(graph: Graph, name: str | None = None, uniform: Iterable[str] = (), red
     if uniform & items:
         raise ParameterError(f"inputs {sorted(uniform & items)} cannot be both uniform and summed over")
     params = _parameters(graph)
-    declarations = "".join(f"#pragma omp declare simd notinbranch\n"
-                           f"double {f}(double{', double' * (f in ('atan2', 'pow'))}) CGALAB_CONST;\n"
-                           for f in _used_math(graph))
-    doc = "\n".join(f" *   in  {leaf.name}: {entry_size(leaf.shape)} double(s) per entry"
-                    + (f" ({' '.join(leaf.blades)})" if leaf.blades else "") for leaf in graph.inputs)
-    doc += "\n" + "\n".join(f" *   out {leaf.name}: {entry_size(leaf.shape)} double(s) per entry"
-                            + (f" ({' '.join(leaf.blades)})" if leaf.blades else "") for leaf in graph.outputs)
+    declarations = "".join(
+        f"#pragma omp declare simd notinbranch\n"
+        f"double {f}(double{', double' * (f in ('atan2', 'pow'))}) CGALAB_CONST;\n"
+        for f in _used_math(graph)
+    )
+    doc = "\n".join(
+        f" *   in  {leaf.name}: {entry_size(leaf.shape)} double(s) per entry"
+        + (f" ({' '.join(leaf.blades)})" if leaf.blades else "")
+        for leaf in graph.inputs
+    )
+    doc += "\n" + "\n".join(
+        f" *   out {leaf.name}: {entry_size(leaf.shape)} double(s) per entry"
+        + (f" ({' '.join(leaf.blades)})" if leaf.blades else "")
+        for leaf in graph.outputs
+    )
     lines = [
         f"/* {name}: generated by cgalab.compile from a CGA algorithm. Dependency-free C99.",
         " * Arrays are entries one after another (batch-first, like a C-contiguous NumPy array).",

@@ -66,19 +66,27 @@ def packed(graph: Graph, name: str, variant: str) -> list[str]:
     count = len(graph.inputs) + len(graph.outputs)
     extra = "extra, " if variant in ("rows", "iterate") else ""
     arguments = ", ".join(f"a[{k}]" for k in range(count))
-    return [f"void {name}_{variant}_packed(size_t n, size_t extra, double *const *a)", "{",
-            "    (void) extra;", f"    {name}_{variant}(n, {extra}{arguments});", "}", ""]
+    return [
+        f"void {name}_{variant}_packed(size_t n, size_t extra, double *const *a)",
+        "{",
+        "    (void) extra;",
+        f"    {name}_{variant}(n, {extra}{arguments});",
+        "}",
+        "",
+    ]
 
 
 def leaves(graph: Graph, variant: str, uniform: frozenset[str]) -> tuple[tuple[tuple[int, ...], int, bool], ...]:
     """The ``Loop``'s ``leaves`` for one loop: per input then output, (shape, :class:`Layout`, boolean)."""
+
     def layout(leaf: Leaf, side: str) -> Layout:
         if side == "in" and leaf.name in uniform:
             return Layout.UNIFORM
         return Layout.ROWS if variant == "rows" and leaf.kind == "multivector" else Layout.ENTRIES
 
-    return (tuple((leaf.shape, layout(leaf, "in"), False) for leaf in graph.inputs)
-            + tuple((leaf.shape, layout(leaf, "out"), leaf.dtype == "b") for leaf in graph.outputs))
+    return tuple((leaf.shape, layout(leaf, "in"), False) for leaf in graph.inputs) + tuple(
+        (leaf.shape, layout(leaf, "out"), leaf.dtype == "b") for leaf in graph.outputs
+    )
 
 
 @functools.lru_cache(maxsize=1)
@@ -87,8 +95,10 @@ def source() -> tuple[str, str]:
     key changes with their ABI."""
     import numpy
 
-    head = (f"/* cgalab.compiler.emit_cpython: the C loops of every kernel as CPython calls, built for CPython "
-            f"{platform.python_version()} and NumPy {numpy.__version__}. */\n")
+    head = (
+        f"/* cgalab.compiler.emit_cpython: the C loops of every kernel as CPython calls, built for CPython "
+        f"{platform.python_version()} and NumPy {numpy.__version__}. */\n"
+    )
     name = "cgalab_loops_" + hashlib.sha256((head + _BODY).encode()).hexdigest()[:16]
     return head + _BODY.replace("MODULE_NAME", name), name
 

@@ -48,7 +48,8 @@ _JAVASCRIPT_WORDS = frozenset(
     "await break case catch class const continue debugger default delete do else enum export extends false finally "
     "for function if implements import in instanceof interface let new null package private protected public "
     "return static super switch this throw true try typeof var void while with yield "
-    "arguments eval globalThis undefined Infinity NaN Math Number".split())
+    "arguments eval globalThis undefined Infinity NaN Math Number".split()
+)
 RESERVED_KERNEL_NAMES = frozenset(keyword.kwlist) | _JAVASCRIPT_WORDS
 
 
@@ -60,8 +61,10 @@ def is_kernel_name(name: object) -> bool:
 def check_kernel_name(name: object) -> str:
     """``name``, or an :class:`InvalidNameError` naming it (raised when compiling, not when first called)."""
     if not is_kernel_name(name):
-        raise InvalidNameError(f"kernel name must be an identifier that is no keyword of Python or JavaScript "
-                               f"(nor Math, Number, NaN, Infinity, undefined), got {name!r}")
+        raise InvalidNameError(
+            f"kernel name must be an identifier that is no keyword of Python or JavaScript "
+            f"(nor Math, Number, NaN, Infinity, undefined), got {name!r}"
+        )
     return name  # type: ignore[return-value]
 
 
@@ -107,14 +110,41 @@ OPS: dict[str, tuple[int, str]] = {op.value: (op.arity, op.dtype) for op in Op}
 COMMUTATIVE = frozenset({"add", "mul", "min", "max", "eq", "ne", "and", "or"})
 
 _NUMPY = {
-    "add": np.add, "sub": np.subtract, "mul": np.multiply, "div": np.divide, "neg": np.negative,
-    "recip": lambda x: np.divide(1.0, x), "square": np.square, "pow": np.power, "sqrt": np.sqrt,
-    "rsqrt": lambda x: np.divide(1.0, np.sqrt(x)), "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin,
-    "acos": np.arccos, "atan": np.arctan, "atan2": np.arctan2, "exp": np.exp, "log": np.log, "abs": np.abs,
-    "sign": np.sign, "floor": np.floor,
-    "min": np.minimum, "max": np.maximum, "lt": np.less, "le": np.less_equal,
-    "gt": np.greater, "ge": np.greater_equal, "eq": np.equal, "ne": np.not_equal, "and": np.logical_and,
-    "or": np.logical_or, "not": np.logical_not, "isfinite": np.isfinite, "select": np.where,
+    "add": np.add,
+    "sub": np.subtract,
+    "mul": np.multiply,
+    "div": np.divide,
+    "neg": np.negative,
+    "recip": lambda x: np.divide(1.0, x),
+    "square": np.square,
+    "pow": np.power,
+    "sqrt": np.sqrt,
+    "rsqrt": lambda x: np.divide(1.0, np.sqrt(x)),
+    "sin": np.sin,
+    "cos": np.cos,
+    "tan": np.tan,
+    "asin": np.arcsin,
+    "acos": np.arccos,
+    "atan": np.arctan,
+    "atan2": np.arctan2,
+    "exp": np.exp,
+    "log": np.log,
+    "abs": np.abs,
+    "sign": np.sign,
+    "floor": np.floor,
+    "min": np.minimum,
+    "max": np.maximum,
+    "lt": np.less,
+    "le": np.less_equal,
+    "gt": np.greater,
+    "ge": np.greater_equal,
+    "eq": np.equal,
+    "ne": np.not_equal,
+    "and": np.logical_and,
+    "or": np.logical_or,
+    "not": np.logical_not,
+    "isfinite": np.isfinite,
+    "select": np.where,
 }
 
 
@@ -169,12 +199,17 @@ class Graph:
     def with_nodes(self, nodes: list[Node], remap: list[int]) -> Graph:
         """The same interface over rebuilt nodes; ``remap[old] = new`` for the output ids."""
         outputs = [replace(o, nodes=tuple(remap[k] for k in o.nodes)) for o in self.outputs]
-        inputs = [replace(i, nodes=tuple(remap[k] if remap[k] is not None else -1 for k in i.nodes))
-                  for i in self.inputs]
+        inputs = [
+            replace(i, nodes=tuple(remap[k] if remap[k] is not None else -1 for k in i.nodes)) for i in self.inputs
+        ]
         return Graph(nodes, inputs, outputs, self.structure, self.types, self.name)
 
-    def straight_line(self, load: Callable[[Leaf, tuple[int, ...], int], str], literal: Callable[[float], str],
-                      expression: Callable[[str, list[str]], str]) -> list[str]:
+    def straight_line(
+        self,
+        load: Callable[[Leaf, tuple[int, ...], int], str],
+        literal: Callable[[float], str],
+        expression: Callable[[str, list[str]], str],
+    ) -> list[str]:
         """The right-hand side computing each node, in order, for an emitter whose node ``k`` is ``t<k>``.
 
         ``load(leaf, index, flat)`` reads an input entry (``flat``: its row-major position in the entry),
@@ -206,8 +241,10 @@ class Graph:
         return [results[k] for k in self.output_nodes()]
 
     def __repr__(self) -> str:
-        return (f"Graph({self.name!r}: {len(self.nodes)} nodes, inputs {[i.name for i in self.inputs]}, "
-                f"outputs {[o.name for o in self.outputs]})")
+        return (
+            f"Graph({self.name!r}: {len(self.nodes)} nodes, inputs {[i.name for i in self.inputs]}, "
+            f"outputs {[o.name for o in self.outputs]})"
+        )
 
 
 def flat_index(index: tuple[int, ...], shape: tuple[int, ...]) -> int:
@@ -351,8 +388,10 @@ class Traced(Symbolic):
         return f"Traced(%{self.index} = {node.op}{node.args if node.args else ''}{value})"
 
     def __bool__(self) -> bool:
-        raise TracingError("a traced value has no truth value: a data-dependent branch in a compiled algorithm "
-                           "must use cgalab.algebra.numeric.where (a select node) or needs()")
+        raise TracingError(
+            "a traced value has no truth value: a data-dependent branch in a compiled algorithm "
+            "must use cgalab.algebra.numeric.where (a select node) or needs()"
+        )
 
     def __float__(self) -> float:
         raise TracingError("a traced value has no numeric value while tracing")
@@ -374,17 +413,38 @@ class Traced(Symbolic):
         return self.__array__()[key]
 
     # -- arithmetic -------------------------------------------------------------------------------------
-    def __add__(self, o): return self._make("add", o)
-    def __radd__(self, o): return self._rmake("add", o)
-    def __sub__(self, o): return self._make("sub", o)
-    def __rsub__(self, o): return self._rmake("sub", o)
-    def __mul__(self, o): return self._make("mul", o)
-    def __rmul__(self, o): return self._rmake("mul", o)
-    def __truediv__(self, o): return self._make("div", o)
-    def __rtruediv__(self, o): return self._rmake("div", o)
-    def __neg__(self): return self._make("neg")
-    def __pos__(self): return self
-    def __abs__(self): return self._make("abs")
+    def __add__(self, o):
+        return self._make("add", o)
+
+    def __radd__(self, o):
+        return self._rmake("add", o)
+
+    def __sub__(self, o):
+        return self._make("sub", o)
+
+    def __rsub__(self, o):
+        return self._rmake("sub", o)
+
+    def __mul__(self, o):
+        return self._make("mul", o)
+
+    def __rmul__(self, o):
+        return self._rmake("mul", o)
+
+    def __truediv__(self, o):
+        return self._make("div", o)
+
+    def __rtruediv__(self, o):
+        return self._rmake("div", o)
+
+    def __neg__(self):
+        return self._make("neg")
+
+    def __pos__(self):
+        return self
+
+    def __abs__(self):
+        return self._make("abs")
 
     def __pow__(self, o):
         if isinstance(o, (int, float, np.integer, np.floating)):
@@ -396,36 +456,90 @@ class Traced(Symbolic):
                 return self
         return self._make("pow", o)
 
-    def __rpow__(self, o): return self._rmake("pow", o)
-    def __lt__(self, o): return self._make("lt", o)
-    def __le__(self, o): return self._make("le", o)
-    def __gt__(self, o): return self._make("gt", o)
-    def __ge__(self, o): return self._make("ge", o)
-    def __eq__(self, o): return self._make("eq", o)  # type: ignore[override]
-    def __ne__(self, o): return self._make("ne", o)  # type: ignore[override]
-    def __and__(self, o): return self._make("and", o)
-    def __rand__(self, o): return self._rmake("and", o)
-    def __or__(self, o): return self._make("or", o)
-    def __ror__(self, o): return self._rmake("or", o)
-    def __invert__(self): return self._make("not")
+    def __rpow__(self, o):
+        return self._rmake("pow", o)
+
+    def __lt__(self, o):
+        return self._make("lt", o)
+
+    def __le__(self, o):
+        return self._make("le", o)
+
+    def __gt__(self, o):
+        return self._make("gt", o)
+
+    def __ge__(self, o):
+        return self._make("ge", o)
+
+    def __eq__(self, o):
+        return self._make("eq", o)  # type: ignore[override]
+
+    def __ne__(self, o):
+        return self._make("ne", o)  # type: ignore[override]
+
+    def __and__(self, o):
+        return self._make("and", o)
+
+    def __rand__(self, o):
+        return self._rmake("and", o)
+
+    def __or__(self, o):
+        return self._make("or", o)
+
+    def __ror__(self, o):
+        return self._rmake("or", o)
+
+    def __invert__(self):
+        return self._make("not")
 
     # -- the methods NumPy's object loops call, and the protocol of cgalab.algebra.numeric --------------
-    def sqrt(self): return self._make("sqrt")
-    def sin(self): return self._make("sin")
-    def cos(self): return self._make("cos")
-    def tan(self): return self._make("tan")
-    def arcsin(self): return self._make("asin")
-    def arccos(self): return self._make("acos")
-    def arctan(self): return self._make("atan")
-    def arctan2(self, o): return self._make("atan2", o)
-    def exp(self): return self._make("exp")
-    def log(self): return self._make("log")
-    def conjugate(self): return self
-    def sign(self): return self._make("sign")
-    def floor(self): return self._make("floor")
-    def isfinite(self): return self._make("isfinite")
-    def minimum(self, o): return self._make("min", o)
-    def maximum(self, o): return self._make("max", o)
+    def sqrt(self):
+        return self._make("sqrt")
+
+    def sin(self):
+        return self._make("sin")
+
+    def cos(self):
+        return self._make("cos")
+
+    def tan(self):
+        return self._make("tan")
+
+    def arcsin(self):
+        return self._make("asin")
+
+    def arccos(self):
+        return self._make("acos")
+
+    def arctan(self):
+        return self._make("atan")
+
+    def arctan2(self, o):
+        return self._make("atan2", o)
+
+    def exp(self):
+        return self._make("exp")
+
+    def log(self):
+        return self._make("log")
+
+    def conjugate(self):
+        return self
+
+    def sign(self):
+        return self._make("sign")
+
+    def floor(self):
+        return self._make("floor")
+
+    def isfinite(self):
+        return self._make("isfinite")
+
+    def minimum(self, o):
+        return self._make("min", o)
+
+    def maximum(self, o):
+        return self._make("max", o)
 
     def select(self, if_true: Any, if_false: Any) -> Traced:
         """``if_true`` where this (boolean) value holds, else ``if_false``: a branch-free select node."""
@@ -445,12 +559,39 @@ class Traced(Symbolic):
 
 _COMPARISONS = frozenset({"less", "less_equal", "greater", "greater_equal", "equal", "not_equal"})
 _UFUNCS = {
-    "add": "add", "subtract": "sub", "multiply": "mul", "divide": "div", "true_divide": "div",
-    "negative": "neg", "sqrt": "sqrt", "sin": "sin", "cos": "cos", "tan": "tan", "arcsin": "asin",
-    "arccos": "acos", "arctan": "atan", "arctan2": "atan2", "exp": "exp", "log": "log", "absolute": "abs",
-    "power": "pow", "less": "lt", "less_equal": "le", "greater": "gt", "greater_equal": "ge", "equal": "eq",
-    "not_equal": "ne", "logical_and": "and", "logical_or": "or", "logical_not": "not", "bitwise_and": "and",
-    "bitwise_or": "or", "invert": "not", "sign": "sign", "floor": "floor",
-    "isfinite": "isfinite", "minimum": "min",
+    "add": "add",
+    "subtract": "sub",
+    "multiply": "mul",
+    "divide": "div",
+    "true_divide": "div",
+    "negative": "neg",
+    "sqrt": "sqrt",
+    "sin": "sin",
+    "cos": "cos",
+    "tan": "tan",
+    "arcsin": "asin",
+    "arccos": "acos",
+    "arctan": "atan",
+    "arctan2": "atan2",
+    "exp": "exp",
+    "log": "log",
+    "absolute": "abs",
+    "power": "pow",
+    "less": "lt",
+    "less_equal": "le",
+    "greater": "gt",
+    "greater_equal": "ge",
+    "equal": "eq",
+    "not_equal": "ne",
+    "logical_and": "and",
+    "logical_or": "or",
+    "logical_not": "not",
+    "bitwise_and": "and",
+    "bitwise_or": "or",
+    "invert": "not",
+    "sign": "sign",
+    "floor": "floor",
+    "isfinite": "isfinite",
+    "minimum": "min",
     "maximum": "max",
 }

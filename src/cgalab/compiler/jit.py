@@ -58,8 +58,16 @@ class CompilerError(CGAError, RuntimeError):
 #: -fno-trapping-math: the kernels never read floating-point exception flags, and without it gcc 12 keeps a
 #: division or product that an earlier pass sank into one arm of a ``select`` as a branch ("could trap"), and a
 #: loop with a branch is not vectorised; results are the same IEEE values either way
-FLAGS = ("-std=c99", "-O3", "-march=native", "-fopenmp-simd", "-fno-math-errno", "-fno-trapping-math", "-fPIC",
-         "-shared")
+FLAGS = (
+    "-std=c99",
+    "-O3",
+    "-march=native",
+    "-fopenmp-simd",
+    "-fno-math-errno",
+    "-fno-trapping-math",
+    "-fPIC",
+    "-shared",
+)
 
 _LOCK = threading.Lock()
 _LOADED: dict[str, Any] = {}  # cache: build key -> ctypes.CDLL, verified and loaded once per process
@@ -104,8 +112,11 @@ def _command(compiler: str | None) -> tuple[str, ...]:
     command = compiler_command(compiler)
     if command is None:
         requested = compiler or os.environ.get("CC")
-        raise CompilerError(f"the C compiler command {requested!r} names no program on the PATH" if requested else
-                            "no C compiler found (set CC, or install gcc or clang)")
+        raise CompilerError(
+            f"the C compiler command {requested!r} names no program on the PATH"
+            if requested
+            else "no C compiler found (set CC, or install gcc or clang)"
+        )
     return command
 
 
@@ -151,8 +162,10 @@ def python_includes() -> tuple[str, ...] | None:
     import numpy
 
     folders = (sysconfig.get_paths()["include"], numpy.get_include())
-    if not all(os.path.isfile(os.path.join(folder, header))
-               for folder, header in zip(folders, ("Python.h", "numpy/arrayobject.h"))):
+    if not all(
+        os.path.isfile(os.path.join(folder, header))
+        for folder, header in zip(folders, ("Python.h", "numpy/arrayobject.h"))
+    ):
         return None
     return tuple(f"-I{folder}" for folder in folders)
 
@@ -186,13 +199,19 @@ def _compile(source: str, command: tuple[str, ...]) -> bytes:
     with tempfile.TemporaryDirectory(prefix="cgalab-build-") as work:
         Path(work, "kernel.c").write_text(source, encoding="utf-8")
         try:
-            done = subprocess.run([*command, *flags, "kernel.c", "-o", "kernel.so", *libs], cwd=work,
-                                  capture_output=True, text=True, errors="replace")
+            done = subprocess.run(
+                [*command, *flags, "kernel.c", "-o", "kernel.so", *libs],
+                cwd=work,
+                capture_output=True,
+                text=True,
+                errors="replace",
+            )
         except OSError as error:
             raise CompilerError(f"could not run the C compiler {shlex.join(command)}: {error}") from None
         if done.returncode != 0:
-            raise CompilerError(f"{shlex.join(command)} could not build the emitted C (exit {done.returncode}):\n"
-                                f"{done.stderr[-4000:]}")
+            raise CompilerError(
+                f"{shlex.join(command)} could not build the emitted C (exit {done.returncode}):\n{done.stderr[-4000:]}"
+            )
         return Path(work, "kernel.so").read_bytes()
 
 
@@ -254,12 +273,16 @@ def _replace_folder(folder: Path, error: OSError) -> Path:
     try:
         private = _private_folder()
     except OSError as second:
-        raise CompilerError(f"no folder can hold compiled kernels: {configured} ({error}), "
-                            f"and a temporary folder ({second})") from None
+        raise CompilerError(
+            f"no folder can hold compiled kernels: {configured} ({error}), and a temporary folder ({second})"
+        ) from None
     _REPLACED[configured] = private
-    warnings.warn(f"cgalab: the kernel cache {configured} cannot be written ({error.strerror or error}); compiled "
-                  f"kernels go to the temporary folder {private} for this process (set CGALAB_CACHE to a writable "
-                  "folder)", stacklevel=_first_caller_outside_cgalab())
+    warnings.warn(
+        f"cgalab: the kernel cache {configured} cannot be written ({error.strerror or error}); compiled "
+        f"kernels go to the temporary folder {private} for this process (set CGALAB_CACHE to a writable "
+        "folder)",
+        stacklevel=_first_caller_outside_cgalab(),
+    )
     return private
 
 
@@ -325,8 +348,10 @@ def load_module(source: str, module: str, compiler: str | None = None) -> Any:
                 found = importlib.util.module_from_spec(spec)
                 loader.exec_module(found)
             except ImportError as error:  # it passed its hash: both files were replaced together, not by cgalab
-                raise CompilerError(f"the cached library {path} has no function PyInit_{module} ({error}); delete "
-                                    "it and its .sha256 file to rebuild it") from None
+                raise CompilerError(
+                    f"the cached library {path} has no function PyInit_{module} ({error}); delete "
+                    "it and its .sha256 file to rebuild it"
+                ) from None
             _MODULES[key] = found
         return found
 
@@ -346,5 +371,6 @@ def function(source: str, symbol: str, compiler: str | None = None) -> Any:
     try:
         return getattr(library, symbol)
     except AttributeError:  # it passed its hash, so both files were replaced together: not by cgalab
-        raise CompilerError(f"the cached library {library._name} has no function {symbol}; delete it and its "
-                            ".sha256 file to rebuild it") from None
+        raise CompilerError(
+            f"the cached library {library._name} has no function {symbol}; delete it and its .sha256 file to rebuild it"
+        ) from None

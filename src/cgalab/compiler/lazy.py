@@ -35,8 +35,13 @@ def any_dask(*values: Any) -> bool:
     return any(is_dask(v) for v in values)
 
 
-def map_entries(fn: Callable[..., Sequence[np.ndarray]], arrays: Sequence[Any], entry_ndims: Sequence[int],
-                outputs: Sequence[tuple[tuple[int, ...], str]], **static: Any) -> list[Any]:
+def map_entries(
+    fn: Callable[..., Sequence[np.ndarray]],
+    arrays: Sequence[Any],
+    entry_ndims: Sequence[int],
+    outputs: Sequence[tuple[tuple[int, ...], str]],
+    **static: Any,
+) -> list[Any]:
     """Lazy ``fn(*chunks, **static)`` over the batch axes of ``arrays`` (dask arrays, NumPy arrays or numbers),
     each with ``entry_ndims`` trailing axes of one entry; ``fn`` returns the NumPy outputs of one chunk, one per
     ``outputs`` item (its entry shape and "f" for floats or "b" for booleans). Returns one dask array per output,
@@ -47,36 +52,48 @@ def map_entries(fn: Callable[..., Sequence[np.ndarray]], arrays: Sequence[Any], 
     """
     import dask.array as da
 
-    batch = np.broadcast_shapes(*(np.shape(a)[:np.ndim(a) - e] for a, e in zip(arrays, entry_ndims)))
+    batch = np.broadcast_shapes(*(np.shape(a)[: np.ndim(a) - e] for a, e in zip(arrays, entry_ndims)))
     lead, lead_entry = next((a, e) for a, e in zip(arrays, entry_ndims) if is_dask(a))
-    chunks = tuple(lead.chunks[:lead.ndim - lead_entry])
+    chunks = tuple(lead.chunks[: lead.ndim - lead_entry])
     if len(chunks) < len(batch):  # (the dask array broadcasts along leading axes it lacks: one chunk each)
-        chunks = tuple((n,) for n in batch[:len(batch) - len(chunks)]) + chunks
+        chunks = tuple((n,) for n in batch[: len(batch) - len(chunks)]) + chunks
     index = tuple(f"batch{k}" for k in range(len(batch)))
     arguments: list[Any] = []
     for number, (array, entries) in enumerate(zip(arrays, entry_ndims)):
         array = da.asarray(array)
-        shape = batch + array.shape[array.ndim - entries:]
-        array = da.broadcast_to(array, shape).rechunk(chunks + tuple((size,) for size in shape[len(batch):]))
+        shape = batch + array.shape[array.ndim - entries :]
+        array = da.broadcast_to(array, shape).rechunk(chunks + tuple((size,) for size in shape[len(batch) :]))
         # (each input's entry axes named apart: a position (3) and a quaternion (4) are not one axis to unify)
         arguments += [array, index + tuple(f"entry{number}_{k}" for k in range(entries))]
     sizes = [int(np.prod(shape, dtype=np.int64)) for shape, _ in outputs]
-    packed = da.blockwise(functools.partial(_packed, fn, tuple(sizes), len(batch), static), index + ("packed",),
-                          *arguments, new_axes={"packed": sum(sizes)}, dtype=float, concatenate=True)
+    packed = da.blockwise(
+        functools.partial(_packed, fn, tuple(sizes), len(batch), static),
+        index + ("packed",),
+        *arguments,
+        new_axes={"packed": sum(sizes)},
+        dtype=float,
+        concatenate=True,
+    )
     result, start = [], 0
     for (shape, kind), size in zip(outputs, sizes):
-        piece = packed[..., start:start + size].reshape(batch + shape)
+        piece = packed[..., start : start + size].reshape(batch + shape)
         result.append(piece != 0 if kind == "b" else piece)
         start += size
     return result
 
 
-def _packed(fn: Callable[..., Sequence[np.ndarray]], sizes: tuple[int, ...], batch_ndim: int,
-            static: dict[str, Any], *chunks: np.ndarray) -> np.ndarray:
+def _packed(
+    fn: Callable[..., Sequence[np.ndarray]],
+    sizes: tuple[int, ...],
+    batch_ndim: int,
+    static: dict[str, Any],
+    *chunks: np.ndarray,
+) -> np.ndarray:
     """One chunk's outputs stacked on a last axis of floats (what a blockwise task returns)."""
     batch = chunks[0].shape[:batch_ndim]
     if static.get("backend") == "c" and not jit.find_compiler():  # this worker has no C compiler: NumPy's kernels
         static = {**static, "backend": "numpy"}  # (the same results to rounding), not a CompilerError
     results = fn(*chunks, **static)
-    return np.concatenate([np.asarray(value, dtype=float).reshape(batch + (size,))
-                           for value, size in zip(results, sizes)], axis=-1)
+    return np.concatenate(
+        [np.asarray(value, dtype=float).reshape(batch + (size,)) for value, size in zip(results, sizes)], axis=-1
+    )

@@ -172,8 +172,13 @@ def simplify_polynomials(graph: Graph) -> Graph:
         for a in node.args:
             consumers[a].add(k)
     outputs = set(graph.output_nodes())
-    roots = {k for k, p in enumerate(polys) if p is not None and graph.nodes[k].op != "const"
-             and (k in outputs or any(polys[c] is None for c in consumers[k]))}
+    roots = {
+        k
+        for k, p in enumerate(polys)
+        if p is not None
+        and graph.nodes[k].op != "const"
+        and (k in outputs or any(polys[c] is None for c in consumers[k]))
+    }
     chosen = {k for k in roots if _canonical_cost(polys[k]) <= _region_cost(graph, k, polys)}
     builder = Builder()
     memo: dict[int, int] = {}
@@ -202,8 +207,14 @@ def simplify_polynomials(graph: Graph) -> Graph:
     return graph.with_nodes(builder.nodes, remap)
 
 
-def _emit_iterative(graph: Graph, root: int, emit: Callable[[int], int], memo: dict[int, int],
-                    chosen: set[int], polys: list[Polynomial | None]) -> None:
+def _emit_iterative(
+    graph: Graph,
+    root: int,
+    emit: Callable[[int], int],
+    memo: dict[int, int],
+    chosen: set[int],
+    polys: list[Polynomial | None],
+) -> None:
     """Emit ``root`` after its dependencies, bottom-up, so deep graphs need no deep recursion."""
     order, stack, seen = [], [root], set()
     while stack:
@@ -298,8 +309,16 @@ def absorb_negations(graph: Graph) -> Graph:
 
 #: the passes :func:`optimize` runs, in order
 PIPELINE: tuple[Callable[[Graph], Graph], ...] = (
-    fold_constants, eliminate_zeros, eliminate_common, eliminate_dead, simplify_polynomials, reduce_strength,
-    absorb_negations, eliminate_common, eliminate_dead)
+    fold_constants,
+    eliminate_zeros,
+    eliminate_common,
+    eliminate_dead,
+    simplify_polynomials,
+    reduce_strength,
+    absorb_negations,
+    eliminate_common,
+    eliminate_dead,
+)
 
 
 def optimize(graph: Graph, check: Callable[[], None] | None = None) -> Graph:
@@ -314,9 +333,18 @@ def optimize(graph: Graph, check: Callable[[], None] | None = None) -> Graph:
 
 
 #: how :func:`count_operations` files each op
-_KIND = {"mul": "multiplications", "square": "multiplications", "add": "additions", "sub": "additions",
-         "neg": "negations", "div": "divisions", "recip": "divisions", "sqrt": "square roots",
-         "rsqrt": "square roots", "select": "selects"}
+_KIND = {
+    "mul": "multiplications",
+    "square": "multiplications",
+    "add": "additions",
+    "sub": "additions",
+    "neg": "negations",
+    "div": "divisions",
+    "recip": "divisions",
+    "sqrt": "square roots",
+    "rsqrt": "square roots",
+    "select": "selects",
+}
 
 
 def count_operations(graph: Graph) -> dict[str, int]:

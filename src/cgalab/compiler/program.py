@@ -52,16 +52,23 @@ class Program:
 
 
 _EMITTERS: dict[str, Callable[[Program, tuple[str, ...], str | None], str]] = {
-    "c": lambda p, uniform, only: emit_c.emit(p.graph, uniform=uniform, reduce=p.reduce, carry=p.carry or None,
-                                              only=only),
+    "c": lambda p, uniform, only: emit_c.emit(
+        p.graph, uniform=uniform, reduce=p.reduce, carry=p.carry or None, only=only
+    ),
     "numpy": lambda p, uniform, only: emit_numpy.emit(p.graph),
     "js": lambda p, uniform, only: emit_js.emit(p.graph),
 }
 
 
-def build(fn: Callable[..., Any], inputs: Mapping[str, Any], name: str | None = None, optimise: bool = True,
-          reduce: tuple[str, ...] | str = (), check: Callable[[], None] | None = None,
-          carry: Mapping[str, str] | None = None) -> Program:
+def build(
+    fn: Callable[..., Any],
+    inputs: Mapping[str, Any],
+    name: str | None = None,
+    optimise: bool = True,
+    reduce: tuple[str, ...] | str = (),
+    check: Callable[[], None] | None = None,
+    carry: Mapping[str, str] | None = None,
+) -> Program:
     """Trace ``fn`` on ``inputs``, optimise it (``check``, where given, is called after tracing and after each
     pass: a caller's deadline, which raises to stop) and validate ``reduce`` and ``carry`` against its leaves."""
     traced = trace(fn, inputs, name)

@@ -37,23 +37,28 @@ REDUCE_PART = 65536
 _UNSET = object()
 
 
-def reduce_shapes(program: Program, batches: list[tuple[int, ...]]
-                  ) -> tuple[list[bool], list[tuple[int, ...]], tuple[int, ...], int]:
+def reduce_shapes(
+    program: Program, batches: list[tuple[int, ...]]
+) -> tuple[list[bool], list[tuple[int, ...]], tuple[int, ...], int]:
     """(which inputs are summed over, each input's group shape, the groups' broadcast, the number of items) of a
     reduction, or a :class:`BatchShapeError` naming the input whose axes do not fit."""
     inputs = program.graph.inputs
     items = [leaf.name in program.reduce for leaf in inputs]
     for leaf, batch, item in zip(inputs, batches, items):
         if item and not batch:
-            raise BatchShapeError(f"{program.name}: input {leaf.name!r} is summed over, so it needs an axis of "
-                                  f"items before its entry shape {leaf.shape}")
+            raise BatchShapeError(
+                f"{program.name}: input {leaf.name!r} is summed over, so it needs an axis of "
+                f"items before its entry shape {leaf.shape}"
+            )
     groups = [b[:-1] if item else b for b, item in zip(batches, items)]
     try:
         sets = np.broadcast_shapes(*groups)
         n = np.broadcast_shapes(*((b[-1],) for b, item in zip(batches, items) if item))[0]
     except ValueError:
-        raise BatchShapeError(f"{program.name}: input batch shapes {batches} do not broadcast (the last axis "
-                              f"of {', '.join(program.reduce)} is the one summed over)") from None
+        raise BatchShapeError(
+            f"{program.name}: input batch shapes {batches} do not broadcast (the last axis "
+            f"of {', '.join(program.reduce)} is the one summed over)"
+        ) from None
     return items, groups, sets, n
 
 
@@ -80,18 +85,23 @@ class NumpyRunner:
     def reduce(self, arrays: list[np.ndarray], batches: list[tuple[int, ...]]) -> list[np.ndarray]:
         inputs, outputs = self.program.graph.inputs, self.program.graph.outputs
         items, _, sets, n = reduce_shapes(self.program, batches)
-        expanded = [a if item else np.expand_dims(a, a.ndim - len(leaf.shape))
-                    for a, leaf, item in zip(arrays, inputs, items)]
-        return [np.sum(np.broadcast_to(value, sets + (n,) + leaf.shape), axis=len(sets))
-                for value, leaf in zip(self._call(expanded), outputs)]
+        expanded = [
+            a if item else np.expand_dims(a, a.ndim - len(leaf.shape)) for a, leaf, item in zip(arrays, inputs, items)
+        ]
+        return [
+            np.sum(np.broadcast_to(value, sets + (n,) + leaf.shape), axis=len(sets))
+            for value, leaf in zip(self._call(expanded), outputs)
+        ]
 
-    def iterate(self, steps: int, arrays: list[np.ndarray], batches: list[tuple[int, ...]],
-                batch: tuple[int, ...]) -> list[np.ndarray]:
+    def iterate(
+        self, steps: int, arrays: list[np.ndarray], batches: list[tuple[int, ...]], batch: tuple[int, ...]
+    ) -> list[np.ndarray]:
         graph, carry = self.program.graph, self.program.carry
         fed = set(carry.values())
         index = {leaf.name: k for k, leaf in enumerate(graph.inputs)}
-        arrays = [np.broadcast_to(a, batch + leaf.shape) if leaf.name in fed else a
-                  for a, leaf in zip(arrays, graph.inputs)]
+        arrays = [
+            np.broadcast_to(a, batch + leaf.shape) if leaf.name in fed else a for a, leaf in zip(arrays, graph.inputs)
+        ]
         for _ in range(steps):
             leaves = list(self._call(arrays))
             for leaf, value in zip(graph.outputs, leaves):
@@ -100,20 +110,25 @@ class NumpyRunner:
                     arrays[into] = np.broadcast_to(value, batch + graph.inputs[into].shape)
         return [np.broadcast_to(v, batch + leaf.shape) for leaf, v in zip(graph.outputs, leaves)]
 
-    def entries(self, arrays: list[np.ndarray], steps: int | None = None,
-                out: list[np.ndarray] | None = None) -> list[np.ndarray]:
-        batch = arrays[0].shape[:arrays[0].ndim - len(self.program.graph.inputs[0].shape)]
+    def entries(
+        self, arrays: list[np.ndarray], steps: int | None = None, out: list[np.ndarray] | None = None
+    ) -> list[np.ndarray]:
+        batch = arrays[0].shape[: arrays[0].ndim - len(self.program.graph.inputs[0].shape)]
         batches = [batch] * len(arrays)
-        leaves = (self.batch(arrays, batches, batch) if steps is None else
-                  self.iterate(steps, arrays, batches, batch))
+        leaves = self.batch(arrays, batches, batch) if steps is None else self.iterate(steps, arrays, batches, batch)
         if out is not None:
             for into, leaf in zip(out, leaves):
                 into[...] = leaf
             return out
         return [np.asarray(leaf) for leaf in leaves]
 
-    def into(self, out: Mapping[str, np.ndarray], arrays: list[np.ndarray], batches: list[tuple[int, ...]],
-             batch: tuple[int, ...]) -> None:
+    def into(
+        self,
+        out: Mapping[str, np.ndarray],
+        arrays: list[np.ndarray],
+        batches: list[tuple[int, ...]],
+        batch: tuple[int, ...],
+    ) -> None:
         raise ParameterError(f"{self.program.name}: call_into writes the array outputs of a C batch kernel")
 
     def entry(self, checked: bool = False) -> None:
@@ -159,13 +174,20 @@ class CRunner:
         if found is _UNSET:
             graph = self.program.graph
             found = None
-            if (variant != "reduce" and jit.python_includes() is not None
-                    and all(len(leaf.shape) <= emit_cpython.MAX_DIMS for leaf in (*graph.inputs, *graph.outputs))):
+            if (
+                variant != "reduce"
+                and jit.python_includes() is not None
+                and all(len(leaf.shape) <= emit_cpython.MAX_DIMS for leaf in (*graph.inputs, *graph.outputs))
+            ):
                 packed = jit.function(self._source(uniform, variant), f"{self.program.name}_{variant}_packed")
                 address = ctypes.cast(packed, ctypes.c_void_p)
                 found = jit.load_module(*emit_cpython.source()).Loop(
-                    address.value, variant in ("rows", "iterate"), len(graph.inputs),
-                    emit_cpython.leaves(graph, variant, uniform), variant == "batch" and not uniform)
+                    address.value,
+                    variant in ("rows", "iterate"),
+                    len(graph.inputs),
+                    emit_cpython.leaves(graph, variant, uniform),
+                    variant == "batch" and not uniform,
+                )
             self._modules[key] = found
         return found
 
@@ -178,8 +200,9 @@ class CRunner:
         if found is None:
             graph = self.program.graph
             found = jit.function(self._source(uniform, variant), f"{self.program.name}_{variant}")
-            found.argtypes = ([ctypes.c_size_t] * (2 if variant in ("reduce", "iterate", "rows") else 1)
-                              + [ctypes.c_void_p] * (len(graph.inputs) + len(graph.outputs)))
+            found.argtypes = [ctypes.c_size_t] * (2 if variant in ("reduce", "iterate", "rows") else 1) + [
+                ctypes.c_void_p
+            ] * (len(graph.inputs) + len(graph.outputs))
             found.restype = None
             self._functions[key] = found
         return found
@@ -194,8 +217,13 @@ class CRunner:
         return None if self._entries is None else self._entries[checked]
 
     # ------------------------------------------------------------------ calls
-    def batch(self, arrays: list[np.ndarray], batches: list[tuple[int, ...]], batch: tuple[int, ...],
-              out: Mapping[str, np.ndarray] | None = None) -> list[Any]:
+    def batch(
+        self,
+        arrays: list[np.ndarray],
+        batches: list[tuple[int, ...]],
+        batch: tuple[int, ...],
+        out: Mapping[str, np.ndarray] | None = None,
+    ) -> list[Any]:
         """Run ``NAME_rows`` where there are multivectors (their coefficient rows pass as they are), else
         ``NAME_batch``; into the arrays of ``out`` where given (a boolean output through a float buffer)."""
         graph = self.program.graph
@@ -208,9 +236,12 @@ class CRunner:
             if rows and leaf.kind == "multivector" and leaf.name not in uniform:
                 array = np.moveaxis(array, -1, 0)  # back to the rows a MultiVector stores: no copy for those
             inputs.append(np.ascontiguousarray(array, dtype=float))
-        outputs = [out[leaf.name] if out is not None and leaf.dtype != "b" else
-                   np.empty(leaf.shape + batch if rows and leaf.kind == "multivector" else batch + leaf.shape)
-                   for leaf in graph.outputs]
+        outputs = [
+            out[leaf.name]
+            if out is not None and leaf.dtype != "b"
+            else np.empty(leaf.shape + batch if rows and leaf.kind == "multivector" else batch + leaf.shape)
+            for leaf in graph.outputs
+        ]
         n = math.prod(batch)
         if n:
             self._parts("rows" if rows else "batch", uniform, (n,) if rows else (), n, inputs, outputs, rows)
@@ -219,11 +250,22 @@ class CRunner:
                 if leaf.dtype == "b":
                     np.not_equal(o, 0, out=out[leaf.name])
             return [out[leaf.name] for leaf in graph.outputs]
-        return [leaf.algebra.from_rows(o, leaf.blades).with_form(leaf.form) if rows and leaf.kind == "multivector"
-                else o != 0 if leaf.dtype == "b" else o for leaf, o in zip(graph.outputs, outputs)]
+        return [
+            leaf.algebra.from_rows(o, leaf.blades).with_form(leaf.form)
+            if rows and leaf.kind == "multivector"
+            else o != 0
+            if leaf.dtype == "b"
+            else o
+            for leaf, o in zip(graph.outputs, outputs)
+        ]
 
-    def into(self, out: Mapping[str, np.ndarray], arrays: list[np.ndarray], batches: list[tuple[int, ...]],
-             batch: tuple[int, ...]) -> None:
+    def into(
+        self,
+        out: Mapping[str, np.ndarray],
+        arrays: list[np.ndarray],
+        batches: list[tuple[int, ...]],
+        batch: tuple[int, ...],
+    ) -> None:
         if self.program.rows or self.program.reduce:
             raise ParameterError(f"{self.program.name}: call_into writes the array outputs of a C batch kernel")
         self.batch(arrays, batches, batch, out)
@@ -244,8 +286,16 @@ class CRunner:
             self._reduce_parts(function, count, n, passed, outputs, items, uniform)
         return outputs
 
-    def _reduce_parts(self, function: Any, count: int, n: int, inputs: list[np.ndarray],
-                      outputs: list[np.ndarray], items: list[bool], uniform: frozenset[str]) -> None:
+    def _reduce_parts(
+        self,
+        function: Any,
+        count: int,
+        n: int,
+        inputs: list[np.ndarray],
+        outputs: list[np.ndarray],
+        items: list[bool],
+        uniform: frozenset[str],
+    ) -> None:
         """``NAME_reduce`` on the threads: several groups split by groups; one group of many items in fixed parts
         of :data:`REDUCE_PART` items (whatever the number of threads), whose partial sums are added in order,
         so that a sum is bit for bit the same on any number of threads."""
@@ -254,12 +304,18 @@ class CRunner:
         out_sizes = [8 * emit_c.entry_size(leaf.shape) for leaf in graph.outputs]
         addresses = [a.ctypes.data for a in inputs]
         if count > 1 or n <= REDUCE_PART:
-            group = [0 if leaf.name in uniform else size * (n if item else 1)
-                     for leaf, size, item in zip(graph.inputs, sizes, items)]
+            group = [
+                0 if leaf.name in uniform else size * (n if item else 1)
+                for leaf, size, item in zip(graph.inputs, sizes, items)
+            ]
 
             def groups(start: int, stop: int) -> None:
-                function(stop - start, n, *(a + start * g for a, g in zip(addresses, group)),
-                         *(o.ctypes.data + start * size for o, size in zip(outputs, out_sizes)))
+                function(
+                    stop - start,
+                    n,
+                    *(a + start * g for a, g in zip(addresses, group)),
+                    *(o.ctypes.data + start * size for o, size in zip(outputs, out_sizes)),
+                )
 
             threads.run(groups, count, grain=max(1, threads.GRAIN // max(n, 1)))
             return
@@ -269,9 +325,12 @@ class CRunner:
         def chunk(start: int, stop: int) -> None:
             for c in range(start, stop):
                 first = c * REDUCE_PART
-                function(1, min(REDUCE_PART, n - first),
-                         *(a + (first * size if item else 0) for a, size, item in zip(addresses, sizes, items)),
-                         *(p.ctypes.data + c * size for p, size in zip(partial, out_sizes)))
+                function(
+                    1,
+                    min(REDUCE_PART, n - first),
+                    *(a + (first * size if item else 0) for a, size, item in zip(addresses, sizes, items)),
+                    *(p.ctypes.data + c * size for p, size in zip(partial, out_sizes)),
+                )
 
         threads.run(chunk, chunks, grain=1)
         for out, p in zip(outputs, partial):
@@ -280,24 +339,29 @@ class CRunner:
                 total += p[c]
             out[...] = total.reshape(out.shape)
 
-    def iterate(self, steps: int, arrays: list[np.ndarray], batches: list[tuple[int, ...]],
-                batch: tuple[int, ...]) -> list[np.ndarray]:
+    def iterate(
+        self, steps: int, arrays: list[np.ndarray], batches: list[tuple[int, ...]], batch: tuple[int, ...]
+    ) -> list[np.ndarray]:
         graph = self.program.graph
         fed = set(self.program.carry.values())
-        uniform = frozenset(leaf.name for leaf, b in zip(graph.inputs, batches)
-                            if b == () and batch != () and leaf.name not in fed)
-        inputs = [np.ascontiguousarray(a if leaf.name in uniform else np.broadcast_to(a, batch + leaf.shape),
-                                       dtype=float) for leaf, a in zip(graph.inputs, arrays)]
+        uniform = frozenset(
+            leaf.name for leaf, b in zip(graph.inputs, batches) if b == () and batch != () and leaf.name not in fed
+        )
+        inputs = [
+            np.ascontiguousarray(a if leaf.name in uniform else np.broadcast_to(a, batch + leaf.shape), dtype=float)
+            for leaf, a in zip(graph.inputs, arrays)
+        ]
         outputs = [np.empty(batch + leaf.shape) for leaf in graph.outputs]
         n = math.prod(batch)
         if n:
             self._parts("iterate", uniform, (steps,), n, inputs, outputs)
         return [o != 0 if leaf.dtype == "b" else o for leaf, o in zip(graph.outputs, outputs)]
 
-    def entries(self, arrays: list[np.ndarray], steps: int | None = None,
-                out: list[np.ndarray] | None = None) -> list[np.ndarray]:
+    def entries(
+        self, arrays: list[np.ndarray], steps: int | None = None, out: list[np.ndarray] | None = None
+    ) -> list[np.ndarray]:
         graph = self.program.graph
-        batch = arrays[0].shape[:arrays[0].ndim - len(graph.inputs[0].shape)]
+        batch = arrays[0].shape[: arrays[0].ndim - len(graph.inputs[0].shape)]
         n = math.prod(batch)
         variant, sizes = ("batch", (n,)) if steps is None else ("iterate", (n, steps))
         if n == 1 and out is None and self._module(frozenset(), variant) is None:  # (ctypes: addresses cached)
@@ -307,8 +371,16 @@ class CRunner:
             self._parts(variant, frozenset(), sizes[1:], n, arrays, outputs)
         return outputs
 
-    def _parts(self, variant: str, uniform: frozenset[str], extra: tuple[int, ...], n: int,
-               inputs: list[np.ndarray], outputs: list[np.ndarray], rows: bool = False) -> None:
+    def _parts(
+        self,
+        variant: str,
+        uniform: frozenset[str],
+        extra: tuple[int, ...],
+        n: int,
+        inputs: list[np.ndarray],
+        outputs: list[np.ndarray],
+        rows: bool = False,
+    ) -> None:
         """``NAME_<variant>(n, *extra, inputs..., outputs...)``, the n entries split into parts that run on
         :mod:`~cgalab.compiler.threads` (each part the same loop on a range of entries, its arrays moved by its
         first entry: one number for a multivector's coefficient rows with ``rows``; uniform inputs stay): through
@@ -335,8 +407,9 @@ class CRunner:
 
         threads.run(call, n)
 
-    def _run_single(self, arrays: list[np.ndarray], variant: str, sizes: tuple[int, ...],
-                    batch: tuple[int, ...]) -> list[np.ndarray]:
+    def _run_single(
+        self, arrays: list[np.ndarray], variant: str, sizes: tuple[int, ...], batch: tuple[int, ...]
+    ) -> list[np.ndarray]:
         """One entry through ctypes (where the loop has no extension module), via buffers made once per thread,
         their addresses cached: an address costs more than the kernel (``ndarray.ctypes`` builds an object), so
         the entry is copied in and the outputs out."""
@@ -364,4 +437,3 @@ def runner(program: Program, backend: str) -> NumpyRunner | CRunner:
         return RUNNERS[backend](program)
     except KeyError:
         raise ParameterError(f"no runner for backend {backend!r} (one of {sorted(RUNNERS)})") from None
-

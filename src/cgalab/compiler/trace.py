@@ -56,8 +56,10 @@ def input_shape(spec: Any, name: str) -> tuple[int, ...]:
         return (spec,)
     if isinstance(spec, tuple) and all(isinstance(n, int) and n > 0 for n in spec):
         return spec
-    raise ParameterError(f"input {name!r}: unknown spec {spec!r}; use 'scalar', 'vector', a shape tuple, "
-                         "or cgalab.compiler.multivector(algebra, blades)")
+    raise ParameterError(
+        f"input {name!r}: unknown spec {spec!r}; use 'scalar', 'vector', a shape tuple, "
+        "or cgalab.compiler.multivector(algebra, blades)"
+    )
 
 
 def _traced_input(builder: Builder, name: str, spec: Any) -> tuple[Any, Leaf]:
@@ -66,8 +68,9 @@ def _traced_input(builder: Builder, name: str, spec: Any) -> tuple[Any, Leaf]:
         nodes = [builder.input(name, (k,)) for k in range(len(spec.blades))]
         values = np.array([Traced(builder, n) for n in nodes], dtype=object)
         value = spec.algebra.multivector(values, blades=spec.blades).with_form(spec.form)
-        return value, Leaf(name, (len(spec.blades),), tuple(nodes), "multivector", spec.blades, spec.algebra,
-                           form=spec.form)
+        return value, Leaf(
+            name, (len(spec.blades),), tuple(nodes), "multivector", spec.blades, spec.algebra, form=spec.form
+        )
     shape = input_shape(spec, name)
     indices = list(np.ndindex(*shape)) if shape else [()]
     nodes = [builder.input(name, index) for index in indices]
@@ -134,8 +137,11 @@ def trace(fn: Callable[..., Any], inputs: Mapping[str, Any], name: str | None = 
     if not inputs:
         raise ParameterError("compile needs at least one input, e.g. inputs={'x': 'vector'}")
     signature = inspect.signature(fn)
-    unknown = [n for n in inputs if n not in signature.parameters
-               and not any(p.kind is p.VAR_KEYWORD for p in signature.parameters.values())]
+    unknown = [
+        n
+        for n in inputs
+        if n not in signature.parameters and not any(p.kind is p.VAR_KEYWORD for p in signature.parameters.values())
+    ]
     if unknown:
         raise ParameterError(f"inputs {unknown} are not parameters of {getattr(fn, '__name__', fn)}{signature}")
     builder = Builder()

@@ -49,8 +49,9 @@ def conformal_metric(dimension: int) -> np.ndarray:
     return Algebra.conformal(dimension).metric.copy()
 
 
-def check_points(points: Any, weights: Any, minimum: int, dimension: int = 3, check_finite: bool = True
-                 ) -> tuple[np.ndarray, np.ndarray | None]:
+def check_points(
+    points: Any, weights: Any, minimum: int, dimension: int = 3, check_finite: bool = True
+) -> tuple[np.ndarray, np.ndarray | None]:
     """Points (..., N, d) and weights (..., N) (None: all 1) as float arrays, or a :class:`CGAError` naming the problem.
 
     ``check_finite=False`` leaves the check of the points for later (:func:`check_finite`): the accumulator is
@@ -96,8 +97,9 @@ def frame(x: np.ndarray, w: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
     local = x - mean[..., None, :]
     spread = np.sqrt(np.einsum("...n,...ni,...ni->...", w, local, local) / total)
     if np.any(spread == 0):  # (the rank 0 of :mod:`cgalab.fit.span`, found here where it would divide by 0)
-        raise DegenerateError(f"the points coincide{batch_entries(spread == 0)}: they determine no sphere, plane "
-                              "or circle")
+        raise DegenerateError(
+            f"the points coincide{batch_entries(spread == 0)}: they determine no sphere, plane or circle"
+        )
     return mean, spread
 
 
@@ -158,8 +160,14 @@ def _symmetric(upper: np.ndarray) -> np.ndarray:
 _INPUTS = (("x", "vector"), ("origin", "vector"))
 
 
-def accumulate(x: np.ndarray, w: np.ndarray | None, origin: np.ndarray, scale: Any,
-               backend: str = "auto", out: np.ndarray | None = None) -> np.ndarray:
+def accumulate(
+    x: np.ndarray,
+    w: np.ndarray | None,
+    origin: np.ndarray,
+    scale: Any,
+    backend: str = "auto",
+    out: np.ndarray | None = None,
+) -> np.ndarray:
     """B (..., 5, 5) of the points (x - origin) * scale of (..., N, 3), weights (..., N) or None, in one pass.
 
     Compiled (``backend`` as in :mod:`cgalab.compiler.dispatch`), one kernel sums :func:`point_moments` of
@@ -176,16 +184,16 @@ def accumulate(x: np.ndarray, w: np.ndarray | None, origin: np.ndarray, scale: A
     if w is None:
         upper = dispatch.kernel(point_moments, _INPUTS, backend, "fit_moments", ("x",))(x, origin)
     else:
-        upper = dispatch.kernel(point_moments, _INPUTS + (("w", "scalar"),), backend, "fit_weighted_moments",
-                                ("x", "w"))(x, origin, w)
+        upper = dispatch.kernel(
+            point_moments, _INPUTS + (("w", "scalar"),), backend, "fit_weighted_moments", ("x", "w")
+        )(x, origin, w)
     metric = conformal_metric(3)
     with np.errstate(invalid="ignore"):  # non-finite points give non-finite sums: the caller checks them
         b = np.matmul(metric @ _symmetric(upper), metric, out=out)
     return b if np.ndim(scale) == 0 and scale == 1.0 else _dilate(b, scale, b)
 
 
-def local_accumulator(x: Any, w: np.ndarray | None, backend: str = "auto"
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def local_accumulator(x: Any, w: np.ndarray | None, backend: str = "auto") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """B of the points in a local frame, the frame's origin (..., 3) and scale (...): x_local = (x - origin) / scale.
 
     The origin is the mean of a few points (a strided sample): one pass accumulates about it, and B's own
@@ -271,16 +279,32 @@ class _DaskPoints(_Points):
         import dask.array as da
 
         d = self.x.shape[-1] + 2
-        packed = da.reduction(self.x, functools.partial(_centred_chunk, backend=self.backend), _centred_sum,
-                              combine=_centred_sum, axis=0, keepdims=False, concatenate=False, dtype=float,
-                              meta=np.empty((0, 0)), output_size=(d + 1) * d)
+        packed = da.reduction(
+            self.x,
+            functools.partial(_centred_chunk, backend=self.backend),
+            _centred_sum,
+            combine=_centred_sum,
+            axis=0,
+            keepdims=False,
+            concatenate=False,
+            dtype=float,
+            meta=np.empty((0, 0)),
+            output_size=(d + 1) * d,
+        )
         centred = np.asarray(packed.compute()).reshape(d + 1, d)
-        return centred[d, :d - 2], centred[:d]
+        return centred[d, : d - 2], centred[:d]
 
     def accumulate(self, origin: np.ndarray, scale: Any) -> np.ndarray:
         d = self.x.shape[-1] + 2
-        parts = self.x.map_blocks(_chunk_accumulator, origin, float(scale), self.backend, dtype=float,
-                                  chunks=((1,) * self.x.numblocks[0], (d,), (d,)), new_axis=2)
+        parts = self.x.map_blocks(
+            _chunk_accumulator,
+            origin,
+            float(scale),
+            self.backend,
+            dtype=float,
+            chunks=((1,) * self.x.numblocks[0], (d,), (d,)),
+            new_axis=2,
+        )
         return np.asarray(parts.sum(axis=0).compute())
 
     def check_finite(self) -> None:
@@ -305,9 +329,9 @@ def _centred_chunk(x: np.ndarray, axis: Any = None, keepdims: bool = False, back
     d = x.shape[-1] + 2
     packed = np.zeros((d + 1, d))
     if len(x):
-        centre = x[::max(1, len(x) // FRAME_SAMPLE)][:FRAME_SAMPLE].mean(axis=0)
+        centre = x[:: max(1, len(x) // FRAME_SAMPLE)][:FRAME_SAMPLE].mean(axis=0)
         packed[:d] = accumulate(x, None, centre, 1.0, backend)
-        packed[d, :d - 2] = centre
+        packed[d, : d - 2] = centre
     return packed.ravel()
 
 
@@ -320,16 +344,16 @@ def _centred_sum(parts: Any, axis: Any = None, keepdims: bool = False) -> np.nda
     size = flat.shape[-1]
     d = int(round((-1 + (1 + 4 * size) ** 0.5) / 2))  # size = (d + 1) d
     packed = flat.reshape(-1, d + 1, d)
-    b, centre = packed[:, :d], packed[:, d, :d - 2]
+    b, centre = packed[:, :d], packed[:, d, : d - 2]
     total = b[:, d - 2, d - 2]
     used = total > 0
     result = np.zeros((d + 1, d))
     if np.any(used):
         b, centre, total = b[used], centre[used], total[used]
-        centroid = centre - b[:, :d - 2, d - 2] / total[:, None]  # each part's exact centroid
+        centroid = centre - b[:, : d - 2, d - 2] / total[:, None]  # each part's exact centroid
         common = np.sum(total[:, None] * centroid, axis=0) / np.sum(total)
         result[:d] = np.sum(original_accumulator(b, centre - common, 1.0), axis=0)
-        result[d, :d - 2] = common
+        result[d, : d - 2] = common
     return result.ravel()
 
 

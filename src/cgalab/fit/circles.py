@@ -43,6 +43,7 @@ def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
     p = fit_vector(local, w, method, "circle")
     center = (p["center"][..., :1] * u + p["center"][..., 1:] * v) + distance[..., None] * normal
     radius = p["radius"]
+
     def residuals() -> np.ndarray:
         offset = x - center[..., None, :]
         height = np.einsum("...ni,...i->...n", offset, normal)
@@ -50,5 +51,14 @@ def circle(points: Any, method: str = "pratt", weights: Any = None) -> FitResult
         return np.sqrt((in_plane - radius[..., None]) ** 2 + height**2)
 
     vector = cga.sphere(center, radius) ^ cga.plane(normal, distance)
-    return FitResult(unwrap(np.full(radius.shape, "circle")), center, unwrap(radius), normal,
-                     unwrap(distance), vector, residuals, w, method)
+    return FitResult(
+        unwrap(np.full(radius.shape, "circle")),
+        center,
+        unwrap(radius),
+        normal,
+        unwrap(distance),
+        vector,
+        residuals,
+        w,
+        method,
+    )

@@ -7,8 +7,9 @@ import numpy as np
 from cgalab.compiler import lazy
 
 
-def refine_sphere(x: np.ndarray, w: np.ndarray, center: np.ndarray, radius: np.ndarray, iterations: int = 100
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def refine_sphere(
+    x: np.ndarray, w: np.ndarray, center: np.ndarray, radius: np.ndarray, iterations: int = 100
+) -> tuple[np.ndarray, np.ndarray]:
     """Minimise sum_i w_i (|x_i - c| - r)^2 from a start (c, r), for every set of a batch at once.
 
     Levenberg-Marquardt on the d + 1 parameters (c, r) with residual |x_i - c| - r and Jacobian
@@ -32,8 +33,9 @@ def refine_sphere(x: np.ndarray, w: np.ndarray, center: np.ndarray, radius: np.n
         jtj = np.einsum("...ni,...n,...nj->...ij", jac, w, jac)
         jtr = np.einsum("...ni,...n,...n->...i", jac, w, res)
         diagonal = np.diagonal(jtj, axis1=-2, axis2=-1)
-        step = np.linalg.solve(jtj + (damping[..., None] * (diagonal + 1e-12))[..., None] * np.eye(d + 1),
-                               -jtr[..., None])[..., 0]
+        step = np.linalg.solve(
+            jtj + (damping[..., None] * (diagonal + 1e-12))[..., None] * np.eye(d + 1), -jtr[..., None]
+        )[..., 0]
         new_c, new_r = c + step[..., :d], r + step[..., d]
         new_cost, new_delta, new_dist, new_res = cost_and_parts(new_c, new_r)
         better = new_cost <= cost
@@ -57,8 +59,9 @@ def refine_sphere(x: np.ndarray, w: np.ndarray, center: np.ndarray, radius: np.n
         res = dist - r[..., None]
         jtj = np.einsum("...ni,...n,...nj->...ij", jac, w, jac)
         jtr = np.einsum("...ni,...n,...n->...i", jac, w, res)
-        step = np.linalg.solve(jtj + 1e-14 * np.eye(d + 1) * np.trace(jtj, axis1=-2, axis2=-1)[..., None, None],
-                               -jtr[..., None])[..., 0]
+        step = np.linalg.solve(
+            jtj + 1e-14 * np.eye(d + 1) * np.trace(jtj, axis1=-2, axis2=-1)[..., None, None], -jtr[..., None]
+        )[..., 0]
         new_c, new_r = c + step[..., :d], r + step[..., d]
         new_cost = cost_and_parts(new_c, new_r)[0]
         keep = new_cost <= cost * (1 + 1e-12) + 1e-300  # never a real step backwards

@@ -57,7 +57,7 @@ def _counts(x: np.ndarray, shape: tuple[np.ndarray, ...], threshold: float) -> n
     """How many of the points (N, 3) lie within ``threshold`` of each candidate (``shape``: their parameters)."""
     counts = np.zeros(len(shape[0]), dtype=np.int64)
     for start in range(0, len(x), SCORE_BLOCK):
-        counts += np.sum(_distances(x[start:start + SCORE_BLOCK], *shape) < threshold, axis=1)
+        counts += np.sum(_distances(x[start : start + SCORE_BLOCK], *shape) < threshold, axis=1)
     return counts
 
 
@@ -90,8 +90,15 @@ class _Dask(_Memory):
         return np.asarray(self.x[unique].compute(), dtype=float)[position.reshape(indices.shape)]
 
     def counts(self, shape: tuple[np.ndarray, ...], threshold: float) -> np.ndarray:
-        parts = self.x.map_blocks(_chunk_counts, shape, threshold, dtype=np.int64, drop_axis=1, new_axis=1,
-                                  chunks=((1,) * self.x.numblocks[0], (len(shape[0]),)))
+        parts = self.x.map_blocks(
+            _chunk_counts,
+            shape,
+            threshold,
+            dtype=np.int64,
+            drop_axis=1,
+            new_axis=1,
+            chunks=((1,) * self.x.numblocks[0], (len(shape[0]),)),
+        )
         return np.asarray(parts.sum(axis=0).compute())
 
     def within(self, shape: tuple[np.ndarray, ...], threshold: float) -> Any:
@@ -103,8 +110,10 @@ class _Dask(_Memory):
 
 def _within(x: np.ndarray, shape: tuple[np.ndarray, ...], threshold: float) -> np.ndarray:
     """Which of the points (N, 3) lie within ``threshold`` of the one candidate of ``shape``."""
-    return np.concatenate([_distances(x[start:start + SCORE_BLOCK], *shape)[0] < threshold
-                           for start in range(0, len(x), SCORE_BLOCK)] or [np.zeros(0, dtype=bool)])
+    return np.concatenate(
+        [_distances(x[start : start + SCORE_BLOCK], *shape)[0] < threshold for start in range(0, len(x), SCORE_BLOCK)]
+        or [np.zeros(0, dtype=bool)]
+    )
 
 
 def _chunk_counts(x: np.ndarray, shape: tuple[np.ndarray, ...], threshold: float) -> np.ndarray:
@@ -112,8 +121,15 @@ def _chunk_counts(x: np.ndarray, shape: tuple[np.ndarray, ...], threshold: float
     return _counts(np.asarray(x, dtype=float), shape, threshold)[None]
 
 
-def ransac(points: Any, model: str = "sphere", threshold: float | None = None, iterations: int = 1000,
-           confidence: float = 0.999, method: str = "pratt", rng: Any = None) -> FitResult:
+def ransac(
+    points: Any,
+    model: str = "sphere",
+    threshold: float | None = None,
+    iterations: int = 1000,
+    confidence: float = 0.999,
+    method: str = "pratt",
+    rng: Any = None,
+) -> FitResult:
     """Robust fit: minimal samples give candidate spheres/planes, the one explaining most points wins, and the
     model is refitted on its inliers with ``method`` (a plane: the orthogonal-regression plane). Returns a
     :class:`FitResult` with ``.inliers``.
@@ -144,23 +160,41 @@ def ransac(points: Any, model: str = "sphere", threshold: float | None = None, i
             raise BatchShapeError("ransac fits one point set at a time: points of shape (N, 3)")
         source = _Memory(x)
     b, origin, spread = local_accumulator(x, None, "interpreted")
-    require(span(b, origin, spread), 3 if model == "sphere" else 2, f"fit.ransac ({model})", model.replace("_", " "),
-            " (the best sphere has infinite radius: use model='sphere_or_plane')" if model == "sphere" else "")
+    require(
+        span(b, origin, spread),
+        3 if model == "sphere" else 2,
+        f"fit.ransac ({model})",
+        model.replace("_", " "),
+        " (the best sphere has infinite radius: use model='sphere_or_plane')" if model == "sphere" else "",
+    )
     threshold = 0.01 * float(spread) if threshold is None else parameter(threshold, "threshold", 0.0, closed=False)
     best, drawn = _best_sample(source, len(x), model, threshold, iterations, confidence, np.random.default_rng(rng))
     if best is None:
-        raise DegenerateError(f"fit.ransac: none of the {drawn} samples of {MODELS[model]} points spans a "
-                              f"{model.replace('_', ' ')} (most points lie on one line or circle?); raise iterations")
+        raise DegenerateError(
+            f"fit.ransac: none of the {drawn} samples of {MODELS[model]} points spans a "
+            f"{model.replace('_', ' ')} (most points lie on one line or circle?); raise iterations"
+        )
     valid, *shape = _candidates(source.gather(best), np.arange(len(best))[None], model)
     refit = _refit(source.select(source.within(tuple(shape), threshold)), model, method)
     final = np.abs(_residuals(x, refit)) < threshold
     result = _refit(source.select(final), model, method)
-    return FitResult(result.kind, result.center, result.radius, result.normal, result.distance, result.vector,
-                     lambda: _residuals(x, result), np.where(final, 1.0, 0.0), f"ransac+{method}", final)
+    return FitResult(
+        result.kind,
+        result.center,
+        result.radius,
+        result.normal,
+        result.distance,
+        result.vector,
+        lambda: _residuals(x, result),
+        np.where(final, 1.0, 0.0),
+        f"ransac+{method}",
+        final,
+    )
 
 
-def _best_sample(source: _Memory, n: int, model: str, threshold: float, iterations: int, confidence: float,
-                 rng: np.random.Generator) -> tuple[np.ndarray | None, int]:
+def _best_sample(
+    source: _Memory, n: int, model: str, threshold: float, iterations: int, confidence: float, rng: np.random.Generator
+) -> tuple[np.ndarray | None, int]:
     """The minimal sample (indices) whose candidate has most points within ``threshold``, and how many were
     drawn.
 
@@ -178,14 +212,15 @@ def _best_sample(source: _Memory, n: int, model: str, threshold: float, iteratio
         if not len(samples):
             continue
         gathered = source.gather(samples)  # (samples, size, 3)
-        valid, *shape = _candidates(gathered.reshape(-1, 3), np.arange(gathered[..., 0].size).reshape(samples.shape),
-                                    model)
+        valid, *shape = _candidates(
+            gathered.reshape(-1, 3), np.arange(gathered[..., 0].size).reshape(samples.shape), model
+        )
         counts = np.where(valid, source.counts(tuple(shape), threshold), -1)
         k = int(np.argmax(counts))
         if counts[k] > best_count:
             best_count, best = int(counts[k]), samples[k]
             ratio = best_count / n
-            needed = 0 if ratio == 1 else int(np.ceil(np.log1p(-confidence) / np.log1p(-ratio**size)))
+            needed = 0 if ratio == 1 else int(np.ceil(np.log1p(-confidence) / np.log1p(-(ratio**size))))
     return best, drawn
 
 

@@ -34,12 +34,33 @@ class FitResult:
         For :func:`~cgalab.fit.ransac`: which points the model explains.
     """
 
-    __slots__ = ("kind", "center", "radius", "normal", "distance", "_vector", "method", "inliers", "_residual_fn",
-                 "_weights", "_residuals")
+    __slots__ = (
+        "kind",
+        "center",
+        "radius",
+        "normal",
+        "distance",
+        "_vector",
+        "method",
+        "inliers",
+        "_residual_fn",
+        "_weights",
+        "_residuals",
+    )
 
-    def __init__(self, kind: Any, center: Any, radius: Any, normal: Any, distance: Any, vector: Any,
-                 residuals: Callable[[], np.ndarray] | np.ndarray, weights: np.ndarray | None, method: str,
-                 inliers: Any = None):
+    def __init__(
+        self,
+        kind: Any,
+        center: Any,
+        radius: Any,
+        normal: Any,
+        distance: Any,
+        vector: Any,
+        residuals: Callable[[], np.ndarray] | np.ndarray,
+        weights: np.ndarray | None,
+        method: str,
+        inliers: Any = None,
+    ):
         self.kind, self.center, self.radius, self.normal, self.distance = kind, center, radius, normal, distance
         self._vector, self.method, self.inliers = vector, method, inliers
         self._residual_fn = residuals if callable(residuals) else None
@@ -66,5 +87,7 @@ class FitResult:
         return unwrap(np.sqrt(np.sum(w * self.residuals**2, axis=-1) / np.sum(w, axis=-1)))
 
     def __repr__(self) -> str:
-        return (f"FitResult(kind={self.kind!r}, center={self.center!r}, radius={self.radius!r}, "
-                f"normal={self.normal!r}, distance={self.distance!r}, method={self.method!r})")
+        return (
+            f"FitResult(kind={self.kind!r}, center={self.center!r}, radius={self.radius!r}, "
+            f"normal={self.normal!r}, distance={self.distance!r}, method={self.method!r})"
+        )

@@ -82,5 +82,6 @@ def require(found: Span, needed: int, what: str, model: str, flat_hint: str = ""
     if np.any(short):
         lowest = int(np.min(found.rank))
         hint = flat_hint if lowest == found.normal.shape[-1] - 1 else ""
-        raise DegenerateError(f"{what}: the points {_WORDS[lowest]}{batch_entries(short)}: they determine no "
-                              f"{model}{hint}")
+        raise DegenerateError(
+            f"{what}: the points {_WORDS[lowest]}{batch_entries(short)}: they determine no {model}{hint}"
+        )

@@ -52,8 +52,9 @@ def check_method(method: str) -> None:
         raise ParameterError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
-def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, model: str, backend: str = "auto"
-               ) -> dict[str, np.ndarray]:
+def fit_vector(
+    x: np.ndarray, w: np.ndarray | None, method: str, model: str, backend: str = "auto"
+) -> dict[str, np.ndarray]:
     """Fit spheres (and planes) to (..., N, d) points; parameters in the original coordinates.
 
     ``model`` is "sphere" (the points must span all d directions), "sphere_or_plane" (d - 1 suffice: points in
@@ -70,8 +71,13 @@ def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, model: str, bac
     allow_plane = model == "plane" or model == "sphere_or_plane" and method != "thesis-linear"
     local, b, mean, spread = _local_frame(x, w, method, backend)
     found = span(b, mean, spread)
-    require(found, d - 1 if allow_plane else d, f"fit.{model} ({method})", model.replace("_", " "),
-            _FLAT_HINTS.get("thesis-linear" if method == "thesis-linear" else model, ""))
+    require(
+        found,
+        d - 1 if allow_plane else d,
+        f"fit.{model} ({method})",
+        model.replace("_", " "),
+        _FLAT_HINTS.get("thesis-linear" if method == "thesis-linear" else model, ""),
+    )
     if model == "plane":
         return _plane_parameters(found)
     if method == "thesis-eigen":  # faithful: s^T s = 1 on the raw data, so B in the original coordinates
@@ -111,19 +117,27 @@ def fit_vector(x: np.ndarray, w: np.ndarray | None, method: str, model: str, bac
     }
 
 
-_FLAT_HINTS = {"sphere": " (the best sphere has infinite radius: use sphere_or_plane)",
-               "thesis-linear": " (thesis-linear fixes the e0 coefficient to 1: it cannot give a plane)"}
+_FLAT_HINTS = {
+    "sphere": " (the best sphere has infinite radius: use sphere_or_plane)",
+    "thesis-linear": " (thesis-linear fixes the e0 coefficient to 1: it cannot give a plane)",
+}
 
 
 def _plane_parameters(found: Span) -> dict[str, np.ndarray]:
     """The parameters of the best plane through points: the span's plane through the centroid (least spread)."""
     flat = np.ones(found.rank.shape, bool)
-    return {"flat": flat, "center": np.full(found.normal.shape, np.nan), "radius": np.full(flat.shape, np.nan),
-            "normal": found.normal, "distance": found.distance}
+    return {
+        "flat": flat,
+        "center": np.full(found.normal.shape, np.nan),
+        "radius": np.full(flat.shape, np.nan),
+        "normal": found.normal,
+        "distance": found.distance,
+    }
 
 
-def _local_frame(x: np.ndarray, w: np.ndarray | None, method: str, backend: str
-                 ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
+def _local_frame(
+    x: np.ndarray, w: np.ndarray | None, method: str, backend: str
+) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
     """The points in a local frame x = mean + spread y (only for the geometric fit and in 2D, else None), the
     accumulator B of y, the frame's origin and scale: compiled in one pass for 3D points, else exact."""
     if lazy.is_dask(x) and x.shape[-1] != 3:  # (the circle fit's in-plane points) the exact frame, tree sums
@@ -145,16 +159,30 @@ def _result(x: np.ndarray, w: np.ndarray, p: dict[str, np.ndarray], method: str)
         return np.where(flat[..., None], to_plane, to_sphere)
 
     kind = np.where(flat, "plane", "sphere")
-    return FitResult(unwrap(kind), np.asarray(p["center"]), unwrap(p["radius"]),
-                     np.asarray(p["normal"]), unwrap(p["distance"]), lambda: _standard_form(flat, p), residuals, w,
-                     method)
+    return FitResult(
+        unwrap(kind),
+        np.asarray(p["center"]),
+        unwrap(p["radius"]),
+        np.asarray(p["normal"]),
+        unwrap(p["distance"]),
+        lambda: _standard_form(flat, p),
+        residuals,
+        w,
+        method,
+    )
 
 
 def _standard_form(flat: np.ndarray, p: dict[str, np.ndarray]):
     """The standard forms c + (c^2 - r^2)/2 einf + e0 of spheres and n + d einf of planes (eq. 2.24, 2.26)."""
     with np.errstate(invalid="ignore"):
-        sphere_values = np.concatenate([p["center"], (0.5 * (np.sum(p["center"] ** 2, axis=-1) - p["radius"] ** 2))
-                                        [..., None], np.ones(flat.shape + (1,))], axis=-1)
+        sphere_values = np.concatenate(
+            [
+                p["center"],
+                (0.5 * (np.sum(p["center"] ** 2, axis=-1) - p["radius"] ** 2))[..., None],
+                np.ones(flat.shape + (1,)),
+            ],
+            axis=-1,
+        )
     plane_values = np.concatenate([p["normal"], p["distance"][..., None], np.zeros(flat.shape + (1,))], axis=-1)
     return CGA.vector(np.where(flat[..., None], plane_values, sphere_values)).with_form("standard")
 
@@ -198,8 +226,10 @@ def dask_or_checked(points: Any, weights: Any, minimum: int, method: str) -> tup
     if not lazy.is_dask(points):
         return check_points(points, weights, minimum=minimum, check_finite=False)
     if weights is not None or method == "geometric":
-        raise ParameterError("a dask array of points is fitted without weights, by an algebraic method (not "
-                             "'geometric', which needs the points in memory)")
+        raise ParameterError(
+            "a dask array of points is fitted without weights, by an algebraic method (not "
+            "'geometric', which needs the points in memory)"
+        )
     if points.ndim != 2 or points.shape[-1] != 3:
         raise BatchShapeError(f"a dask array of points has shape (N, 3), got {points.shape}")
     if points.shape[0] < minimum:

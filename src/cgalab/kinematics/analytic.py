@@ -83,8 +83,9 @@ if TYPE_CHECKING:
     from cgalab.kinematics.chain import Chain
 
 EINF = CGA.einf
-BRANCHES = tuple(f"shoulder {'AB'[s]}, elbow {'AB'[e]}, wrist {'AB'[w]}"
-                 for s in range(2) for e in range(2) for w in range(2))
+BRANCHES = tuple(
+    f"shoulder {'AB'[s]}, elbow {'AB'[e]}, wrist {'AB'[w]}" for s in range(2) for e in range(2) for w in range(2)
+)
 #: a point within TINY * scale of a joint's line is on it (its angle about the line is then 0)
 TINY = 1e-9
 
@@ -127,8 +128,14 @@ def solvable(chain: Chain) -> Geometry:
     return found
 
 
-def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "auto", limits: Any = None,
-              out: AnalyticIK | None = None) -> AnalyticIK:
+def solve_all(
+    chain: Chain,
+    target: Any,
+    swivel: Any = None,
+    backend: str = "auto",
+    limits: Any = None,
+    out: AnalyticIK | None = None,
+) -> AnalyticIK:
     """Every branch for ``target`` (see :meth:`Chain.solve_all`); ``limits`` (dof, 2) in place of the chain's
     (the kernel takes them as inputs: no new trace).
 
@@ -158,8 +165,7 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
             try:
                 phi = np.broadcast_to(phi, batch)
             except ValueError:
-                raise BatchShapeError(f"swivel {phi.shape} does not broadcast to the target's batch {batch}") \
-                    from None
+                raise BatchShapeError(f"swivel {phi.shape} does not broadcast to the target's batch {batch}") from None
         inputs.append(phi.reshape(n))
     backend = choose(backend, chain._kernels, "analytic", n)
     bounds = chain.limits if limits is None else np.asarray(limits, dtype=float)
@@ -180,12 +186,26 @@ def solve_all(chain: Chain, target: Any, swivel: Any = None, backend: str = "aut
         out = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)
         q, reachable, valid, rigid = (np.asarray(out[key]) for key in ("q", "reachable", "valid", "rigid"))
     _require_rigid(rigid, batch)  # (q C-contiguous: a later call can write it, out=)
-    return AnalyticIK(np.ascontiguousarray(q.reshape(batch + q.shape[1:])), reachable.reshape(batch + (8,)) != 0,
-                      valid.reshape(batch + (8,)) != 0, phi, shape.family)
+    return AnalyticIK(
+        np.ascontiguousarray(q.reshape(batch + q.shape[1:])),
+        reachable.reshape(batch + (8,)) != 0,
+        valid.reshape(batch + (8,)) != 0,
+        phi,
+        shape.family,
+    )
 
 
-def _solve_all_into(out: AnalyticIK, chain: Chain, shape: Geometry, matrix: np.ndarray, phi: np.ndarray | None,
-                    low: np.ndarray, high: np.ndarray, backend: str, limits: Any) -> AnalyticIK:
+def _solve_all_into(
+    out: AnalyticIK,
+    chain: Chain,
+    shape: Geometry,
+    matrix: np.ndarray,
+    phi: np.ndarray | None,
+    low: np.ndarray,
+    high: np.ndarray,
+    backend: str,
+    limits: Any,
+) -> AnalyticIK:
     """:func:`solve_all` written into ``out``'s arrays (checked first): by the C kernel's :meth:`call_into`, else
     solved and copied."""
     batch = matrix.shape[:-2]
@@ -194,16 +214,26 @@ def _solve_all_into(out: AnalyticIK, chain: Chain, shape: Geometry, matrix: np.n
     check_out([out.q], [batch + (8, chain.dof)], "solve_all(out=...): q")
     for name in ("reachable", "valid"):
         array = getattr(out, name)
-        if not isinstance(array, np.ndarray) or array.dtype != bool or array.shape != batch + (8,) \
-                or not array.flags.writeable:
-            raise BatchShapeError(f"solve_all(out=...): {name} must be a writable bool array of shape {batch + (8,)}, "
-                                  f"got {getattr(array, 'dtype', type(array).__name__)} {np.shape(array)}")
+        if (
+            not isinstance(array, np.ndarray)
+            or array.dtype != bool
+            or array.shape != batch + (8,)
+            or not array.flags.writeable
+        ):
+            raise BatchShapeError(
+                f"solve_all(out=...): {name} must be a writable bool array of shape {batch + (8,)}, "
+                f"got {getattr(array, 'dtype', type(array).__name__)} {np.shape(array)}"
+            )
     kernel = None if backend == "interpreted" else compiled(chain, backend)
     if kernel is not None and kernel.backend == "c":
         rigid = np.empty(batch + (1,), dtype=bool)
         inputs = [np.ascontiguousarray(matrix, dtype=float)] + ([] if phi is None else [phi])
-        kernel.call_into({"q": out.q, "reachable": out.reachable, "valid": out.valid, "rigid": rigid}, *inputs,
-                         np.ascontiguousarray(low), np.ascontiguousarray(high))
+        kernel.call_into(
+            {"q": out.q, "reachable": out.reachable, "valid": out.valid, "rigid": rigid},
+            *inputs,
+            np.ascontiguousarray(low),
+            np.ascontiguousarray(high),
+        )
         _require_rigid(rigid, batch)
     else:
         found = solve_all(chain, matrix, phi, backend, limits)
@@ -211,22 +241,28 @@ def _solve_all_into(out: AnalyticIK, chain: Chain, shape: Geometry, matrix: np.n
     return out if phi is None or out.swivel is phi else replace(out, swivel=phi)
 
 
-def _solve_all_lazy(chain: Chain, shape: Geometry, matrix: Any, swivel: Any, backend: str, limits: Any
-                    ) -> AnalyticIK:
+def _solve_all_lazy(chain: Chain, shape: Geometry, matrix: Any, swivel: Any, backend: str, limits: Any) -> AnalyticIK:
     """:func:`solve_all` of dask arrays: dask arrays of every output, each chunk solved by :func:`solve_all` on a
     worker (:func:`cgalab.compiler.lazy.map_entries`; the chain travels pickled, without its kernels)."""
     arrays, ndims = [matrix], [2]
     if shape.family == "srs":
         arrays.append(0.0 if swivel is None else swivel)
         ndims.append(0)
-    q, reachable, valid = lazy.map_entries(_solve_all_chunk, arrays, ndims,
-                                           [((8, chain.dof), "f"), ((8,), "b"), ((8,), "b")], chain=chain,
-                                           backend=backend, limits=limits)
+    q, reachable, valid = lazy.map_entries(
+        _solve_all_chunk,
+        arrays,
+        ndims,
+        [((8, chain.dof), "f"), ((8,), "b"), ((8,), "b")],
+        chain=chain,
+        backend=backend,
+        limits=limits,
+    )
     return AnalyticIK(q, reachable, valid, swivel if shape.family == "srs" else None, shape.family)
 
 
-def _solve_all_chunk(matrix: np.ndarray, swivel: np.ndarray | None = None, *, chain: Chain, backend: str,
-                     limits: Any) -> list[np.ndarray]:
+def _solve_all_chunk(
+    matrix: np.ndarray, swivel: np.ndarray | None = None, *, chain: Chain, backend: str, limits: Any
+) -> list[np.ndarray]:
     found = solve_all(chain, matrix, swivel, backend, limits)
     return [found.q, found.reachable, found.valid]
 
@@ -234,16 +270,20 @@ def _solve_all_chunk(matrix: np.ndarray, swivel: np.ndarray | None = None, *, ch
 def _require_rigid(rigid: Any, batch: tuple[int, ...]) -> None:
     """A ParameterError naming the entries whose target is no rigid motion (:func:`_rigid`), if any."""
     if not np.all(rigid):
-        raise ParameterError("the target is not a rigid motion [[R, t], [0, 1]] with R a finite rotation (within "
-                             "1e-6)" + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch)))
+        raise ParameterError(
+            "the target is not a rigid motion [[R, t], [0, 1]] with R a finite rotation (within "
+            "1e-6)" + batch_entries(~np.asarray(rigid, dtype=bool).reshape(batch))
+        )
 
 
 def _limit_rows(chain: Chain) -> tuple[np.ndarray, np.ndarray]:
     """The chain's lower and upper limits as one kernel entry each, (1, dof) (cached on the chain)."""
     key = "analytic limit rows"
     if key not in chain._kernels:
-        chain._kernels[key] = (np.ascontiguousarray(chain.limits[None, :, 0]),
-                               np.ascontiguousarray(chain.limits[None, :, 1]))
+        chain._kernels[key] = (
+            np.ascontiguousarray(chain.limits[None, :, 0]),
+            np.ascontiguousarray(chain.limits[None, :, 1]),
+        )
     return chain._kernels[key]
 
 
@@ -318,8 +358,11 @@ def _rigid(m: Any) -> Any:
         for j in range(i, 3):
             dot = r[0][i] * r[0][j] + r[1][i] * r[1][j] + r[2][i] * r[2][j]
             ok = ok & (np.abs(dot - (1.0 if i == j else 0.0)) <= 1e-6)
-    det = (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
-           + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]))
+    det = (
+        r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+        - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+        + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0])
+    )
     ok = ok & (det > 0) & isfinite(unwrap(m[..., 0, 3]) + unwrap(m[..., 1, 3]) + unwrap(m[..., 2, 3]))
     for j, value in enumerate((0.0, 0.0, 0.0, 1.0)):
         ok = ok & (np.abs(unwrap(m[..., 3, j]) - value) <= 1e-6)
@@ -414,8 +457,9 @@ class _Joints:
         orthogonal to u_a, and R_a(pi) R_c(pi) = R_b(2 q0) for the two half turns about lines q0 apart."""
         c = self.point(center)
         p, r = self.wrist_points(a, center)
-        solutions = spherical((self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p, q, c, self.scale,
-                              self.tiny)
+        solutions = spherical(
+            (self.lines[a], self.u[a]), (self.lines[a + 1], self.u[a + 1]), p, q, c, self.scale, self.tiny
+        )
         out = []
         for ta, tb, real, x in solutions:
             accurate = self.middle(a, a + 1, a + 2, center, _coordinates(q), x)
@@ -429,8 +473,9 @@ class _Joints:
                 return out + [(_half_turned(qa), _wrapped(2 * q0 - qb), _half_turned(qc), real)]
         return out
 
-    def middle(self, a: int, b: int, c: int, center: np.ndarray, reached: list[Any], x: MultiVector
-               ) -> tuple[Turn, float] | None:
+    def middle(
+        self, a: int, b: int, c: int, center: np.ndarray, reached: list[Any], x: MultiVector
+    ) -> tuple[Turn, float] | None:
         """Joint b's turn when it sets the angle between lines a and c (joint c's line, through ``center``, taken
         to the point ``reached`` at the arm's scale): u_a . R_b(q) u_c = u_a . v, v = (reached - center) / scale.
 
@@ -445,21 +490,28 @@ class _Joints:
         q0 = float(np.arctan2(ub @ np.cross(uc, ua), uc @ ua))
         v = [(value - at) / self.scale for value, at in zip(reached, center)]
         cross = _cross(v, ua)
-        psi = np.arctan2(np.sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]),
-                         v[0] * ua[0] + v[1] * ua[1] + v[2] * ua[2])
+        psi = np.arctan2(
+            np.sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]),
+            v[0] * ua[0] + v[1] * ua[1] + v[2] * ua[2],
+        )
         normal = np.cross(ub, ua)  # (x - center) . (u_b x u_a) = sign * sin(psi) * scale
         side = sum((value - at) * n for value, at, n in zip(_coordinates(x), center, normal))
         angle = _wrapped(q0 + unwrap(where(side < 0, -1.0, 1.0)) * psi)
         return Turn(angle, self.lines[b] * np.sin(0.5 * angle) + np.cos(0.5 * angle)), q0
 
-    def plane_pair(self, a: int, b: int, target: MultiVector, x0: np.ndarray, normal: np.ndarray
-                   ) -> list[tuple[Any, Turn, Any, MultiVector]]:
+    def plane_pair(
+        self, a: int, b: int, target: MultiVector, x0: np.ndarray, normal: np.ndarray
+    ) -> list[tuple[Any, Turn, Any, MultiVector]]:
         """Two parallel joints a, b (along ``normal``) that take the point x0 (on the plane through x0 orthogonal
         to ``normal``) to ``target`` on that plane: both solutions (q_a, turn b, real, J_a), eq. 6.12-6.14."""
         plane = across(normal, self.point(x0))
         c2, e0 = self.in_plane(a, x0, normal), self.in_plane(b, x0, normal)
-        elbows = pair(sphere(self.point(c2), float(np.linalg.norm(e0 - c2))) ^ sphere(target, float(
-            np.linalg.norm(x0 - e0))) ^ plane, self.scale)
+        elbows = pair(
+            sphere(self.point(c2), float(np.linalg.norm(e0 - c2)))
+            ^ sphere(target, float(np.linalg.norm(x0 - e0)))
+            ^ plane,
+            self.scale,
+        )
         out = []
         for e in elbows[:2]:
             ta = self.turn(a, self.point(e0), e)
@@ -536,8 +588,9 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
             q5, j5 = accurate[0] if accurate is not None else j.turn(4, t0, y)
             q6, j6 = j.turn(5, up, moved(j5.reverse(), lifted))
             # F V ~F for F = K ~J6 ~J5 = J2 J3 J4
-            p4_moved, r4_moved = (moved(j1.reverse(), moved(g, moved(j6.reverse(), moved(j5.reverse(), v))))
-                                  for v in (j.point(p4), r4))
+            p4_moved, r4_moved = (
+                moved(j1.reverse(), moved(g, moved(j6.reverse(), moved(j5.reverse(), v)))) for v in (j.point(p4), r4)
+            )
             for e, (q2, (q3, j3), real2, j2) in enumerate(j.plane_pair(1, 2, p4_moved, p4, j.u[1])):
                 q4 = j.turn(3, r4, moved(j3.reverse(), moved(j2.reverse(), r4_moved))).angle
                 branches[4 * s + 2 * e + w] = ([q1, q2, q3, q4, q5, q6], real1 & real5 & real2)
@@ -659,14 +712,16 @@ def swivel(chain: Chain, q: Any) -> np.ndarray:
     elbow = relative[..., :3, :3] @ f_at + relative[..., :3, 3]
     circle = elbow_circle(chain, frames[..., -1, :, :])  # (the last frame is the tip's pose)
     e = elbow - circle.center
-    phi = np.arctan2(np.sum(e * np.cross(circle.normal, circle.reference), axis=-1), np.sum(e * circle.reference,
-                                                                                            axis=-1))
+    phi = np.arctan2(
+        np.sum(e * np.cross(circle.normal, circle.reference), axis=-1), np.sum(e * circle.reference, axis=-1)
+    )
     return np.mod(phi, 2 * np.pi)
 
 
 def _srs_shape(chain: Chain) -> Geometry:
     shape = solvable(chain)
     if shape.family != "srs":
-        raise NotAnalyticError(f"the swivel angle and the elbow circle are for 'srs' chains; {chain.name!r} is "
-                               f"{shape.family!r}")
+        raise NotAnalyticError(
+            f"the swivel angle and the elbow circle are for 'srs' chains; {chain.name!r} is {shape.family!r}"
+        )
     return shape

@@ -81,9 +81,17 @@ class ArmSolution:
 BACKENDS = dispatch.BACKENDS
 
 
-def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp: bool = False,
-          previous: ArmSolution | None = None, backend: str = "auto", out: ArmSolution | None = None
-          ) -> ArmSolution:
+def solve(
+    wrist: Any,
+    swivel: Any,
+    d1: Any,
+    d2: Any,
+    strict: bool = False,
+    clamp: bool = False,
+    previous: ArmSolution | None = None,
+    backend: str = "auto",
+    out: ArmSolution | None = None,
+) -> ArmSolution:
     """Shoulder and elbow quaternions that put the wrist at ``wrist`` (..., 3) with swivel angle ``swivel``.
 
     Out of reach (|wrist| > d1 + d2 or < |d1 - d2|): with ``strict=True`` a :class:`CGAError` giving the
@@ -111,8 +119,13 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
         if found is not None and d1 > 0 and d2 > 0:  # (None: not one finite target; the checks below say why)
             shoulder, elbow, elbow_point, angle, valid = entry[1](found)
             solution = _new(ArmSolution)  # (the frozen dataclass's __init__ costs more than the solve: its
-            solution.__dict__.update(shoulder=shoulder, elbow=elbow, elbow_point=elbow_point,  # fields directly)
-                                     elbow_angle=float(angle), valid=bool(valid))
+            solution.__dict__.update(
+                shoulder=shoulder,
+                elbow=elbow,
+                elbow_point=elbow_point,  # fields directly)
+                elbow_angle=float(angle),
+                valid=bool(valid),
+            )
             return solution
     backend = dispatch.check(backend)
     if lazy.any_dask(wrist, swivel, d1, d2):
@@ -125,16 +138,20 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     try:
         shape = np.broadcast_shapes(target.shape[:-1], phi.shape, d1.shape, d2.shape)
     except ValueError:
-        raise BatchShapeError(f"batch shapes of wrist {target.shape[:-1]}, swivel {phi.shape}, d1 {d1.shape} "
-                              f"and d2 {d2.shape} do not broadcast") from None
+        raise BatchShapeError(
+            f"batch shapes of wrist {target.shape[:-1]}, swivel {phi.shape}, d1 {d1.shape} "
+            f"and d2 {d2.shape} do not broadcast"
+        ) from None
     if strict:
         reach = np.linalg.norm(target, axis=-1)
         outside = np.broadcast_to(_out_of_reach(reach, d1, d2), shape)
         if np.any(outside):
             where = int(np.argmax(outside.ravel()))
             reach, low, high = (np.broadcast_to(v, shape).ravel()[where] for v in (reach, np.abs(d1 - d2), d1 + d2))
-            raise ImaginaryError(f"wrist target out of reach: its distance {reach:.6g} from the shoulder "
-                                 f"is outside [{low:.6g}, {high:.6g}] = [|d1 - d2|, d1 + d2]")
+            raise ImaginaryError(
+                f"wrist target out of reach: its distance {reach:.6g} from the shoulder "
+                f"is outside [{low:.6g}, {high:.6g}] = [|d1 - d2|, d1 + d2]"
+            )
     if backend == "interpreted":
         with np.errstate(all="ignore"):
             result = solve_kernel(target, phi, d1, d2, clamp)
@@ -152,31 +169,50 @@ def solve(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool = False, clamp
     else:
         result = _compiled(clamp, backend)(target, phi, d1, d2)
     if strict and not np.all(result["valid"]):
-        raise ParameterError(f"no finite solution{batch_entries(~np.asarray(result['valid']))}: the lengths and the "
-                             "target are too far apart in size for floating point")
+        raise ParameterError(
+            f"no finite solution{batch_entries(~np.asarray(result['valid']))}: the lengths and the "
+            "target are too far apart in size for floating point"
+        )
     shoulder, elbow = result["shoulder"], result["elbow"]
     if previous is not None:
         shoulder = shoulder * np.where(np.sum(shoulder * previous.shoulder, axis=-1) < 0, -1.0, 1.0)[..., None]
         elbow = elbow * np.where(np.sum(elbow * previous.elbow, axis=-1) < 0, -1.0, 1.0)[..., None]
-    return ArmSolution(_full(shoulder, shape + (4,)), _full(elbow, shape + (4,)),
-                       _full(result["elbow_point"], shape + (3,)), unwrap(_full(result["elbow_angle"], shape)),
-                       unwrap(_full(result["valid"], shape)))
+    return ArmSolution(
+        _full(shoulder, shape + (4,)),
+        _full(elbow, shape + (4,)),
+        _full(result["elbow_point"], shape + (3,)),
+        unwrap(_full(result["elbow_angle"], shape)),
+        unwrap(_full(result["valid"], shape)),
+    )
 
 
-def _solve_into(out: ArmSolution, target: np.ndarray, phi: np.ndarray, d1: np.ndarray, d2: np.ndarray,
-                shape: tuple[int, ...], strict: bool, clamp: bool, previous: ArmSolution | None,
-                backend: str) -> ArmSolution:
+def _solve_into(
+    out: ArmSolution,
+    target: np.ndarray,
+    phi: np.ndarray,
+    d1: np.ndarray,
+    d2: np.ndarray,
+    shape: tuple[int, ...],
+    strict: bool,
+    clamp: bool,
+    previous: ArmSolution | None,
+    backend: str,
+) -> ArmSolution:
     """:func:`solve` written into ``out``'s arrays (the C kernel's :meth:`call_into`; the NumPy backend solves
     and copies)."""
     if not isinstance(out, ArmSolution) or not shape:
         raise ParameterError("out must be an ArmSolution of the batch (one entry or more), e.g. the last result")
-    arrays = {"shoulder": out.shoulder, "elbow": out.elbow, "elbow_point": out.elbow_point,
-              "elbow_angle": out.elbow_angle, "valid": out.valid}
+    arrays = {
+        "shoulder": out.shoulder,
+        "elbow": out.elbow,
+        "elbow_point": out.elbow_point,
+        "elbow_angle": out.elbow_angle,
+        "valid": out.valid,
+    }
     signs = None
     if previous is not None:  # (read before out, which may be previous, is overwritten)
         signs = (np.asarray(previous.shoulder).copy(), np.asarray(previous.elbow).copy())
-    for name, entry in (("shoulder", (4,)), ("elbow", (4,)), ("elbow_point", (3,)), ("elbow_angle", ()),
-                        ("valid", ())):
+    for name, entry in (("shoulder", (4,)), ("elbow", (4,)), ("elbow_point", (3,)), ("elbow_angle", ()), ("valid", ())):
         if np.shape(arrays[name]) != shape + entry:
             raise BatchShapeError(f"out.{name} has shape {np.shape(arrays[name])}, not the batch's {shape + entry}")
     kernel = _compiled(clamp, backend)
@@ -187,8 +223,10 @@ def _solve_into(out: ArmSolution, target: np.ndarray, phi: np.ndarray, d1: np.nd
         for name, into in arrays.items():
             into[...] = getattr(solved, name)
     if strict and not np.all(out.valid):
-        raise ParameterError(f"no finite solution{batch_entries(~out.valid)}: the lengths and the target are too "
-                             "far apart in size for floating point")
+        raise ParameterError(
+            f"no finite solution{batch_entries(~out.valid)}: the lengths and the target are too "
+            "far apart in size for floating point"
+        )
     if signs is not None:
         out.shoulder[...] *= np.where(np.sum(out.shoulder * signs[0], axis=-1) < 0, -1.0, 1.0)[..., None]
         out.elbow[...] *= np.where(np.sum(out.elbow * signs[1], axis=-1) < 0, -1.0, 1.0)[..., None]
@@ -197,20 +235,27 @@ def _solve_into(out: ArmSolution, target: np.ndarray, phi: np.ndarray, d1: np.nd
     return out
 
 
-def _solve_lazy(wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool, clamp: bool, previous: Any,
-                backend: str) -> ArmSolution:
+def _solve_lazy(
+    wrist: Any, swivel: Any, d1: Any, d2: Any, strict: bool, clamp: bool, previous: Any, backend: str
+) -> ArmSolution:
     """:func:`solve` of dask arrays: a dask array per output, each chunk solved by :func:`solve` on a worker
     (:func:`cgalab.compiler.lazy.map_entries`)."""
     if strict or previous is not None:
         raise ParameterError("strict=True and previous= need the inputs in memory (NumPy arrays), not dask arrays")
     shoulder, elbow, elbow_point, angle, valid = lazy.map_entries(
-        _solve_chunk, [wrist, swivel, d1, d2], [1, 0, 0, 0], [((4,), "f"), ((4,), "f"), ((3,), "f"), ((), "f"),
-                                                             ((), "b")], clamp=clamp, backend=backend)
+        _solve_chunk,
+        [wrist, swivel, d1, d2],
+        [1, 0, 0, 0],
+        [((4,), "f"), ((4,), "f"), ((3,), "f"), ((), "f"), ((), "b")],
+        clamp=clamp,
+        backend=backend,
+    )
     return ArmSolution(shoulder, elbow, elbow_point, angle, valid)
 
 
-def _solve_chunk(wrist: np.ndarray, swivel: np.ndarray, d1: np.ndarray, d2: np.ndarray, clamp: bool,
-                 backend: str) -> list[np.ndarray]:
+def _solve_chunk(
+    wrist: np.ndarray, swivel: np.ndarray, d1: np.ndarray, d2: np.ndarray, clamp: bool, backend: str
+) -> list[np.ndarray]:
     arm = solve(wrist, swivel, d1, d2, clamp=clamp, backend=backend)
     return [arm.shoulder, arm.elbow, arm.elbow_point, arm.elbow_angle, arm.valid]
 
@@ -234,9 +279,12 @@ _FIELDS = ("shoulder", "elbow", "elbow_point", "elbow_angle", "valid")
 @functools.lru_cache(maxsize=None)
 def _compiled(clamp: bool, backend: str) -> Any:
     """:func:`solve_kernel` compiled (a cache: traced once per process and flag)."""
-    return compile_(functools.partial(solve_kernel, clamp=clamp),
-                    inputs={"target": "vector", "phi": "scalar", "d1": "scalar", "d2": "scalar"},
-                    backend=backend, name="arm7_solve_clamped" if clamp else "arm7_solve")
+    return compile_(
+        functools.partial(solve_kernel, clamp=clamp),
+        inputs={"target": "vector", "phi": "scalar", "d1": "scalar", "d2": "scalar"},
+        backend=backend,
+        name="arm7_solve_clamped" if clamp else "arm7_solve",
+    )
 
 
 def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -> dict[str, Any]:
@@ -265,8 +313,13 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
 
     p_w = point(target)
     elbow = swivel_elbow(target, reach, at_shoulder, phi, d1, d2)
-    swivel_plane, c, p_e, elbow_point, degenerate = (elbow.swivel_plane, elbow.c, elbow.p_e, elbow.point,
-                                                     elbow.degenerate)
+    swivel_plane, c, p_e, elbow_point, degenerate = (
+        elbow.swivel_plane,
+        elbow.c,
+        elbow.p_e,
+        elbow.point,
+        elbow.degenerate,
+    )
     # 7.2.3 the elbow quaternion from the angle between upper arm and forearm
     upper = (e0 ^ p_e ^ einf).dual()  # eq. 7.18
     fore = (p_e ^ p_w ^ einf).dual()  # eq. 7.19
@@ -285,8 +338,9 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     plain = ~(at_rest | opposite) & (size > 0)
     q12 = to_quaternion(middle / where(plain, size, 1.0))  # eq. 7.27: a line through the origin, pure
     if needs(~plain):
-        q12 = where(plain[..., None], q12, where(opposite[..., None], np.array([0.0, 1.0, 0, 0]),
-                                                 np.array([1.0, 0, 0, 0])))
+        q12 = where(
+            plain[..., None], q12, where(opposite[..., None], np.array([0.0, 1.0, 0, 0]), np.array([1.0, 0, 0, 0]))
+        )
     q12 = quaternion(q12)
     # 7.2.5 rotate about the local z axis until the forearm reaches the wrist
     plane_yz2 = apply(q12, e1)  # eq. 7.28-7.29
@@ -296,8 +350,12 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     q3 = K_UNIT * (side * np.sqrt((1 - c3) / 2)) + np.sqrt((1 + c3) / 2)
     q_s = q12 * q3  # eq. 7.33
 
-    outputs = {"shoulder": to_quaternion(q_s), "elbow": to_quaternion(q_e), "elbow_point": elbow_point,
-               "elbow_angle": np.arccos(c4)}
+    outputs = {
+        "shoulder": to_quaternion(q_s),
+        "elbow": to_quaternion(q_e),
+        "elbow_point": elbow_point,
+        "elbow_angle": np.arccos(c4),
+    }
     result = finite_entries(outputs, valid, scalars=("elbow_angle",))  # valid: reachable, every output finite
     result["elbow_point"] = result["elbow_point"] * unit[..., None]  # back from units of the longer link
     return result

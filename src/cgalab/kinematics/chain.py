@@ -58,8 +58,13 @@ class Pose:
 
     __slots__ = ("_motor", "_coefficients", "_matrix")
 
-    def __init__(self, motor: MultiVector | None = None, *, coefficients: np.ndarray | None = None,
-                 matrix: np.ndarray | None = None):
+    def __init__(
+        self,
+        motor: MultiVector | None = None,
+        *,
+        coefficients: np.ndarray | None = None,
+        matrix: np.ndarray | None = None,
+    ):
         if (motor is None) == (coefficients is None):
             raise ParameterError("a Pose is made from a motor or from its coefficients on MOTOR, one of them")
         self._motor, self._coefficients, self._matrix = motor, coefficients, matrix
@@ -95,8 +100,9 @@ class Pose:
     def matrix(self) -> np.ndarray:
         """(..., 4, 4) homogeneous matrices [[R, t], [0, 1]] (:func:`pose_matrix`)."""
         if self._matrix is None:
-            self._matrix = np.ascontiguousarray(assemble(pose_matrix(list(np.moveaxis(self.coefficients, -1, 0))),
-                                                         self.shape))
+            self._matrix = np.ascontiguousarray(
+                assemble(pose_matrix(list(np.moveaxis(self.coefficients, -1, 0))), self.shape)
+            )
         return self._matrix
 
     @property
@@ -157,12 +163,18 @@ class Chain:
             object.__setattr__(self, key, _readonly(getattr(self, key)))
         if not self.link_names:
             object.__setattr__(self, "link_names", tuple(f"link{k + 1}" for k in range(dof)) + (self.tip,))
-        shapes = {"origins": (dof + 1, 4, 4), "directions": (dof, 3), "position_limits": (dof, 2),
-                  "velocity_limits": (dof,), "effort_limits": (dof,)}
+        shapes = {
+            "origins": (dof + 1, 4, 4),
+            "directions": (dof, 3),
+            "position_limits": (dof, 2),
+            "velocity_limits": (dof,),
+            "effort_limits": (dof,),
+        }
         for key, shape in shapes.items():
             if getattr(self, key).shape != shape:
-                raise BatchShapeError(f"{key} of a chain of {dof} joints has shape {shape}, "
-                                      f"got {getattr(self, key).shape}")
+                raise BatchShapeError(
+                    f"{key} of a chain of {dof} joints has shape {shape}, got {getattr(self, key).shape}"
+                )
         unknown = sorted(set(self.kinds) - set(KINDS))
         if len(self.kinds) != dof or unknown:
             raise ParameterError(f"joint kinds must be {KINDS}, one per joint; got {self.kinds}")
@@ -183,15 +195,24 @@ class Chain:
 
         name, base, tip, joints, offset = urdf.read(source, base, tip)
         origins = [joint.origin for joint in joints] + [offset]
-        return cls(tuple(j.name for j in joints), tuple(j.kind for j in joints), np.array(origins),
-                   np.array([j.axis for j in joints]).reshape(-1, 3),
-                   np.array([(j.lower, j.upper) for j in joints]).reshape(-1, 2),
-                   np.array([j.velocity for j in joints]), np.array([j.effort for j in joints]),
-                   tuple(j.child for j in joints) + (tip,), base, tip, name)
+        return cls(
+            tuple(j.name for j in joints),
+            tuple(j.kind for j in joints),
+            np.array(origins),
+            np.array([j.axis for j in joints]).reshape(-1, 3),
+            np.array([(j.lower, j.upper) for j in joints]).reshape(-1, 2),
+            np.array([j.velocity for j in joints]),
+            np.array([j.effort for j in joints]),
+            tuple(j.child for j in joints) + (tip,),
+            base,
+            tip,
+            name,
+        )
 
     @classmethod
-    def from_dh(cls, rows: Any, modified: bool = False, limits: Any = None, tool: Any = None,
-                names: Sequence[str] | None = None) -> Chain:
+    def from_dh(
+        cls, rows: Any, modified: bool = False, limits: Any = None, tool: Any = None, names: Sequence[str] | None = None
+    ) -> Chain:
         """A chain of revolute joints from a Denavit-Hartenberg table, rows (a, alpha, d, theta).
 
         Classic DH (``modified=False``): frame i = frame i-1 Rz(q_i + theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i).
@@ -210,8 +231,15 @@ class Chain:
         origins[-1] = origins[-1] @ (np.eye(4) if tool is None else as_float(tool, "tool"))
         limits = np.tile([-np.pi, np.pi], (dof, 1)) if limits is None else as_float(limits, "limits")
         names = tuple(names) if names is not None else tuple(f"joint{k + 1}" for k in range(dof))
-        return cls(names, ("revolute",) * dof, np.array(origins), np.tile([0.0, 0, 1], (dof, 1)), limits,
-                   np.full(dof, np.inf), np.full(dof, np.inf))
+        return cls(
+            names,
+            ("revolute",) * dof,
+            np.array(origins),
+            np.tile([0.0, 0, 1], (dof, 1)),
+            limits,
+            np.full(dof, np.inf),
+            np.full(dof, np.inf),
+        )
 
     @classmethod
     def human_arm(cls, d1: float, d2: float) -> Chain:
@@ -232,8 +260,16 @@ class Chain:
         origins[3, 2, 3], origins[4, 2, 3] = d1, d2
         axes = np.array([[0.0, 0, 1], [0, 1, 0], [1, 0, 0], [1, 0, 0], [0, 0, 1], [0, 1, 0], [1, 0, 0]])
         names = ("shoulder_z", "shoulder_y", "shoulder_x", "elbow", "wrist_z", "wrist_y", "wrist_x")
-        return cls(names, ("revolute",) * 7, origins, axes, np.tile([-np.pi, np.pi], (7, 1)), np.full(7, np.inf),
-                   np.full(7, np.inf), name="human_arm")
+        return cls(
+            names,
+            ("revolute",) * 7,
+            origins,
+            axes,
+            np.tile([-np.pi, np.pi], (7, 1)),
+            np.full(7, np.inf),
+            np.full(7, np.inf),
+            name="human_arm",
+        )
 
     # --- description --------------------------------------------------------------------------------------------
     @property
@@ -318,23 +354,26 @@ class Chain:
             raise ParameterError("out= needs joint values in memory (a NumPy array), not a dask array")
         self._check_lazy(q)
         extra = () if what == "forward" else (self.dof + 1,)
-        motor, matrix = lazy.map_entries(_pose_chunk, [q], [1], [(extra + (8,), "f"), (extra + (4, 4), "f")],
-                                         chain=self, what=what, backend=backend)
+        motor, matrix = lazy.map_entries(
+            _pose_chunk, [q], [1], [(extra + (8,), "f"), (extra + (4, 4), "f")], chain=self, what=what, backend=backend
+        )
         return Pose(coefficients=motor, matrix=matrix)
 
     def _check_lazy(self, q: Any) -> None:
         """The shape of a dask array of joint values (its numbers are checked chunk by chunk, on the workers)."""
         if q.ndim == 0 or q.shape[-1] != self.dof:
-            raise BatchShapeError(f"q must have shape (..., {self.dof}) for the {self.dof} joints of "
-                                  f"{self.name!r}, got {q.shape}")
+            raise BatchShapeError(
+                f"q must have shape (..., {self.dof}) for the {self.dof} joints of {self.name!r}, got {q.shape}"
+            )
 
     def __reduce__(self) -> Any:
         """Pickled (for a Dask worker, say) without its kernels: a chain's compiled functions stay in their process."""
         names = [f.name for f in fields(self) if f.name != "_kernels"]
         return (_chain_of, (type(self), {name: getattr(self, name) for name in names}))
 
-    def _posed(self, q: np.ndarray, batch: tuple[int, ...], backend: str, what: str, shape: tuple[int, ...],
-               out: Pose | None) -> Pose:
+    def _posed(
+        self, q: np.ndarray, batch: tuple[int, ...], backend: str, what: str, shape: tuple[int, ...], out: Pose | None
+    ) -> Pose:
         """The Pose of :meth:`forward` or :meth:`frames`, written into ``out`` where given."""
         arrays = None
         if out is not None:
@@ -384,8 +423,9 @@ class Chain:
         at = self.dof if link is None else self.link_index(link)
         if lazy.is_dask(q):
             self._check_lazy(q)
-            return lazy.map_entries(_jacobian_chunk, [q], [1], [((6, self.dof), "f")], chain=self, frame=frame,
-                                    link=link, backend=backend)[0]
+            return lazy.map_entries(
+                _jacobian_chunk, [q], [1], [((6, self.dof), "f")], chain=self, frame=frame, link=link, backend=backend
+            )[0]
         q, batch, backend = self._check(q, backend, ("jacobian", frame, at))
         if not self.dof:
             return np.zeros(batch + (6, 0))
@@ -398,11 +438,22 @@ class Chain:
         try:
             return self.link_names.index(link)
         except ValueError:
-            raise ParameterError(f"{link!r} is not a link of the chain {self.name!r}: its links are "
-                                 f"{', '.join(self.link_names)}") from None
+            raise ParameterError(
+                f"{link!r} is not a link of the chain {self.name!r}: its links are {', '.join(self.link_names)}"
+            ) from None
 
-    def solve(self, target: Any, q0: Any = None, *, position_only: bool = False, tolerance: float = 1e-10,
-              seeds: int = 20, max_iterations: int = 100, rng: Any = None, backend: str = "auto") -> Any:
+    def solve(
+        self,
+        target: Any,
+        q0: Any = None,
+        *,
+        position_only: bool = False,
+        tolerance: float = 1e-10,
+        seeds: int = 20,
+        max_iterations: int = 100,
+        rng: Any = None,
+        backend: str = "auto",
+    ) -> Any:
         """Inverse kinematics: joint values within the limits that put the tip at ``target``, an
         :class:`~cgalab.kinematics.ik.IKResult` (``q``, ``success``, ``position_error``, ``orientation_error``,
         ``iterations``), batched over the target's leading dimensions.
@@ -423,8 +474,17 @@ class Chain:
         >>> bool(result.success), bool(np.allclose(arm.forward(result.q).position, arm.forward([0.3, 0.5]).position))
         (True, True)
         """
-        return ik.solve(self, target, q0, position_only=position_only, tolerance=tolerance, seeds=seeds,
-                        max_iterations=max_iterations, rng=rng, backend=backend)
+        return ik.solve(
+            self,
+            target,
+            q0,
+            position_only=position_only,
+            tolerance=tolerance,
+            seeds=seeds,
+            max_iterations=max_iterations,
+            rng=rng,
+            backend=backend,
+        )
 
     # --- analytic inverse kinematics ----------------------------------------------------------------------------
     @property
@@ -437,8 +497,9 @@ class Chain:
         except analytic.NotAnalyticError:
             return None
 
-    def solve_all(self, target: Any, swivel: Any = None, backend: str = "auto",
-                  out: analytic.AnalyticIK | None = None) -> analytic.AnalyticIK:
+    def solve_all(
+        self, target: Any, swivel: Any = None, backend: str = "auto", out: analytic.AnalyticIK | None = None
+    ) -> analytic.AnalyticIK:
         """Every branch of the analytic inverse kinematics of ``target`` (:mod:`cgalab.kinematics.analytic`): an
         :class:`~cgalab.kinematics.analytic.AnalyticIK` with ``q`` (..., 8, dof), ``reachable`` and ``valid``
         (..., 8), for the chain's :attr:`family` (else a :class:`~cgalab.kinematics.analytic.NotAnalyticError`).
@@ -483,14 +544,14 @@ class Chain:
     def _check(self, q: Any, backend: str, what: Any) -> tuple[np.ndarray, tuple[int, ...], str]:
         q = as_float(q, "q")
         if q.ndim == 0 or q.shape[-1] != self.dof:
-            raise BatchShapeError(f"q must have shape (..., {self.dof}) for the {self.dof} joints of "
-                                  f"{self.name!r}, got {q.shape}")
+            raise BatchShapeError(
+                f"q must have shape (..., {self.dof}) for the {self.dof} joints of {self.name!r}, got {q.shape}"
+            )
         if not (all(map(math.isfinite, q.tolist())) if q.ndim == 1 else np.isfinite(q).all()):  # the first:
             raise ParameterError("q has non-finite joint values")  # a few times cheaper for one configuration
         return q, q.shape[:-1], choose(backend, self._kernels, what, q.size // max(self.dof, 1))
 
-    def _call(self, backend: str, what: Any, q: np.ndarray, out: list[np.ndarray] | None = None
-              ) -> list[np.ndarray]:
+    def _call(self, backend: str, what: Any, q: np.ndarray, out: list[np.ndarray] | None = None) -> list[np.ndarray]:
         """The outputs of the compiled kernel ``what`` (:meth:`kernel`) for checked joint values, through
         :meth:`~cgalab.compiler.compiled.CompiledFunction.run_entries` (no per-call argument handling in C: the
         fast path of single calls)."""
@@ -517,8 +578,9 @@ class Chain:
             fn, name = functools.partial(_traced_jacobian, self, frame=frame, at=at), f"chain_jacobian_{frame}"
         return self.compiled(what, fn, {"q": (self.dof,)}, backend, name)
 
-    def compiled(self, what: Any, fn: Any, inputs: dict[str, Any], backend: str, name: str,
-                 carry: dict[str, str] | None = None) -> Any:
+    def compiled(
+        self, what: Any, fn: Any, inputs: dict[str, Any], backend: str, name: str, carry: dict[str, str] | None = None
+    ) -> Any:
         """``fn`` compiled by :func:`cgalab.compile`, cached on the chain under ``(backend, what)`` (an algorithm
         whose constants are this chain's numbers: traced once per chain and backend)."""
         key = (backend, what)

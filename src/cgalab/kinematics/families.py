@@ -158,7 +158,9 @@ def geometry(chain: Chain) -> Geometry | None:
 def describe(chain: Chain) -> str:
     """Why a chain has no analytic solver, in words (for the error of the analytic API)."""
     kinds = ", ".join(sorted(set(chain.kinds)))
-    return (f"the chain {chain.name!r} ({chain.dof} joints: {kinds}) belongs to none of the analytic families "
-            f"{FAMILIES}: 'srs' needs 7 revolute joints whose lines 1-3 and 5-7 meet in points, 'spherical_wrist' "
-            "6 whose lines 4-6 meet and 2, 3 are parallel, 'ur' 6 whose lines 2-4 are parallel and 5, 6 meet "
-            "(within a tolerance of 1e-9); use the numeric chain.solve")
+    return (
+        f"the chain {chain.name!r} ({chain.dof} joints: {kinds}) belongs to none of the analytic families "
+        f"{FAMILIES}: 'srs' needs 7 revolute joints whose lines 1-3 and 5-7 meet in points, 'spherical_wrist' "
+        "6 whose lines 4-6 meet and 2, 3 are parallel, 'ur' 6 whose lines 2-4 are parallel and 5, 6 meet "
+        "(within a tolerance of 1e-9); use the numeric chain.solve"
+    )

@@ -83,13 +83,14 @@ def plan(object_points: Any, gripper_center: Any, gripper_a: Any, gripper_b: Any
     pts = coordinates(object_points, "object_points")
     if pts.shape != (4, 3):
         raise BatchShapeError(f"the object is given by four points of shape (4, 3), got {pts.shape}")
-    _check_spans(pts, "the four object points are coplanar (or three are collinear, or two coincide): there is "
-                 "no apex")
+    _check_spans(pts, "the four object points are coplanar (or three are collinear, or two coincide): there is no apex")
     r = parameter(radius, "radius", 0.0, closed=False)  # the gripper radius
     p_h = coordinates(gripper_center, "gripper_center")
     a, b = coordinates(gripper_a, "gripper_a"), coordinates(gripper_b, "gripper_b")
-    _check_spans(np.stack([p_h, a, b]), "gripper_center, gripper_a and gripper_b are collinear (or two coincide): "
-                 "they span no gripper plane")
+    _check_spans(
+        np.stack([p_h, a, b]),
+        "gripper_center, gripper_a and gripper_b are collinear (or two coincide): they span no gripper plane",
+    )
     # 6.3.1 apex: the point with the greatest distance from the plane of the other three
     distances = []
     for k in range(4):

@@ -74,11 +74,14 @@ def target_parts(target: Any) -> tuple[np.ndarray, np.ndarray]:
         position = _finite(as_float(target[0], "target position"), "target position")
         quaternion = _finite(as_float(target[1], "target quaternion"), "target quaternion")
         if position.shape[-1:] != (3,) or quaternion.shape[-1:] != (4,):
-            raise BatchShapeError(f"target position (..., 3) and quaternion (..., 4) expected, got "
-                                  f"{position.shape} and {quaternion.shape}")
+            raise BatchShapeError(
+                f"target position (..., 3) and quaternion (..., 4) expected, got "
+                f"{position.shape} and {quaternion.shape}"
+            )
         if position.shape[:-1] != quaternion.shape[:-1]:
-            raise BatchShapeError(f"target position {position.shape} and quaternion {quaternion.shape} "
-                                  f"have different batch shapes")
+            raise BatchShapeError(
+                f"target position {position.shape} and quaternion {quaternion.shape} have different batch shapes"
+            )
         norm = np.linalg.norm(quaternion, axis=-1, keepdims=True)
         if not np.all(np.abs(norm - 1.0) <= 1e-6):
             raise ParameterError("the target quaternion is not a unit quaternion (within 1e-6)")
@@ -88,10 +91,12 @@ def target_parts(target: Any) -> tuple[np.ndarray, np.ndarray]:
         raise BatchShapeError(f"a target matrix has shape (..., 4, 4), got {matrix.shape}")
     rotation = matrix[..., :3, :3]
     gram = np.swapaxes(rotation, -1, -2) @ rotation
-    if (not np.all(np.abs(gram - np.eye(3)) <= 1e-6) or not np.all(np.abs(np.linalg.det(rotation) - 1) <= 1e-6)
-            or not np.all(np.abs(matrix[..., 3, :] - [0, 0, 0, 1]) <= 1e-6)):
-        raise ParameterError("the target matrix is not a rigid motion [[R, t], [0, 1]] with R a rotation "
-                             "(within 1e-6)")
+    if (
+        not np.all(np.abs(gram - np.eye(3)) <= 1e-6)
+        or not np.all(np.abs(np.linalg.det(rotation) - 1) <= 1e-6)
+        or not np.all(np.abs(matrix[..., 3, :] - [0, 0, 0, 1]) <= 1e-6)
+    ):
+        raise ParameterError("the target matrix is not a rigid motion [[R, t], [0, 1]] with R a rotation (within 1e-6)")
     # the rotor R of the motor T R (as Pose.quaternion reads it): (w, x, y, z) on (1, e3^e2, e1^e3, e2^e1)
     return matrix[..., :3, 3].copy(), to_quaternion(from_matrix(rotation))
 
@@ -125,8 +130,10 @@ def _spd_solve(a: list[list[Any]], b: list[Any]) -> list[Any]:
 def _damped(jac: list[list[Any]], e: list[Any], lam: Any) -> list[Any]:
     """dq = J^T (J J^T + lambda I)^-1 e."""
     rows, dof = len(jac), len(jac[0])
-    a = [[sum(jac[i][k] * jac[j][k] for k in range(dof)) + (lam if i == j else 0.0) for j in range(rows)]
-         for i in range(rows)]
+    a = [
+        [sum(jac[i][k] * jac[j][k] for k in range(dof)) + (lam if i == j else 0.0) for j in range(rows)]
+        for i in range(rows)
+    ]
     y = _spd_solve(a, e)
     return [sum(jac[i][k] * y[i] for i in range(rows)) for k in range(dof)]
 
@@ -149,24 +156,36 @@ def pose_error(chain: Chain, q: list[Any], position: list[Any], rotor: list[Any]
     return [position[0] - t[0], position[1] - t[1], position[2] - t[2], v[0] * scale, v[1] * scale, v[2] * scale]
 
 
-def step(chain: Chain, q: list[Any], e: list[Any], lam: Any, position: list[Any], rotor: list[Any],
-         position_only: bool = False) -> dict[str, Any]:
+def step(
+    chain: Chain,
+    q: list[Any],
+    e: list[Any],
+    lam: Any,
+    position: list[Any],
+    rotor: list[Any],
+    position_only: bool = False,
+) -> dict[str, Any]:
     """One damped least-squares step (module docstring) for joint values q with error e (:func:`pose_error`)
     and damping lam: the next (q, e, lam). Entries are numbers, arrays of a batch, or traced values."""
     rows = 3 if position_only else 6
     jac = jacobian_rows(chain, q, "local_world_aligned")[:rows]
     dq = _damped(jac, e[:rows], lam)
     low, high = chain.limits[:, 0], chain.limits[:, 1]
-    free = [numeric.where(((q[k] <= low[k]) & (dq[k] < 0)) | ((q[k] >= high[k]) & (dq[k] > 0)), 0.0, 1.0)
-            for k in range(chain.dof)]
+    free = [
+        numeric.where(((q[k] <= low[k]) & (dq[k] < 0)) | ((q[k] >= high[k]) & (dq[k] > 0)), 0.0, 1.0)
+        for k in range(chain.dof)
+    ]
     dq = _damped([[row[k] * free[k] for k in range(chain.dof)] for row in jac], e[:rows], lam)
     trial = [numeric.clip(q[k] + dq[k], low[k], high[k]) for k in range(chain.dof)]
     te = pose_error(chain, trial, position, rotor)
     better = sum(x * x for x in te[:rows]) < sum(x * x for x in e[:rows])
-    return {"q": [numeric.where(better, a, b) for a, b in zip(trial, q)],
-            "e": [numeric.where(better, a, b) for a, b in zip(te, e)],
-            "lam": numeric.where(better, numeric.maximum(lam * SHRINK, LAMBDA_MIN),
-                                 numeric.minimum(lam * GROW, LAMBDA_MAX))}
+    return {
+        "q": [numeric.where(better, a, b) for a, b in zip(trial, q)],
+        "e": [numeric.where(better, a, b) for a, b in zip(te, e)],
+        "lam": numeric.where(
+            better, numeric.maximum(lam * SHRINK, LAMBDA_MIN), numeric.minimum(lam * GROW, LAMBDA_MAX)
+        ),
+    }
 
 
 class _Steps:
@@ -177,18 +196,29 @@ class _Steps:
         self.chain, self.position_only, self.backend = chain, position_only, backend
         if backend != "interpreted":
             dof = chain.dof
-            self.kernel = chain.compiled(("ik_step", position_only), functools.partial(_traced_step, chain,
-                                         position_only=position_only),
-                                         {"q": (dof,), "e": (6,), "lam": "scalar", "position": (3,), "rotor": (4,)},
-                                         backend, "chain_ik_step", carry={"q": "q", "e": "e", "lam": "lam"})
-            self.error = chain.compiled("ik_error", functools.partial(_traced_error, chain),
-                                        {"q": (dof,), "position": (3,), "rotor": (4,)}, backend, "chain_ik_error")
+            self.kernel = chain.compiled(
+                ("ik_step", position_only),
+                functools.partial(_traced_step, chain, position_only=position_only),
+                {"q": (dof,), "e": (6,), "lam": "scalar", "position": (3,), "rotor": (4,)},
+                backend,
+                "chain_ik_step",
+                carry={"q": "q", "e": "e", "lam": "lam"},
+            )
+            self.error = chain.compiled(
+                "ik_error",
+                functools.partial(_traced_error, chain),
+                {"q": (dof,), "position": (3,), "rotor": (4,)},
+                backend,
+                "chain_ik_error",
+            )
 
-    def run(self, steps: int, q: np.ndarray, e: np.ndarray, lam: np.ndarray, position: np.ndarray,
-            rotor: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def run(
+        self, steps: int, q: np.ndarray, e: np.ndarray, lam: np.ndarray, position: np.ndarray, rotor: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if self.backend != "interpreted":
-            return tuple(self.kernel.run_entries([np.ascontiguousarray(a) for a in (q, e, lam, position, rotor)],
-                                                 steps))  # the outputs q, e, lam in the traced dict's order
+            return tuple(
+                self.kernel.run_entries([np.ascontiguousarray(a) for a in (q, e, lam, position, rotor)], steps)
+            )  # the outputs q, e, lam in the traced dict's order
         columns = [list(a.T) for a in (q, e, position, rotor)]
         qs, es, ps, rs = columns
         for _ in range(steps):
@@ -235,11 +265,21 @@ def starts(chain: Chain, seed: int, entries: np.ndarray, start: np.ndarray) -> n
     z = splitmix64(np.uint64(seed) ^ splitmix64(np.asarray(entries, dtype=np.uint64)))
     z = splitmix64(z ^ np.asarray(start, dtype=np.uint64))[:, None]
     z = splitmix64(z ^ np.arange(chain.dof, dtype=np.uint64))
-    return low + (high - low) * ((z >> np.uint64(11)).astype(np.float64) * 2.0 ** -53)
+    return low + (high - low) * ((z >> np.uint64(11)).astype(np.float64) * 2.0**-53)
 
 
-def solve(chain: Chain, target: Any, q0: Any = None, *, position_only: bool = False, tolerance: float = 1e-10,
-          seeds: int = 20, max_iterations: int = 100, rng: Any = None, backend: str = "auto") -> IKResult:
+def solve(
+    chain: Chain,
+    target: Any,
+    q0: Any = None,
+    *,
+    position_only: bool = False,
+    tolerance: float = 1e-10,
+    seeds: int = 20,
+    max_iterations: int = 100,
+    rng: Any = None,
+    backend: str = "auto",
+) -> IKResult:
     """Joint values that put the chain's tip at ``target`` (module docstring); see :meth:`Chain.solve`.
 
     ``rng`` (a seed or a NumPy Generator, as ``np.random.default_rng`` takes it) gives one seed, from which each
@@ -254,16 +294,31 @@ def solve(chain: Chain, target: Any, q0: Any = None, *, position_only: bool = Fa
         raise ParameterError(f"tolerance must be positive, got {tolerance}")
     if int(seeds) < 0 or int(max_iterations) < 1:
         raise ParameterError(f"seeds >= 0 and max_iterations >= 1 expected, got {seeds}, {max_iterations}")
-    seed = int(np.random.default_rng(rng).integers(2 ** 63))
-    options = {"position_only": position_only, "tolerance": tolerance, "seeds": int(seeds),
-               "max_iterations": int(max_iterations), "backend": backend}
+    seed = int(np.random.default_rng(rng).integers(2**63))
+    options = {
+        "position_only": position_only,
+        "tolerance": tolerance,
+        "seeds": int(seeds),
+        "max_iterations": int(max_iterations),
+        "backend": backend,
+    }
     if _is_lazy_target(target) or lazy.is_dask(q0):
         return _solve_lazy(chain, target, q0, seed, options)
     return _solved(chain, target, q0, seed, None, **options)
 
 
-def _solved(chain: Chain, target: Any, q0: Any, seed: int, entries: np.ndarray | None, position_only: bool,
-            tolerance: float, seeds: int, max_iterations: int, backend: str) -> IKResult:
+def _solved(
+    chain: Chain,
+    target: Any,
+    q0: Any,
+    seed: int,
+    entries: np.ndarray | None,
+    position_only: bool,
+    tolerance: float,
+    seeds: int,
+    max_iterations: int,
+    backend: str,
+) -> IKResult:
     """:func:`solve` in memory, its options checked: ``entries``, the targets' indices in the whole batch that
     they are part of (None: 0, 1, ...), key their random starts."""
     position, quaternion = target_parts(target)
@@ -289,8 +344,7 @@ def _solved(chain: Chain, target: Any, q0: Any, seed: int, entries: np.ndarray |
 
     def measure(e: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(cost, position error, orientation error): the rotation vector's length is its angle."""
-        return (np.sum(e[:, rows] ** 2, axis=-1), np.linalg.norm(e[:, :3], axis=-1),
-                np.linalg.norm(e[:, 3:], axis=-1))
+        return (np.sum(e[:, rows] ** 2, axis=-1), np.linalg.norm(e[:, :3], axis=-1), np.linalg.norm(e[:, 3:], axis=-1))
 
     e = steps.errors(q, position, quaternion)
     cost, pe, oe = measure(e)
@@ -332,8 +386,13 @@ def _solved(chain: Chain, target: Any, q0: Any, seed: int, entries: np.ndarray |
             keep_best(j)
         active = ~reached() & ~given_up
     success = reached()
-    return IKResult(best_q.reshape(batch + (chain.dof,)), success.reshape(batch), best_pe.reshape(batch),
-                    best_oe.reshape(batch), iterations.reshape(batch))
+    return IKResult(
+        best_q.reshape(batch + (chain.dof,)),
+        success.reshape(batch),
+        best_pe.reshape(batch),
+        best_oe.reshape(batch),
+        iterations.reshape(batch),
+    )
 
 
 def _is_lazy_target(target: Any) -> bool:
@@ -364,39 +423,60 @@ def _solve_lazy(chain: Chain, target: Any, q0: Any, seed: int, options: dict[str
         parts, entries, names = parts + [q0], entries + [(chain.dof,)], names + ["q0"]
     for part, entry, name in zip(parts, entries, names):
         shape = np.shape(part)
-        if len(shape) < len(entry) or shape[len(shape) - len(entry):] != entry:
+        if len(shape) < len(entry) or shape[len(shape) - len(entry) :] != entry:
             raise BatchShapeError(f"{name} must have shape (..., {', '.join(map(str, entry))}), got {shape}")
     try:
-        batch = np.broadcast_shapes(*(np.shape(p)[:np.ndim(p) - len(e)] for p, e in zip(parts, entries)))
+        batch = np.broadcast_shapes(*(np.shape(p)[: np.ndim(p) - len(e)] for p, e in zip(parts, entries)))
     except ValueError:
-        raise BatchShapeError(f"the target and q0 batch shapes {[np.shape(p) for p in parts]} do not "
-                              "broadcast") from None
+        raise BatchShapeError(
+            f"the target and q0 batch shapes {[np.shape(p) for p in parts]} do not broadcast"
+        ) from None
     lead = next(p for p in parts if lazy.is_dask(p))
-    chunks = tuple(lead.chunks[:lead.ndim - len(entries[parts.index(lead)])])
-    chunks = tuple((size,) for size in batch[:len(batch) - len(chunks)]) + chunks
+    chunks = tuple(lead.chunks[: lead.ndim - len(entries[parts.index(lead)])])
+    chunks = tuple((size,) for size in batch[: len(batch) - len(chunks)]) + chunks
     n = int(np.prod(batch, dtype=np.int64))
     index = da.arange(n, dtype=float, chunks=max(n, 1)).reshape(batch)  # (exact: fewer than 2**53 entries)
-    columns = [da.broadcast_to(da.asarray(p), batch + e).reshape(batch + (math.prod(e),)) for p, e in
-               zip(parts, entries)] + [index[..., None]]
+    columns = [
+        da.broadcast_to(da.asarray(p), batch + e).reshape(batch + (math.prod(e),)) for p, e in zip(parts, entries)
+    ] + [index[..., None]]
     packed = da.concatenate([c.rechunk(chunks + (-1,)) for c in columns], axis=-1)
     q, success, position_error, orientation_error, iterations = lazy.map_entries(
-        _solve_chunk, [packed], [1], [((chain.dof,), "f"), ((), "b"), ((), "f"), ((), "f"), ((), "f")],
-        chain=chain, kind=kind, entries=tuple(entries), seed=seed, options=options)
+        _solve_chunk,
+        [packed],
+        [1],
+        [((chain.dof,), "f"), ((), "b"), ((), "f"), ((), "f"), ((), "f")],
+        chain=chain,
+        kind=kind,
+        entries=tuple(entries),
+        seed=seed,
+        options=options,
+    )
     return IKResult(q, success, position_error, orientation_error, iterations.astype(int))
 
 
-def _solve_chunk(packed: np.ndarray, chain: Chain, kind: type | None, entries: tuple[tuple[int, ...], ...],
-                 seed: int, options: dict[str, Any]) -> list[np.ndarray]:
+def _solve_chunk(
+    packed: np.ndarray,
+    chain: Chain,
+    kind: type | None,
+    entries: tuple[tuple[int, ...], ...],
+    seed: int,
+    options: dict[str, Any],
+) -> list[np.ndarray]:
     """One chunk of :func:`_solve_lazy`: its packed targets (``kind``: a tuple or Pose of two arrays, None for
     matrices), q0 where ``entries`` has it, and entry indices, solved in memory."""
     batch, arrays, start = packed.shape[:-1], [], 0
     for entry in entries:
         size = math.prod(entry)
-        arrays.append(np.ascontiguousarray(packed[..., start:start + size].reshape(batch + entry)))
+        arrays.append(np.ascontiguousarray(packed[..., start : start + size].reshape(batch + entry)))
         start += size
     count = 1 if kind is None else 2
-    target = arrays[0] if kind is None else (arrays[0], arrays[1]) if kind is tuple else kind(
-        coefficients=arrays[0], matrix=arrays[1])
+    target = (
+        arrays[0]
+        if kind is None
+        else (arrays[0], arrays[1])
+        if kind is tuple
+        else kind(coefficients=arrays[0], matrix=arrays[1])
+    )
     q0 = arrays[count] if len(arrays) > count else None
     found = _solved(chain, target, q0, seed, packed[..., -1].reshape(-1).astype(np.uint64), **options)
     return [found.q, found.success, found.position_error, found.orientation_error, found.iterations]

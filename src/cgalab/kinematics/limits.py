@@ -42,8 +42,10 @@ def within_limits(wrist: Any, swivel: Any, d1: float, d2: float, limits: JointLi
     else:
         arm, wrist_q = arm7.solve(target, phi, d1, d2), None
     ok = np.asarray(arm.valid, dtype=bool).copy()
-    for angles, bounds, name in ((arm7.euler_zyx(arm.shoulder), limits.shoulder, "shoulder"),
-                                 (None if wrist_q is None else arm7.euler_zyx(wrist_q), limits.wrist, "wrist")):
+    for angles, bounds, name in (
+        (arm7.euler_zyx(arm.shoulder), limits.shoulder, "shoulder"),
+        (None if wrist_q is None else arm7.euler_zyx(wrist_q), limits.wrist, "wrist"),
+    ):
         if bounds is not None:
             b = _bounds(bounds, f"limits.{name}", (3, 2))
             ok &= np.all((angles >= b[:, 0]) & (angles <= b[:, 1]), axis=-1)
@@ -60,13 +62,15 @@ def _bounds(bounds: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
     if b.shape != shape:
         raise ParameterError(f"{name} must have shape {shape} (low, high pairs), got {b.shape}")
     if np.any(np.isnan(b)) or np.any(b[..., 0] > b[..., 1]):
-        raise ParameterError(f"{name} must be (low, high) pairs with low <= high (infinite for no limit), got "
-                             f"{b.tolist()}")
+        raise ParameterError(
+            f"{name} must be (low, high) pairs with low <= high (infinite for no limit), got {b.tolist()}"
+        )
     return b
 
 
-def feasible_swivel(wrist: Any, d1: float, d2: float, limits: JointLimits, hand: Any = None
-                    ) -> list[tuple[float, float]]:
+def feasible_swivel(
+    wrist: Any, d1: float, d2: float, limits: JointLimits, hand: Any = None
+) -> list[tuple[float, float]]:
     """The intervals [start, end] of swivel angles in [0, 2 pi) that respect ``limits`` for one wrist target.
 
     An interval that runs through 0 is reported as one interval with start > end (e.g. (5.9, 0.4)); the whole

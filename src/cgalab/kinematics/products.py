@@ -40,13 +40,27 @@ def pose_matrix(m: Sequence[Any]) -> list[list[Any]]:
     z, x, a0, a1, a2, a3 = -z, -x, -a0, -a1, -a2, -a3  # i = e3^e2, k = e2^e1; q_d = -(dual part)
     r = 1.0 / (w * w + x * x + y * y + z * z)
     # t = 2 vec(q_d conj(q_r)) / n2 = 2 (w a - a0 v - a x v) / n2, v = (x, y, z), a = (a1, a2, a3)
-    return [[(w * w + x * x - y * y - z * z) * r, 2 * (x * y - w * z) * r, 2 * (x * z + w * y) * r,
-             2 * (w * a1 - a0 * x - (a2 * z - a3 * y)) * r],
-            [2 * (x * y + w * z) * r, (w * w - x * x + y * y - z * z) * r, 2 * (y * z - w * x) * r,
-             2 * (w * a2 - a0 * y - (a3 * x - a1 * z)) * r],
-            [2 * (x * z - w * y) * r, 2 * (y * z + w * x) * r, (w * w - x * x - y * y + z * z) * r,
-             2 * (w * a3 - a0 * z - (a1 * y - a2 * x)) * r],
-            [0.0, 0.0, 0.0, 1.0]]
+    return [
+        [
+            (w * w + x * x - y * y - z * z) * r,
+            2 * (x * y - w * z) * r,
+            2 * (x * z + w * y) * r,
+            2 * (w * a1 - a0 * x - (a2 * z - a3 * y)) * r,
+        ],
+        [
+            2 * (x * y + w * z) * r,
+            (w * w - x * x + y * y - z * z) * r,
+            2 * (y * z - w * x) * r,
+            2 * (w * a2 - a0 * y - (a3 * x - a1 * z)) * r,
+        ],
+        [
+            2 * (x * z - w * y) * r,
+            2 * (y * z + w * x) * r,
+            (w * w - x * x - y * y + z * z) * r,
+            2 * (w * a3 - a0 * z - (a1 * y - a2 * x)) * r,
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
 
 
 def assemble(nested: Any, batch: tuple[int, ...]) -> np.ndarray:
@@ -154,7 +168,7 @@ def jacobian_kernel(chain: Chain, q: Sequence[Any], frame: str = "world", at: in
     """
     at = chain.dof if at is None else at
     partial = _partials(chain, q)
-    columns = [m * g * m.reverse() for m, g in zip(partial[:at + 1], _generators(chain))]
+    columns = [m * g * m.reverse() for m, g in zip(partial[: at + 1], _generators(chain))]
     if frame == "world":
         return columns
     tip = partial[-1] * _constants(chain)[chain.dof] if at == chain.dof else partial[at]

@@ -58,7 +58,7 @@ def forward(angles: Any, lengths: Any) -> np.ndarray:
         return np.cos(a)[..., None] * up + np.sin(a)[..., None] * h
 
     a2, a3, a4 = t2, t2 + t3, t2 + t3 + t4
-    return (d1[..., None] * up + d2[..., None] * link(a2) + d3[..., None] * link(a3) + d4[..., None] * link(a4))
+    return d1[..., None] * up + d2[..., None] * link(a2) + d3[..., None] * link(a3) + d4[..., None] * link(a4)
 
 
 def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) -> RobotSolution:
@@ -113,11 +113,14 @@ def solve(target: Any, lengths: Any, elbow: str = "up", strict: bool = False) ->
     # valid: reachable and every output finite, the contract that arm7.solve shares
     result = finite_entries({"angles": angles, "p0": base, "p1": p1, "p2": p2}, reachable)
     if strict and not np.all(result["valid"]):
-        raise ParameterError(f"no finite solution{batch_entries(~result['valid'])}: the lengths and the target are too "
-                             "far apart in size for floating point")
+        raise ParameterError(
+            f"no finite solution{batch_entries(~result['valid'])}: the lengths and the target are too "
+            "far apart in size for floating point"
+        )
     scale = unit[..., None]  # back from units of the longest link
-    return RobotSolution(result["angles"], result["p0"] * scale, result["p1"] * scale, result["p2"] * scale,
-                         unwrap(result["valid"]))
+    return RobotSolution(
+        result["angles"], result["p0"] * scale, result["p1"] * scale, result["p2"] * scale, unwrap(result["valid"])
+    )
 
 
 def _joint_angles(p0, p1, p2, t, h):

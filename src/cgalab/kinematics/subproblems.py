@@ -112,8 +112,9 @@ def moved(m: MultiVector, p: MultiVector) -> MultiVector:
     return m.sandwich(p).grade(1)
 
 
-def spherical(first: Any, second: Any, p: MultiVector, q: MultiVector, center: MultiVector, scale: float,
-              tiny: float) -> list[tuple[Turn, Turn, Any, MultiVector]]:
+def spherical(
+    first: Any, second: Any, p: MultiVector, q: MultiVector, center: MultiVector, scale: float, tiny: float
+) -> list[tuple[Turn, Turn, Any, MultiVector]]:
     """Subproblem 2: the turns (a, b) of two joints whose lines meet at ``center`` with J_a(a) J_b(b) P = Q
     (|P - center| = |Q - center|), both solutions, each as (turn a, turn b, real, X).
 

@@ -65,9 +65,11 @@ def conditions(u: np.ndarray, rotation_at: Any, values: list[list[float]]) -> li
     """Candidate swivel angles for the joints a, b, c (directions ``u`` (3, 3)) of a spherical triple whose
     rotation is ``rotation_at(phi)``: where joint j takes one of ``values[j]``."""
     ua, ub, uc = u
-    tests = [lambda v: (lambda phi: ub @ (rotation(ua, -v) @ rotation_at(phi) @ uc) - ub @ uc),
-             lambda v: (lambda phi: ua @ rotation_at(phi) @ uc - ua @ (rotation(ub, v) @ uc)),
-             lambda v: (lambda phi: ub @ (rotation(uc, v) @ rotation_at(phi).T @ ua) - ub @ ua)]
+    tests = [
+        lambda v: lambda phi: ub @ (rotation(ua, -v) @ rotation_at(phi) @ uc) - ub @ uc,
+        lambda v: lambda phi: ua @ rotation_at(phi) @ uc - ua @ (rotation(ub, v) @ uc),
+        lambda v: lambda phi: ub @ (rotation(uc, v) @ rotation_at(phi).T @ ua) - ub @ ua,
+    ]
     found: list[float] = []
     for test, wanted in zip(tests, values):
         for v in wanted:
@@ -118,8 +120,10 @@ def intervals(chain: Chain, target: Any, limits: Any = None) -> list[list[tuple[
     ends = np.append(cuts[1:], cuts[0] + TWO_PI)
     middles = np.mod((cuts + ends) / 2, TWO_PI)
     solved = analytic.solve_all(chain, np.broadcast_to(matrix, middles.shape + (4, 4)), middles, limits=bounds)
-    return [union([[(float(a), float(b)) for a, b, ok in zip(cuts, ends, solved.valid[:, k]) if ok]])
-            for k in range(len(analytic.BRANCHES))]
+    return [
+        union([[(float(a), float(b)) for a, b, ok in zip(cuts, ends, solved.valid[:, k]) if ok]])
+        for k in range(len(analytic.BRANCHES))
+    ]
 
 
 def _values(limits: np.ndarray, k: int) -> list[float]:

@@ -92,11 +92,14 @@ def read(source: Any, base: str | None = None, tip: str | None = None) -> tuple[
             offset = origin
             continue
         if joint.type not in MOVING:
-            raise NotSupportedError(f"joint {joint.name!r} is {joint.type}: a chain has revolute, continuous, "
-                                    "prismatic and fixed joints only")
+            raise NotSupportedError(
+                f"joint {joint.name!r} is {joint.type}: a chain has revolute, continuous, "
+                "prismatic and fixed joints only"
+            )
         if joint.mimic is not None:
-            raise NotSupportedError(f"joint {joint.name!r} mimics {joint.mimic.joint!r}: mimic joints are not "
-                                    "supported")
+            raise NotSupportedError(
+                f"joint {joint.name!r} mimics {joint.mimic.joint!r}: mimic joints are not supported"
+            )
         joints.append(_joint(joint, origin))
         offset = np.eye(4)
     return robot.name, base, tip, joints, offset
@@ -119,8 +122,17 @@ def _joint(joint: Any, origin: np.ndarray) -> Joint:
         lower, upper = value("lower", 0.0), value("upper", 0.0)  # the URDF defaults
         if lower > upper:
             raise ParameterError(f"joint {joint.name!r} has lower limit {lower} above its upper limit {upper}")
-    return Joint(joint.name, joint.type, joint.child, origin, axis / size, lower, upper,
-                 value("velocity", np.inf), value("effort", np.inf))
+    return Joint(
+        joint.name,
+        joint.type,
+        joint.child,
+        origin,
+        axis / size,
+        lower,
+        upper,
+        value("velocity", np.inf),
+        value("effort", np.inf),
+    )
 
 
 def _only_leaf(robot: Any, base: str) -> str:
@@ -135,6 +147,8 @@ def _only_leaf(robot: Any, base: str) -> str:
             leaves.append(link)
         stack.extend(below)
     if len(leaves) != 1:
-        raise ParameterError(f"the robot branches below {base!r} into the leaves {sorted(leaves)}: a chain needs "
-                             "one path, name its tip= link")
+        raise ParameterError(
+            f"the robot branches below {base!r} into the leaves {sorted(leaves)}: a chain needs "
+            "one path, name its tip= link"
+        )
     return leaves[0]

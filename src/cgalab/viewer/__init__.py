@@ -21,8 +21,13 @@ from cgalab.viewer.robot import Robot
 from cgalab.viewer.server import STATIC, ViewerServer
 
 
-def serve(script: str | None = None, port: int = 0, open_browser: bool = True, inputs: dict[str, Any] | None = None,
-          robot: Robot | None = None) -> None:
+def serve(
+    script: str | None = None,
+    port: int = 0,
+    open_browser: bool = True,
+    inputs: dict[str, Any] | None = None,
+    robot: Robot | None = None,
+) -> None:
     """Serve ``script`` (or ``robot``) until interrupted; print the URL (with its session token) as the first
     line."""
     server = ViewerServer(script, port=port, inputs=inputs, robot=robot)

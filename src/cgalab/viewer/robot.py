@@ -91,8 +91,7 @@ class Robot:
     _geometry: dict[Any, Any] = field(default_factory=dict, repr=False)  # the last target's, see analytic()
 
     @classmethod
-    def load(cls, path: str | pathlib.Path, base: str | None = None, tip: str | None = None,
-             home: Any = None) -> Robot:
+    def load(cls, path: str | pathlib.Path, base: str | None = None, tip: str | None = None, home: Any = None) -> Robot:
         """The chain from ``base`` to ``tip`` of the URDF file at ``path`` (:meth:`Chain.from_urdf`), shown first
         at the joint values ``home`` (default: the middle of every range, :func:`home`).
 
@@ -133,8 +132,9 @@ class Robot:
         with self.lock:
             return solve(self.chain, position, quaternion, q0, position_only)
 
-    def analytic(self, position: Any, quaternion: Any, swivel: float | None = None, branch: int | None = None,
-                 q: Any = None) -> dict[str, Any]:
+    def analytic(
+        self, position: Any, quaternion: Any, swivel: float | None = None, branch: int | None = None, q: Any = None
+    ) -> dict[str, Any]:
         """:func:`analytic`, with the target's swivel intervals and elbow circle kept for the next request: a
         swivel slider or a branch choice asks again about the same target."""
         target = target_of(position, quaternion)
@@ -168,12 +168,24 @@ def description(chain: Chain) -> dict[str, Any]:
     (['shoulder', 'elbow'], 2.0)
     """
     low, high = ranges(chain).T
-    joints = [{"name": name, "kind": kind, "link": link, "lower": float(lo), "upper": float(hi)}
-              for name, kind, link, lo, hi in zip(chain.joint_names, chain.kinds, chain.link_names, low, high)]
+    joints = [
+        {"name": name, "kind": kind, "link": link, "lower": float(lo), "upper": float(hi)}
+        for name, kind, link, lo, hi in zip(chain.joint_names, chain.kinds, chain.link_names, low, high)
+    ]
     points = np.array(pose(chain, home(chain))["points"])
     reach = float(np.linalg.norm(np.diff(points, axis=0), axis=-1).sum())
-    return {"name": chain.name, "base": chain.base, "tip": chain.tip, "dof": chain.dof, "joints": joints,
-            "home": home(chain).tolist(), "reach": reach, "family": chain.family, "meshes": {}, "urdf": None}
+    return {
+        "name": chain.name,
+        "base": chain.base,
+        "tip": chain.tip,
+        "dof": chain.dof,
+        "joints": joints,
+        "home": home(chain).tolist(),
+        "reach": reach,
+        "family": chain.family,
+        "meshes": {},
+        "urdf": None,
+    }
 
 
 def joint_values(chain: Chain, q: Any, name: str = "q") -> np.ndarray:
@@ -184,15 +196,18 @@ def joint_values(chain: Chain, q: Any, name: str = "q") -> np.ndarray:
     except (TypeError, ValueError):
         raise ParameterError(f"{name} must be {chain.dof} numbers, one per joint") from None
     if values.shape != (chain.dof,):
-        raise BatchShapeError(f"{name} must have {chain.dof} values, one per joint ({', '.join(chain.joint_names)})"
-                              f", got shape {values.shape}")
+        raise BatchShapeError(
+            f"{name} must have {chain.dof} values, one per joint ({', '.join(chain.joint_names)})"
+            f", got shape {values.shape}"
+        )
     low, high = chain.limits.T
     for k, value in enumerate(values):
         if not math.isfinite(value):
             raise ParameterError(f"{name}[{k}] ({chain.joint_names[k]}) is not a finite number")
         if not low[k] - LIMIT_SLACK <= value <= high[k] + LIMIT_SLACK:
-            raise ParameterError(f"{name}[{k}] = {value:g} is outside the limits [{low[k]:g}, {high[k]:g}] of "
-                                 f"{chain.joint_names[k]}")
+            raise ParameterError(
+                f"{name}[{k}] = {value:g} is outside the limits [{low[k]:g}, {high[k]:g}] of {chain.joint_names[k]}"
+            )
     return np.clip(values, low, high)
 
 
@@ -230,16 +245,35 @@ def solve(chain: Chain, position: Any, quaternion: Any, q0: Any, position_only: 
     (True, [1.0, 1.0, 0.0])
     """
     q0 = joint_values(chain, q0, "q0")
-    result = chain.solve(target_of(position, quaternion), q0=q0, position_only=bool(position_only), seeds=IK_SEEDS,
-                         max_iterations=IK_ITERATIONS, rng=0, backend=BACKEND)
+    result = chain.solve(
+        target_of(position, quaternion),
+        q0=q0,
+        position_only=bool(position_only),
+        seeds=IK_SEEDS,
+        max_iterations=IK_ITERATIONS,
+        rng=0,
+        backend=BACKEND,
+    )
     q = np.clip(result.q, *chain.limits.T)
-    return {"q": q.tolist(), "success": bool(result.success), "position_error": float(result.position_error),
-            "orientation_error": float(result.orientation_error), "iterations": int(result.iterations),
-            "pose": pose(chain, q)}
+    return {
+        "q": q.tolist(),
+        "success": bool(result.success),
+        "position_error": float(result.position_error),
+        "orientation_error": float(result.orientation_error),
+        "iterations": int(result.iterations),
+        "pose": pose(chain, q),
+    }
 
 
-def analytic(chain: Chain, position: Any, quaternion: Any, swivel: float | None = None, branch: int | None = None,
-             q: Any = None, geometry: tuple[Any, Any] | None = None) -> dict[str, Any]:
+def analytic(
+    chain: Chain,
+    position: Any,
+    quaternion: Any,
+    swivel: float | None = None,
+    branch: int | None = None,
+    q: Any = None,
+    geometry: tuple[Any, Any] | None = None,
+) -> dict[str, Any]:
     """The closed-form inverse kinematics of a robot of a known family (``chain.family``: "srs", the iiwa's
     shoulder, revolute elbow and spherical wrist; "spherical_wrist"; "ur"), for the page's target, swivel slider
     and branch selector: ``chain.solve_all`` at the target pose (thesis ch. 7: the elbow on the circle of two
@@ -262,8 +296,10 @@ def analytic(chain: Chain, position: Any, quaternion: Any, swivel: float | None 
     :func:`target_geometry`, where it was computed already.
     """
     if chain.family is None:
-        raise ParameterError(f"{chain.name} has no closed-form inverse kinematics (chain.family is None): its "
-                             "target is solved numerically (chain.solve)")
+        raise ParameterError(
+            f"{chain.name} has no closed-form inverse kinematics (chain.family is None): its "
+            "target is solved numerically (chain.solve)"
+        )
     target = target_of(position, quaternion)
     current = None if q is None else joint_values(chain, q)
     intervals, circle = geometry if geometry is not None else target_geometry(chain, *target)
@@ -277,27 +313,43 @@ def analytic(chain: Chain, position: Any, quaternion: Any, swivel: float | None 
     if branch is None:
         branch = nearest_branch(found.q, reachable, valid, current)
     elif not 0 <= branch < len(found.branches):
-        raise ParameterError(f"branch must be one of 0 to {len(found.branches) - 1} ({', '.join(found.branches)}),"
-                             f" got {branch}")
+        raise ParameterError(
+            f"branch must be one of 0 to {len(found.branches) - 1} ({', '.join(found.branches)}), got {branch}"
+        )
     values = np.asarray(found.q, dtype=float)[branch]
     low, high = chain.limits.T
     solved = bool(reachable[branch]) and bool(np.all(np.isfinite(values)))
-    outside = [name for name, x, lo, hi in zip(chain.joint_names, values, low, high)
-               if solved and not lo - LIMIT_SLACK <= x <= hi + LIMIT_SLACK]
+    outside = [
+        name
+        for name, x, lo, hi in zip(chain.joint_names, values, low, high)
+        if solved and not lo - LIMIT_SLACK <= x <= hi + LIMIT_SLACK
+    ]
     at = None if found.swivel is None or not srs else float(found.swivel)
     elbow = None
     if circle is not None and at is not None:
         ref, normal = np.array(circle["reference"]), np.array(circle["normal"])
-        elbow = _clean(np.array(circle["center"]) + circle["radius"]
-                       * (math.cos(at) * ref + math.sin(at) * np.cross(normal, ref)))
-    return {"family": found.family, "branches": list(found.branches), "branch": int(branch), "swivel": at,
-            "reachable": reachable.tolist(), "valid": valid.tolist(), "q": _clean(values) if solved else None,
-            "outside": outside, "pose": pose(chain, np.clip(values, low, high)) if valid[branch] and solved else None,
-            "intervals": intervals, "circle": circle, "elbow": elbow}
+        elbow = _clean(
+            np.array(circle["center"]) + circle["radius"] * (math.cos(at) * ref + math.sin(at) * np.cross(normal, ref))
+        )
+    return {
+        "family": found.family,
+        "branches": list(found.branches),
+        "branch": int(branch),
+        "swivel": at,
+        "reachable": reachable.tolist(),
+        "valid": valid.tolist(),
+        "q": _clean(values) if solved else None,
+        "outside": outside,
+        "pose": pose(chain, np.clip(values, low, high)) if valid[branch] and solved else None,
+        "intervals": intervals,
+        "circle": circle,
+        "elbow": elbow,
+    }
 
 
-def target_geometry(chain: Chain, position: np.ndarray, quaternion: np.ndarray
-                    ) -> tuple[list[list[list[float]]] | None, dict[str, Any] | None]:
+def target_geometry(
+    chain: Chain, position: np.ndarray, quaternion: np.ndarray
+) -> tuple[list[list[list[float]]] | None, dict[str, Any] | None]:
     """What depends on the target alone, for an "srs" robot: the feasible swivel intervals of each branch (as
     [start, end] lists) and the elbow circle as JSON; (None, None) for another family. A target the elbow
     cannot reach has no circle (None)."""
@@ -308,8 +360,12 @@ def target_geometry(chain: Chain, position: np.ndarray, quaternion: np.ndarray
     found = chain.elbow_circle(target)
     if not np.isfinite(found.radius):  # NaN: the wrist is out of reach, no elbow circle
         return intervals, None
-    return intervals, {"center": _clean(found.center), "normal": _clean(found.normal), "radius": float(found.radius),
-                       "reference": _clean(found.reference)}
+    return intervals, {
+        "center": _clean(found.center),
+        "normal": _clean(found.normal),
+        "radius": float(found.radius),
+        "reference": _clean(found.reference),
+    }
 
 
 def nearest_branch(q: np.ndarray, reachable: np.ndarray, valid: np.ndarray, current: np.ndarray | None) -> int:
@@ -401,5 +457,19 @@ def _quiet(logger: str) -> Iterator[None]:
         log.setLevel(level)
 
 
-__all__ = ["MESH_ROUTE", "Mesh", "Robot", "analytic", "description", "home", "joint_values", "mesh_files",
-           "nearest_branch", "pose", "ranges", "solve", "target_geometry", "target_of"]
+__all__ = [
+    "MESH_ROUTE",
+    "Mesh",
+    "Robot",
+    "analytic",
+    "description",
+    "home",
+    "joint_values",
+    "mesh_files",
+    "nearest_branch",
+    "pose",
+    "ranges",
+    "solve",
+    "target_geometry",
+    "target_of",
+]

@@ -130,8 +130,7 @@ DefVarsN3();
 """
 
 
-def handles(source: str, program: tuple[Any, ...] | None = None, budget: Budget | None = None
-            ) -> list[dict[str, Any]]:
+def handles(source: str, program: tuple[Any, ...] | None = None, budget: Budget | None = None) -> list[dict[str, Any]]:
     """The drawn points a user can drag: ``:P = VecN3(a, b, c);`` with each of a, b, c a number or a free variable.
 
     Each handle gives the point's ``name``, ``line`` and, per coordinate, either the free variable that sets it
@@ -159,8 +158,10 @@ def handles(source: str, program: tuple[Any, ...] | None = None, budget: Budget 
             if isinstance(argument, syntax.Name) and argument.name in free:
                 coordinates.append({"input": argument.name})
             elif isinstance(argument, syntax.Number) or (
-                    isinstance(argument, syntax.Unary) and argument.op == "-"
-                    and isinstance(argument.operand, syntax.Number)):
+                isinstance(argument, syntax.Unary)
+                and argument.op == "-"
+                and isinstance(argument.operand, syntax.Number)
+            ):
                 number = argument if isinstance(argument, syntax.Number) else argument.operand
                 end = number.column + number.length
                 coordinates.append({"line": argument.line, "column": argument.column, "length": end - argument.column})
@@ -171,32 +172,52 @@ def handles(source: str, program: tuple[Any, ...] | None = None, budget: Budget 
     return found
 
 
-def evaluate(source: str, inputs: dict[str, Any], time_: float, time_limit: float = RUN_TIME_LIMIT,
-             event: Event | None = None, state: dict[str, Any] | None = None, folder: str | None = None
-             ) -> dict[str, Any]:
+def evaluate(
+    source: str,
+    inputs: dict[str, Any],
+    time_: float,
+    time_limit: float = RUN_TIME_LIMIT,
+    event: Event | None = None,
+    state: dict[str, Any] | None = None,
+    folder: str | None = None,
+) -> dict[str, Any]:
     """One run of a script for the page: its result, or its error with line and column. ``event`` why it runs
     (else its first run at ``time_``), ``state`` the variables its last run left, ``folder`` where its images
     and its includes (``//# include``) may be read (the script's folder); CLUCalc's or GAALOP's meanings as
     :func:`cgalab.clu.dialects.resolve` picks them. The variables this run leaves are under the key ``"variables"`` (not
     JSON: the caller keeps them and takes them out), absent where it failed."""
     started = time.perf_counter()
-    response: dict[str, Any] = {"prints": [], "scene": [], "animate": False, "widgets": [], "error": None,
-                                "free": [], "handles": [], "events": False}
+    response: dict[str, Any] = {
+        "prints": [],
+        "scene": [],
+        "animate": False,
+        "widgets": [],
+        "error": None,
+        "free": [],
+        "handles": [],
+        "events": False,
+    }
     budget = Budget(time_limit)  # one deadline for all the work of the request
     try:
         program = parse(source, budget, resolve(source, "auto"), folder)  # its includes from its folder
         response["free"] = free_variables(program)
         response["handles"] = handles(source, program, budget)
         response["events"] = reacts_to_events(program)
-        result = clu.execute(program, source, inputs={k: v for k, v in inputs.items() if k in response["free"]},
-                             time=time_, budget=budget, event=event or Event(time=time_), state=state,
-                             folder=folder)
+        result = clu.execute(
+            program,
+            source,
+            inputs={k: v for k, v in inputs.items() if k in response["free"]},
+            time=time_,
+            budget=budget,
+            event=event or Event(time=time_),
+            state=state,
+            folder=folder,
+        )
         response.update(result.to_json())
         response["background"] = background(result.variables)
         response["variables"] = result.variables
     except clu.ScriptError as error:
-        response["error"] = {"message": error.message, "line": error.line, "column": error.column,
-                             "text": str(error)}
+        response["error"] = {"message": error.message, "line": error.line, "column": error.column, "text": str(error)}
     response["seconds"] = time.perf_counter() - started
     return response
 
@@ -211,8 +232,9 @@ def background(variables: dict[str, Any]) -> list[float] | None:
     return [min(max(c, 0.0), 1.0) if math.isfinite(c) else 0.0 for c in rgb]
 
 
-def scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: float,
-                 time_limit: float = RUN_TIME_LIMIT) -> dict[str, Any]:
+def scene_kernel(
+    source: str, inputs: tuple[tuple[str, float], ...], time_: float, time_limit: float = RUN_TIME_LIMIT
+) -> dict[str, Any]:
     """The JavaScript of a script's compiled scene, or why there is none; all of the work (both runs of the
     script, the optimisation passes) within ``time_limit`` seconds."""
     from cgalab.errors import CGAError
@@ -224,8 +246,9 @@ def scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: floa
 
 
 @functools.lru_cache(maxsize=16)
-def _scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: float, time_limit: float
-                  ) -> dict[str, Any]:
+def _scene_kernel(
+    source: str, inputs: tuple[tuple[str, float], ...], time_: float, time_limit: float
+) -> dict[str, Any]:
     """A cache: a script is compiled once per edit. A compile stopped by the deadline raises, so that it is not
     cached (the next request, on a less busy machine, may finish)."""
     from cgalab.clu.compile import compile_scene
@@ -234,16 +257,25 @@ def _scene_kernel(source: str, inputs: tuple[tuple[str, float], ...], time_: flo
     budget = Budget(time_limit)
     try:
         if reacts_to_events(parse(source, budget)):
-            return {"kernel": None, "why": "the script reads its event (ExecMode, dTime, ToolName) or makes tools: "
-                                           "the server runs it on each event"}
+            return {
+                "kernel": None,
+                "why": "the script reads its event (ExecMode, dTime, ToolName) or makes tools: "
+                "the server runs it on each event",
+            }
         kernel, layout = compile_scene(source, dict(inputs), time_, budget=budget)
         js = kernel.source("js")
     except CGAError as error:
         if budget.expired():
             raise
         return {"kernel": None, "why": str(error).splitlines()[0]}
-    return {"kernel": {"name": kernel.name, "js": js, "layout": layout,
-                       "inputs": [leaf.name for leaf in kernel.graph.inputs]}}
+    return {
+        "kernel": {
+            "name": kernel.name,
+            "js": js,
+            "layout": layout,
+            "inputs": [leaf.name for leaf in kernel.graph.inputs],
+        }
+    }
 
 
 class RequestError(Exception):
@@ -321,19 +353,25 @@ def parse_request(body: bytes) -> ScriptRequest:
     try:
         source.encode("utf-8")
     except UnicodeEncodeError as error:  # a lone surrogate such as "\ud800"
-        raise RequestError(HTTPStatus.BAD_REQUEST,
-                           f"'source' is not valid Unicode text ({error.reason} at character {error.start})") from None
+        raise RequestError(
+            HTTPStatus.BAD_REQUEST, f"'source' is not valid Unicode text ({error.reason} at character {error.start})"
+        ) from None
     inputs = value.get("inputs", {})
     if not isinstance(inputs, dict):
         raise RequestError(HTTPStatus.BAD_REQUEST, f"'inputs' must be an object, not {_kind(inputs)}")
     time_ = _finite("'time'", value.get("time", 0.0))
     event = None if value.get("event") is None else _event(value["event"], time_)
     session = value.get("session")
-    if session is not None and not (isinstance(session, str) and 0 < len(session) <= 64 and session.isascii()
-                                    and session.replace("-", "").replace("_", "").isalnum()):
+    if session is not None and not (
+        isinstance(session, str)
+        and 0 < len(session) <= 64
+        and session.isascii()
+        and session.replace("-", "").replace("_", "").isalnum()
+    ):
         raise RequestError(HTTPStatus.BAD_REQUEST, "'session' must be 1 to 64 letters, digits, '-' or '_'")
-    return ScriptRequest(source, {name: _finite(f"inputs[{name!r}]", v) for name, v in inputs.items()}, time_,
-                         event, session)
+    return ScriptRequest(
+        source, {name: _finite(f"inputs[{name!r}]", v) for name, v in inputs.items()}, time_, event, session
+    )
 
 
 def _event(value: Any, time_: float) -> Event:
@@ -342,8 +380,10 @@ def _event(value: Any, time_: float) -> Event:
         raise RequestError(HTTPStatus.BAD_REQUEST, f"'event' must be an object, not {_kind(value)}")
     mode = value.get("exec_mode", EM_NEW | EM_CHANGE)
     if isinstance(mode, bool) or not isinstance(mode, int) or not 0 <= mode <= ALL_MODES:
-        raise RequestError(HTTPStatus.BAD_REQUEST, f"'exec_mode' must be an integer of the EM_ flags, 0 to "
-                                                   f"{ALL_MODES}, not {_shown(repr(mode))}")
+        raise RequestError(
+            HTTPStatus.BAD_REQUEST,
+            f"'exec_mode' must be an integer of the EM_ flags, 0 to {ALL_MODES}, not {_shown(repr(mode))}",
+        )
     dtime = _finite("'dtime'", value.get("dtime", 0.0))
     if dtime < 0:
         raise RequestError(HTTPStatus.BAD_REQUEST, "'dtime' must not be negative")
@@ -367,7 +407,9 @@ def _event(value: Any, time_: float) -> Event:
         try:
             text.encode("utf-8")
         except UnicodeEncodeError as error:
-            raise RequestError(HTTPStatus.BAD_REQUEST, f"the event's text is not valid Unicode ({error.reason})") from None
+            raise RequestError(
+                HTTPStatus.BAD_REQUEST, f"the event's text is not valid Unicode ({error.reason})"
+            ) from None
     return Event(mode, time_, dtime, tool_name, tuple(checked.items()), _mouse(value.get("mouse", {})))
 
 
@@ -380,8 +422,13 @@ def _mouse(value: Any) -> tuple[tuple[int, tuple[float, ...], tuple[float, ...]]
     for mode, values in sorted(value.items()):
         if not isinstance(values, dict):
             raise RequestError(HTTPStatus.BAD_REQUEST, f"mouse[{mode!r}] must be an object, not {_kind(values)}")
-        modes.append((int(mode), _numbers(f"mouse[{mode!r}].rotation", values.get("rotation", [0, 0, 0]), 3),
-                      _numbers(f"mouse[{mode!r}].translation", values.get("translation", [0, 0, 0]), 3)))
+        modes.append(
+            (
+                int(mode),
+                _numbers(f"mouse[{mode!r}].rotation", values.get("rotation", [0, 0, 0]), 3),
+                _numbers(f"mouse[{mode!r}].translation", values.get("translation", [0, 0, 0]), 3),
+            )
+        )
     return tuple(modes)
 
 
@@ -397,9 +444,12 @@ def parse_solve(body: bytes) -> SolveRequest:
     position_only = value.get("position_only", False)
     if not isinstance(position_only, bool):
         raise RequestError(HTTPStatus.BAD_REQUEST, f"'position_only' must be a boolean, not {_kind(position_only)}")
-    return SolveRequest(_numbers("position", value.get("position"), 3),
-                        _numbers("quaternion", value.get("quaternion"), 4), _numbers("q0", value.get("q0")),
-                        position_only)
+    return SolveRequest(
+        _numbers("position", value.get("position"), 3),
+        _numbers("quaternion", value.get("quaternion"), 4),
+        _numbers("q0", value.get("q0")),
+        position_only,
+    )
 
 
 def parse_analytic(body: bytes) -> AnalyticRequest:
@@ -409,10 +459,13 @@ def parse_analytic(body: bytes) -> AnalyticRequest:
     swivel, branch, q = value.get("swivel"), value.get("branch"), value.get("q")
     if branch is not None and (isinstance(branch, bool) or not isinstance(branch, int) or branch < 0):
         raise RequestError(HTTPStatus.BAD_REQUEST, f"'branch' must be an integer from 0, not {_shown(repr(branch))}")
-    return AnalyticRequest(_numbers("position", value.get("position"), 3),
-                           _numbers("quaternion", value.get("quaternion"), 4),
-                           None if swivel is None else _finite("'swivel'", swivel), branch,
-                           None if q is None else _numbers("q", q))
+    return AnalyticRequest(
+        _numbers("position", value.get("position"), 3),
+        _numbers("quaternion", value.get("quaternion"), 4),
+        None if swivel is None else _finite("'swivel'", swivel),
+        branch,
+        None if q is None else _numbers("q", q),
+    )
 
 
 def _numbers(name: str, value: Any, length: int | None = None) -> tuple[float, ...]:
@@ -459,9 +512,16 @@ class ViewerServer(ThreadingHTTPServer):
     daemon_threads = True
     allow_reuse_address = True
 
-    def __init__(self, script: str | pathlib.Path | None = None, port: int = 0, inputs: dict[str, Any] | None = None,
-                 token: str | None = None, time_limit: float = RUN_TIME_LIMIT,
-                 request_timeout: float = REQUEST_TIMEOUT, robot: Robot | None = None):
+    def __init__(
+        self,
+        script: str | pathlib.Path | None = None,
+        port: int = 0,
+        inputs: dict[str, Any] | None = None,
+        token: str | None = None,
+        time_limit: float = RUN_TIME_LIMIT,
+        request_timeout: float = REQUEST_TIMEOUT,
+        robot: Robot | None = None,
+    ):
         self.robot = robot
         self.script = pathlib.Path(script) if script else None
         self.target = self.script.resolve() if self.script else None
@@ -514,8 +574,9 @@ class ViewerServer(ThreadingHTTPServer):
             except IsADirectoryError:
                 raise RequestError(HTTPStatus.CONFLICT, f"cannot save: {self.target} is a directory") from None
             except OSError as error:
-                raise RequestError(HTTPStatus.INTERNAL_SERVER_ERROR,
-                                   f"cannot save {self.target}: {error.strerror or error}") from None
+                raise RequestError(
+                    HTTPStatus.INTERNAL_SERVER_ERROR, f"cannot save {self.target}: {error.strerror or error}"
+                ) from None
             self.source = source
         return self.target
 
@@ -572,9 +633,12 @@ def _solve(server: ViewerServer, request: SolveRequest) -> dict[str, Any]:
 def _analytic(server: ViewerServer, request: AnalyticRequest) -> dict[str, Any]:
     robot = _robot(server)
     if robot.chain.family is None:
-        raise RequestError(HTTPStatus.CONFLICT, f"{robot.chain.name} has no closed-form inverse kinematics "
-                                                "(chain.family is None): drag its target for the numeric IK "
-                                                "(/api/robot/solve)")
+        raise RequestError(
+            HTTPStatus.CONFLICT,
+            f"{robot.chain.name} has no closed-form inverse kinematics "
+            "(chain.family is None): drag its target for the numeric IK "
+            "(/api/robot/solve)",
+        )
     try:
         return robot.analytic(request.position, request.quaternion, request.swivel, request.branch, request.q)
     except CGAError as error:  # q's length and limits, a zero quaternion, a branch beyond the eighth
@@ -583,9 +647,13 @@ def _analytic(server: ViewerServer, request: AnalyticRequest) -> dict[str, Any]:
 
 #: each POST route: the parser that checks its body (a typed record, or RequestError 400) and what answers it
 POST_ROUTES: dict[str, tuple[Callable[[bytes], Any], Callable[[ViewerServer, Any], dict[str, Any]]]] = {
-    "/api/run": (parse_request, _run), "/api/kernel": (parse_request, _kernel), "/api/save": (parse_request, _save),
-    "/api/robot/pose": (parse_pose, _pose), "/api/robot/solve": (parse_solve, _solve),
-    "/api/robot/analytic": (parse_analytic, _analytic)}
+    "/api/run": (parse_request, _run),
+    "/api/kernel": (parse_request, _kernel),
+    "/api/save": (parse_request, _save),
+    "/api/robot/pose": (parse_pose, _pose),
+    "/api/robot/solve": (parse_solve, _solve),
+    "/api/robot/analytic": (parse_analytic, _analytic),
+}
 
 
 class _DeadlineReader(io.RawIOBase):
@@ -709,8 +777,10 @@ class _Handler(BaseHTTPRequestHandler):
         if len(hosts) != 1:
             raise RequestError(HTTPStatus.BAD_REQUEST, "a request needs one Host header")
         if hosts[0].strip().lower() not in self.server.hosts:
-            raise RequestError(HTTPStatus.FORBIDDEN, f"wrong host {_shown(hosts[0])}: this server answers to "
-                                                     f"{' and '.join(self.server.hosts)} only")
+            raise RequestError(
+                HTTPStatus.FORBIDDEN,
+                f"wrong host {_shown(hosts[0])}: this server answers to {' and '.join(self.server.hosts)} only",
+            )
 
     def _authorize(self, token: str | None) -> None:
         """The session's token, and the page's own origin where the browser names one; 403 otherwise."""
@@ -773,8 +843,14 @@ class _Handler(BaseHTTPRequestHandler):
             self._send(HTTPStatus.NO_CONTENT, b"", "image/x-icon")
         elif url.path == "/api/script":
             self._authorize(self.headers.get("X-Cgalab-Token"))
-            self._json(HTTPStatus.OK, {"source": self.server.source, "inputs": self.server.inputs,
-                                       "path": str(self.server.script) if self.server.script else None})
+            self._json(
+                HTTPStatus.OK,
+                {
+                    "source": self.server.source,
+                    "inputs": self.server.inputs,
+                    "path": str(self.server.script) if self.server.script else None,
+                },
+            )
         elif url.path == "/api/robot":
             self._authorize(self.headers.get("X-Cgalab-Token"))
             self._json(HTTPStatus.OK, _robot(self.server).description())

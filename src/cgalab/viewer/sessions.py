@@ -86,8 +86,10 @@ class Sessions:
         """Remember the variables a run of ``source`` left; :class:`StateTooLarge` past :attr:`max_bytes`."""
         size = state_bytes(variables, self.max_bytes)
         if size > self.max_bytes:
-            raise StateTooLarge(f"the script's variables kept between runs exceed {self.max_bytes >> 20} MB (a list "
-                                "that grows on every frame?): they start again from nothing")
+            raise StateTooLarge(
+                f"the script's variables kept between runs exceed {self.max_bytes >> 20} MB (a list "
+                "that grows on every frame?): they start again from nothing"
+            )
         with self._lock:
             self._states[session] = (source, variables)
             self._states.move_to_end(session)

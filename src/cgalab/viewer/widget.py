@@ -19,8 +19,14 @@ from cgalab.viewer import robot
 from cgalab.viewer.server import STATIC
 
 #: colours given in turn to multivectors shown without a script (the script language's Red, Green, Blue ...)
-PALETTE = ([1.0, 0.0, 0.0, 1.0], [0.0, 0.8, 0.0, 1.0], [0.2, 0.4, 1.0, 1.0], [1.0, 0.8, 0.0, 1.0],
-           [0.0, 0.9, 0.9, 1.0], [1.0, 0.0, 1.0, 1.0])
+PALETTE = (
+    [1.0, 0.0, 0.0, 1.0],
+    [0.0, 0.8, 0.0, 1.0],
+    [0.2, 0.4, 1.0, 1.0],
+    [1.0, 0.8, 0.0, 1.0],
+    [0.0, 0.9, 0.9, 1.0],
+    [1.0, 0.0, 1.0, 1.0],
+)
 
 
 def scene_of(what: Any, representation: str | None = None) -> list[dict[str, Any]]:
@@ -43,10 +49,14 @@ def scene_of(what: Any, representation: str | None = None) -> list[dict[str, Any
     elif isinstance(what, (list, tuple)) and all(isinstance(x, MultiVector) for x in what):
         items = [(f"x{k + 1}", x) for k, x in enumerate(what)]
     else:
-        raise OperandTypeError("show takes a clu.run result, a scene (a list of drawables), a multivector, a list of "
-                               f"multivectors or a dict of them, got {type(what).__name__}")
-    draws = [Draw(value, str(name), 0, PALETTE[k % len(PALETTE)], representation or _mode(value), "SOLID", "SHOW")
-             for k, (name, value) in enumerate(items)]
+        raise OperandTypeError(
+            "show takes a clu.run result, a scene (a list of drawables), a multivector, a list of "
+            f"multivectors or a dict of them, got {type(what).__name__}"
+        )
+    draws = [
+        Draw(value, str(name), 0, PALETTE[k % len(PALETTE)], representation or _mode(value), "SOLID", "SHOW")
+        for k, (name, value) in enumerate(items)
+    ]
     return [dict(entry, line=max(entry["line"], 1)) for entry in drawables(draws)]
 
 
@@ -87,8 +97,7 @@ def _widget_class() -> type:
     return SceneWidget
 
 
-def show(what: Any, q: Any = None, *, width: int = 640, height: int = 420, representation: str | None = None
-         ) -> Any:
+def show(what: Any, q: Any = None, *, width: int = 640, height: int = 420, representation: str | None = None) -> Any:
     """Draw ``what`` inline in Jupyter; returns the widget.
 
     ``what``: a :class:`~cgalab.kinematics.Chain`, drawn at joint values ``q`` (default: the middle of its
