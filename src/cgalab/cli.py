@@ -143,6 +143,8 @@ def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool, d
     except clu.ScriptError as error:
         print(f"{file}: {error}", file=sys.stderr)
         return 1
+    for warning in result.warnings:
+        print(f"{file}: warning: {warning}", file=sys.stderr)
     if as_json:
         print(json.dumps(result.to_json(), indent=1))
         return 0

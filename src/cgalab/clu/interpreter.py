@@ -37,6 +37,10 @@ MAX_CALL_DEPTH = 30
 DEFAULT_COLOUR = values.Colour(0.6, 0.6, 0.6)
 
 
+#: the most warnings a run keeps
+MAX_WARNINGS = 20
+
+
 @dataclass
 class Result:
     """What a script produced: ``prints`` (name, text) in order, the ``scene`` (drawables, see
@@ -48,12 +52,15 @@ class Result:
     variables: dict[str, Any] = field(default_factory=dict)
     animate: bool = False
     widgets: list[widgets.Widget] = field(default_factory=list)  # the tools it made (Slider ...), in order
+    #: what ran but may not be what was meant: a name read before anything was assigned to it (CLUCalc reads 0,
+    #: so does cgalab; a typo shows up here), at most :data:`MAX_WARNINGS`
+    warnings: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         """``{"prints": [[name, text], ...], "scene": [...], "animate": bool, "widgets": [{...}, ...]}``: plain
         JSON types only (a widget's value as text where it is not a number or a string)."""
         return {"prints": [list(p) for p in self.prints], "scene": self.scene, "animate": self.animate,
-                "widgets": [_plain(w.to_json()) for w in self.widgets]}
+                "widgets": [_plain(w.to_json()) for w in self.widgets], "warnings": list(self.warnings)}
 
 
 def _plain(record: dict[str, Any]) -> dict[str, Any]:
@@ -335,6 +342,9 @@ class Interpreter:
             raise ScriptError(f"unknown identifier {name!r}", node.line, node.column)
         # CLUCalc (CCodeLabel::Apply): a name that is nothing yet becomes a variable of the current scope, 0
         (self.variables if node.is_global else self._scope())[name] = 0.0
+        if len(self.result.warnings) < MAX_WARNINGS:
+            self.result.warnings.append(f"line {node.line}: {name!r} is read before anything is assigned to it, so "
+                                        "it is 0 (CLUCalc's rule; a misspelt name?)")
         return 0.0
 
     def _owned(self, value: Any, node: Any) -> Any:
