@@ -398,8 +398,8 @@ def build_sandwich(algebra: Algebra, versor: BladeSet, operand: BladeSet) -> San
     prelude = (
         _unpack(v_syms, "v")
         + _unpack(x_syms, "x")
-        + "".join(f"    p{n} = v{i}*v{l}\n" for n, (i, l) in enumerate(pairs))
-    )  # noqa: E741 (the docstring's index l)
+        + "".join(f"    p{n} = v{i}*v{l}\n" for n, (i, l) in enumerate(pairs))  # noqa: E741 (the docstring's index l)
+    )
     doc = f"{algebra.name} sandwich V X ~V: V ({', '.join(versor.names)}), X ({', '.join(operand.names)})"
     source = Source(name, doc, ("v", "x"), prelude, pair_syms, x_syms, out.names)
     first_idx = np.array([i for i, _ in pairs], dtype=np.intp)

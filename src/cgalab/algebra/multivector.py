@@ -558,14 +558,14 @@ class MultiVector:
         result = np.all(close, axis=0)
         return bool(result) if result.ndim == 0 else result
 
-    def __eq__(self, other: Any) -> bool:  # type: ignore[override]
+    def __eq__(self, other: Any) -> bool:
         """True when every coefficient of every batch entry agrees within the default tolerance."""
         try:
             return bool(np.all(self.isclose(other)))
         except CGAError:
             return False
 
-    def __ne__(self, other: Any) -> bool:  # type: ignore[override]
+    def __ne__(self, other: Any) -> bool:
         return not self == other
 
     def __float__(self) -> float:

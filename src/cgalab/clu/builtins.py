@@ -671,7 +671,7 @@ def _unsupported(name: str) -> Builtin:
     def refuse(*args: Any) -> Any:
         raise OperandError(unknown_function(name))
 
-    refuse.unsupported = True  # type: ignore[attr-defined]
+    refuse.unsupported = True  # type: ignore[attr-defined]  # a mark on the function, read where the known names are listed (getattr)
     return Builtin(refuse, ANY)
 
 

@@ -98,6 +98,14 @@ class Image(scene.Image):
     the scene knows it by, or a LaTeX text (``latex``) without pixels. A :class:`cgalab.clu.scene.Image`, so
     that ``:`` draws it; its ``name``, ``width``, ``height`` and ``data`` are read when the scene is built."""
 
+    source: str
+    pixels: np.ndarray | None
+    _data: str | None
+    pristine: bool
+    latex: str | None
+    colour: list[float] | None
+    _size: tuple[int, int]
+
     def __init__(
         self,
         source: str,
@@ -117,20 +125,20 @@ class Image(scene.Image):
         object.__setattr__(self, "colour", colour)
         object.__setattr__(self, "_size", size if pixels is None else (pixels.shape[1], pixels.shape[0]))
 
-    @property  # type: ignore[override]
+    @property
     def name(self) -> str:
         return self.source if self.pristine else f"{self.source}#{id(self):x}"
 
-    @property  # type: ignore[override]
+    @property
     def width(self) -> int:
         return int(self._size[0])
 
-    @property  # type: ignore[override]
+    @property
     def height(self) -> int:
         return int(self._size[1])
 
-    @property  # type: ignore[override]
-    def data(self) -> str | None:
+    @property
+    def data(self) -> str | None:  # type: ignore[override]  # None: an image with neither pixels nor LaTeX
         """The pixels as a PNG data URL (made once per change); a LaTeX image's text as an SVG data URL."""
         if self._data is None and self.latex is not None:
             object.__setattr__(

@@ -50,7 +50,7 @@ class Matrix:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.array.shape  # type: ignore[return-value]
+        return self.array.shape
 
     # the run's size budget (cgalab.clu.limits.flat_size) counts a matrix as it counts a batch: its array's bytes
     @property
@@ -59,7 +59,7 @@ class Matrix:
 
     @property
     def batch_shape(self) -> tuple[int, int]:
-        return self.array.shape  # type: ignore[return-value]
+        return self.array.shape
 
     def __repr__(self) -> str:
         return (
@@ -71,7 +71,7 @@ class Matrix:
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Matrix) and other.shape == self.shape and bool(np.all(other.array == self.array))
 
-    __hash__ = None  # type: ignore[assignment]
+    __hash__ = None  # type: ignore[assignment]  # a mutable value compared entry by entry: unhashable
 
     def map(self, function: Any) -> Matrix:
         return Matrix(np.vectorize(lambda v: float(function(float(v))), otypes=[float])(self.array))
@@ -121,11 +121,11 @@ def make_matrix(*args: Any) -> Matrix:
         return Matrix(value.array.copy())
     if isinstance(value, list):
         if value and all(isinstance(row, list) for row in value):
-            rows = [_numbers(row, "Matrix") for row in value]
-            if len({len(row) for row in rows}) > 1:
+            table = [_numbers(row, "Matrix") for row in value]
+            if len({len(row) for row in table}) > 1:
                 raise OperandError("Matrix needs rows of one length")
-            _reserve(sum(map(len, rows)), "Matrix")
-            return Matrix(np.array(rows).reshape(len(rows), -1))
+            _reserve(sum(map(len, table)), "Matrix")
+            return Matrix(np.array(table).reshape(len(table), -1))
         _reserve(len(value), "Matrix")
         return Matrix(np.array(_numbers(value, "Matrix")).reshape(-1, 1))
     raise OperandError(f"Matrix takes a list of rows, a list of numbers or a size, got {describe(value)}")

@@ -23,7 +23,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 
@@ -53,7 +53,7 @@ _JAVASCRIPT_WORDS = frozenset(
 RESERVED_KERNEL_NAMES = frozenset(keyword.kwlist) | _JAVASCRIPT_WORDS
 
 
-def is_kernel_name(name: object) -> bool:
+def is_kernel_name(name: object) -> TypeGuard[str]:
     """Whether ``name`` can name a kernel in every target: an identifier that no language reserves."""
     return isinstance(name, str) and name.isidentifier() and name not in RESERVED_KERNEL_NAMES
 
@@ -65,10 +65,10 @@ def check_kernel_name(name: object) -> str:
             f"kernel name must be an identifier that is no keyword of Python or JavaScript "
             f"(nor Math, Number, NaN, Infinity, undefined), got {name!r}"
         )
-    return name  # type: ignore[return-value]
+    return name
 
 
-def is_leaf_name(name: object) -> bool:
+def is_leaf_name(name: object) -> TypeGuard[str]:
     """Whether ``name`` can name an input or output: an identifier not starting with ``_`` (keywords are fine:
     the emitted code always prefixes them)."""
     return isinstance(name, str) and name.isidentifier() and not name.startswith("_")
@@ -78,7 +78,7 @@ def check_leaf_name(name: object) -> str:
     """``name``, or an :class:`InvalidNameError` naming it (see :func:`is_leaf_name`)."""
     if not is_leaf_name(name):
         raise InvalidNameError(f"input and output names must be plain identifiers, got {name!r}")
-    return name  # type: ignore[return-value]
+    return name
 
 
 class Op(StrEnum):
@@ -98,6 +98,9 @@ class Op(StrEnum):
     AND, OR, NOT, ISFINITE = ("and", 2, "b"), ("or", 2, "b"), ("not", 1, "b"), ("isfinite", 1, "b")
     SELECT = "select", 3, "f"
 
+    arity: int
+    dtype: str
+
     def __new__(cls, name: str, arity: int, dtype: str) -> Op:
         member = str.__new__(cls, name)
         member._value_ = name
@@ -109,7 +112,7 @@ class Op(StrEnum):
 OPS: dict[str, tuple[int, str]] = {op.value: (op.arity, op.dtype) for op in Op}
 COMMUTATIVE = frozenset({"add", "mul", "min", "max", "eq", "ne", "and", "or"})
 
-_NUMPY = {
+_NUMPY: dict[str, Callable[..., Any]] = {
     "add": np.add,
     "sub": np.subtract,
     "mul": np.multiply,
@@ -255,7 +258,7 @@ def flat_index(index: tuple[int, ...], shape: tuple[int, ...]) -> int:
     return flat
 
 
-def _const_key(value: float) -> tuple[str, Any]:
+def _const_key(value: float) -> tuple[str, tuple[()], str]:
     return ("const", (), float(value).hex() if not math.isnan(value) else "nan")
 
 
@@ -304,7 +307,8 @@ class Builder:
     def _identity(self, op: str, args: tuple[int, ...], values: list[float | None]) -> int | None:
         a = args[0]
         va = values[0]
-        b, vb = (args[1], values[1]) if len(args) > 1 else (None, None)
+        # a unary op has no b: -1 names no node, and only the binary ops below read b
+        b, vb = (args[1], values[1]) if len(args) > 1 else (-1, None)
         if op == "add":
             if va == 0:
                 return b
@@ -472,10 +476,10 @@ class Traced(Symbolic):
         return self._make("ge", o)
 
     def __eq__(self, o):
-        return self._make("eq", o)  # type: ignore[override]
+        return self._make("eq", o)
 
     def __ne__(self, o):
-        return self._make("ne", o)  # type: ignore[override]
+        return self._make("ne", o)
 
     def __and__(self, o):
         return self._make("and", o)
