@@ -29,8 +29,10 @@ def demo() -> None:
     print(f"  S2 = {s2}")
     print(f"  Z  = {circle}")
     z = cga.classify(circle)
-    print(f"  classify(Z): {z.kind}, centre {_clean(z.center)}, radius {z.radius:.6g} (sqrt(3)/2), "
-          f"normal {_clean(z.normal)}")
+    print(
+        f"  classify(Z): {z.kind}, centre {_clean(z.center)}, radius {z.radius:.6g} (sqrt(3)/2), "
+        f"normal {_clean(z.normal)}"
+    )
     on_circle = cga.point([0.5, 3**0.5 / 2, 0])
     off_circle = cga.point([0.5, 0, 0])
     print(f"  P(0.5, sqrt(3)/2, 0) | Z = {(on_circle | circle).prune(1e-12)}   (on the circle: zero)")
@@ -38,8 +40,10 @@ def demo() -> None:
     plane = cga.plane([0, 0, 1], 0.0)
     pair = circle ^ plane
     first, second = cga.dissect(pair)
-    print(f"  Z ^ (plane z = 0) is a point pair (eq. 2.33) at {_clean(cga.down(first))} and "
-          f"{_clean(cga.down(second))} (eq. 6.11)")
+    print(
+        f"  Z ^ (plane z = 0) is a point pair (eq. 2.33) at {_clean(cga.down(first))} and "
+        f"{_clean(cga.down(second))} (eq. 6.11)"
+    )
 
 
 def _clean(values) -> list[float]:
@@ -119,15 +123,27 @@ def _kernel_of(file: str, function: str | None):
         return kernels[function]
     if len(kernels) == 1:
         return next(iter(kernels.values()))
-    raise ParameterError(f"{file} defines {len(kernels)} compiled functions {sorted(kernels)}: choose one with "
-                         "--function" if kernels else f"{file} defines no function made with cgalab.compile")
+    raise ParameterError(
+        f"{file} defines {len(kernels)} compiled functions {sorted(kernels)}: choose one with --function"
+        if kernels
+        else f"{file} defines no function made with cgalab.compile"
+    )
 
 
-def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool, dialect: str = "auto",
-                exec_mode: int = 3, dtime: float = 0.0, tools: dict[str, str] | None = None,
-                tool_name: str = "") -> int:
+def run_command(
+    file: str,
+    inputs: dict[str, str],
+    time: float,
+    as_json: bool,
+    dialect: str = "auto",
+    exec_mode: int = 3,
+    dtime: float = 0.0,
+    tools: dict[str, str] | None = None,
+    tool_name: str = "",
+) -> int:
     """``cgalab run FILE``: run a CLUScript; print its ``?`` values and its scene (or both as JSON). The run is
-    the event ``exec_mode`` (CLUCalc's ExecMode, EM_NEW | EM_CHANGE by default: a first run) at ``time``, with the ``tools`` (sliders,
+    the event ``exec_mode`` (CLUCalc's ExecMode, EM_NEW | EM_CHANGE by default: a first run) at ``time``,
+    with the ``tools`` (sliders,
     check boxes ... by name) set to the values given, the others at their initial values."""
     import json
     import pathlib
@@ -138,8 +154,14 @@ def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool, d
     source = read_script(file)
     event = clu.Event(exec_mode, time, dtime, tool_name, tuple((tools or {}).items()))
     try:
-        result = clu.run(source, inputs=inputs, time=time, dialect=dialect, event=event,
-                         folder=str(pathlib.Path(file).resolve().parent))
+        result = clu.run(
+            source,
+            inputs=inputs,
+            time=time,
+            dialect=dialect,
+            event=event,
+            folder=str(pathlib.Path(file).resolve().parent),
+        )
     except clu.ScriptError as error:
         print(f"{file}: {error}", file=sys.stderr)
         return 1
@@ -152,17 +174,26 @@ def run_command(file: str, inputs: dict[str, str], time: float, as_json: bool, d
         print(f"{name} = {text}")
     for entry in result.scene:
         where = entry.get("center") or entry.get("support") or ""
-        print(f"draw {entry['kind']:<10} {entry['name']:<12} line {entry['line']:<4} "
-              f"{'' if entry.get('real', True) else '(imaginary) '}{where}")
+        print(
+            f"draw {entry['kind']:<10} {entry['name']:<12} line {entry['line']:<4} "
+            f"{'' if entry.get('real', True) else '(imaginary) '}{where}"
+        )
     for widget in result.widgets:
         value = "" if widget.value is None else clu.values.as_text(widget.value)
         print(f"tool {widget.kind:<10} {widget.name!r} = {value}")
     return 0
 
 
-def view_command(file: str | None, port: int, open_browser: bool, inputs: dict[str, float],
-                 robot: str | None = None, base: str | None = None, tip: str | None = None,
-                 home: list[float] | None = None) -> int:
+def view_command(
+    file: str | None,
+    port: int,
+    open_browser: bool,
+    inputs: dict[str, float],
+    robot: str | None = None,
+    base: str | None = None,
+    tip: str | None = None,
+    home: list[float] | None = None,
+) -> int:
     """``cgalab view [FILE]``: serve the editor, 3D view and output pane until interrupted; ``--robot FILE.urdf``:
     the robot's chain from ``base`` to ``tip`` instead, shown first at ``home`` (read before the server starts:
     a bad file, an unknown link or a bad ``home`` is an error of the command)."""
@@ -226,39 +257,74 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
     commands.add_parser("demo", help="print the thesis's worked examples")
     compiler = commands.add_parser("compile", help="emit C, NumPy or JavaScript for an algorithm")
-    compiler.add_argument("file", help="a Python file with cgalab.compile-d functions, a CLUScript (.clu), or one of "
-                          f"{BUILTIN_KERNELS}")
+    compiler.add_argument(
+        "file", help=f"a Python file with cgalab.compile-d functions, a CLUScript (.clu), or one of {BUILTIN_KERNELS}"
+    )
     compiler.add_argument("--target", choices=("c", "numpy", "js"), default="c")
     compiler.add_argument("-o", "--output", help="write here instead of standard output (replaced atomically)")
     compiler.add_argument("--function", help="which compiled function of FILE")
     runner = commands.add_parser("run", help="run a CLUScript: its printed values and its scene")
     runner.add_argument("file", help="a CLUScript (.clu)")
-    runner.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", type=_setting,
-                        help="a free variable of the script: a number or an expression such as "
-                             "'VecN3(1,0,0)' (repeatable)")
+    runner.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        type=_setting,
+        help="a free variable of the script: a number or an expression such as 'VecN3(1,0,0)' (repeatable)",
+    )
     runner.add_argument("--time", type=float, default=0.0, help="the value of Time, for animated scripts")
-    runner.add_argument("--json", action="store_true", help='print {"prints": [...], "scene": [...], "widgets": '
-                        '[...]} as JSON')
-    runner.add_argument("--dialect", choices=("auto", "clucalc", "gaalop"), default="auto",
-                        help="CLUCalc 4.3's meanings or GAALOP's (auto: GAALOP's where a line starts with #pragma)")
-    runner.add_argument("--exec-mode", type=_exec_mode, default=3, metavar="FLAGS",
-                        help="CLUCalc's ExecMode for this run, e.g. EM_TOOL (default EM_NEW|EM_CHANGE, a first run)")
+    runner.add_argument(
+        "--json", action="store_true", help='print {"prints": [...], "scene": [...], "widgets": [...]} as JSON'
+    )
+    runner.add_argument(
+        "--dialect",
+        choices=("auto", "clucalc", "gaalop"),
+        default="auto",
+        help="CLUCalc 4.3's meanings or GAALOP's (auto: GAALOP's where a line starts with #pragma)",
+    )
+    runner.add_argument(
+        "--exec-mode",
+        type=_exec_mode,
+        default=3,
+        metavar="FLAGS",
+        help="CLUCalc's ExecMode for this run, e.g. EM_TOOL (default EM_NEW|EM_CHANGE, a first run)",
+    )
     runner.add_argument("--dtime", type=float, default=0.0, help="the value of dTime (seconds since the last frame)")
-    runner.add_argument("--tool", action="append", default=[], metavar="NAME=VALUE", type=_tool_setting,
-                        help="the value of a tool (Slider, CheckBox, Input ...) by its name (repeatable)")
+    runner.add_argument(
+        "--tool",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        type=_tool_setting,
+        help="the value of a tool (Slider, CheckBox, Input ...) by its name (repeatable)",
+    )
     runner.add_argument("--tool-name", default="", help="the value of ToolName (the tool that changed)")
     viewer = commands.add_parser("view", help="the editor, 3D view and output pane in the browser")
     viewer.add_argument("file", nargs="?", help="a CLUScript to open (default: a small example)")
     viewer.add_argument("--port", type=int, default=0, help="the port on 127.0.0.1 (default: a free one)")
     viewer.add_argument("--no-browser", action="store_true", help="only print the URL")
-    viewer.add_argument("--set", action="append", default=[], metavar="NAME=NUMBER", type=_number_setting,
-                        help="the starting value of a free variable (a slider in the page)")
-    viewer.add_argument("--robot", metavar="FILE.urdf", help="show a robot instead of a script: a slider per joint "
-                        "and an IK target to drag")
+    viewer.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=NUMBER",
+        type=_number_setting,
+        help="the starting value of a free variable (a slider in the page)",
+    )
+    viewer.add_argument(
+        "--robot",
+        metavar="FILE.urdf",
+        help="show a robot instead of a script: a slider per joint and an IK target to drag",
+    )
     viewer.add_argument("--base", metavar="LINK", help="the robot's base link (default: the URDF's root)")
     viewer.add_argument("--tip", metavar="LINK", help="the robot's tip link (default: the one leaf below the base)")
-    viewer.add_argument("--home", metavar="Q1,Q2,...", type=_numbers, help="the robot's joint values shown first "
-                        "(default: the middle of every joint's range)")
+    viewer.add_argument(
+        "--home",
+        metavar="Q1,Q2,...",
+        type=_numbers,
+        help="the robot's joint values shown first (default: the middle of every joint's range)",
+    )
     return parser
 
 
@@ -284,12 +350,22 @@ def main(argv: Sequence[str] | None = None) -> int:
             demo()
             return 0
         if args.command == "run":
-            return run_command(args.file, dict(args.set), args.time, args.json, args.dialect, args.exec_mode,
-                               args.dtime, dict(args.tool), args.tool_name)
+            return run_command(
+                args.file,
+                dict(args.set),
+                args.time,
+                args.json,
+                args.dialect,
+                args.exec_mode,
+                args.dtime,
+                dict(args.tool),
+                args.tool_name,
+            )
         if args.command == "compile":
             return compile_command(args.file, args.target, args.output, args.function)
-        return view_command(args.file, args.port, not args.no_browser, dict(args.set), args.robot, args.base,
-                            args.tip, args.home)
+        return view_command(
+            args.file, args.port, not args.no_browser, dict(args.set), args.robot, args.base, args.tip, args.home
+        )
     except BrokenPipeError:  # `cgalab compile ... | head`: the reader has what it wanted; say nothing, as cat does
         import os
 

@@ -59,13 +59,19 @@ class Result:
     def to_json(self) -> dict[str, Any]:
         """``{"prints": [[name, text], ...], "scene": [...], "animate": bool, "widgets": [{...}, ...]}``: plain
         JSON types only (a widget's value as text where it is not a number or a string)."""
-        return {"prints": [list(p) for p in self.prints], "scene": self.scene, "animate": self.animate,
-                "widgets": [_plain(w.to_json()) for w in self.widgets], "warnings": list(self.warnings)}
+        return {
+            "prints": [list(p) for p in self.prints],
+            "scene": self.scene,
+            "animate": self.animate,
+            "widgets": [_plain(w.to_json()) for w in self.widgets],
+            "warnings": list(self.warnings),
+        }
 
 
 def _plain(record: dict[str, Any]) -> dict[str, Any]:
-    return {k: v if v is None or isinstance(v, (str, float, int, list)) else values.as_text(v)
-            for k, v in record.items()}
+    return {
+        k: v if v is None or isinstance(v, (str, float, int, list)) else values.as_text(v) for k, v in record.items()
+    }
 
 
 class _Break(Exception):
@@ -97,8 +103,11 @@ def unparse(node: Any) -> str:
     if isinstance(node, s.Unary):
         return node.op + unparse(node.operand)
     if isinstance(node, s.Binary):
-        return f"({unparse(node.left)} {node.op} {unparse(node.right)})" if node.op not in ("^", ".") else \
-            f"({unparse(node.left)}{node.op}{unparse(node.right)})"
+        return (
+            f"({unparse(node.left)} {node.op} {unparse(node.right)})"
+            if node.op not in ("^", ".")
+            else f"({unparse(node.left)}{node.op}{unparse(node.right)})"
+        )
     if isinstance(node, s.Call):
         return f"{'::' if node.is_global else ''}{node.name}({', '.join(unparse(a) for a in node.arguments)})"
     if isinstance(node, s.Index):
@@ -121,9 +130,18 @@ class Interpreter:
     ``EM_NEW`` at ``time``), the ``state`` (variables) a previous run left, the ``dialect`` ("clucalc" or
     "gaalop", :mod:`cgalab.clu.dialects`); ``tracing`` is the compiler's symbolic run (no drawing)."""
 
-    def __init__(self, inputs: dict[str, Any] | None = None, time: float = 0.0, max_steps: int = MAX_STEPS,
-                 time_limit: float = TIME_LIMIT, tracing: bool = False, budget: Budget | None = None,
-                 event: Event | None = None, state: dict[str, Any] | None = None, dialect: str = "clucalc"):
+    def __init__(
+        self,
+        inputs: dict[str, Any] | None = None,
+        time: float = 0.0,
+        max_steps: int = MAX_STEPS,
+        time_limit: float = TIME_LIMIT,
+        tracing: bool = False,
+        budget: Budget | None = None,
+        event: Event | None = None,
+        state: dict[str, Any] | None = None,
+        dialect: str = "clucalc",
+    ):
         self.tracing = tracing  # compiling (cgalab.clu.compile): no drawing
         self.budget = budget or Budget(time_limit, max_steps)
         self.last: Any = None  # the node being run: where a RecursionError is reported
@@ -238,18 +256,21 @@ class Interpreter:
             try:
                 self.block(branch)
             except _Break:
-                raise ScriptError("a break inside an if on the inputs cannot be compiled", node.line,
-                                  node.column) from None
+                raise ScriptError(
+                    "a break inside an if on the inputs cannot be compiled", node.line, node.column
+                ) from None
             if len(self.result.values) != printed:
-                raise ScriptError("a ? inside an if on the inputs cannot be compiled: print after the if",
-                                  node.line, node.column)
+                raise ScriptError(
+                    "a ? inside an if on the inputs cannot be compiled: print after the if", node.line, node.column
+                )
             outcomes.append(dict(self._scope()))
         merged = dict(before)
         for name in set(outcomes[0]) | set(outcomes[1]):
             a, b = outcomes[0].get(name), outcomes[1].get(name)
             if a is None or b is None:
-                raise ScriptError(f"compiling: {name} is assigned in only one branch of an if on the inputs",
-                                  node.line, node.column)
+                raise ScriptError(
+                    f"compiling: {name} is assigned in only one branch of an if on the inputs", node.line, node.column
+                )
             merged[name] = a if a is b else _choose(condition, a, b)
         self._scope().clear()
         self._scope().update(merged)
@@ -298,15 +319,25 @@ class Interpreter:
                 self.budget.pace(node.line, node.column)
                 self._draw(entry, name, node)
         elif value is not None and not isinstance(value, (str, values.Macro)):
-            self.draws.append(Draw(value, name, node.line, self.colour.rgba(), self.representation, self.style,
-                                   self.imaginary))
+            self.draws.append(
+                Draw(value, name, node.line, self.colour.rgba(), self.representation, self.style, self.imaginary)
+            )
 
     def _set_mode(self, mode: values.Mode) -> None:
         if mode.name in ("IPNS", "OPNS"):
             self.representation = mode.name
             if mode.scope == "all":  # C2 values are read as OPNS until a script says (cgalab.clu.conics)
-                self.draws.append(Draw(State({"representation": mode.name}), "", max(int(self.budget.line or 1), 1),
-                                       self.colour.rgba(), self.representation, self.style, self.imaginary))
+                self.draws.append(
+                    Draw(
+                        State({"representation": mode.name}),
+                        "",
+                        max(int(self.budget.line or 1), 1),
+                        self.colour.rgba(),
+                        self.representation,
+                        self.style,
+                        self.imaginary,
+                    )
+                )
         elif mode.name in ("SOLID", "WIRE"):
             self.style = mode.name
         else:
@@ -343,8 +374,10 @@ class Interpreter:
         # CLUCalc (CCodeLabel::Apply): a name that is nothing yet becomes a variable of the current scope, 0
         (self.variables if node.is_global else self._scope())[name] = 0.0
         if len(self.result.warnings) < MAX_WARNINGS:
-            self.result.warnings.append(f"line {node.line}: {name!r} is read before anything is assigned to it, so "
-                                        "it is 0 (CLUCalc's rule; a misspelt name?)")
+            self.result.warnings.append(
+                f"line {node.line}: {name!r} is read before anything is assigned to it, so "
+                "it is 0 (CLUCalc's rule; a misspelt name?)"
+            )
         return 0.0
 
     def _owned(self, value: Any, node: Any) -> Any:
@@ -493,10 +526,13 @@ class Interpreter:
     def _stored_on_stack(self, node: s.Store, target: Any, source: Any, value: Any) -> Any:
         """``=`` or ``->`` of CLUCalc's stack: into the value just below the top (``target``), the top one."""
         if not isinstance(target, (s.Name, s.Call, s.Index)) or (node.op == "->" and not isinstance(target, s.Name)):
-            raise ScriptError(f"{unparse(target)} cannot be assigned to: values written side by side without an "
-                              f"operator (here {unparse(node.value)}) are separate values in CLUCalc, and "
-                              f"{node.op!r} assigns the last one to the one before it (a ';' or ',' missing?)",
-                              node.line, node.column)
+            raise ScriptError(
+                f"{unparse(target)} cannot be assigned to: values written side by side without an "
+                f"operator (here {unparse(node.value)}) are separate values in CLUCalc, and "
+                f"{node.op!r} assigns the last one to the one before it (a ';' or ',' missing?)",
+                node.line,
+                node.column,
+            )
         if node.op == "->":
             return self._reference(s.Store(node.line, node.column, "->", target, source))
         value = self._owned(value, source)
@@ -515,9 +551,12 @@ class Interpreter:
     def _assign(self, target: Any, value: Any) -> None:
         if isinstance(target, s.ListLiteral):  # [A, B] = [1, 2]
             if not isinstance(value, list) or len(value) != len(target.items):
-                raise ScriptError(f"[...] = needs a list of {len(target.items)} entries, got "
-                                  f"{values.describe(value)}" + (f" of {len(value)}" if isinstance(value, list)
-                                                                 else ""), target.line, target.column)
+                raise ScriptError(
+                    f"[...] = needs a list of {len(target.items)} entries, got "
+                    f"{values.describe(value)}" + (f" of {len(value)}" if isinstance(value, list) else ""),
+                    target.line,
+                    target.column,
+                )
             for item, entry in zip(target.items, value):
                 self._assign(item, entry)
             return
@@ -568,8 +607,11 @@ class Interpreter:
 
     def _entry_container(self, value: Any, node: Any) -> list[Any]:
         if not isinstance(value, list):
-            raise ScriptError(f"{unparse(node)} = ...: only entries of a list can be assigned, "
-                              f"not of {values.describe(value)}", node.line, node.column)
+            raise ScriptError(
+                f"{unparse(node)} = ...: only entries of a list can be assigned, not of {values.describe(value)}",
+                node.line,
+                node.column,
+            )
         return value
 
     def _entry_place(self, container: Any, arguments: tuple[Any, ...], node: Any) -> tuple[Any, Any]:
@@ -591,8 +633,11 @@ class Interpreter:
 
     def _position(self, key: Any, size: int, node: Any) -> int:
         if not isinstance(key, float) or not key.is_integer() or not 1 <= key <= size:
-            raise ScriptError(f"{_label(node, key)}: index {values.as_text(key)} is not a whole number 1 .. {size}",
-                              node.line, node.column)
+            raise ScriptError(
+                f"{_label(node, key)}: index {values.as_text(key)} is not a whole number 1 .. {size}",
+                node.line,
+                node.column,
+            )
         return int(key) - 1
 
     def _index(self, arguments: tuple[Any, ...], node: Any, size: int) -> int:
@@ -606,8 +651,9 @@ class Interpreter:
         place = None
         if isinstance(source, s.Name) and self._home(source.name, source.is_global) is not None:
             place = self._place(source)
-        elif isinstance(source, (s.Call, s.Index)) and not (isinstance(source, s.Call) and (
-                source.name in self.macros or source.name in builtins.FUNCTIONS)):
+        elif isinstance(source, (s.Call, s.Index)) and not (
+            isinstance(source, s.Call) and (source.name in self.macros or source.name in builtins.FUNCTIONS)
+        ):
             try:
                 place = self._place(source)
             except ScriptError:
@@ -635,8 +681,11 @@ class Interpreter:
                 return special
         home = self._home(name, node.is_global)
         variable = _deref(home[name]) if home is not None else None
-        if home is None and name not in builtins.FUNCTIONS and (
-                name in self.predefined or name in self.inputs or name in builtins.CONSTANTS):
+        if (
+            home is None
+            and name not in builtins.FUNCTIONS
+            and (name in self.predefined or name in self.inputs or name in builtins.CONSTANTS)
+        ):
             variable = self.lookup(s.Name(node.line, node.column, name, node.is_global))  # e1(2): a constant's
         if isinstance(variable, values.Macro):
             return self._call_macro(variable, node, arguments)
@@ -667,8 +716,7 @@ class Interpreter:
             explain = getattr(builtins, "unknown_function", None)  # names CLUCalc's unsupported ones
             raise ScriptError(explain(name) if explain else f"unknown function {name!r}", node.line, node.column)
         if getattr(builtin, "needs_interpreter", False):  # a built-in that reads or changes the run's state
-            return self._apply(node, lambda *a: builtin.function(self, *a), builtin.arities,
-                               builtin.describe_arity())
+            return self._apply(node, lambda *a: builtin.function(self, *a), builtin.arities, builtin.describe_arity())
         return self._apply(node, builtin.function, builtin.arities, builtin.describe_arity())
 
     def _apply(self, node: s.Call, function: Any, arities: tuple[int, ...], text: str | None = None) -> Any:
@@ -694,9 +742,13 @@ class Interpreter:
                     self._draw(mode, mode.name, argument)
                     continue
                 if not isinstance(mode, values.Mode):
-                    raise ScriptError(f"SetMode takes N3_IPNS, N3_OPNS, N3_SOLID, N3_WIRE, N3_SHOW_IMAG, "
-                                      f"N3_HIDE_IMAG or a draw mode (E3_DRAW_VEC_AS_POINT ...), got "
-                                      f"{values.describe(mode)}", argument.line, argument.column)
+                    raise ScriptError(
+                        f"SetMode takes N3_IPNS, N3_OPNS, N3_SOLID, N3_WIRE, N3_SHOW_IMAG, "
+                        f"N3_HIDE_IMAG or a draw mode (E3_DRAW_VEC_AS_POINT ...), got "
+                        f"{values.describe(mode)}",
+                        argument.line,
+                        argument.column,
+                    )
                 self._set_mode(mode)
             return None
         if name == "Plot" and self._home(name, False) is None and name not in self.macros:
@@ -708,14 +760,19 @@ class Interpreter:
             return self._read_var(node)
         if name == "_P":
             if not self.frames:
-                raise ScriptError("_P(k) is a macro's k-th argument: it is only defined inside a macro", node.line,
-                                  node.column)
+                raise ScriptError(
+                    "_P(k) is a macro's k-th argument: it is only defined inside a macro", node.line, node.column
+                )
             self._arity(node, (1,))
             given = self.frames[-1].arguments
             index = self._operand(arguments[0])
             if not isinstance(index, float) or not index.is_integer() or not 1 <= index <= len(given):
-                raise ScriptError(f"_P({values.as_text(index)}): the macro {self.frames[-1].name} was called with "
-                                  f"{len(given)} argument(s)", node.line, node.column)
+                raise ScriptError(
+                    f"_P({values.as_text(index)}): the macro {self.frames[-1].name} was called with "
+                    f"{len(given)} argument(s)",
+                    node.line,
+                    node.column,
+                )
             return _deref(given[int(index) - 1])
         return _NOTHING
 
@@ -728,8 +785,9 @@ class Interpreter:
         self._arity(node, (2,))
         place = node.arguments[1]
         if not isinstance(place, s.Name):
-            raise ScriptError("ReadVar(file, x): x, the variable it reads into, must be a variable's name",
-                              place.line, place.column)
+            raise ScriptError(
+                "ReadVar(file, x): x, the variable it reads into, must be a variable's name", place.line, place.column
+            )
         try:
             status, value = builtins_files.read_var(session_of(self), self._operand(node.arguments[0]))
         except values.OperandError as error:
@@ -748,17 +806,25 @@ class Interpreter:
         (CodeBase's PlotFunc hands it to DrawPointSurface, not drawn): the list of its vertex lists,
         :func:`cgalab.clu.builtins.plot_surface`."""
         if len(node.arguments) not in (2, 3, 4):
-            raise ScriptError("Plot takes an expression, one or two ranges [x, from, to, steps] and, after two "
-                              "ranges, the length of the normal lines", node.line, node.column)
+            raise ScriptError(
+                "Plot takes an expression, one or two ranges [x, from, to, steps] and, after two "
+                "ranges, the length of the normal lines",
+                node.line,
+                node.column,
+            )
         scale = None
         if len(node.arguments) == 4:
             scale = values.scalar(self._operand(node.arguments[3]), "Plot's length of the normal lines")
         ranges = []
         for argument in node.arguments[1:3]:
-            if not (isinstance(argument, s.ListLiteral) and len(argument.items) == 4
-                    and isinstance(argument.items[0], s.Name)):
-                raise ScriptError("a range of Plot is [x, from, to, steps] with x a variable's name", argument.line,
-                                  argument.column)
+            if not (
+                isinstance(argument, s.ListLiteral)
+                and len(argument.items) == 4
+                and isinstance(argument.items[0], s.Name)
+            ):
+                raise ScriptError(
+                    "a range of Plot is [x, from, to, steps] with x a variable's name", argument.line, argument.column
+                )
             first, last = (values.scalar(self._operand(a), "Plot's range") for a in argument.items[1:3])
             steps = values.integer(self._operand(argument.items[3]), "Plot's steps", 1, 100_000)
             ranges.append((argument.items[0].name, [first + (last - first) * k / steps for k in range(steps + 1)]))
@@ -794,8 +860,9 @@ class Interpreter:
 
     def _call_macro(self, macro: values.Macro, node: Any, arguments: tuple[Any, ...]) -> Any:
         if len(self.frames) >= MAX_CALL_DEPTH:
-            raise ScriptError(f"macro calls nest deeper than {MAX_CALL_DEPTH} (endless recursion?)", node.line,
-                              node.column)
+            raise ScriptError(
+                f"macro calls nest deeper than {MAX_CALL_DEPTH} (endless recursion?)", node.line, node.column
+            )
         evaluated = [self._operand(a) for a in arguments]
         places = [self._argument_place(a) for a in arguments]
         return self._run_macro(macro, node, evaluated, places)
@@ -877,8 +944,12 @@ def _highest_argument(body: tuple[Any, ...]) -> int:
     stack = list(body)
     while stack:
         node = stack.pop()
-        if isinstance(node, s.Call) and node.name == "_P" and len(node.arguments) == 1 and isinstance(
-                node.arguments[0], s.Number):
+        if (
+            isinstance(node, s.Call)
+            and node.name == "_P"
+            and len(node.arguments) == 1
+            and isinstance(node.arguments[0], s.Number)
+        ):
             highest = max(highest, int(node.arguments[0].value))
         if not isinstance(node, s.MacroDefinition):
             stack.extend(s.children(node))
