@@ -24,7 +24,6 @@ from common import median_time, print_header, print_machine  # noqa: E402
 from peers_arm7 import CliffordArm, KingdonArm  # noqa: E402
 
 
-
 def main() -> None:
     from cgalab.kinematics import arm7
 

@@ -37,6 +37,7 @@ MAX_STEPS = 20_000
 def run_scripts(first: int, count: int) -> dict:
     """Scripts seeded first .. first + count - 1: how many, the escapes by (type, file, line), the slowest."""
     import fuzzing
+
     from cgalab import clu
 
     escaped: collections.Counter = collections.Counter()
@@ -61,6 +62,7 @@ def run_scripts(first: int, count: int) -> dict:
 def run_requests(count: int, seed: int) -> dict:
     """``count`` random requests to one live server: the requests that broke a rule, and the answers' statuses."""
     import fuzzing
+
     from cgalab.viewer.server import ViewerServer
 
     folder = tempfile.mkdtemp()

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from robot_models import ROBOTS
 
 from cgalab.errors import ParameterError

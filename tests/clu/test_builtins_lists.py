@@ -8,7 +8,7 @@ import random
 
 import pytest
 
-from cgalab import clu, cga
+from cgalab import cga, clu
 from cgalab.clu import ScriptError
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cgalab import clu, cga
+from cgalab import cga, clu
 from cgalab.algebra import G3
 from cgalab.clu import ScriptError
 from cgalab.clu.builtins_matrices import Matrix, binary, index, matrix_to_mv

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from cgalab import clu, cga
+from cgalab import cga, clu
 from cgalab.algebra import C2, CGA, G3, P3
 from cgalab.clu import ScriptError, conics
 from cgalab.clu.builtins_spaces import euclidean

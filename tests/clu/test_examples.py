@@ -7,7 +7,7 @@ import pathlib
 import numpy as np
 import pytest
 
-from cgalab import clu, cga, fit
+from cgalab import cga, clu, fit
 from cgalab.kinematics import arm7, grasp, robot5
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples"

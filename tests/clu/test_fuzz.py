@@ -8,10 +8,9 @@ from __future__ import annotations
 
 import random
 
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
-
 import fuzzing
+from hypothesis import HealthCheck, given, settings, strategies as st
+
 from cgalab import clu
 from cgalab.clu import ScriptError
 from cgalab.clu.lexer import OPERATORS

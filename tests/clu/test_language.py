@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from cgalab import clu, cga
+from cgalab import cga, clu
 from cgalab.algebra import CGA
 from cgalab.clu import ScriptError, values
 from cgalab.clu.interpreter import unparse

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from cgalab import clu, cga
+from cgalab import cga, clu
 from cgalab.algebra import subspaces
 from cgalab.clu import ScriptError, operators
 

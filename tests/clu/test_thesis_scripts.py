@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cgalab import clu, cga
+from cgalab import cga, clu
 
 SEC_2_13_1 = """
 :s1 = p1 - 0.5*r1*r1*einf;

@@ -136,8 +136,8 @@ def _transcendental(x, m):
 def test_an_entry_gets_the_same_bits_whatever_the_batch_around_it():
     """A last group of fewer than PAD entries is computed padded, in the vector body: a batch of one, any slice, a
     thread's part or a Dask chunk give an entry the bits it has in the whole batch (batch, rows and iterate)."""
-    from cgalab.compiler import multivector
     from cgalab.algebra import CGA
+    from cgalab.compiler import multivector
     from cgalab.compiler.emit_c import PAD
 
     x, m = RNG.standard_normal((700, 3)), RNG.standard_normal((700, 2))

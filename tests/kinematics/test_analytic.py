@@ -8,7 +8,6 @@ import dataclasses
 
 import numpy as np
 import pytest
-
 from robot_models import ROBOTS
 
 from cgalab.errors import BatchShapeError, ParameterError

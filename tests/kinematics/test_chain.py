@@ -6,7 +6,6 @@ import sys
 
 import numpy as np
 import pytest
-
 from robot_models import ROBOTS, TIPS, load
 
 from cgalab import cga

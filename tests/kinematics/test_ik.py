@@ -3,10 +3,8 @@ forward()."""
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
-
 from robot_models import ROBOTS, TIPS
 
 from cgalab.errors import BatchShapeError, ParameterError

@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
-
 from robot_models import ROBOTS, TIPS, load
 
 from cgalab.errors import BatchShapeError, CGAError, ParameterError

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from robot_models import TIPS, load
 
 from cgalab import cga

@@ -11,9 +11,9 @@ import json
 import random
 import time
 
+import fuzzing
 import pytest
 
-import fuzzing
 
 @pytest.fixture
 def server(raw_server):

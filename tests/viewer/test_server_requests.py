@@ -12,10 +12,11 @@ import socket
 import threading
 import time
 
+import fuzzing
 import pytest
 
-import fuzzing
 from cgalab.viewer import server as server_module
+
 
 @pytest.fixture
 def server(raw_server):

@@ -3,8 +3,6 @@ body a JSON 400 that says what was wrong, and the server's Host, token and route
 
 from __future__ import annotations
 
-from viewer_client import call  # noqa: F401  (the server tests' client)
-
 import http.client
 import json
 import math
@@ -14,6 +12,7 @@ import urllib.request
 
 import numpy as np
 import pytest
+from viewer_client import call  # noqa: F401  (the server tests' client)
 
 from cgalab.kinematics import Chain
 from cgalab.viewer import robot as robot_module

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import cgalab
-from cgalab import clu, cga
+from cgalab import cga, clu
 from cgalab.errors import CGAError
 from cgalab.viewer.widget import scene_of
 
