@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
@@ -40,7 +41,24 @@ myst_enable_extensions = ["dollarmath"]
 
 html_theme = "furo"
 html_title = "cgalab"
-html_static_path: list[str] = []
+# MathJax from the viewer's pinned npm packages (mathjax 3, package-lock.json), copied beside the site: the
+# formulas render offline, where the CDN Sphinx defaults to is out of reach
+_MATHJAX = os.path.join(ROOT, "src", "cgalab", "viewer", "web", "node_modules", "mathjax", "es5")
+_STATIC = os.path.join(os.path.dirname(__file__), "_mathjax")
+
+
+def _copy_mathjax() -> None:
+    """tex-chtml.js and its fonts into docs/_mathjax (a build output, not committed)."""
+    if not os.path.isfile(os.path.join(_MATHJAX, "tex-chtml.js")):
+        raise RuntimeError(f"MathJax is not installed at {_MATHJAX}: make docs installs the viewer's npm packages")
+    fonts = os.path.join("output", "chtml", "fonts", "woff-v2")
+    shutil.copytree(os.path.join(_MATHJAX, fonts), os.path.join(_STATIC, "mathjax", fonts), dirs_exist_ok=True)
+    shutil.copyfile(os.path.join(_MATHJAX, "tex-chtml.js"), os.path.join(_STATIC, "mathjax", "tex-chtml.js"))
+
+
+_copy_mathjax()
+html_static_path = ["_mathjax"]
+mathjax_path = "mathjax/tex-chtml.js"
 
 
 # ------------------------------------------------------------------ docstrings

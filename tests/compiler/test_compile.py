@@ -409,3 +409,12 @@ def test_reduce_rejects_bad_calls():
         kernel(np.zeros(3), np.zeros(3))
     with pytest.raises(BatchShapeError, match="do not broadcast"):
         kernel(np.zeros((2, 10, 3)), np.zeros((3, 3)))
+
+
+def test_a_sphere_of_a_traced_radius_compiles():
+    """cga.sphere's radius check is for numbers; a traced radius passes it (it was a bare ValueError)."""
+    f = compile(lambda c, r: cga.sphere(c, r), inputs={"c": "vector", "r": "scalar"}, backend="numpy", name="ball")
+    got = f(np.array([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]]), np.array([2.0, 1.0]))
+    assert np.all(got.isclose(cga.sphere([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]], np.array([2.0, 1.0]))))
+    with pytest.raises(Exception, match="radius must be >= 0"):
+        cga.sphere([0.0, 0.0, 0.0], -1.0)

@@ -149,14 +149,14 @@ def sphere(
         raise OperandTypeError("give exactly one of radius and radius_squared")
     if radius is not None:
         r = scalars(radius, "radius")
-        if np.any(r < 0):
+        if checks_apply(r) and np.any(r < 0):  # (a traced radius has no number to test)
             raise ParameterError("radius must be >= 0; use radius_squared < 0 for an imaginary sphere")
         r2 = r * r
     else:
         r2 = scalars(radius_squared, "radius_squared")
     p = as_point(center, "center")
     return batch.into(
-        out, (p - 0.5 * r2 * einf if np.ndim(r2) == 0 else p - einf * (0.5 * r2)).with_form(STANDARD), "sphere"
+        out, (p - einf * (0.5 * r2)).with_form(STANDARD), "sphere"  # (einf first: r2 may be a traced number)
     )
 
 
