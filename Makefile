@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 WEB := src/cgalab/viewer/web
 BUNDLE := src/cgalab/viewer/static/app.js
 
-.PHONY: demo test docs bench clean chromium
+.PHONY: demo test docs lint bench clean chromium
 
 $(STAMP): pyproject.toml requirements.lock
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -37,8 +37,15 @@ demo: $(STAMP) $(BUNDLE)
 	$(VENV)/bin/cgalab demo
 	$(VENV)/bin/cgalab view --robot examples/robots/iiwa14.urdf --home 0,0.6,0,-1.5,0,1.05,0
 
-test: $(STAMP) $(BUNDLE) chromium docs
+test: $(STAMP) $(BUNDLE) chromium docs lint
 	$(PY) -m pytest src tests
+
+# The habits of issue 19: ruff's lint on the code (tests, benchmarks and the docs' scripts too), ruff's format on
+# src/ and mypy on src/cgalab (pyproject.toml configures all three).
+lint: $(STAMP)
+	$(PY) -m ruff check src tests benchmarks docs/*.py
+	$(PY) -m ruff format --check src
+	$(PY) -m mypy
 
 # The reference site (docs/conf.py: Sphinx from the docstrings and docs/*.md), built offline into docs/_build/html
 # with warnings as errors; the gallery's pictures are taken by the headless browser from examples/ (docs/gallery.py).

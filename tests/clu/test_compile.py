@@ -9,7 +9,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from cgalab import clu, cga
+from cgalab import cga, clu
 from cgalab.clu import ScriptError
 from cgalab.clu.compile import compile_script, free_variables
 from cgalab.clu.parser import parse

@@ -10,13 +10,12 @@ import threading
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
+from hypothesis import given, settings, strategies as st
 
 import cgalab
 from cgalab import CGA, cga
-from cgalab.compiler import TracingError, compile, jit, multivector, trace
 from cgalab.algebra.numeric import checks_apply, is_symbolic
+from cgalab.compiler import TracingError, compile, jit, multivector, trace
 from cgalab.compiler.passes import count_operations
 from cgalab.errors import BatchShapeError, CGAError
 

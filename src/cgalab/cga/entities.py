@@ -156,7 +156,9 @@ def sphere(
         r2 = scalars(radius_squared, "radius_squared")
     p = as_point(center, "center")
     return batch.into(
-        out, (p - einf * (0.5 * r2)).with_form(STANDARD), "sphere"  # (einf first: r2 may be a traced number)
+        out,
+        (p - einf * (0.5 * r2)).with_form(STANDARD),
+        "sphere",  # (einf first: r2 may be a traced number)
     )
 
 
