@@ -30,36 +30,31 @@ def free_variables(program: tuple[Any, ...]) -> list[str]:
     macros = {node.name for node in program if isinstance(node, s.MacroDefinition)}
 
     def visit(node: Any, local: set[str] | None) -> None:
-        if isinstance(node, s.Name):
-            known = assigned | (local or set())
-            if (
-                node.name not in known
-                and node.name not in builtins.CONSTANTS
-                and node.name not in PREDEFINED
-                and node.name not in macros
-                and node.name not in found
-            ):
-                found.append(node.name)
-        elif isinstance(node, s.Assign):
-            visit(node.value, local)
-            (local if local is not None and not node.is_global else assigned).add(node.name)
-        elif isinstance(node, s.MacroDefinition):
-            body_locals: set[str] = set()
-            for statement in node.body:
-                visit(statement, body_locals)
-        elif isinstance(node, (s.Number, s.String, s.Break)):
-            pass
-        else:
-            for child in _children(node):
-                visit(child, local)
+        match node:
+            case s.Name():
+                known = assigned | (local or set())
+                if (
+                    node.name not in known
+                    and node.name not in builtins.CONSTANTS
+                    and node.name not in PREDEFINED
+                    and node.name not in macros
+                    and node.name not in found
+                ):
+                    found.append(node.name)
+            case s.Assign():
+                visit(node.value, local)
+                (local if local is not None and not node.is_global else assigned).add(node.name)
+            case s.MacroDefinition():  # its body's assignments are its own
+                body_locals: set[str] = set()
+                for statement in node.body:
+                    visit(statement, body_locals)
+            case _:
+                for child in s.children(node):
+                    visit(child, local)
 
     for statement in program:
         visit(statement, None)
     return found
-
-
-def _children(node: Any) -> list[Any]:
-    return s.children(node)
 
 
 def compile_script(source: str, name: str = "script", backend: str = "auto", time: float = 0.0) -> Any:
@@ -93,11 +88,7 @@ def reads_time(program: tuple[Any, ...]) -> bool:
     def visit(node: Any) -> bool:
         if isinstance(node, s.Name):
             return node.name == "Time"
-        if isinstance(node, s.Assign):
-            return visit(node.value)
-        if isinstance(node, s.MacroDefinition):
-            return any(visit(statement) for statement in node.body)
-        return any(visit(child) for child in _children(node))
+        return any(visit(child) for child in s.children(node))
 
     return any(visit(statement) for statement in program)
 

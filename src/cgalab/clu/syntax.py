@@ -11,6 +11,10 @@ class Node:
     line: int
     column: int
 
+    def children(self) -> tuple[Any, ...]:
+        """The nodes directly below this one, in the order of the source (none for a leaf)."""
+        return ()
+
 
 # ---------------------------------------------------------------------------------------------------- expressions
 @dataclass(frozen=True)
@@ -35,12 +39,18 @@ class Unary(Node):
     op: str  # "-", "+", "*" (dual), "~" (reverse), "!" (inverse), "'" (involution), "!!" (not)
     operand: Any
 
+    def children(self) -> tuple[Any, ...]:
+        return (self.operand,)
+
 
 @dataclass(frozen=True)
 class Binary(Node):
     op: str
     left: Any
     right: Any
+
+    def children(self) -> tuple[Any, ...]:
+        return (self.left, self.right)
 
 
 @dataclass(frozen=True)
@@ -52,6 +62,9 @@ class Call(Node):
     arguments: tuple[Any, ...]
     is_global: bool = False
 
+    def children(self) -> tuple[Any, ...]:
+        return self.arguments
+
 
 @dataclass(frozen=True)
 class Index(Node):
@@ -59,6 +72,9 @@ class Index(Node):
 
     target: Any
     arguments: tuple[Any, ...]
+
+    def children(self) -> tuple[Any, ...]:
+        return (self.target, *self.arguments)
 
 
 @dataclass(frozen=True)
@@ -70,6 +86,9 @@ class Store(Node):
     op: str
     target: Any
     value: Any
+
+    def children(self) -> tuple[Any, ...]:
+        return (self.target, self.value)
 
 
 @dataclass(frozen=True)
@@ -83,6 +102,9 @@ class Juxtaposed(Node):
 
     items: tuple[Any, ...]
 
+    def children(self) -> tuple[Any, ...]:
+        return self.items
+
 
 @dataclass(frozen=True)
 class Stacked(Node):
@@ -91,6 +113,9 @@ class Stacked(Node):
 
     expression: Any
 
+    def children(self) -> tuple[Any, ...]:
+        return (self.expression,)
+
 
 @dataclass(frozen=True)
 class MacroLiteral(Node):
@@ -98,10 +123,16 @@ class MacroLiteral(Node):
 
     body: tuple[Any, ...]
 
+    def children(self) -> tuple[Any, ...]:
+        return self.body
+
 
 @dataclass(frozen=True)
 class ListLiteral(Node):
     items: tuple[Any, ...]
+
+    def children(self) -> tuple[Any, ...]:
+        return self.items
 
 
 # ---------------------------------------------------------------------------------------------------- statements
@@ -111,11 +142,17 @@ class Assign(Node):
     value: Any
     is_global: bool = False
 
+    def children(self) -> tuple[Any, ...]:
+        return (self.value,)
+
 
 @dataclass(frozen=True)
 class MacroDefinition(Node):
     name: str
     body: tuple[Any, ...]
+
+    def children(self) -> tuple[Any, ...]:
+        return self.body
 
 
 @dataclass(frozen=True)
@@ -128,6 +165,9 @@ class Show(Node):
     mode: str  # ":" or "?"
     statement: Any
 
+    def children(self) -> tuple[Any, ...]:
+        return (self.statement,)
+
 
 @dataclass(frozen=True)
 class Sequence(Node):
@@ -136,6 +176,9 @@ class Sequence(Node):
 
     parts: tuple[Any, ...]
 
+    def children(self) -> tuple[Any, ...]:
+        return self.parts
+
 
 @dataclass(frozen=True)
 class If(Node):
@@ -143,10 +186,16 @@ class If(Node):
     then: tuple[Any, ...]
     otherwise: tuple[Any, ...] = field(default=())
 
+    def children(self) -> tuple[Any, ...]:
+        return (self.condition, *self.then, *self.otherwise)
+
 
 @dataclass(frozen=True)
 class Loop(Node):
     body: tuple[Any, ...]
+
+    def children(self) -> tuple[Any, ...]:
+        return self.body
 
 
 @dataclass(frozen=True)
@@ -158,6 +207,9 @@ class Break(Node):
 class ExpressionStatement(Node):
     expression: Any
 
+    def children(self) -> tuple[Any, ...]:
+        return (self.expression,)
+
 
 def spreads(node: Any) -> bool:
     """Whether ``node`` has a :class:`Juxtaposed` under its operators only (not inside a list, call, index or
@@ -167,24 +219,12 @@ def spreads(node: Any) -> bool:
         item = pending.pop()
         if isinstance(item, Juxtaposed):
             return True
-        if isinstance(item, Binary):
-            pending += (item.left, item.right)
-        elif isinstance(item, Store):
-            pending += (item.target, item.value)
-        elif isinstance(item, Unary):
-            pending.append(item.operand)
+        if isinstance(item, (Binary, Store, Unary)):
+            pending += item.children()
     return False
 
 
-def children(node: Any) -> list[Any]:
-    """The nodes directly below ``node``, in the order of the source."""
-    found: list[Any] = []
-    for name in getattr(node, "__dataclass_fields__", {}):
-        if name in ("line", "column"):
-            continue
-        item = getattr(node, name)
-        if isinstance(item, Node):
-            found.append(item)
-        elif isinstance(item, tuple):
-            found.extend(x for x in item if isinstance(x, Node))
-    return found
+def children(node: Any) -> tuple[Any, ...]:
+    """The nodes directly below ``node``, in the order of the source (:meth:`Node.children`; none for what is no
+    node)."""
+    return node.children() if isinstance(node, Node) else ()
