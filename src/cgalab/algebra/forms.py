@@ -41,7 +41,7 @@ STANDARD, DIRECT, BOTH = "standard", "direct", "both"
 FORMS = (STANDARD, DIRECT, BOTH)
 
 #: the form of A ^ B for the forms of A and B; pairs not listed give None
-OUTER = {
+OUTER: dict[tuple[str | None, str | None], str] = {
     (STANDARD, STANDARD): STANDARD,
     (DIRECT, DIRECT): DIRECT,
     (BOTH, BOTH): DIRECT,
@@ -49,7 +49,7 @@ OUTER = {
     (DIRECT, BOTH): DIRECT,
 }
 #: the form of A + B and A - B; pairs not listed give None
-SUM = {
+SUM: dict[tuple[str | None, str | None], str] = {
     (STANDARD, STANDARD): STANDARD,
     (DIRECT, DIRECT): DIRECT,
     (BOTH, BOTH): STANDARD,

@@ -161,11 +161,11 @@ class MultiVector:
         names = list(mapping)
         arrays = [as_coefficients(mapping[name]) for name in names]
         try:
-            arrays = np.broadcast_arrays(*arrays)
+            broadcast = np.broadcast_arrays(*arrays)
         except ValueError:
             shapes = {name: a.shape for name, a in zip(names, arrays)}
             raise BatchShapeError(f"coefficient batch shapes do not broadcast: {shapes}") from None
-        return cls.from_blades(algebra, np.stack(arrays, axis=-1), names)
+        return cls.from_blades(algebra, np.stack(broadcast, axis=-1), names)
 
     @classmethod
     def from_dense(cls, algebra: Algebra, array: Any) -> MultiVector:
@@ -271,7 +271,8 @@ class MultiVector:
             names = ", ".join(self.algebra.blade_names[i] for i in missing)
             raise GradeError(f"cannot embed into {type}: it lacks the blades {names}")
         values = np.zeros((len(type),) + self.batch_shape, dtype=self.values.dtype)
-        values[[type.position(i) for i in self.type.indices]] = self.values
+        # every blade is in ``type`` (checked above), so no position is None
+        values[[p for i in self.type.indices if (p := type.position(i)) is not None]] = self.values
         return self._new(type, values, self._form)
 
     def prune(self, tol: float = 1e-12) -> MultiVector:

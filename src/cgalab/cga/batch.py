@@ -13,7 +13,7 @@ they have its kind, blades, shape and dtype.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,6 +21,9 @@ from cgalab.algebra import MultiVector
 from cgalab.compiler import dispatch, multivector
 from cgalab.compiler.compiled import check_out
 from cgalab.errors import BatchShapeError, ParameterError
+
+if TYPE_CHECKING:
+    from cgalab.compiler.trace import MultivectorInput
 
 
 def run(fn: Callable[..., Any], name: str, arguments: dict[str, Any], backend: str = "auto") -> Any:
@@ -31,7 +34,9 @@ def run(fn: Callable[..., Any], name: str, arguments: dict[str, Any], backend: s
     broadcast, run interpreted, so that ``fn`` reports the problem with its own message.
     The compiled kernel does no checks: the caller checks its results as it would the interpreted ones.
     """
-    specs, values, batches = [], {}, []
+    specs: list[tuple[str, MultivectorInput | str]] = []
+    values: dict[str, Any] = {}
+    batches: list[tuple[int, ...]] = []
     for key, value in arguments.items():
         if isinstance(value, MultiVector):
             specs.append((key, multivector(value.algebra, value.type.names, value.form)))

@@ -130,6 +130,7 @@ class Classification:
                 entity = entity.undual() if self.representation == DIRECT else entity.dual()
             values = entity.grade(self.grade).to_dense()
             dense = values if dense is None else np.where((kinds == kind)[..., None], values, dense)
+        assert dense is not None  # a classified batch has at least one kind
         null_vector = self.grade == 1 and bool(np.all((kinds == "point") | (kinds == "direction")))
         return (
             CGA.from_dense(np.broadcast_to(dense, kinds.shape + dense.shape[-1:]))

@@ -28,13 +28,16 @@ from __future__ import annotations
 import functools
 import inspect
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from cgalab.algebra import MultiVector
 from cgalab.compiler import dispatch, lazy
 from cgalab.errors import BatchShapeError, ParameterError
+
+if TYPE_CHECKING:
+    from cgalab.algebra import Algebra, BladeSet
 
 #: the entries of the type probe (two: a batch, so that a compiled backend runs compiled)
 _PROBE = 2
@@ -100,7 +103,9 @@ def call(
     arguments replaced in the type probe.
     """
     names = list(arrays)
-    columns, ndims, kinds = [], [], []
+    columns: list[Any] = []
+    ndims: list[int] = []
+    kinds: list[tuple[Algebra, BladeSet, str | None] | None] = []
     for name in names:
         value = arrays[name]
         if isinstance(value, MultiVector):
