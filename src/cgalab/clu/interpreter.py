@@ -20,6 +20,7 @@ goes wrong comes out as a :class:`ScriptError` with the position of the step tha
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -94,35 +95,38 @@ def _deref(value: Any) -> Any:
 
 def unparse(node: Any) -> str:
     """An expression's text, for the name of a drawn or printed expression that was not assigned."""
-    if isinstance(node, s.Number):
-        return f"{node.value:g}"
-    if isinstance(node, s.String):
-        return f'"{node.value}"'
-    if isinstance(node, s.Name):
-        return ("::" if node.is_global else "") + node.name
-    if isinstance(node, s.Unary):
-        return node.op + unparse(node.operand)
-    if isinstance(node, s.Binary):
-        return (
-            f"({unparse(node.left)} {node.op} {unparse(node.right)})"
-            if node.op not in ("^", ".")
-            else f"({unparse(node.left)}{node.op}{unparse(node.right)})"
-        )
-    if isinstance(node, s.Call):
-        return f"{'::' if node.is_global else ''}{node.name}({', '.join(unparse(a) for a in node.arguments)})"
-    if isinstance(node, s.Index):
-        return f"{unparse(node.target)}({', '.join(unparse(a) for a in node.arguments)})"
-    if isinstance(node, s.ListLiteral):
-        return "[" + ", ".join(unparse(a) for a in node.items) + "]"
-    if isinstance(node, s.Store):
-        return f"{unparse(node.target)} {node.op} {unparse(node.value)}"
-    if isinstance(node, s.MacroLiteral):
-        return "{...}"
-    if isinstance(node, s.Juxtaposed):
-        return " ".join(unparse(item) for item in node.items)
-    if isinstance(node, s.Stacked):
-        return unparse(node.expression)
+    match node:
+        case s.Number():
+            return f"{node.value:g}"
+        case s.String():
+            return f'"{node.value}"'
+        case s.Name():
+            return ("::" if node.is_global else "") + node.name
+        case s.Unary():
+            return node.op + unparse(node.operand)
+        case s.Binary() if node.op in ("^", "."):
+            return f"({unparse(node.left)}{node.op}{unparse(node.right)})"
+        case s.Binary():
+            return f"({unparse(node.left)} {node.op} {unparse(node.right)})"
+        case s.Call():
+            return f"{'::' if node.is_global else ''}{node.name}({_unparsed(node.arguments)})"
+        case s.Index():
+            return f"{unparse(node.target)}({_unparsed(node.arguments)})"
+        case s.ListLiteral():
+            return f"[{_unparsed(node.items)}]"
+        case s.Store():
+            return f"{unparse(node.target)} {node.op} {unparse(node.value)}"
+        case s.MacroLiteral():
+            return "{...}"
+        case s.Juxtaposed():
+            return " ".join(unparse(item) for item in node.items)
+        case s.Stacked():
+            return unparse(node.expression)
     return "?"
+
+
+def _unparsed(nodes: tuple[Any, ...]) -> str:
+    return ", ".join(unparse(n) for n in nodes)
 
 
 class Interpreter:
@@ -193,47 +197,52 @@ class Interpreter:
         return value
 
     def execute(self, node: Any) -> Any:
+        """Run the statement ``node`` (by its type, :data:`_STATEMENTS`); its value."""
         self._tick(node)
-        if isinstance(node, s.Assign):
-            value = self._owned(self.evaluate(node.value), node.value)
-            if value is None:
-                raise ScriptError(f"the right-hand side of {node.name} = ... has no value", node.line, node.column)
-            _put(self.variables if node.is_global else self._scope(), node.name, value)
-            return value
-        if isinstance(node, s.ExpressionStatement):
-            return self.evaluate(node.expression)
-        if isinstance(node, s.Show):
-            return self._show(node)
-        if isinstance(node, s.Sequence):
-            values_ = [self.execute(part) for part in reversed(node.parts)]
-            return values_[-1]
-        if isinstance(node, s.MacroDefinition):
-            self._define(node)
+        run = _STATEMENTS.get(type(node))
+        if run is None:
+            raise ScriptError(f"cannot run {type(node).__name__}", node.line, node.column)
+        return run(self, node)
+
+    def _assign_variable(self, node: s.Assign) -> Any:
+        value = self._owned(self.evaluate(node.value), node.value)
+        if value is None:
+            raise ScriptError(f"the right-hand side of {node.name} = ... has no value", node.line, node.column)
+        _put(self.variables if node.is_global else self._scope(), node.name, value)
+        return value
+
+    def _expression_statement(self, node: s.ExpressionStatement) -> Any:
+        return self.evaluate(node.expression)
+
+    def _sequence(self, node: s.Sequence) -> Any:
+        values_ = [self.execute(part) for part in reversed(node.parts)]
+        return values_[-1]
+
+    def _if(self, node: s.If) -> Any:
+        if self.tracing:
+            condition = values.simplify(self._operand(node.condition))
+            if is_symbolic(condition):
+                return self._select(node, condition != 0)
+            return self.block(node.then if values.truth(condition) else node.otherwise)
+        if self._truth(node.condition):
+            return self.block(node.then)
+        return self.block(node.otherwise)
+
+    def _loop(self, node: s.Loop) -> None:
+        self.loops += 1
+        try:
+            while True:
+                self._tick(node)
+                self.block(node.body)
+        except _Break:
             return None
-        if isinstance(node, s.If):
-            if self.tracing:
-                condition = values.simplify(self._operand(node.condition))
-                if is_symbolic(condition):
-                    return self._select(node, condition != 0)
-                return self.block(node.then if values.truth(condition) else node.otherwise)
-            if self._truth(node.condition):
-                return self.block(node.then)
-            return self.block(node.otherwise)
-        if isinstance(node, s.Loop):
-            self.loops += 1
-            try:
-                while True:
-                    self._tick(node)
-                    self.block(node.body)
-            except _Break:
-                return None
-            finally:
-                self.loops -= 1
-        if isinstance(node, s.Break):
-            if not self.loops and not self.frames:
-                raise ScriptError("break outside a loop", node.line, node.column)
-            raise _Break
-        raise ScriptError(f"cannot run {type(node).__name__}", node.line, node.column)
+        finally:
+            self.loops -= 1
+
+    def _break(self, node: s.Break) -> None:
+        if not self.loops and not self.frames:
+            raise ScriptError("break outside a loop", node.line, node.column)
+        raise _Break
 
     def _define(self, node: s.MacroDefinition) -> None:
         macro = values.Macro(node.name, node.body, _highest_argument(node.body) if self.gaalop else -1)
@@ -399,39 +408,39 @@ class Interpreter:
 
     # ------------------------------------------------------------------------------------------------ values
     def evaluate(self, node: Any) -> Any:
+        """The value of the expression ``node`` (by its type, :data:`_EXPRESSIONS`; None where it has none)."""
         self._tick(node)
-        if isinstance(node, s.Number):
-            return node.value
-        if isinstance(node, s.String):
-            return node.value
-        if isinstance(node, s.Name):
-            return self.lookup(node)
-        if isinstance(node, s.ListLiteral):
-            self.budget.reserve(8 * len(node.items), node.line, node.column)
-            return self._built(HeldList([self._operand(item) for item in node.items]), node)
-        if isinstance(node, s.Call):
-            return self._call(node)
-        if isinstance(node, s.MacroLiteral):
-            return values.Macro("", node.body)
+        evaluator, located = _EXPRESSIONS.get(type(node), (None, False))
+        if evaluator is None:
+            raise ScriptError(f"cannot evaluate {type(node).__name__}", node.line, node.column)
+        if not located:
+            return evaluator(self, node)
         try:
-            if isinstance(node, s.Stacked):
-                return self._top(node)
-            if isinstance(node, s.Index):
-                target = self._operand(node.target)
-                if isinstance(target, values.Macro):
-                    return self._call_macro(target, node, node.arguments)
-                return self._entries(target, node.arguments, node)
-            if isinstance(node, s.Store):
-                return self._store(node)
-            if isinstance(node, s.Unary):
-                return self._built(values.unary(node.op, self._operand(node.operand)), node)
-            if isinstance(node, s.Binary):
-                return self._binary(node)
+            return evaluator(self, node)
         except ScriptError:
             raise
         except (CGAError, ArithmeticError) as error:  # ArithmeticError: a number out of Python's range
             raise ScriptError(_message(error), node.line, node.column) from None
-        raise ScriptError(f"cannot evaluate {type(node).__name__}", node.line, node.column)
+
+    def _literal(self, node: s.Number | s.String) -> Any:
+        return node.value
+
+    def _list(self, node: s.ListLiteral) -> Any:
+        self.budget.reserve(8 * len(node.items), node.line, node.column)
+        return self._built(HeldList([self._operand(item) for item in node.items]), node)
+
+    def _macro_literal(self, node: s.MacroLiteral) -> Any:
+        return values.Macro("", node.body)
+
+    def _index_of(self, node: s.Index) -> Any:
+        """``target(arguments)``: a call of the macro ``target`` is, else entries of its value."""
+        target = self._operand(node.target)
+        if isinstance(target, values.Macro):
+            return self._call_macro(target, node, node.arguments)
+        return self._entries(target, node.arguments, node)
+
+    def _unary(self, node: s.Unary) -> Any:
+        return self._built(values.unary(node.op, self._operand(node.operand)), node)
 
     def _binary(self, node: s.Binary) -> Any:
         if node.op in ("&&", "||"):
@@ -954,6 +963,35 @@ def _highest_argument(body: tuple[Any, ...]) -> int:
         if not isinstance(node, s.MacroDefinition):
             stack.extend(s.children(node))
     return highest
+
+
+#: how each statement runs (:meth:`Interpreter.execute`), by its node type
+_STATEMENTS: dict[type, Callable[[Interpreter, Any], Any]] = {
+    s.Assign: Interpreter._assign_variable,
+    s.ExpressionStatement: Interpreter._expression_statement,
+    s.Show: Interpreter._show,
+    s.Sequence: Interpreter._sequence,
+    s.MacroDefinition: Interpreter._define,
+    s.If: Interpreter._if,
+    s.Loop: Interpreter._loop,
+    s.Break: Interpreter._break,
+}
+
+#: how each expression is evaluated (:meth:`Interpreter.evaluate`), by its node type, and whether an error of
+#: the library's (or an arithmetic one) it meets is reported at it (else it reports its own, at its arguments)
+_EXPRESSIONS: dict[type, tuple[Callable[[Interpreter, Any], Any], bool]] = {
+    s.Number: (Interpreter._literal, False),
+    s.String: (Interpreter._literal, False),
+    s.Name: (Interpreter.lookup, False),
+    s.ListLiteral: (Interpreter._list, False),
+    s.Call: (Interpreter._call, False),
+    s.MacroLiteral: (Interpreter._macro_literal, False),
+    s.Stacked: (Interpreter._top, True),
+    s.Index: (Interpreter._index_of, True),
+    s.Store: (Interpreter._store, True),
+    s.Unary: (Interpreter._unary, True),
+    s.Binary: (Interpreter._binary, True),
+}
 
 
 def _message(error: Exception) -> str:
