@@ -19,7 +19,12 @@ $(WEB)/node_modules/.installed: $(WEB)/package.json $(WEB)/package-lock.json
 	cd $(WEB) && npm ci --no-audit --no-fund --loglevel=error
 	touch $@
 
-$(BUNDLE): $(WEB)/node_modules/.installed $(wildcard $(WEB)/src/*.js)
+# The editor's highlighted built-in names, generated from cgalab.clu.builtins's tables (build output, not committed).
+NAMES := $(WEB)/src/names.json
+$(NAMES): $(STAMP) src/cgalab/viewer/names.py $(wildcard src/cgalab/clu/builtins*.py) src/cgalab/clu/events.py
+	$(PY) -m cgalab.viewer.names $@
+
+$(BUNDLE): $(WEB)/node_modules/.installed $(NAMES) $(wildcard $(WEB)/src/*.js)
 	cd $(WEB) && npm run --silent build
 
 # Debian's Chromium for the browser tests (Playwright drives it; no browser download).

@@ -1,14 +1,11 @@
 // CLUScript highlighting for CodeMirror 6: a stream tokenizer (comments, strings, numbers, keywords, built-ins).
 import { StreamLanguage } from "@codemirror/language";
+import names from "./names.json";
 
 const KEYWORDS = new Set(["if", "else", "loop", "break"]);
-const BUILTINS = new Set([
-  "DefVarsN3", "VecN3", "SphereN3", "RotorN3", "TranslatorN3", "DissectFirst", "DissectSecond", "SetMode", "Color",
-  "abs", "sqrt", "exp", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "Scalar", "Grade", "Normalize", "_P",
-  "e1", "e2", "e3", "e0", "einf", "e", "n", "nb", "ep", "em", "I", "id", "Pi", "RadPerDeg", "Time", "_DoAnimate",
-  "IPNS", "OPNS", "N3_IPNS", "N3_OPNS", "N3_SOLID", "N3_WIRE", "N3_SHOW_IMAG", "N3_HIDE_IMAG",
-  "Red", "Green", "Blue", "Yellow", "Cyan", "Magenta", "Orange", "White", "Black", "Gray", "Grey",
-]);
+// The built-in names, generated from cgalab.clu.builtins's tables by the Makefile (python -m cgalab.viewer.names):
+// the functions, the constants (every colour with its M and D shades), the modes and the interpreter's variables.
+const BUILTINS = new Set([...names.functions, ...names.constants, ...names.modes, ...names.variables]);
 
 export const cluscript = StreamLanguage.define({
   name: "cluscript",
