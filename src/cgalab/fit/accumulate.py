@@ -143,8 +143,8 @@ def point_moments(x: Any, origin: Any, w: Any = 1.0) -> Any:
     Summed over the points and taken between the metric, G (sum_i w_i P_i P_i^T) G, it is B (eq. 5.28).
     Written with the conformal model, it is what the compiled accumulation kernel is traced from.
     """
-    rows = coefficients(point(x - origin), VECTOR)
-    rows = [rows[..., k] for k in range(5)]
+    table = coefficients(point(x - origin), VECTOR)
+    rows = [table[..., k] for k in range(5)]
     weighted = [w * r for r in rows]
     return np.array([weighted[a] * rows[b] for a, b in zip(*_UPPER)], dtype=rows[0].dtype)
 
@@ -267,6 +267,8 @@ class _Points:
 class _DaskPoints(_Points):
     """A dask array of points (N, d) chunked along N (d = 3, or 2: the circle fit's in-plane points): each pass
     a tree sum of the chunks' accumulators."""
+
+    x: Any  # a dask array (dask ships no type information)
 
     def __init__(self, x: Any, backend: str):
         if x.ndim != 2 or x.shape[-1] not in (2, 3):

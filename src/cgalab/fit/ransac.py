@@ -85,6 +85,8 @@ class _Dask(_Memory):
     """A dask array of points (N, 3) chunked along N: samples gathered from the chunks that hold them, each
     round's candidates scored per chunk in parallel (one task a chunk, integer counts added), filtered lazily."""
 
+    x: Any  # a dask array (dask ships no type information)
+
     def gather(self, indices: np.ndarray) -> np.ndarray:
         unique, position = np.unique(indices, return_inverse=True)
         return np.asarray(self.x[unique].compute(), dtype=float)[position.reshape(indices.shape)]

@@ -63,8 +63,8 @@ class FitResult:
     ):
         self.kind, self.center, self.radius, self.normal, self.distance = kind, center, radius, normal, distance
         self._vector, self.method, self.inliers = vector, method, inliers
-        self._residual_fn = residuals if callable(residuals) else None
-        self._residuals = None if callable(residuals) else residuals
+        self._residual_fn: Callable[[], np.ndarray] | None = residuals if callable(residuals) else None
+        self._residuals: np.ndarray | None = None if callable(residuals) else residuals
         self._weights = weights
 
     @property
@@ -76,6 +76,7 @@ class FitResult:
     @property
     def residuals(self) -> np.ndarray:
         if self._residuals is None:
+            assert self._residual_fn is not None  # __init__ keeps one of the two
             self._residuals = self._residual_fn()
         return self._residuals
 

@@ -94,6 +94,8 @@ def fit_vector(
         raise DegenerateError(f"{method}: no real sphere fits these points (they are degenerate)")
     center, normal, distance = params["center"], params["normal"], params["distance"]
     if method == "geometric":
+        # the geometric fit's local frame is always made (dask_or_checked refuses dask points for it)
+        assert local is not None
         w = ones(x, w)
         if np.any(~flat):
             c, r = refine_sphere(local, w, np.where(flat[..., None], 0.0, center), np.where(flat, 1.0, radius))
