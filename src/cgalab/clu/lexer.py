@@ -4,6 +4,7 @@ CLUCalc's ``//# include "file.clu"``, whose file's tokens come in its place (:mo
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.includes import Includes, directive
@@ -72,9 +73,20 @@ ESCAPES = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
 KEYWORDS = frozenset({"if", "else", "loop", "break"})
 
 
+class Kind(StrEnum):
+    """What a token is (a string too: ``Kind.NAME == "name"``)."""
+
+    NUMBER = "number"
+    NAME = "name"
+    KEYWORD = "keyword"  # if, else, loop, break
+    STRING = "string"
+    OP = "op"  # an operator or punctuation, one of OPERATORS
+    END = "end"  # after the last token
+
+
 @dataclass(frozen=True)
 class Token:
-    kind: str  # "number", "name", "keyword", "string", "op" or "end"
+    kind: Kind
     text: str
     line: int
     column: int
@@ -87,7 +99,7 @@ class Token:
 
 def _value_end(token: Token | None) -> bool:
     """Whether a token ends an operand (so that a following ``.`` is the inner product, not a number)."""
-    return token is not None and (token.kind in ("number", "name", "string") or token.text in (")", "]"))
+    return token is not None and (token.kind in (Kind.NUMBER, Kind.NAME, Kind.STRING) or token.text in (")", "]"))
 
 
 def tokenize(source: str, budget: Budget | None = None, includes: Includes | None = None) -> list[Token]:
@@ -146,18 +158,18 @@ def tokenize(source: str, budget: Budget | None = None, includes: Includes | Non
                 j += 2
                 while j < n and source[j].isdigit():
                     j += 1
-            tokens.append(Token("number", source[i:j], line, column))
+            tokens.append(Token(Kind.NUMBER, source[i:j], line, column))
             i = j
         elif c.isalpha() or c == "_":
             j = i
             while j < n and (source[j].isalnum() or source[j] == "_"):
                 j += 1
             word = source[i:j]
-            tokens.append(Token("keyword" if word in KEYWORDS else "name", word, line, column))
+            tokens.append(Token(Kind.KEYWORD if word in KEYWORDS else Kind.NAME, word, line, column))
             i = j
         elif c == '"':
             text, j = _string(source, i, line, column)
-            tokens.append(Token("string", text, line, column, j - i))
+            tokens.append(Token(Kind.STRING, text, line, column, j - i))
             if "\n" in source[i:j]:  # a string over several lines (CLUCalc allows them)
                 line += source.count("\n", i, j)
                 start_of_line = source.rfind("\n", i, j) + 1
@@ -165,12 +177,12 @@ def tokenize(source: str, budget: Budget | None = None, includes: Includes | Non
         else:
             for op in OPERATORS:
                 if source.startswith(op, i):
-                    tokens.append(Token("op", op, line, column))
+                    tokens.append(Token(Kind.OP, op, line, column))
                     i += len(op)
                     break
             else:
                 raise ScriptError(f"unexpected character {c!r}", line, column)
-    tokens.append(Token("end", "", line, i - start_of_line + 1))
+    tokens.append(Token(Kind.END, "", line, i - start_of_line + 1))
     return tokens
 
 

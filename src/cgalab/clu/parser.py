@@ -28,7 +28,7 @@ from typing import Any
 from cgalab.clu import syntax as s
 from cgalab.clu.errors import ScriptError
 from cgalab.clu.includes import Includes
-from cgalab.clu.lexer import Token, tokenize
+from cgalab.clu.lexer import Kind, Token, tokenize
 from cgalab.clu.limits import PACE, Budget
 from cgalab.clu.operators import ASSIGNING, BINARY, PREFIX, RIGHT_TO_LEFT
 
@@ -63,7 +63,7 @@ class Parser:
 
     def _advance(self) -> Token:
         token = self.tokens[self.position]
-        if token.kind != "end":
+        if token.kind != Kind.END:
             self.position += 1
         if self.position >= self.look:  # now and then: is the request's deadline past?
             self.budget.check(token.line, token.column)
@@ -71,11 +71,11 @@ class Parser:
         return token
 
     def _at(self, text: str) -> bool:
-        return self.token.kind in ("op", "keyword") and self.token.text == text
+        return self.token.kind in (Kind.OP, Kind.KEYWORD) and self.token.text == text
 
     def _expect(self, text: str, after: str = "") -> Token:
         if not self._at(text):
-            found = "the end of the script" if self.token.kind == "end" else repr(self.token.text)
+            found = "the end of the script" if self.token.kind == Kind.END else repr(self.token.text)
             raise self._error(f"expected {text!r}{after}, found {found}")
         return self._advance()
 
@@ -97,7 +97,7 @@ class Parser:
     # -------------------------------------------------------------------------------------------- statements
     def program(self) -> tuple[Any, ...]:
         statements = []
-        while self.token.kind != "end":
+        while self.token.kind != Kind.END:
             statement = self.statement(in_block=False)
             if statement is not None:
                 statements.append(statement)
@@ -108,7 +108,7 @@ class Parser:
         self._nested()
         statements = []
         while not self._at("}"):
-            if self.token.kind == "end":
+            if self.token.kind == Kind.END:
                 raise self._error("expected '}' to close the block, found the end of the script")
             statement = self.statement(in_block=True)
             if statement is not None:
@@ -123,7 +123,7 @@ class Parser:
         previous = self.tokens[self.position - 1] if self.position else None
         if self._after_brace():
             return  # after a macro or block as a value: the line ends with its brace
-        if self.gaalop and (self.token.kind == "end" or (previous is not None and self.token.line > previous.line)):
+        if self.gaalop and (self.token.kind == Kind.END or (previous is not None and self.token.line > previous.line)):
             return  # GAALOP: the end of a line (or of the script) ends a statement
         self._expect(";", " at the end of the statement")
 
@@ -135,7 +135,7 @@ class Parser:
     def _after_brace(self) -> bool:
         """Whether the last token was a ``}`` (which ends a line in CLUCalc, as ``;`` does)."""
         previous = self.tokens[self.position - 1] if self.position else None
-        return previous is not None and previous.kind == "op" and previous.text == "}"
+        return previous is not None and previous.kind == Kind.OP and previous.text == "}"
 
     def statement(self, in_block: bool) -> Any:
         token = self.token
@@ -167,7 +167,7 @@ class Parser:
         if (
             self.gaalop
             and self._at("!")
-            and self.tokens[self.position + 1].kind == "name"
+            and self.tokens[self.position + 1].kind == Kind.NAME
             and self.tokens[self.position + 2].text == "="
         ):
             self._advance()  # GAALOP's !x = e: x is computed in full (its "onlyEvaluate"), not an output
@@ -227,7 +227,7 @@ class Parser:
         self._nested()
         entered = self.depth
         left = self._prefix(limit)
-        while self.token.kind == "op" and BINARY.get(self.token.text, limit + 1) <= limit:
+        while self.token.kind == Kind.OP and BINARY.get(self.token.text, limit + 1) <= limit:
             op = self._advance()
             level = BINARY[op.text]
             self._nested(op)  # left-associative: each operator puts the chain so far one level deeper
@@ -253,7 +253,9 @@ class Parser:
         token = self.token
         if self.gaalop or self._after_brace():
             return False
-        return token.kind in ("number", "string", "name") or (token.kind == "op" and token.text in ("[", "::"))
+        return token.kind in (Kind.NUMBER, Kind.STRING, Kind.NAME) or (
+            token.kind == Kind.OP and token.text in ("[", "::")
+        )
 
     def _whole(self) -> Any:
         """One whole expression (a statement's, an item of a list or of an argument list, a condition) as the
@@ -277,7 +279,7 @@ class Parser:
         )
 
     def _prefix(self, limit: int) -> Any:
-        if self.token.kind == "op" and self.token.text in PREFIX:
+        if self.token.kind == Kind.OP and self.token.text in PREFIX:
             op = self._advance()
             operand = self.expression(min(PREFIX[op.text], limit))  # (one level deeper: the expression's)
             return s.Unary(op.line, op.column, op.text, operand)
@@ -300,10 +302,10 @@ class Parser:
     def _adjacent(self) -> bool:
         """Whether the ``(`` here follows a ``)`` or ``]`` with nothing between (CLUCalc's rule for a call)."""
         previous = self.tokens[self.position - 1]
-        if previous.kind == "string":  # "Hello"("l")
+        if previous.kind == Kind.STRING:  # "Hello"("l")
             return previous.line == self.token.line and previous.column + previous.length == self.token.column
         return (
-            previous.kind == "op"
+            previous.kind == Kind.OP
             and previous.text in (")", "]")
             and previous.line == self.token.line
             and previous.column + 1 == self.token.column
@@ -332,18 +334,18 @@ class Parser:
 
     def _primary(self) -> Any:
         token = self.token
-        if token.kind == "number":
+        if token.kind == Kind.NUMBER:
             self._advance()
             return s.Number(token.line, token.column, float(token.text), len(token.text))
-        if token.kind == "string":
+        if token.kind == Kind.STRING:
             self._advance()
             return s.String(token.line, token.column, token.text)
-        if token.kind == "name":
+        if token.kind == Kind.NAME:
             self._advance()
             return s.Name(token.line, token.column, token.text)
         if self._at("::"):
             self._advance()
-            if self.token.kind != "name":
+            if self.token.kind != Kind.NAME:
                 raise self._error("expected a variable name after '::'")
             name = self._advance()
             return s.Name(token.line, token.column, name.text, is_global=True)
@@ -359,7 +361,7 @@ class Parser:
             return s.ListLiteral(token.line, token.column, self._expressions("]", " to close the list"))
         if self._at("{"):
             return s.MacroLiteral(token.line, token.column, self.block())
-        if token.kind == "end":
+        if token.kind == Kind.END:
             raise self._error("expected an expression, found the end of the script")
         raise self._error(f"expected an expression, found {token.text!r}")
 
