@@ -2,10 +2,4 @@
 
 from __future__ import annotations
 
-import pytest
-
-
-@pytest.fixture(autouse=True, params=["c", "interpreted"])
-def backend(request, monkeypatch):
-    monkeypatch.setenv("CGALAB_BACKEND", request.param)
-    return request.param
+from backends import backend  # noqa: F401  (the shared autouse fixture, found by its name here)
