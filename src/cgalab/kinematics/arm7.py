@@ -116,7 +116,9 @@ def solve(
     if previous is None and out is None and not strict and dispatch.asks_for_c(backend):
         entry = _ENTRIES.get(clamp)
         found = None if entry is None else entry[0](wrist, swivel, d1, d2)
-        if found is not None and d1 > 0 and d2 > 0:  # (None: not one finite target; the checks below say why)
+        if (
+            entry is not None and found is not None and d1 > 0 and d2 > 0
+        ):  # (None: not one finite target; the checks below say why)
             shoulder, elbow, elbow_point, angle, valid = entry[1](found)
             solution = _new(ArmSolution)  # (the frozen dataclass's __init__ costs more than the solve: its
             solution.__dict__.update(
@@ -336,12 +338,14 @@ def solve_kernel(target: Any, phi: Any, d1: Any, d2: Any, clamp: bool = False) -
     at_rest = np.sum((elbow_point - rest) ** 2, axis=-1) <= (1e-9 * d1) ** 2
     opposite = np.sum((elbow_point + rest) ** 2, axis=-1) <= (1e-9 * d1) ** 2
     plain = ~(at_rest | opposite) & (size > 0)
-    q12 = to_quaternion(middle / where(plain, size, 1.0))  # eq. 7.27: a line through the origin, pure
+    q12_coefficients = to_quaternion(middle / where(plain, size, 1.0))  # eq. 7.27: a line through the origin, pure
     if needs(~plain):
-        q12 = where(
-            plain[..., None], q12, where(opposite[..., None], np.array([0.0, 1.0, 0, 0]), np.array([1.0, 0, 0, 0]))
+        q12_coefficients = where(
+            plain[..., None],
+            q12_coefficients,
+            where(opposite[..., None], np.array([0.0, 1.0, 0, 0]), np.array([1.0, 0, 0, 0])),
         )
-    q12 = quaternion(q12)
+    q12 = quaternion(q12_coefficients)
     # 7.2.5 rotate about the local z axis until the forearm reaches the wrist
     plane_yz2 = apply(q12, e1)  # eq. 7.28-7.29
     c3 = clip(as_float((plane_yz2 | swivel_plane).scalar()) / as_float(abs(swivel_plane)), -1.0, 1.0)

@@ -57,6 +57,10 @@ class Pose:
     """
 
     __slots__ = ("_motor", "_coefficients", "_matrix")
+    # one of _motor and _coefficients is always set (__init__ checks it); the other is made from it on first use
+    _motor: MultiVector | None
+    _coefficients: np.ndarray | None
+    _matrix: np.ndarray | None
 
     def __init__(
         self,
@@ -81,6 +85,7 @@ class Pose:
     def motor(self) -> MultiVector:
         """The motors, a batch on the blades :data:`MOTOR`."""
         if self._motor is None:
+            assert self._coefficients is not None  # (one of the two is set)
             self._motor = CGA.from_rows(np.moveaxis(self._coefficients, -1, 0), MOTOR)
         return self._motor
 
@@ -88,6 +93,7 @@ class Pose:
     def coefficients(self) -> np.ndarray:
         """(..., 8) the motors' coefficients on :data:`MOTOR`."""
         if self._coefficients is None:  # (C-contiguous: a kernel can write it, out=)
+            assert self._motor is not None  # (one of the two is set)
             self._coefficients = np.ascontiguousarray(coefficients(self._motor, MOTOR))
         return self._coefficients
 
@@ -299,7 +305,7 @@ class Chain:
         rng = np.random.default_rng(rng)
         low, high = self.position_limits[:, 0], self.position_limits[:, 1]
         low, high = np.where(np.isfinite(low), low, -np.pi), np.where(np.isfinite(high), high, np.pi)
-        shape = (n,) if np.ndim(n) == 0 else tuple(n)
+        shape = (n,) if np.ndim(n) == 0 else tuple(n)  # type: ignore[arg-type]  # np.ndim does not narrow n to a tuple
         return low + (high - low) * rng.random(shape + (self.dof,))
 
     # --- forward kinematics -------------------------------------------------------------------------------------
@@ -394,6 +400,7 @@ class Chain:
             motor, matrix = self._call(backend, what, q, arrays)
             if arrays is None:
                 return Pose(coefficients=motor, matrix=matrix)
+        assert out is not None  # (arrays are out's)
         out._motor = None  # (made again from the new coefficients on use)
         return out
 

@@ -295,7 +295,7 @@ def solve(
     if int(seeds) < 0 or int(max_iterations) < 1:
         raise ParameterError(f"seeds >= 0 and max_iterations >= 1 expected, got {seeds}, {max_iterations}")
     seed = int(np.random.default_rng(rng).integers(2**63))
-    options = {
+    options: dict[str, Any] = {
         "position_only": position_only,
         "tolerance": tolerance,
         "seeds": int(seeds),
@@ -410,6 +410,7 @@ def _solve_lazy(chain: Chain, target: Any, q0: Any, seed: int, options: dict[str
     array of a flat entry axis (one entry axis of one size for map_entries)."""
     import dask.array as da
 
+    entries: list[tuple[int, ...]]  # the entry shape of each part
     if isinstance(target, tuple):
         if len(target) != 2:
             raise ParameterError(f"a target tuple is (position, quaternion), got {len(target)} items")
