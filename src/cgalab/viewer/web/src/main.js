@@ -14,6 +14,9 @@ import { client } from "./api.js";
 import { cluscript } from "./language.js";
 import { build, shared, KINDS } from "./draw.js";
 import { createStage } from "./stage.js";
+import { EM, createEvents } from "./events.js";
+import { MOUSE_USE, mouseDragged, mouseValues } from "./mouse.js";
+import { createTools } from "./tools.js";
 
 const TOKEN = document.querySelector('meta[name="cgalab-token"]').content;
 
@@ -22,8 +25,6 @@ const hook = (window.cgalab = {
   latencies: [], inputs: {}, compiled: false, localRuns: 0, tools: {}, widgets: [], events: [], drawn: 0, kinds: [],
 });
 
-// CLUCalc's ExecMode flags (CLUCodeBase.h, as cgalab.clu.events has them)
-const EM = { NEW: 0x1, CHANGE: 0x2, ANIMATE: 0x4, USER: 0x8, TOOL: 0x10, KEYDOWN: 0x40, KEYUP: 0x80 };
 hook.EM = EM;
 // this page's session: the server keeps the script's variables between its runs (cgalab.viewer.sessions)
 const SESSION = Array.from(crypto.getRandomValues(new Uint8Array(12)), (b) => b.toString(16).padStart(2, "0")).join("");
@@ -270,32 +271,13 @@ let editedAt = null;
 let handles = [];
 let scriptEvents = false;  // whether the script reads its event or makes tools (no compiled kernel then)
 
-// The events still to run, in order. An event joins the last one waiting where neither is a key's (an edit and a
-// tool change while a run is on its way make one run with both flags, ToolName the last named); a key's down and
-// up stay apart and in order, as a script tells them apart (if EM_KEYDOWN ... else if EM_KEYUP).
-const KEYS = EM.KEYDOWN | EM.KEYUP;
-const pendingEvents = [{ exec_mode: EM.NEW | EM.CHANGE, tool_name: "" }];
-const MAX_PENDING = 64;
-let lastRunTime = 0;
-function happened(mode, toolName = "") {
-  const last = pendingEvents[pendingEvents.length - 1];
-  if (last && !((last.exec_mode | mode) & KEYS)) {
-    last.exec_mode |= mode;
-    last.tool_name = toolName || last.tool_name;
-  } else {
-    pendingEvents.push({ exec_mode: mode, tool_name: toolName });
-    if (pendingEvents.length > MAX_PENDING) pendingEvents.splice(1, 1);  // the page fell behind: drop the oldest but one
-  }
-}
-function takeEvent() {
-  const event = pendingEvents.shift();
-  const dtime = event.exec_mode & EM.ANIMATE ? Math.max(hook.time - lastRunTime, 0) : 0;
-  if (event.exec_mode & EM.ANIMATE) lastRunTime = hook.time;
-  return { ...event, dtime, tools: hook.tools, mouse: mouseValues() };
-}
+// The events still to run, in order (events.js: an edit and a tool change join, a key's down and up stay apart).
+const events = createEvents();
+const happened = events.happened;
+const takeEvent = () => ({ ...events.take(hook.time), tools: hook.tools, mouse: mouseValues(hook.mouse) });
 
 async function run() {
-  if (!pendingEvents.length) return;  // nothing has happened since the last run
+  if (!events.waiting) return;  // nothing has happened since the last run
   if (inFlight) { queued = true; return; }
   inFlight = true;
   const source = editor.state.doc.toString();
@@ -348,7 +330,7 @@ async function run() {
     status.className = "error";
   } finally {
     inFlight = false;
-    if (queued || pendingEvents.length) { queued = false; run(); }
+    if (queued || events.waiting) { queued = false; run(); }
   }
 }
 
@@ -392,60 +374,12 @@ function updateSliders(free) {
 }
 
 // ------------------------------------------------------------------------------------------------ tools
-// The script's tools as controls (cgalab.clu.widgets.Widget): a slider, a number box (Input, Stepper), a check
-// box, a button, a choice (its entries, the value their index from 1) or a text box. Their values live in
-// hook.tools, sent with every run; a change runs the script with EM_TOOL and the tool's name as ToolName. The
-// controls are rebuilt only when the tools themselves change (kinds, names, ranges, entries), not their values.
-const toolsGui = new GUI({ container: document.getElementById("gui"), title: "tools" });
-toolsGui.domElement.style.display = "none";
-const shown = {};  // what the controls show: hook.tools' values, a check box's as a boolean
-const asShown = (widget, value) => (widget.kind === "checkbox" ? !!value : value);
-let toolsKey = "";
+// The script's tools as controls (tools.js): their values in hook.tools, sent with every run; a change runs the
+// script with EM_TOOL and the tool's name as ToolName.
+const tools = createTools(document.getElementById("gui"), hook.tools, (name) => scheduleRun(EM.TOOL, name));
 function updateTools(widgets) {
   hook.widgets = widgets;
-  toolsGui.domElement.style.display = widgets.length ? "" : "none";
-  const names = new Set(widgets.map((w) => w.name));
-  for (const name of Object.keys(hook.tools)) if (!names.has(name)) delete hook.tools[name];  // an edit removed it
-  for (const widget of widgets) {
-    if (widget.kind === "button") continue;
-    hook.tools[widget.name] = widget.value;  // as the run read it (clamped to its range)
-    shown[widget.name] = asShown(widget, widget.value);
-  }
-  const key = JSON.stringify(widgets.map(({ kind, name, minimum, maximum, step, options }) => [kind, name, minimum, maximum, step, options]));
-  if (key !== toolsKey) {
-    toolsKey = key;
-    toolsGui.controllersRecursive().forEach((controller) => controller.destroy());
-    for (const widget of widgets) addTool(widget);
-  }
-  toolsGui.controllersRecursive().forEach((controller) => controller.updateDisplay());
-}
-
-function addTool(widget) {
-  const { kind, name } = widget;
-  const changed = (value) => {
-    if (kind !== "button") hook.tools[name] = kind === "checkbox" ? (value ? 1 : 0) : value;
-    scheduleRun(EM.TOOL, name);
-  };
-  let controller;
-  if (kind === "button") {
-    controller = toolsGui.add({ [name]: changed }, name);
-  } else if (kind === "choice") {
-    controller = toolsGui.add(shown, name, Object.fromEntries(widget.options.map((label, k) => [label, k + 1])));
-  } else if (kind === "checkbox" || kind === "text") {
-    controller = toolsGui.add(shown, name);
-  } else {
-    const ranged = kind === "slider" && widget.minimum !== null && widget.maximum !== null;
-    controller = ranged ? toolsGui.add(shown, name, widget.minimum, widget.maximum, widget.step || undefined)
-      : toolsGui.add(shown, name);
-    if (!ranged && widget.step) controller.step(widget.step);
-    if (!ranged && widget.minimum !== null) controller.min(widget.minimum);
-    if (!ranged && widget.maximum !== null) controller.max(widget.maximum);
-  }
-  if (kind === "text") controller.onFinishChange(changed);
-  else if (kind !== "button") controller.onChange(changed);
-  if (widget.tooltip) controller.domElement.title = widget.tooltip;
-  controller.domElement.dataset.tool = name;
-  return controller;
+  tools.update(widgets);
 }
 
 // ------------------------------------------------------------------------------------------------ keys
@@ -489,12 +423,9 @@ renderer.domElement.addEventListener("pointermove", (event) => {
 renderer.domElement.addEventListener("pointerup", () => { dragging = null; controls.enabled = mouseMode === 0; });
 
 // ------------------------------------------------------------------------------------------------ mouse modes
-// CLUCalc's mouse modes 1 to 9 (CLUDrawBase::Mouse): with one chosen (the toolbar's "mouse" menu, shown where the
-// script reads Mouse or GetMouseValue), a drag no longer turns the camera but that mode's values, which the script
-// reads: the left button turns its rotation angles (x: about axis 1, y: axis 3, with Shift axis 2; 2 degrees a
-// pixel), the right button moves its translation (x: axis 1, y: axis 3, with Shift axis 2 upwards; 0.05 a
-// pixel). Each move runs the script with EM_USER.
-const MOUSE_USE = /\b(Mouse|GetMouseValue)\s*\(/;
+// CLUCalc's mouse modes 1 to 9 (mouse.js): with one chosen (the toolbar's "mouse" menu, shown where the script
+// reads Mouse or GetMouseValue), a drag turns or moves that mode's values instead of the camera. Each move runs
+// the script with EM_USER.
 const mouseMenu = document.getElementById("mouse-mode");
 let mouseMode = 0;
 let mouseDrag = null;
@@ -506,20 +437,8 @@ mouseMenu.querySelector("select").addEventListener("change", (event) => {
 function showMouseMenu(source) {
   mouseMenu.hidden = !MOUSE_USE.test(source);
 }
-function mouseValues() {
-  return Object.fromEntries(Object.entries(hook.mouse).map(([mode, { rotation, translation }]) =>
-    [mode, { rotation: rotation.map((d) => (d * Math.PI) / 180), translation }]));
-}
 hook.mouseDrag = (mode, button, dx, dy, shift = false) => {
-  const values = (hook.mouse[mode] ??= { rotation: [0, 0, 0], translation: [0, 0, 0] });
-  if (button === 0) {
-    values.rotation[0] = (values.rotation[0] + 2 * dx) % 360;
-    values.rotation[shift ? 1 : 2] = (values.rotation[shift ? 1 : 2] + 2 * dy) % 360;
-  } else {
-    values.translation[0] += 0.05 * dx;
-    if (shift) values.translation[1] -= 0.05 * dy;
-    else values.translation[2] += 0.05 * dy;
-  }
+  mouseDragged(hook.mouse, mode, button, dx, dy, shift);
   scheduleRun(EM.USER);
 };
 renderer.domElement.addEventListener("contextmenu", (event) => { if (mouseMode) event.preventDefault(); });
