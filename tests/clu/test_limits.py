@@ -15,7 +15,7 @@ import pytest
 from cgalab import clu
 from cgalab.clu import ScriptError
 from cgalab.clu.limits import Budget, HeldList, flat_size
-from cgalab.viewer.server import evaluate, handles
+from cgalab.viewer.server import evaluate
 
 
 def error_of(source: str, **options) -> ScriptError:
@@ -159,14 +159,6 @@ def test_the_viewer_request_has_one_deadline_for_parse_handles_run_and_scene():
         assert len(response["handles"]) == len(response["scene"]) == 2000
     else:
         assert "longer than 1 s" in response["error"]["message"]
-
-
-def test_handles_measure_numbers_from_the_syntax_tree():
-    source = ":P = VecN3(1.25, -2, x);\n:Q = VecN3(1e-3, 2., 3);"
-    found = handles(source)
-    assert found[0]["coordinates"] == [{"line": 1, "column": 12, "length": 4}, {"line": 1, "column": 18,
-                                                                                  "length": 2}, {"input": "x"}]
-    assert [c["length"] for c in found[1]["coordinates"]] == [4, 2, 1]
 
 
 def test_a_viewer_run_of_a_value_that_doubles_is_an_error_in_the_page():

@@ -1,4 +1,4 @@
-"""The viewer's server: loopback only, token and Origin checks, bounded runs, independent clients, handles."""
+"""The viewer's server: loopback only, token and Origin checks, bounded runs, independent clients, handles sent."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import urllib.request
 
 import pytest
 
-from cgalab.viewer.server import ViewerServer, handles
+from cgalab.viewer.server import ViewerServer
 
 
 @pytest.fixture
@@ -102,14 +102,6 @@ def test_static_files_stay_in_their_folder_and_saving_writes_the_script(server):
     assert status == 200 and server.script.read_text() == "?a = 2;\n"
     assert call(server, "/api/run", {"source": "x" * (2 << 20)})[0] == 413
     assert call(server, "/api/run", {"source": 5, "inputs": {"a": "b"}})[0] == 400
-
-
-def test_draggable_points_are_literals_or_free_variables():
-    source = ":P = VecN3(1.5, -2, z);\n:Q = VecN3(1, 2, 3) ^ einf;\n:R = VecN3(a + 1, 0, 0);\n"
-    found = handles(source)
-    assert [h["name"] for h in found] == ["P"]
-    assert found[0]["coordinates"] == [{"line": 1, "column": 12, "length": 3}, {"line": 1, "column": 17, "length": 2},
-                                       {"input": "z"}]
 
 
 def test_cgalab_view_prints_its_url_first_and_serves_until_interrupted():

@@ -13,7 +13,7 @@ API (JSON in, JSON out):
 * ``POST /api/run`` ``{"source", "inputs", "time", "event", "session"}`` -> ``{"prints", "scene", "animate",
   "widgets", "free", "handles", "events", "background", "error"}``: ``error`` is null or ``{"message", "line",
   "column"}``; ``background`` the RGB of the script's ``_BGColor`` (null where it sets none);
-  ``free`` lists the free variables; ``handles`` the points that can be dragged (see :func:`handles`);
+  ``free`` lists the free variables; ``handles`` the points that can be dragged (:func:`cgalab.clu.handles.handles`);
   ``widgets`` the script's tools (:class:`cgalab.clu.widgets.Widget` records: sliders, check boxes, buttons,
   choices, inputs, text inputs), which the page shows as controls; ``events`` whether the script reads its
   event or makes tools (:func:`~cgalab.viewer.sessions.reacts_to_events`). ``event`` says why the script runs,
@@ -95,10 +95,10 @@ from typing import Any
 from urllib.parse import parse_qs, urlparse
 
 from cgalab import clu
-from cgalab.clu import syntax
 from cgalab.clu.compile import free_variables
 from cgalab.clu.dialects import resolve
 from cgalab.clu.events import EM_CHANGE, EM_NEW, MODES, Event
+from cgalab.clu.handles import handles  # the script's analysis is clu's; imported from here too, as before
 from cgalab.clu.limits import Budget
 from cgalab.clu.parser import parse
 from cgalab.errors import CGAError
@@ -128,48 +128,6 @@ DefVarsN3();
 :z = s1^s2;
 ?z;
 """
-
-
-def handles(source: str, program: tuple[Any, ...] | None = None, budget: Budget | None = None) -> list[dict[str, Any]]:
-    """The drawn points a user can drag: ``:P = VecN3(a, b, c);`` with each of a, b, c a number or a free variable.
-
-    Each handle gives the point's ``name``, ``line`` and, per coordinate, either the free variable that sets it
-    (``{"input": "px"}``, the page moves the input) or the position of the number in the source
-    (``{"line", "column", "length"}``, the page rewrites the number). One pass over the statements (linear in
-    the script), paced by the request's ``budget``.
-    """
-    if program is None:
-        try:
-            program = parse(source, budget)
-        except clu.ScriptError:
-            return []
-    free = set(free_variables(program))
-    found = []
-    for node in program:
-        if budget is not None:
-            budget.pace(node.line, node.column)
-        if not (isinstance(node, syntax.Show) and node.mode == ":" and isinstance(node.statement, syntax.Assign)):
-            continue
-        value = node.statement.value
-        if not (isinstance(value, syntax.Call) and value.name == "VecN3" and len(value.arguments) == 3):
-            continue
-        coordinates = []
-        for argument in value.arguments:
-            if isinstance(argument, syntax.Name) and argument.name in free:
-                coordinates.append({"input": argument.name})
-            elif isinstance(argument, syntax.Number) or (
-                isinstance(argument, syntax.Unary)
-                and argument.op == "-"
-                and isinstance(argument.operand, syntax.Number)
-            ):
-                number = argument if isinstance(argument, syntax.Number) else argument.operand
-                end = number.column + number.length
-                coordinates.append({"line": argument.line, "column": argument.column, "length": end - argument.column})
-            else:
-                break
-        else:
-            found.append({"name": node.statement.name, "line": node.line, "coordinates": coordinates})
-    return found
 
 
 def evaluate(
