@@ -17,6 +17,9 @@ import { createStage } from "./stage.js";
 import { EM, createEvents } from "./events.js";
 import { MOUSE_USE, mouseDragged, mouseValues } from "./mouse.js";
 import { createTools } from "./tools.js";
+import { kernelScene, loadKernel } from "./kernel.js";
+import { instance } from "./instance.js";
+import { labelElements } from "./labels.js";
 
 const TOKEN = document.querySelector('meta[name="cgalab-token"]').content;
 
@@ -64,31 +67,7 @@ new ResizeObserver(resize).observe(view);
 const project = (x, y, z) => stage.project(new THREE.Vector3(x, y, z));
 
 function drawLabels() {
-  const names = anchors.map(({ name, anchor }) => {
-    const span = document.createElement("span");
-    const at = project(anchor.x, anchor.y, anchor.z);
-    span.textContent = name;
-    span.style.left = `${at.x}px`;
-    span.style.top = `${at.y}px`;
-    span.style.display = at.visible ? "" : "none";
-    return span;
-  });
-  // DrawText and DrawLatex: `align` is the point of the text's box at its position (0 .. 1, x right, y up)
-  const written = texts.map(({ text, at, align, scale, color, overlay: onScreen, latex }) => {
-    const span = document.createElement("span");
-    span.className = latex ? "text latex" : "text";
-    span.textContent = text;
-    const where = onScreen ? { x: (at.x / 100) * view.clientWidth, y: (at.y / 100) * view.clientHeight, visible: true }
-      : project(at.x, at.y, at.z);
-    span.style.left = `${where.x}px`;
-    span.style.top = `${where.y}px`;
-    span.style.transform = `translate(${-100 * align[0]}%, ${-100 * (1 - align[1])}%)`;
-    span.style.fontSize = `${Math.max(8, Math.min(40, 14 * scale))}px`;  // pixels, not the scene's units
-    span.style.color = `rgba(${color.slice(0, 3).map((c) => Math.round(255 * c)).join(",")},${color[3]})`;
-    span.style.display = where.visible ? "" : "none";
-    return span;
-  });
-  labels.replaceChildren(...names, ...written);
+  labels.replaceChildren(...labelElements(anchors, texts, project, view.clientWidth, view.clientHeight));
 }
 
 let pendingFrame = null;  // the edit time of a result that has not been drawn yet
@@ -121,27 +100,8 @@ function draw() {
   }
 }
 
-// Many objects of one shared geometry and material become one InstancedMesh: one draw call instead of
-// thousands (software WebGL spends most of a frame per draw call). Dragging needs the meshes, so small scenes
-// keep them.
+// Small scenes keep their meshes (dragging needs them); larger ones are instanced (instance.js).
 const INSTANCE_FROM = 100;
-function instance(root) {
-  root.updateMatrixWorld(true);
-  const buckets = new Map();
-  root.traverse((o) => {
-    if (o.isMesh && shared.has(o.geometry) && !Array.isArray(o.material)) {
-      const key = o.geometry.uuid + o.material.uuid;
-      if (!buckets.has(key)) buckets.set(key, []);
-      buckets.get(key).push(o);
-    }
-  });
-  for (const meshes of buckets.values()) {
-    const instanced = new THREE.InstancedMesh(meshes[0].geometry, meshes[0].material, meshes.length);
-    meshes.forEach((mesh, k) => { instanced.setMatrixAt(k, mesh.matrixWorld); mesh.parent.remove(mesh); });
-    instanced.instanceMatrix.needsUpdate = true;
-    root.add(instanced);
-  }
-}
 
 // The scene's entries as objects: those marked `overlay` on the screen's layer, the rest in the world;
 // hook.drawn counts the entries that drew something (settings draw nothing: the page applies none of them yet),
@@ -239,27 +199,13 @@ async function fetchKernel(source, result) {
   }
   hook.kernelWhy = answer.why ?? null;
   if (!answer.kernel || source !== editor.state.doc.toString()) return;
-  const fn = new Function(`${answer.kernel.js}\nreturn ${answer.kernel.name};`)();
-  kernel = { source, fn, inputs: answer.kernel.inputs, layout: answer.kernel.layout, base: result.scene };
+  kernel = loadKernel(answer, source, result.scene);
   hook.compiled = true;
-}
-
-function localScene() {
-  const out = kernel.fn(...kernel.inputs.map((name) => (name === "Time" ? hook.time : hook.inputs[name] ?? 1.0)));
-  return kernel.base.map((entry, j) => {
-    const { draw, parameters } = kernel.layout[j];
-    const updated = { ...entry };
-    for (const name of parameters) {
-      const value = out[`d${draw}_${name}`];
-      updated[name] = name === "points" ? [value.slice(0, 3), value.slice(3, 6)] : value;
-    }
-    return updated;
-  });
 }
 
 function showLocal() {
   const started = performance.now();
-  showScene(localScene());
+  showScene(kernelScene(kernel, hook.time, hook.inputs));
   hook.localRuns += 1;
   pendingFrame = started;
 }
