@@ -155,7 +155,7 @@ def solve_all(
         return _solve_all_lazy(chain, shape, matrix, swivel, backend, limits)
     batch = matrix.shape[:-2]
     n = math.prod(batch)
-    inputs = [matrix.reshape((n, 4, 4))]
+    inputs: list[np.ndarray] = [matrix.reshape((n, 4, 4))]
     phi = None
     if shape.family == "srs":
         phi = np.zeros(batch) if swivel is None else as_float(swivel, "swivel")
@@ -176,15 +176,15 @@ def solve_all(
         if not np.isfinite(matrix).all():  # (the compiled kernel's rigid check finds non-finite entries itself)
             raise ParameterError("the target matrix has non-finite entries")
         with np.errstate(all="ignore"):
-            out = kernel(chain, inputs[0], inputs[1] if len(inputs) > 1 else None, low=list(low), high=list(high))
-        q, reachable, valid, rigid = (assemble(out[key], (n,)) for key in ("q", "reachable", "valid", "rigid"))
+            found = kernel(chain, inputs[0], inputs[1] if len(inputs) > 1 else None, low=list(low), high=list(high))
+        q, reachable, valid, rigid = (assemble(found[key], (n,)) for key in ("q", "reachable", "valid", "rigid"))
     elif n == 1:  # one pose: the runner's fast path, the limits as one entry
         rows = _limit_rows(chain) if limits is None else (low[None].copy(), high[None].copy())
         arrays = [a if a.flags.c_contiguous else np.ascontiguousarray(a) for a in inputs] + list(rows)
         q, reachable, valid, rigid = compiled(chain, backend).run_entries(arrays)
     else:
-        out = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)
-        q, reachable, valid, rigid = (np.asarray(out[key]) for key in ("q", "reachable", "valid", "rigid"))
+        found = compiled(chain, backend)(*[np.ascontiguousarray(a, dtype=float) for a in inputs], low, high)
+        q, reachable, valid, rigid = (np.asarray(found[key]) for key in ("q", "reachable", "valid", "rigid"))
     _require_rigid(rigid, batch)  # (q C-contiguous: a later call can write it, out=)
     return AnalyticIK(
         np.ascontiguousarray(q.reshape(batch + q.shape[1:])),
@@ -312,7 +312,8 @@ def target_matrix(target: Any) -> np.ndarray:
 def compiled(chain: Chain, backend: str) -> Any:
     """The chain's analytic kernel compiled (traced once per chain and backend, cached on the chain)."""
     shape = solvable(chain)
-    inputs = {"target": (4, 4)} | ({"swivel": "scalar"} if shape.family == "srs" else {})
+    inputs: dict[str, tuple[int, ...] | str] = {"target": (4, 4)}
+    inputs |= {"swivel": "scalar"} if shape.family == "srs" else {}
     inputs |= {"low": (chain.dof,), "high": (chain.dof,)}  # the limits: inputs, so that a chain's kernel serves
     # any limits (the same source, one build in the disk cache) where its geometry is folded in
     return chain.compiled("analytic", functools.partial(_traced, chain), inputs, backend, f"analytic_{shape.family}")
@@ -599,6 +600,7 @@ def _ur(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
 
 def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]:
     s_at, w0 = j.shape.shoulder, j.shape.wrist
+    assert s_at is not None  # (an "srs" geometry has its shoulder)
     s_pt, w0_pt = j.point(s_at), j.point(w0)
     f_at, d1, d2 = _elbow(j.shape)
     target = moved(g, w0_pt)
@@ -641,8 +643,10 @@ def _srs(j: _Joints, g: MultiVector, swivel: Any) -> list[tuple[list[Any], Any]]
 def _elbow(shape: Geometry) -> tuple[np.ndarray, float, float]:
     """An SRS arm's elbow point F (line 4's point nearest the shoulder, fixed by joint 4) and its distances d1
     from the shoulder and d2 from the wrist centre."""
-    foot = _Joints(shape).foot(3, shape.shoulder)
-    return foot, float(np.linalg.norm(foot - shape.shoulder)), float(np.linalg.norm(foot - shape.wrist))
+    shoulder = shape.shoulder
+    assert shoulder is not None  # (an "srs" geometry has its shoulder)
+    foot = _Joints(shape).foot(3, shoulder)
+    return foot, float(np.linalg.norm(foot - shoulder)), float(np.linalg.norm(foot - shape.wrist))
 
 
 def _frame(u: np.ndarray) -> np.ndarray:
