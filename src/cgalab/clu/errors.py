@@ -8,13 +8,13 @@ from cgalab.errors import CGAError
 class ScriptError(CGAError):
     """A CLUScript could not be parsed or run. ``line`` and ``column`` are 1-based; ``str()`` shows the line.
 
-    >>> from cgalab.clu import run
+    >>> from cgalab.clu import ScriptError, run
     >>> try:
-    ...     run("a = 1;\\n?b = a + c;")
+    ...     run("a = 1;\\n?b = a + c(2);")
     ... except ScriptError as error:
     ...     print(error)
-    line 2, column 10: unknown identifier 'c'
-        ?b = a + c;
+    line 2, column 10: unknown function 'c' (did you mean cp?)
+        ?b = a + c(2);
                  ^
     """
 
