@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import functools
 import warnings
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -133,7 +133,7 @@ class CompiledFunction:
         except ValueError:
             raise BatchShapeError(f"{self.name}: input batch shapes {batches} do not broadcast") from None
 
-    def _returned(self, leaves: list[Any]) -> Any:
+    def _returned(self, leaves: Sequence[Any]) -> Any:
         """What ``fn`` returns, with the outputs' values in place of the traced ones."""
         return _restructure(
             self.graph.structure, [_output_value(leaf, value) for leaf, value in zip(self.graph.outputs, leaves)]
@@ -176,9 +176,10 @@ class CompiledFunction:
         rows), then the address
         (``array.ctypes.data``, an int) of each input and output array, float64 and C-contiguous, unchecked: the
         fast path for a caller that has validated its arrays."""
-        if self.backend != "c":
+        runner = self.runner
+        if not isinstance(runner, runners.CRunner):  # (the runner of the "c" backend)
             raise ParameterError(f"{self.name} runs on the {self.backend} backend: it has no C function")
-        return self.runner.function(uniform, variant)
+        return runner.function(uniform, variant)
 
     def run_entries(
         self, arrays: list[np.ndarray], steps: int | None = None, out: list[np.ndarray] | None = None

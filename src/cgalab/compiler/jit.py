@@ -44,10 +44,13 @@ import tempfile
 import threading
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgalab.errors import CGAError
 from cgalab.files import write_atomic
+
+if TYPE_CHECKING:
+    from types import FrameType
 
 
 class CompilerError(CGAError, RuntimeError):
@@ -145,7 +148,7 @@ def _cpu() -> tuple[str, frozenset[str]]:
 @functools.lru_cache(maxsize=None)
 def build_flags() -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(compile flags, link libraries) for this machine."""
-    flags = FLAGS
+    flags: tuple[str, ...] = FLAGS
     if "avx512f" in _cpu()[1]:  # gcc uses 256-bit vectors unless told: 512 is ~1.25x faster on the arm IK
         flags = flags + ("-mprefer-vector-width=512",)
     elif "avx2" in _cpu()[1]:  # gcc's tuning for AMD Zen 1 picks 128: 256 is 1.3-1.6x faster (arm IK, chain FK)
@@ -289,7 +292,8 @@ def _replace_folder(folder: Path, error: OSError) -> Path:
 def _first_caller_outside_cgalab() -> int:
     """The ``stacklevel`` that points a warning at the user's line (``arm7.solve(...)``), not at this module."""
     package = os.path.dirname(os.path.dirname(__file__)) + os.sep
-    frame, level = sys._getframe(1), 1
+    frame: FrameType | None = sys._getframe(1)
+    level = 1
     while frame is not None and frame.f_code.co_filename.startswith(package):
         frame, level = frame.f_back, level + 1
     return level
@@ -344,6 +348,7 @@ def load_module(source: str, module: str, compiler: str | None = None) -> Any:
             path = _library(source, command, key)
             loader = importlib.machinery.ExtensionFileLoader(module, str(path))
             spec = importlib.util.spec_from_file_location(module, str(path), loader=loader)
+            assert spec is not None  # (given a loader, it always makes a spec)
             try:
                 found = importlib.util.module_from_spec(spec)
                 loader.exec_module(found)

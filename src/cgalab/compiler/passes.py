@@ -147,7 +147,7 @@ def _emit_polynomial(builder: Builder, p: Polynomial, atom: Callable[[int], int]
     total = None
     for magnitude, terms in sorted(groups.items()):
         terms.sort(key=lambda term: term[1] < 0)  # positive terms first: a - b rather than -b + a
-        group = None
+        group: int | None = None
         for m, c in terms:
             mono = atom(m[0])
             for a in m[1:]:
@@ -156,6 +156,7 @@ def _emit_polynomial(builder: Builder, p: Polynomial, atom: Callable[[int], int]
                 group = mono if c > 0 else builder.op("neg", mono)
             else:
                 group = builder.op("add" if c > 0 else "sub", group, mono)
+        assert group is not None  # (every group has a term)
         if magnitude != 1.0:
             group = builder.op("mul", group, builder.const(magnitude))
         total = group if total is None else builder.op("add", total, group)
@@ -173,13 +174,14 @@ def simplify_polynomials(graph: Graph) -> Graph:
             consumers[a].add(k)
     outputs = set(graph.output_nodes())
     roots = {
-        k
+        k: p
         for k, p in enumerate(polys)
         if p is not None
         and graph.nodes[k].op != "const"
         and (k in outputs or any(polys[c] is None for c in consumers[k]))
     }
-    chosen = {k for k in roots if _canonical_cost(polys[k]) <= _region_cost(graph, k, polys)}
+    # the regions emitted in canonical form, by root
+    chosen = {k: p for k, p in roots.items() if _canonical_cost(p) <= _region_cost(graph, k, polys)}
     builder = Builder()
     memo: dict[int, int] = {}
 
@@ -188,7 +190,7 @@ def simplify_polynomials(graph: Graph) -> Graph:
             return memo[k]
         node = graph.nodes[k]
         if k in chosen:
-            new = _emit_polynomial(builder, polys[k], emit)
+            new = _emit_polynomial(builder, chosen[k], emit)
         elif node.op == "const":
             new = builder.const(node.value)
         elif node.op == "input":
@@ -212,7 +214,7 @@ def _emit_iterative(
     root: int,
     emit: Callable[[int], int],
     memo: dict[int, int],
-    chosen: set[int],
+    chosen: dict[int, Polynomial],
     polys: list[Polynomial | None],
 ) -> None:
     """Emit ``root`` after its dependencies, bottom-up, so deep graphs need no deep recursion."""
@@ -223,7 +225,7 @@ def _emit_iterative(
             continue
         seen.add(k)
         order.append(k)
-        deps = {a for m in polys[k] for a in m} if k in chosen else graph.nodes[k].args
+        deps = {a for m in chosen[k] for a in m} if k in chosen else graph.nodes[k].args
         stack.extend(deps)
     for k in sorted(order):
         emit(k)

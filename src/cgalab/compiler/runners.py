@@ -422,7 +422,7 @@ class CRunner:
             setattr(self._single, variant, scratch)
         inputs, outputs, addresses, function = scratch
         for buffer, array in zip(inputs, arrays):
-            buffer.flat = array
+            buffer.flat = array  # type: ignore[misc]  # assignable at run time; NumPy's stubs declare flat read-only
         function(*sizes, *addresses)
         return [o.reshape(batch + o.shape).copy() for o in outputs]  # copies: the buffers serve the next call
 
