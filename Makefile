@@ -72,4 +72,4 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .hypothesis $(WEB)/node_modules src/cgalab/viewer/static \
-	  docs/_build docs/_api docs/_gallery docs/_mathjax
+	  docs/_build docs/_api docs/_gallery docs/_mathjax $(NAMES)
