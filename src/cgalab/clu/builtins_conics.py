@@ -172,7 +172,7 @@ def analysis(found: conics.Conic) -> list[Any]:
         d = found.directions[0]
         return ["dir_1d", _pair("mag", float(np.linalg.norm(d))), _pair("dir", _e3(d))]
     if kind in ("space", "scalar"):
-        return [kind, _pair("value", float(found.value))]
+        return [kind, _pair("value", 0.0 if found.value is None else float(found.value))]
     return ["unknown"]
 
 

@@ -377,7 +377,7 @@ def draw_point_surface(session: Session, cols: Any, rows: Any, points: Any, *res
     coordinates are checked, not passed on (the scene has no textures on surfaces yet)."""
     if len(rest) > 6:
         raise OperandError("DrawPointSurface takes 3 to 9 arguments")
-    colours, draw, negate, normals, scale, texture = (*rest, *([None] * (6 - len(rest))))
+    colours, draw, negate, normals, scale, texture = [*rest] + [None] * (6 - len(rest))
     c = integer(cols, "DrawPointSurface's columns", 2, builtins_session.MAX_ENTRIES)
     r = integer(rows, "DrawPointSurface's rows", 2, builtins_session.MAX_ENTRIES)
     if not isinstance(points, list):
@@ -412,7 +412,7 @@ def draw_point_grid(session: Session, cols: Any, rows: Any, points: Any, *rest: 
     only light it: checked, not passed on)."""
     if len(rest) > 4:
         raise OperandError("DrawPointGrid takes 3 to 7 arguments")
-    colours, draw, negate, normals = (*rest, *([None] * (4 - len(rest))))
+    colours, draw, negate, normals = [*rest] + [None] * (4 - len(rest))
     c = integer(cols, "DrawPointGrid's columns", 1, builtins_session.MAX_ENTRIES)
     r = integer(rows, "DrawPointGrid's rows", 1, builtins_session.MAX_ENTRIES)
     if not isinstance(points, list) or len(points) != r * c:

@@ -136,6 +136,7 @@ def euclidean(x: Any, name: str) -> np.ndarray:
         found = conics.point_of(conics.to_matrix(x)) if conics.grades(x) <= {1} else conics.NOTHING
         if found.kind != "point":
             raise OperandError(f"{name} of a C2 value needs a point (VecC2(x, y)), got {describe(x)}")
+        assert found.center is not None  # (a point fills its centre)
         return np.array([*found.center, 0.0])
     raise OperandError(f"{name} needs a vector of E3, P3, N3 or C2, got an element of {x.algebra.name}")
 

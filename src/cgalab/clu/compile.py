@@ -71,7 +71,7 @@ def compile_script(source: str, name: str = "script", backend: str = "auto", tim
             interpreter.run(program)
         except ScriptError as error:
             raise error.located(source) from None
-        outputs = {}
+        outputs: dict[str, Any] = {}
         for printed, value in interpreter.result.values:
             outputs[printed if is_leaf_name(printed) else f"out{len(outputs)}"] = value
         if not outputs:

@@ -257,7 +257,7 @@ def degenerate_members(m1: Any, m2: Any) -> list[np.ndarray]:
     plus, minus = det(1, 1) - a - d, det(1, -1) - a + d  # b + c, c - b
     coefficients = np.array([a, (plus - minus) / 2, (plus + minus) / 2, d])
     size = float(np.max(np.abs(coefficients)))
-    members = []
+    members: list[np.ndarray] = []
     if size <= TOL:
         return members  # every member degenerate: the conics coincide (or are both degenerate alike)
     if abs(a) <= TOL * size:
@@ -343,21 +343,22 @@ def shapes(found: Conic) -> list[tuple[str, dict[str, Any]]]:
     curves sampled as ``polyline`` entries (an ellipse closed; each branch of a hyperbola, and a parabola, out
     to :data:`REACH` from its centre or vertex). An imaginary ellipse or pair of lines carries ``real`` False."""
     kind = found.kind
+    center = np.zeros(2) if found.center is None else found.center  # (every kind below that reads it fills it)
     if kind == "point":
-        return [("point", {"center": _xyz(found.center)})]
+        return [("point", {"center": _xyz(center)})]
     if kind == "points":
         return [("point", {"center": _xyz(p)}) for p in found.points]
     if kind == "line":
         return [_line(found.supports[0], found.directions[0])]
     if kind == "line_pair":
-        return [_line(found.center, d) for d in found.directions]
+        return [_line(center, d) for d in found.directions]
     if kind == "parallel_lines":
         lines = [_line(s, found.directions[0]) for s in found.supports]
         return [(k, {**p, "real": found.real}) for k, p in lines]
     if kind == "ellipse":
         t = np.linspace(0, 2 * math.pi, ELLIPSE_STEPS, endpoint=False)
         a, b = found.axes
-        vertices = found.center + np.outer(np.cos(t), a) + np.outer(np.sin(t), b)
+        vertices = center + np.outer(np.cos(t), a) + np.outer(np.sin(t), b)
         return [("polyline", {"vertices": [_xyz(p) for p in vertices], "closed": True, "real": found.real})]
     if kind == "hyperbola":
         a, b = found.axes
@@ -365,14 +366,13 @@ def shapes(found: Conic) -> list[tuple[str, dict[str, Any]]]:
         t = np.linspace(-top, top, BRANCH_STEPS)
         branch = np.outer(1 / np.cos(t), a) + np.outer(np.tan(t), b)
         return [
-            ("polyline", {"vertices": [_xyz(found.center + side * p) for p in branch], "closed": False})
-            for side in (1, -1)
+            ("polyline", {"vertices": [_xyz(center + side * p) for p in branch], "closed": False}) for side in (1, -1)
         ]
     if kind == "parabola":
         u, d = found.axes
         top = min(math.sqrt(REACH / float(np.linalg.norm(d))), REACH)
         s = np.linspace(-1, 1, BRANCH_STEPS)
         s = top * s * np.abs(s)  # denser near the vertex
-        vertices = found.center + np.outer(s, u) + np.outer(s * s, d)
+        vertices = center + np.outer(s, u) + np.outer(s * s, d)
         return [("polyline", {"vertices": [_xyz(p) for p in vertices], "closed": False})]
     return []

@@ -125,7 +125,7 @@ def _elements(value: Any, keys: list[Any], in_list: bool, where: Place) -> Any:
     raise where.error(f"{values.describe(value)} has no entries (only a list, string, matrix or multivector has)")
 
 
-def _list_entry(value: list[Any], keys: list[Any], add_missing: bool, where: Place) -> Any:
+def _list_entry(value: Any, keys: list[Any], add_missing: bool, where: Place) -> Any:
     """CLUCalc's ``GetVarListElement``: each key one level deeper, a number from 1 or a pair's name."""
     for position, key in enumerate(keys):
         where.pace()

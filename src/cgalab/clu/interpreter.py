@@ -81,7 +81,8 @@ class _Break(Exception):
 
 class _Frame:
     def __init__(self, name: str, arguments: list[Any], places: list[Any]):
-        self.name, self.arguments, self.places, self.variables = name, arguments, places, {}
+        self.name, self.arguments, self.places = name, arguments, places
+        self.variables: dict[str, Any] = {}
 
 
 _Ref = entries.Ref
@@ -133,6 +134,10 @@ class Interpreter:
     """Runs a parsed script (:meth:`run`): ``inputs`` (free variables), the ``event`` that runs it (else
     ``EM_NEW`` at ``time``), the ``state`` (variables) a previous run left, the ``dialect`` ("clucalc" or
     "gaalop", :mod:`cgalab.clu.dialects`); ``tracing`` is the compiler's symbolic run (no drawing)."""
+
+    #: the script's folder, where the image and file built-ins may read (None: a script from a string); set by
+    #: :func:`cgalab.clu.execute`
+    folder: str | None = None
 
     def __init__(
         self,

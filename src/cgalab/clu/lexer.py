@@ -113,7 +113,7 @@ def tokenize(source: str, budget: Budget | None = None, includes: Includes | Non
     while i < n:
         c = source[i]
         column = i - start_of_line + 1
-        if i >= look:
+        if i >= look and budget is not None:
             budget.check(line, column)
             look = i + PACE
         if c == "\n":
@@ -124,7 +124,7 @@ def tokenize(source: str, budget: Budget | None = None, includes: Includes | Non
             end = source.find("\n", i)
             end = n if end < 0 else end
             name = directive(source[i + 2 : end]) if includes is not None else None
-            if name is not None:
+            if name is not None and includes is not None:
                 tokens.extend(_included(includes, name, line, column, budget))
             i = end
         elif source.startswith("/*", i):

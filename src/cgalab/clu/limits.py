@@ -127,6 +127,8 @@ class Budget:
 class HeldList(list):
     """A list whose bytes a :class:`Budget` can count until it is freed (a plain list has no weak references)."""
 
+    _held_cell: list[int]  # (set by Budget.grow: the bytes counted for it, released when it is freed)
+
 
 class HeldStr(str):
     """A string whose bytes a :class:`Budget` can count until it is freed."""
@@ -143,6 +145,6 @@ def flat_size(value: Any) -> int:
     if isinstance(value, list):
         return 8 * len(value)
     values = getattr(value, "values", None)
-    if getattr(value, "batch_shape", ()) != () and hasattr(values, "nbytes"):
+    if getattr(value, "batch_shape", ()) != () and values is not None and hasattr(values, "nbytes"):
         return int(values.nbytes)
     return 0

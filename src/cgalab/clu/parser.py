@@ -65,7 +65,7 @@ class Parser:
         token = self.tokens[self.position]
         if token.kind != Kind.END:
             self.position += 1
-        if self.position >= self.look:  # now and then: is the request's deadline past?
+        if self.position >= self.look and self.budget is not None:  # now and then: is the deadline past?
             self.budget.check(token.line, token.column)
             self.look = self.position + PACE
         return token

@@ -229,8 +229,8 @@ def drawables(draws: list[Draw], budget: Budget | None = None) -> list[dict[str,
             elif value.algebra is P3:
                 entries[k] = [_shape_entry(draw, kind, parameters) for kind, parameters in _p3(value)]
             elif value.algebra is C2:
-                found = conics.read(value, state.get("representation", conics.DEFAULT_REPRESENTATION))
-                entries[k] = [_shape_entry(draw, kind, parameters) for kind, parameters in conics.shapes(found)]
+                conic = conics.read(value, state.get("representation", conics.DEFAULT_REPRESENTATION))
+                entries[k] = [_shape_entry(draw, kind, parameters) for kind, parameters in conics.shapes(conic)]
     for (blades, reading), members in groups.items():
         pace(draws[members[0]].line, 1, len(members))
         found = None

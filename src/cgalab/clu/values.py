@@ -382,7 +382,7 @@ def _matrices() -> Any:
     return module if hasattr(module, "Matrix") else None
 
 
-def _colour(op: str, a: Any, b: Any) -> Colour:
+def _colour(op: str, a: Any, b: Any) -> Colour | float:
     """Colours add and subtract component by component (``Red + Alpha``) and scale by numbers."""
     if isinstance(a, Colour) and isinstance(b, Colour) and op in ("+", "-"):
         sign = 1.0 if op == "+" else -1.0

@@ -111,7 +111,8 @@ class Tools:
         if button not in (1, 2):
             raise OperandError(f"the mouse button is 1 (left: rotation) or 2 (right: translation), got {button}")
         rotation, translation = self.mouse.get(mode, ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)))
-        return tuple(float(x) for x in (rotation if button == 1 else translation))
+        x, y, z = (float(v) for v in (rotation if button == 1 else translation))
+        return x, y, z
 
     def call(self, function: str, arguments: list[Any], line: int = 0) -> Any:
         """The value of ``function(*arguments)`` (a tool or a mouse function), recording the tool."""

@@ -183,10 +183,10 @@ def evaluate(
 def background(variables: dict[str, Any]) -> list[float] | None:
     """The view's background colour the script set, ``_BGColor = White;`` (RGB in [0, 1]), or None (the page's
     own, near CLUCalc's default black: CLUCalc's ``COGLWin`` sets black when it loads a script)."""
-    colour = variables.get("_BGColor")
-    if not callable(getattr(colour, "rgba", None)):
+    rgba = getattr(variables.get("_BGColor"), "rgba", None)
+    if not callable(rgba):
         return None
-    rgb = [float(c) for c in colour.rgba()[:3]]
+    rgb = [float(c) for c in rgba()[:3]]
     return [min(max(c, 0.0), 1.0) if math.isfinite(c) else 0.0 for c in rgb]
 
 
@@ -371,7 +371,12 @@ def _event(value: Any, time_: float) -> Event:
     return Event(mode, time_, dtime, tool_name, tuple(checked.items()), _mouse(value.get("mouse", {})))
 
 
-def _mouse(value: Any) -> tuple[tuple[int, tuple[float, ...], tuple[float, ...]], ...]:
+def _triple(name: str, value: Any) -> tuple[float, float, float]:
+    x, y, z = _numbers(name, value, 3)
+    return x, y, z
+
+
+def _mouse(value: Any) -> tuple[tuple[int, tuple[float, float, float], tuple[float, float, float]], ...]:
     """The event's ``mouse``: ``{"1": {"rotation": [3 numbers], "translation": [3 numbers]}, ...}``, modes "1" to
     "9", as :class:`~cgalab.clu.events.Event`'s (mode, rotation, translation); :class:`RequestError` (400)."""
     if not isinstance(value, dict) or not all(isinstance(k, str) and k in "123456789" and len(k) == 1 for k in value):
@@ -383,8 +388,8 @@ def _mouse(value: Any) -> tuple[tuple[int, tuple[float, ...], tuple[float, ...]]
         modes.append(
             (
                 int(mode),
-                _numbers(f"mouse[{mode!r}].rotation", values.get("rotation", [0, 0, 0]), 3),
-                _numbers(f"mouse[{mode!r}].translation", values.get("translation", [0, 0, 0]), 3),
+                _triple(f"mouse[{mode!r}].rotation", values.get("rotation", [0, 0, 0])),
+                _triple(f"mouse[{mode!r}].translation", values.get("translation", [0, 0, 0])),
             )
         )
     return tuple(modes)
@@ -643,17 +648,18 @@ class _Handler(BaseHTTPRequestHandler):
         pass
 
     def setup(self) -> None:
-        self.timeout = self.server.request_timeout  # the socket's timeout: idle and half-sent requests end
+        self.timeout = self.server.request_timeout  # type: ignore[misc]  # the socket's timeout, read per handler
+        self.limit: float = self.server.request_timeout  # (the same, typed): idle and half-sent requests end
         self._responded = False  # per request: whether its answer has begun
         self._failed = False  # per connection: whether it ends in an error answer
-        self.deadline = time.monotonic() + self.timeout
+        self.deadline = time.monotonic() + self.limit
         super().setup()
         self.rfile = io.BufferedReader(_DeadlineReader(self.connection, self), 1 << 16)
 
     def handle_one_request(self) -> None:
         """One request, which must arrive whole (request line, headers, body) within ``request_timeout`` of
         when the server began to wait for it: a client sending a byte now and then cannot hold the thread."""
-        self.deadline = time.monotonic() + self.timeout
+        self.deadline = time.monotonic() + self.limit
         super().handle_one_request()
 
     def finish(self) -> None:
@@ -667,7 +673,7 @@ class _Handler(BaseHTTPRequestHandler):
         the answer before it reads it (a too large body, a body after a refused header)."""
         try:
             self.connection.shutdown(socket.SHUT_WR)
-            deadline = time.monotonic() + self.timeout
+            deadline = time.monotonic() + self.limit
             left = 16 * MAX_BODY
             while left > 0 and (remaining := deadline - time.monotonic()) > 0:
                 self.connection.settimeout(remaining)

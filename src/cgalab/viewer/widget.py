@@ -76,13 +76,13 @@ def _widget_class() -> type:
         ``height`` pixels."""
 
         _esm = STATIC / "widget.js"
-        scene = traitlets.List().tag(sync=True)
+        scene: traitlets.List[Any] = traitlets.List().tag(sync=True)
         robot = traitlets.Dict().tag(sync=True)
         pose = traitlets.Dict().tag(sync=True)
         width = traitlets.Int(640).tag(sync=True)
         height = traitlets.Int(420).tag(sync=True)
         chain = traitlets.Instance(Chain, allow_none=True)
-        q = traitlets.List()
+        q: traitlets.List[Any] = traitlets.List()
 
         @traitlets.validate("q")
         def _check_q(self, proposal: Any) -> list[float]:
@@ -92,7 +92,8 @@ def _widget_class() -> type:
 
         @traitlets.observe("q")
         def _pose(self, change: Any) -> None:
-            self.pose = robot.pose(self.chain, change["new"])
+            if self.chain is not None:  # (_check_q refused q without a chain)
+                self.pose = robot.pose(self.chain, change["new"])
 
     return SceneWidget
 
