@@ -42,8 +42,9 @@ demo: $(STAMP) $(BUNDLE)
 	$(VENV)/bin/cgalab demo
 	$(VENV)/bin/cgalab view --robot examples/robots/iiwa14.urdf --home 0,0.6,0,-1.5,0,1.05,0
 
+# (on two workers, pytest-xdist: 7.5 min instead of 13 on the 2-core CI machine)
 test: $(STAMP) $(BUNDLE) chromium docs lint
-	$(PY) -m pytest src tests
+	$(PY) -m pytest -n 2 src tests
 
 # The habits of issue 19: ruff's lint on the code (tests, benchmarks and the docs' scripts too), ruff's format on
 # src/ and mypy on src/cgalab (pyproject.toml configures all three).
